@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.22)
+project(tetherplan VERSION 0.1.0 DESCRIPTION "Planning and execution of paths for tethered UAVs"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TETHERPLAN_BUILD_TESTS "Build the test suite" ON)
+option(TETHERPLAN_BUILD_BENCHMARKS "Build the performance benchmarks" ON)
+option(TETHERPLAN_WERROR "Treat warnings as errors" OFF)
+
+include(GNUInstallDirs)
+include(cmake/Dependencies.cmake)
+include(cmake/Module.cmake)
+
+# Data flow: model -> control -> planner -> cli.  Each folder is one target and one namespace.
+add_subdirectory(model)
+add_subdirectory(control)
+add_subdirectory(planner)
+
+# The umbrella target tetherplan::tetherplan (the executable owns the plain name "tetherplan").
+add_library(tetherplan_all INTERFACE)
+add_library(tetherplan::tetherplan ALIAS tetherplan_all)
+set_target_properties(tetherplan_all PROPERTIES EXPORT_NAME tetherplan)
+target_link_libraries(tetherplan_all INTERFACE tetherplan_model tetherplan_control tetherplan_planner)
+target_include_directories(tetherplan_all INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+add_subdirectory(cli)
+
+if(TETHERPLAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TETHERPLAN_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+include(cmake/Install.cmake)

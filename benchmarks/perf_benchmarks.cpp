@@ -1,0 +1,101 @@
+// Performance benchmarks: the plant step, the control step, a 200-trial simulation of path 1 and
+// the whole paper suite.  Run: build/release/benchmarks/tetherplan_benchmarks
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <thread>
+
+#include "commands.hpp"
+#include "paper_suite.hpp"
+#include "parallel.hpp"
+#include "tetherplan/control/executor.hpp"
+#include "tetherplan/control/flight.hpp"
+#include "tetherplan/model/plant.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/planner.hpp"
+
+namespace tp = tetherplan;
+
+// One physics step of the plant (1 kHz), with a changing command.
+static void BM_PlantStep(benchmark::State& state) {
+  tp::model::Plant plant{tp::model::PlantParams{}};
+  plant.Reset({2.0, 0.4, 0.3}, 1);
+  int i = 0;
+  for (auto _ : state) {
+    if ((++i & 1023) == 0) plant.Command({0.1, (i & 2048) ? 0.05 : -0.05, 0.02});
+    plant.Step();
+    benchmark::DoNotOptimize(plant.state());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PlantStep);
+
+// One control step of the executor for each controller, on readings of a flight.
+static void BM_ControlStep(benchmark::State& state) {
+  tp::control::ExecutorOptions options;
+  options.controller = static_cast<tp::control::ControllerKind>(state.range(0));
+  tp::control::Executor executor(options);
+  tp::control::WaypointList waypoints;
+  for (const auto& p : tp::planner::UniformSpacing(tp::cli::PaperPaths()[0].corners, 0.2)) {
+    tp::control::Waypoint w;
+    w.position = p;
+    waypoints.push_back(w);
+  }
+  executor.Reset(waypoints);
+  tp::model::Rng rng(3);
+  std::vector<tp::model::SensorReading> readings;
+  for (int k = 0; k < 4096; ++k)
+    readings.push_back({0.02 * k, {2.3 + 0.01 * rng.StandardNormal(), 0.45 + 0.01 * rng.StandardNormal(),
+                                   -0.8 + 0.01 * rng.StandardNormal()}});
+  tp::control::ExecutorOutput out;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    // Re-arm the executor when the synthetic readings make it end (stuck), outside the timing.
+    if (executor.state() != tp::control::ExecutorState::kRunning) {
+      state.PauseTiming();
+      executor.Reset(waypoints);
+      k = 0;
+      state.ResumeTiming();
+    }
+    executor.Step(readings[k++ & 4095], out);
+    benchmark::DoNotOptimize(out);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(tp::control::ToString(options.controller));
+}
+BENCHMARK(BM_ControlStep)->Arg(0)->Arg(1)->Arg(2);
+
+// `tetherplan simulate` of 200 trials of path 1 (composite, 0.5 m), in parallel on all cores;
+// the counter is simulated seconds per wall-clock second.
+static void BM_Simulate200TrialsPath1(benchmark::State& state) {
+  tp::planner::PlanRequest request;
+  request.path = tp::cli::PaperPaths()[0].corners;
+  request.spacing = tp::planner::ParseSpacingSpec("uniform:0.5");
+  request.planning = tp::planner::PlanningMode::kOff;
+  request.prediction_trials = 0;
+  const tp::planner::Plan plan = tp::planner::MakePlan(request).plan;
+  tp::control::FlightOptions options;
+  double simulated = 0.0;
+  for (auto _ : state) {
+    std::vector<double> times(200);
+    tp::cli::ParallelFor(200, [&](int t) {
+      times[t] = tp::control::Fly(plan.waypoints, tp::model::PlantParams{}, options, tp::model::DeriveSeed(1, t)).time_s;
+    });
+    for (double t : times) simulated += t;
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Simulate200TrialsPath1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The whole `tetherplan bench --suite paper` (90 trials, files and figures written).
+static void BM_PaperSuite(benchmark::State& state) {
+  const std::string out = (std::filesystem::temp_directory_path() / "tetherplan-bench-perf").string();
+  tp::cli::BenchArgs args;
+  args.out = out;
+  args.quiet = true;
+  for (auto _ : state) tp::cli::RunBench(args);
+  std::filesystem::remove_all(out);
+}
+BENCHMARK(BM_PaperSuite)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();

@@ -1,0 +1,250 @@
+// `tetherplan bench --suite paper`: the paper's experiments in the simulated plant, with the
+// results as CSV, JSON, a Markdown table and SVG figures like the paper's.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.hpp"
+#include "output.hpp"
+#include "paper_suite.hpp"
+#include "parallel.hpp"
+#include "svg_figures.hpp"
+#include "tetherplan/control/metrics.hpp"
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/planner.hpp"
+
+namespace tetherplan::cli {
+
+namespace {
+
+struct Run {
+  Experiment experiment;
+  planner::Plan plan;
+  std::vector<control::FlightRecord> records;
+  std::vector<control::TrialMetrics> metrics;
+  control::AggregateMetrics aggregate;
+};
+
+planner::Plan BuildPlan(const Experiment& e) {
+  planner::PlanRequest request;
+  request.path = PaperPaths()[e.path].corners;
+  request.source = PaperPaths()[e.path].name;
+  request.controller = e.controller;
+  request.spacing.kind = planner::SpacingSpec::Kind::kUniform;
+  request.spacing.interval_m = e.interval_m;
+  request.planning = planner::PlanningMode::kOff;  // the paper flew its paths as they are
+  request.prediction_trials = 0;
+  return planner::MakePlan(request).plan;
+}
+
+std::string Name(const Run& r) {
+  std::ostringstream os;
+  os << PaperPaths()[r.experiment.path].name << "/" << control::ToString(r.experiment.controller) << "/"
+     << Fixed(r.experiment.interval_m, 1);
+  return os.str();
+}
+
+std::string ResultsCsv(const std::vector<Run>& runs) {
+  std::string s =
+      "path,controller,interval_m,waypoints,in_paper,trial,status,completed,time_s,cross_track_error_mean_m,"
+      "cross_track_error_max_m,angular_difference_mean_deg,objective,mode_switches,degraded_steps\n";
+  for (const Run& r : runs)
+    for (std::size_t t = 0; t < r.metrics.size(); ++t) {
+      const auto& m = r.metrics[t];
+      s += PaperPaths()[r.experiment.path].name + "," + control::ToString(r.experiment.controller) + "," +
+           Fixed(r.experiment.interval_m, 1) + "," + std::to_string(r.plan.waypoints.size()) + "," +
+           (r.experiment.in_paper ? "true" : "false") + "," + std::to_string(t) + "," + m.status + "," +
+           (m.completed ? "true" : "false") + "," + Fixed(m.time_s, 3) + "," + Fixed(m.cross_track_error_mean_m, 4) +
+           "," + Fixed(m.cross_track_error_max_m, 4) + "," + Fixed(m.angular_difference_mean_deg, 3) + "," +
+           Fixed(m.objective, 4) + "," + std::to_string(r.records[t].switches.size()) + "," +
+           std::to_string(r.records[t].degraded_steps) + "\n";
+    }
+  return s;
+}
+
+std::string ResultsJson(const std::vector<Run>& runs, const BenchArgs& args) {
+  using Json = nlohmann::ordered_json;
+  Json doc;
+  doc["suite"] = args.suite;
+  doc["trials_per_configuration"] = args.trials;
+  doc["seed"] = args.seed;
+  doc["configurations"] = Json::array();
+  for (const Run& r : runs) {
+    Json c;
+    c["path"] = PaperPaths()[r.experiment.path].name;
+    c["controller"] = control::ToString(r.experiment.controller);
+    c["interval_m"] = r.experiment.interval_m;
+    c["waypoints"] = r.plan.waypoints.size();
+    c["in_paper"] = r.experiment.in_paper;
+    c["aggregate"] = {{"completed", r.aggregate.completion_rate},
+                      {"time_s", r.aggregate.time_s},
+                      {"cross_track_error_mean_m", r.aggregate.cross_track_error_mean_m},
+                      {"cross_track_error_max_m", r.aggregate.cross_track_error_max_m},
+                      {"angular_difference_mean_deg", r.aggregate.angular_difference_mean_deg},
+                      {"objective", r.aggregate.objective}};
+    c["trials"] = Json::array();
+    for (std::size_t t = 0; t < r.metrics.size(); ++t) {
+      const auto& m = r.metrics[t];
+      c["trials"].push_back({{"trial", m.trial},
+                             {"status", m.status},
+                             {"completed", m.completed},
+                             {"time_s", m.time_s},
+                             {"cross_track_error_mean_m", m.cross_track_error_mean_m},
+                             {"cross_track_error_max_m", m.cross_track_error_max_m},
+                             {"angular_difference_mean_deg", m.angular_difference_mean_deg},
+                             {"objective", m.objective},
+                             {"mode_switches", r.records[t].switches.size()},
+                             {"degraded_steps", r.records[t].degraded_steps}});
+    }
+    doc["configurations"].push_back(c);
+  }
+  return doc.dump(2) + "\n";
+}
+
+std::string ResultsMarkdown(const std::vector<Run>& runs, const BenchArgs& args) {
+  std::ostringstream s;
+  s << "# tetherplan bench --suite " << args.suite << "\n\n"
+    << args.trials << " trials per configuration, seed " << args.seed
+    << "; means over the trials. CTE: cross-track error (m); angle: angular difference (deg, lower is "
+       "smoother); done: trials completed.\n";
+  for (std::size_t p = 0; p < PaperPaths().size(); ++p) {
+    s << "\n## " << PaperPaths()[p].name << ": " << PaperPaths()[p].description << "\n\n"
+      << "| interval (m) | waypoints |";
+    std::vector<control::ControllerKind> controllers;
+    for (const Run& r : runs)
+      if (r.experiment.path == static_cast<int>(p) &&
+          std::find(controllers.begin(), controllers.end(), r.experiment.controller) == controllers.end())
+        controllers.push_back(r.experiment.controller);
+    for (auto c : controllers) s << " " << control::ToString(c) << " CTE | angle | done |";
+    s << "\n|---|---|";
+    for (std::size_t i = 0; i < controllers.size(); ++i) s << "---|---|---|";
+    s << "\n";
+    for (double h : PaperIntervals()) {
+      std::string waypoints;
+      std::ostringstream row;
+      for (auto c : controllers)
+        for (const Run& r : runs)
+          if (r.experiment.path == static_cast<int>(p) && r.experiment.controller == c && r.experiment.interval_m == h) {
+            waypoints = std::to_string(r.plan.waypoints.size());
+            int done = 0;
+            for (const auto& m : r.metrics) done += m.completed ? 1 : 0;
+            row << " " << Fixed(r.aggregate.cross_track_error_mean_m, 3) << " | "
+                << Fixed(r.aggregate.angular_difference_mean_deg, 2) << " | " << done << "/" << r.metrics.size() << " |";
+          }
+      s << "| " << Fixed(h, 1) << " | " << waypoints << " |" << row.str() << "\n";
+    }
+  }
+  // Every trial that did not complete, by name.
+  std::ostringstream unfinished;
+  for (const Run& r : runs)
+    for (const auto& m : r.metrics)
+      if (!m.completed) unfinished << "- " << Name(r) << " trial " << m.trial << ": " << m.status << " at " << Fixed(m.time_s, 1) << " s\n";
+  const std::string u = unfinished.str();
+  s << "\n## Trials that did not complete\n\n" << (u.empty() ? "None.\n" : u);
+  return s.str();
+}
+
+void WriteFigures(const std::vector<Run>& runs, const std::string& dir) {
+  for (std::size_t p = 0; p < PaperPaths().size(); ++p) {
+    std::map<control::ControllerKind, std::vector<const Run*>> by_controller;
+    for (const Run& r : runs)
+      if (r.experiment.path == static_cast<int>(p)) by_controller[r.experiment.controller].push_back(&r);
+    std::vector<Series> accuracy, smoothness;
+    for (const auto& [controller, list] : by_controller) {
+      std::vector<TopViewPanel> panels;
+      Series a{control::ToString(controller), {}, {}}, sm{control::ToString(controller), {}, {}};
+      for (const Run* r : list) {
+        TopViewPanel panel;
+        panel.title = Fixed(r->experiment.interval_m, 1) + " m (" + std::to_string(r->plan.waypoints.size()) +
+                      " waypoints): " + r->metrics.front().status;
+        panel.reference = r->plan.reference;
+        for (const auto& w : r->plan.waypoints) panel.waypoints.push_back(w.position);
+        panel.trajectory = control::TruthTrajectory(r->records.front());
+        panels.push_back(panel);
+        a.x.push_back(r->experiment.interval_m);
+        a.y.push_back(r->aggregate.cross_track_error_mean_m);
+        sm.x.push_back(r->experiment.interval_m);
+        sm.y.push_back(r->aggregate.angular_difference_mean_deg);
+      }
+      const std::string name = PaperPaths()[p].name + "_" + control::ToString(controller);
+      WriteFileAtomically(dir + "/top_view_" + name + ".svg",
+                          TopViewSvg("Top view, " + PaperPaths()[p].name + ", " + control::ToString(controller) +
+                                         " control (trial 0)",
+                                     panels));
+      accuracy.push_back(a);
+      smoothness.push_back(sm);
+    }
+    const std::string path = PaperPaths()[p].name;
+    WriteFileAtomically(dir + "/accuracy_" + path + ".svg",
+                        LineChartSvg("Flight accuracy, " + path, "waypoint interval (m)",
+                                     "cross-track error, mean (m)", accuracy));
+    WriteFileAtomically(dir + "/smoothness_" + path + ".svg",
+                        LineChartSvg("Path smoothness, " + path, "waypoint interval (m)",
+                                     "angular difference, mean (deg)", smoothness));
+  }
+}
+
+}  // namespace
+
+int RunBench(const BenchArgs& args) {
+  if (args.suite != "paper") throw Error(ErrorKind::kUsage, "--suite: '" + args.suite + "' is not a suite (paper)");
+  if (args.trials < 1 || args.trials > 1000)
+    throw Error(ErrorKind::kUsage, "--trials " + std::to_string(args.trials) + " must be within [1, 1000]");
+  std::error_code ec;
+  if (std::filesystem::exists(args.out, ec) && !std::filesystem::is_directory(args.out, ec))
+    throw Error(ErrorKind::kCannotWrite, args.out + ": cannot write: not a directory");
+  std::filesystem::create_directories(args.out, ec);
+  if (ec) throw Error(ErrorKind::kCannotWrite, args.out + ": cannot create: " + ec.message());
+  CheckWritable(args.out + "/results.csv");
+
+  std::vector<Run> runs;
+  for (const Experiment& e : PaperExperiments()) {
+    Run r;
+    r.experiment = e;
+    r.plan = BuildPlan(e);
+    r.records.resize(static_cast<std::size_t>(args.trials));
+    r.metrics.resize(r.records.size());
+    runs.push_back(std::move(r));
+  }
+  const int jobs = static_cast<int>(runs.size()) * args.trials;
+  const bool bar = isatty(STDERR_FILENO) != 0;
+  auto progress = [&](int done, int total) {
+    if (!bar) return;
+    const int width = 40, filled = done * width / total;
+    std::fprintf(stderr, "\r[%.*s%*s] %d/%d trials", filled, "########################################", width - filled,
+                 "", done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  };
+  ParallelFor(
+      jobs,
+      [&](int job) {
+        Run& r = runs[job / args.trials];
+        const int t = job % args.trials;
+        control::FlightOptions options;
+        options.executor.controller = r.experiment.controller;
+        const std::uint64_t seed = model::DeriveSeed(args.seed, static_cast<std::uint64_t>(job));
+        r.records[t] = control::Fly(r.plan.waypoints, model::PlantParams{}, options, seed);
+        r.metrics[t] = control::EvaluateTrial(t, r.records[t], r.plan.reference, r.plan.smoothness_weight_m_per_deg);
+        // Only trial 0 is drawn; the others need no samples once measured.
+        if (t != 0) r.records[t].samples = {};
+      },
+      0, progress);
+  for (Run& r : runs) r.aggregate = control::Aggregate(r.metrics);
+
+  const std::string markdown = ResultsMarkdown(runs, args);
+  WriteFileAtomically(args.out + "/results.csv", ResultsCsv(runs));
+  WriteFileAtomically(args.out + "/results.json", ResultsJson(runs, args));
+  WriteFileAtomically(args.out + "/results.md", markdown);
+  WriteFigures(runs, args.out);
+  if (!args.quiet) WriteStdout(markdown);
+  std::cerr << "tetherplan: wrote " << args.out << "/results.{csv,json,md} and the SVG figures\n";
+  return 0;
+}
+
+}  // namespace tetherplan::cli

@@ -1,0 +1,84 @@
+// tetherplan: plan, simulate and benchmark tethered-UAV paths.  Exit codes are the contract's.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <new>
+
+#include "commands.hpp"
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/tetherplan.hpp"
+
+namespace {
+
+int Fail(const std::string& message, int code) {
+  std::cerr << "error: " << message << "\n";
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using tetherplan::cli::BenchArgs;
+  using tetherplan::cli::PlanArgs;
+  using tetherplan::cli::SimulateArgs;
+
+  CLI::App app{"tetherplan: plans and executes paths for tethered UAVs"};
+  app.set_version_flag("--version", std::string("tetherplan ") + tetherplan::kVersion);
+  app.require_subcommand(1);
+
+  PlanArgs plan;
+  CLI::App* plan_cmd = app.add_subcommand("plan", "a Cartesian path in, an optimised waypoint plan out");
+  plan_cmd->add_option("INPUT", plan.input, "path file (CSV x,y,z or JSON)")->required();
+  plan_cmd->add_option("-o,--output", plan.output, "plan file (default: stdout)");
+  plan_cmd->add_option("--scene", plan.scene, "scene JSON (limits, singular cone, obstacles)");
+  plan_cmd->add_option("--controller", plan.controller, "composite|position|velocity")->capture_default_str();
+  plan_cmd->add_option("--spacing", plan.spacing, "optimized|uniform:H (H in metres)")->capture_default_str();
+  plan_cmd->add_option("--planning", plan.planning, "auto|off")->capture_default_str();
+  plan_cmd->add_option("--smoothness-weight", plan.smoothness_weight, "w of J = CTE + w * angle (m/deg)")
+      ->capture_default_str();
+  plan_cmd->add_option("--seed", plan.seed, "random seed")->capture_default_str();
+
+  SimulateArgs sim;
+  CLI::App* sim_cmd = app.add_subcommand("simulate", "fly a plan in the simulated tether plant");
+  sim_cmd->add_option("PLAN", sim.plan, "plan JSON written by tetherplan plan")->required();
+  sim_cmd->add_option("--trials", sim.trials, "number of trials")->capture_default_str();
+  sim_cmd->add_option("--seed", sim.seed, "random seed")->capture_default_str();
+  sim_cmd->add_option("--trajectory", sim.trajectory, "trajectory CSV to write");
+  sim_cmd->add_option("--metrics", sim.metrics, "metrics JSON to write");
+  sim_cmd->add_option("--plant", sim.plant, "plant parameters JSON");
+
+  BenchArgs bench;
+  CLI::App* bench_cmd = app.add_subcommand("bench", "run a benchmark suite (the paper's experiments)");
+  bench_cmd->add_option("--suite", bench.suite, "suite name")->capture_default_str();
+  bench_cmd->add_option("--trials", bench.trials, "trials per configuration")->capture_default_str();
+  bench_cmd->add_option("--out", bench.out, "output directory")->capture_default_str();
+  bench_cmd->add_option("--seed", bench.seed, "random seed")->capture_default_str();
+  bench_cmd->add_flag("--quiet", bench.quiet, "no summary on stdout");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e, std::cout, std::cerr);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e, std::cout, std::cerr);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e, std::cout, std::cerr);
+  } catch (const CLI::ParseError& e) {
+    return Fail(std::string(e.what()) + " (run 'tetherplan --help')", 64);
+  }
+
+  try {
+    if (app.got_subcommand(plan_cmd)) return tetherplan::cli::RunPlan(plan);
+    if (app.got_subcommand(sim_cmd)) return tetherplan::cli::RunSimulate(sim);
+    if (app.got_subcommand(bench_cmd)) return tetherplan::cli::RunBench(bench);
+  } catch (const tetherplan::Error& e) {
+    const std::string hint = e.kind() == tetherplan::ErrorKind::kUsage ? " (run 'tetherplan --help')" : "";
+    return Fail(e.what() + hint, tetherplan::ExitCode(e.kind()));
+  } catch (const std::bad_alloc&) {
+    return Fail("internal error: out of memory", 70);
+  } catch (const std::exception& e) {
+    return Fail(std::string("internal error: ") + e.what(), 70);
+  }
+  return Fail("internal error: no subcommand ran", 70);
+}

@@ -1,0 +1,24 @@
+// Output the contract's way: a file is written whole (temporary file, then rename) or not at
+// all, never over an input; numbers are formatted without the locale.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace tetherplan::cli {
+
+// Throws Error(kCannotWrite) if `path` is a directory, is one of `inputs`, or cannot be written.
+void WriteFileAtomically(const std::string& path, const std::string& content,
+                         const std::vector<std::string>& inputs = {});
+
+// Checks up front that `path` could be written (not a directory, not an input, parent exists),
+// so that a long run does not fail at its end.  Throws Error(kCannotWrite).
+void CheckWritable(const std::string& path, const std::vector<std::string>& inputs = {});
+
+// Writes everything to stdout at once; throws Error(kCannotWrite) if stdout fails.
+void WriteStdout(const std::string& content);
+
+// Fixed-point with `decimals` digits, locale-independent, "-0" printed as "0".
+std::string Fixed(double value, int decimals);
+
+}  // namespace tetherplan::cli

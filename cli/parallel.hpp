@@ -1,0 +1,48 @@
+// Runs independent jobs on the available cores.  Results are stored by index, so the output is
+// the same whatever the scheduling.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace tetherplan::cli {
+
+// Calls job(i) for i in [0, n) on up to `threads` threads (0: hardware concurrency), and
+// progress(done, n) after each one from the finishing thread (serialised).  The first exception
+// thrown by a job is rethrown after all threads have stopped.
+inline void ParallelFor(int n, const std::function<void(int)>& job, unsigned threads = 0,
+                        const std::function<void(int, int)>& progress = {}) {
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max(n, 1)));
+  std::atomic<int> next{0}, done{0};
+  std::exception_ptr error;
+  std::mutex mutex;
+  auto worker = [&] {
+    for (int i = next++; i < n; i = next++) {
+      try {
+        job(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+        next = n;
+      }
+      const int finished = ++done;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(mutex);
+        progress(finished, n);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+}  // namespace tetherplan::cli

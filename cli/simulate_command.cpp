@@ -1,0 +1,92 @@
+// `tetherplan simulate PLAN.json`: fly a plan in the simulated plant, N seeded trials.
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.hpp"
+#include "output.hpp"
+#include "parallel.hpp"
+#include "tetherplan/control/metrics.hpp"
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/path_io.hpp"
+#include "tetherplan/planner/plan.hpp"
+#include "trajectory_csv.hpp"
+
+namespace tetherplan::cli {
+
+namespace {
+nlohmann::ordered_json TrialJson(const control::TrialMetrics& m, const control::FlightRecord& r) {
+  nlohmann::ordered_json j;
+  j["trial"] = m.trial;
+  j["completed"] = m.completed;
+  j["status"] = m.status;
+  if (!r.fault.empty()) j["fault"] = r.fault;
+  j["time_s"] = m.time_s;
+  j["cross_track_error_mean_m"] = m.cross_track_error_mean_m;
+  j["cross_track_error_max_m"] = m.cross_track_error_max_m;
+  j["angular_difference_mean_deg"] = m.angular_difference_mean_deg;
+  j["objective"] = m.objective;
+  j["mode_switches"] = r.switches.size();
+  j["degraded_steps"] = r.degraded_steps;
+  return j;
+}
+}  // namespace
+
+int RunSimulate(const SimulateArgs& args) {
+  if (args.trials < 1 || args.trials > 100000)
+    throw Error(ErrorKind::kUsage, "--trials " + std::to_string(args.trials) + " must be within [1, 100000]");
+  const std::vector<std::string> inputs{args.plan, args.plant};
+  if (!args.trajectory.empty()) CheckWritable(args.trajectory, inputs);
+  if (!args.metrics.empty()) CheckWritable(args.metrics, inputs);
+
+  const planner::Plan plan = planner::ParsePlanJson(planner::ReadTextFile(args.plan), args.plan);
+  model::PlantParams plant;
+  if (!args.plant.empty()) plant = model::ParsePlantParamsJson(planner::ReadTextFile(args.plant), args.plant);
+  control::FlightOptions options;
+  options.executor.controller = plan.controller;
+  options.executor.limits = control::RateLimits::FromPlant(plant);
+
+  std::vector<control::FlightRecord> records(static_cast<std::size_t>(args.trials));
+  std::vector<control::TrialMetrics> metrics(records.size());
+  const bool keep_samples = !args.trajectory.empty();
+  ParallelFor(args.trials, [&](int t) {
+    control::FlightRecord r = control::Fly(plan.waypoints, plant, options, model::DeriveSeed(args.seed, t));
+    metrics[t] = control::EvaluateTrial(t, r, plan.reference, plan.smoothness_weight_m_per_deg);
+    if (!keep_samples) r.samples = {};
+    records[t] = std::move(r);
+  });
+  const control::AggregateMetrics agg = control::Aggregate(metrics);
+
+  if (!args.trajectory.empty()) WriteFileAtomically(args.trajectory, TrajectoryCsv(records), inputs);
+  if (!args.metrics.empty()) {
+    nlohmann::ordered_json doc;
+    doc["plan"] = args.plan;
+    doc["seed"] = args.seed;
+    doc["trials"] = nlohmann::ordered_json::array();
+    for (std::size_t t = 0; t < records.size(); ++t) doc["trials"].push_back(TrialJson(metrics[t], records[t]));
+    doc["aggregate"] = {{"trials", agg.trials},
+                        {"completed", agg.completion_rate},
+                        {"time_s", agg.time_s},
+                        {"cross_track_error_mean_m", agg.cross_track_error_mean_m},
+                        {"cross_track_error_max_m", agg.cross_track_error_max_m},
+                        {"angular_difference_mean_deg", agg.angular_difference_mean_deg},
+                        {"objective", agg.objective}};
+    WriteFileAtomically(args.metrics, doc.dump(2) + "\n", inputs);
+  }
+  std::ostringstream summary;
+  int completed = 0;
+  for (const auto& m : metrics) completed += m.completed ? 1 : 0;
+  summary << "simulated " << args.trials << " trial(s) of " << args.plan << " (" << control::ToString(plan.controller)
+          << ", " << plan.waypoints.size() << " waypoints): " << completed << " completed; cross-track error mean "
+          << Fixed(agg.cross_track_error_mean_m, 3) << " m, max " << Fixed(agg.cross_track_error_max_m, 3)
+          << " m; angular difference " << Fixed(agg.angular_difference_mean_deg, 2) << " deg; time "
+          << Fixed(agg.time_s, 2) << " s\n";
+  for (const auto& m : metrics)
+    if (!m.completed) summary << "  trial " << m.trial << ": " << m.status << " at " << Fixed(m.time_s, 2) << " s\n";
+  if (args.trajectory.empty() && args.metrics.empty()) WriteStdout(summary.str());
+  else std::cerr << summary.str();
+  return 0;
+}
+
+}  // namespace tetherplan::cli

@@ -1,0 +1,28 @@
+// SVG figures written directly (no plotting dependency): top views of flights (the paper's
+// Fig. 5-7, 10) and metric-against-density charts (Fig. 8, 9, 11).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tetherplan/model/polyline.hpp"
+
+namespace tetherplan::cli {
+
+struct TopViewPanel {
+  std::string title;
+  model::Polyline reference;
+  model::Polyline waypoints;
+  model::Polyline trajectory;
+};
+// Panels side by side; x east to the right, z north up; the reel at the origin.
+std::string TopViewSvg(const std::string& title, const std::vector<TopViewPanel>& panels);
+
+struct Series {
+  std::string label;
+  std::vector<double> x, y;
+};
+std::string LineChartSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
+                         const std::vector<Series>& series);
+
+}  // namespace tetherplan::cli

@@ -1,0 +1,121 @@
+// The waypoint executor: sequences waypoints (acceptance radius on the sensed position, with a
+// "passed the waypoint" fallback), runs the active primitive, switches to position control near
+// the singular cone in composite mode (with hysteresis), and detects the ends of a trial that are
+// not completion: stuck (no progress) and fault (non-finite or frozen sensing).
+//
+// Step() allocates nothing and never throws; for any input its command is finite and within the
+// rate limits.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "tetherplan/control/position_controller.hpp"
+#include "tetherplan/control/rate_limits.hpp"
+#include "tetherplan/control/velocity_controller.hpp"
+#include "tetherplan/control/waypoint.hpp"
+#include "tetherplan/model/plant.hpp"
+
+namespace tetherplan::control {
+
+struct SingularityGuard {
+  // Composite mode enters position control when the sensed elevation reaches enter_elevation_deg
+  // or the horizontal radius L cos(theta) falls to enter_radius_m, and leaves it only when the
+  // elevation is below exit_elevation_deg and the radius above exit_radius_m.
+  double enter_elevation_deg = 75.0;
+  double exit_elevation_deg = 70.0;
+  double enter_radius_m = 0.3;
+  double exit_radius_m = 0.4;
+  // In composite mode, position control aims at the point of the current leg this far ahead
+  // of the UAV's projection onto it (capped at the waypoint) instead of at the waypoint itself:
+  // the paper's finding that position control needs dense guidance, applied continuously.
+  // 0 aims at the waypoint.
+  double lookahead_m = 0.5;
+};
+
+struct ExecutorOptions {
+  ControllerKind controller = ControllerKind::kComposite;
+  PositionGains position;
+  VelocityOptions velocity;
+  RateLimits limits;
+  SingularityGuard guard;
+  double control_rate_hz = 50.0;
+  // Passing the plane through a waypoint normal to its leg counts as reaching it when within
+  // this multiple of its acceptance radius (a gust or overshoot never makes the UAV circle back).
+  double pass_radius_factor = 2.5;
+  // Stuck: the distance to the current waypoint has not improved by stuck_progress_m within
+  // stuck_time_s.
+  double stuck_time_s = 8.0;
+  double stuck_progress_m = 0.05;
+  // Frozen sensing: bit-identical readings for this long while commanding motion.
+  double frozen_time_s = 0.5;
+
+  std::string Validate() const;
+};
+
+enum class ExecutorState { kRunning, kCompleted, kStuck, kFault };
+const char* ToString(ExecutorState s);
+
+enum class StepStatus {
+  kOk,
+  kDegraded,    // velocity control at or near its singularity, or a saturated command
+  kHolding,     // zero rates: finished, stuck or faulted
+};
+const char* ToString(StepStatus s);
+
+struct ExecutorOutput {
+  TetherState rates;               // the command: finite, within the limits
+  Primitive mode = Primitive::kVelocity;
+  int waypoint = 0;                // index of the waypoint being flown to
+  StepStatus status = StepStatus::kOk;
+  bool switched = false;           // the primitive changed at this step
+  bool advanced = false;           // a waypoint was reached at this step
+  Vec3 sensed_position = Vec3::Zero();
+};
+
+class Executor {
+ public:
+  // Throws tetherplan::Error(kMalformedInput) if the options are invalid.
+  explicit Executor(const ExecutorOptions& options);
+
+  // Starts a trial on `waypoints` (copied; the only allocation).  An empty list completes at once.
+  void Reset(const WaypointList& waypoints);
+
+  // One control period: reading in, command out.
+  ExecutorState Step(const model::SensorReading& reading, ExecutorOutput& out);
+
+  ExecutorState state() const { return state_; }
+  const char* fault_reason() const { return fault_reason_; }
+  const ExecutorOptions& options() const { return options_; }
+  int switches() const { return switches_; }
+
+ private:
+  Primitive ChooseMode(const TetherState& sensed, int waypoint);
+  bool Reached(const Vec3& p_sensed, int k) const;
+  TetherState PositionSetpoint(const Vec3& p_sensed) const;
+  ExecutorState Hold(ExecutorOutput& out, ExecutorState state);
+
+  ExecutorOptions options_;
+  double dt_s_;
+  PositionController position_;
+  WaypointList waypoints_;
+  std::vector<TetherState> waypoint_tether_;
+  Vec3 leg_start_ = Vec3::Zero();
+  int current_ = 0;
+  bool guard_active_ = false;
+  bool has_mode_ = false;
+  Primitive mode_ = Primitive::kVelocity;
+  ExecutorState state_ = ExecutorState::kRunning;
+  const char* fault_reason_ = "";
+  int switches_ = 0;
+  // Progress (stuck) bookkeeping.
+  double best_distance_ = 0.0;
+  double last_progress_time_s_ = 0.0;
+  // Frozen-sensor bookkeeping.
+  TetherState last_reading_;
+  double unchanged_since_s_ = 0.0;
+  bool has_reading_ = false;
+  bool commanding_ = false;
+};
+
+}  // namespace tetherplan::control

@@ -1,0 +1,64 @@
+// One closed-loop trial: the executor flies a waypoint list in the simulated plant, and the
+// ground truth is logged at 120 Hz (the paper's motion-capture rate).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tetherplan/control/executor.hpp"
+#include "tetherplan/model/plant_params.hpp"
+
+namespace tetherplan::control {
+
+enum class TrialStatus { kCompleted, kTimeout, kStuck, kFault };
+const char* ToString(TrialStatus s);
+
+struct FlightOptions {
+  ExecutorOptions executor;
+  double log_rate_hz = 120.0;
+  // The time limit: timeout_factor * (path length / mean speed) + timeout_margin_s.
+  double timeout_factor = 3.0;
+  double timeout_margin_s = 15.0;
+
+  std::string Validate() const;
+};
+
+// One row of the execution record (the contract's trajectory CSV).
+struct FlightSample {
+  double t_s = 0.0;
+  Vec3 position = Vec3::Zero();         // ground truth
+  Vec3 sensed_position = Vec3::Zero();  // what the UAV believes
+  TetherState tether;                   // ground-truth tether state
+  TetherState command;                  // commanded rates
+  Primitive mode = Primitive::kVelocity;
+  int waypoint = 0;
+};
+
+struct ModeSwitch {
+  double t_s = 0.0;
+  Primitive to = Primitive::kPosition;
+  int waypoint = 0;
+};
+
+struct FlightRecord {
+  TrialStatus status = TrialStatus::kCompleted;
+  double time_s = 0.0;
+  double time_limit_s = 0.0;
+  std::string fault;  // for kFault: which fault
+  std::vector<FlightSample> samples;
+  std::vector<ModeSwitch> switches;
+  int degraded_steps = 0;
+  int control_steps = 0;
+  bool completed() const { return status == TrialStatus::kCompleted; }
+};
+
+// The time limit for a waypoint list (see FlightOptions).
+double TimeLimit(const WaypointList& waypoints, const FlightOptions& options);
+
+// Flies `waypoints` from rest at the first waypoint.  Deterministic in `seed`.
+// Throws tetherplan::Error(kMalformedInput) on invalid options or plant parameters.
+FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant,
+                 const FlightOptions& options, std::uint64_t seed);
+
+}  // namespace tetherplan::control

@@ -1,0 +1,29 @@
+// The command envelope: rates the executor may send to the plant.
+#pragma once
+
+#include <string>
+
+#include "tetherplan/model/kinematics.hpp"
+#include "tetherplan/model/plant_params.hpp"
+
+namespace tetherplan::control {
+
+using model::TetherState;
+
+struct RateLimits {
+  double max_length_rate_mps = 0.6;
+  double max_elevation_rate_radps = 0.8;
+  double max_azimuth_rate_radps = 0.8;
+
+  static RateLimits FromPlant(const model::PlantParams& plant);
+  std::string Validate() const;
+
+  // Each axis clamped on its own (independent loops, Eq. 5).
+  TetherState ClampEachAxis(const TetherState& u) const;
+  // The whole vector scaled down until every axis fits, keeping its direction (Eq. 10's
+  // coordination survives saturation).  Non-finite input gives zero.
+  TetherState ScaleUniformly(const TetherState& u) const;
+  bool Contains(const TetherState& u, double tolerance = 1e-12) const;
+};
+
+}  // namespace tetherplan::control

@@ -1,0 +1,35 @@
+// What the executor flies: waypoints in the reel frame, each naming the primitive that flies the
+// leg ending at it (the contract's plan `mode`).
+#pragma once
+
+#include <vector>
+
+#include "tetherplan/model/kinematics.hpp"
+
+namespace tetherplan::control {
+
+using model::Vec3;
+
+// The paper's two motion primitives.
+enum class Primitive { kPosition, kVelocity };
+const char* ToString(Primitive p);
+// Parses "position" / "velocity"; false for anything else.
+bool ParsePrimitive(const char* text, Primitive* out);
+
+// Which executor flies a plan: one primitive throughout (the paper's experiments), or the
+// composite that follows each waypoint's mode and falls back to position control near the
+// singular cone (the paper's Sec. VI suggestion).
+enum class ControllerKind { kComposite, kPosition, kVelocity };
+const char* ToString(ControllerKind k);
+bool ParseControllerKind(const char* text, ControllerKind* out);
+
+struct Waypoint {
+  Vec3 position = Vec3::Zero();        // reel frame, m
+  Primitive mode = Primitive::kVelocity;
+  double acceptance_radius_m = 0.4;    // the paper's: its best onboard localisation accuracy
+  double speed_mps = 0.3;              // velocity control's alpha (Eq. 8) on the leg ending here
+};
+
+using WaypointList = std::vector<Waypoint>;
+
+}  // namespace tetherplan::control

@@ -1,0 +1,229 @@
+#include "tetherplan/control/executor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "tetherplan/model/error.hpp"
+
+namespace tetherplan::control {
+
+const char* ToString(ExecutorState s) {
+  switch (s) {
+    case ExecutorState::kRunning: return "running";
+    case ExecutorState::kCompleted: return "completed";
+    case ExecutorState::kStuck: return "stuck";
+    case ExecutorState::kFault: return "fault";
+  }
+  return "running";
+}
+
+const char* ToString(StepStatus s) {
+  switch (s) {
+    case StepStatus::kOk: return "ok";
+    case StepStatus::kDegraded: return "degraded";
+    case StepStatus::kHolding: return "holding";
+  }
+  return "ok";
+}
+
+std::string ExecutorOptions::Validate() const {
+  std::string why = position.Validate();
+  if (why.empty()) why = velocity.Validate();
+  if (why.empty()) why = limits.Validate();
+  if (!why.empty()) return why;
+  std::ostringstream os;
+  auto positive = [&](const char* name, double v) {
+    if (os.tellp() == 0 && !(std::isfinite(v) && v > 0.0))
+      os << name << " = " << v << " must be finite and > 0";
+  };
+  positive("control_rate_hz", control_rate_hz);
+  positive("pass_radius_factor", pass_radius_factor);
+  positive("stuck_time_s", stuck_time_s);
+  positive("stuck_progress_m", stuck_progress_m);
+  positive("frozen_time_s", frozen_time_s);
+  positive("guard.enter_radius_m", guard.enter_radius_m);
+  if (os.tellp() == 0 && !(std::isfinite(guard.lookahead_m) && guard.lookahead_m >= 0.0))
+    os << "guard.lookahead_m = " << guard.lookahead_m << " must be finite and >= 0";
+  if (os.tellp() == 0 && control_rate_hz > 10000.0)
+    os << "control_rate_hz = " << control_rate_hz << " must be <= 10000";
+  if (os.tellp() == 0 && pass_radius_factor < 1.0)
+    os << "pass_radius_factor = " << pass_radius_factor << " must be >= 1";
+  if (os.tellp() == 0 && !(guard.exit_elevation_deg <= guard.enter_elevation_deg))
+    os << "guard.exit_elevation_deg = " << guard.exit_elevation_deg
+       << " must be <= guard.enter_elevation_deg = " << guard.enter_elevation_deg;
+  if (os.tellp() == 0 && !(guard.exit_radius_m >= guard.enter_radius_m))
+    os << "guard.exit_radius_m = " << guard.exit_radius_m
+       << " must be >= guard.enter_radius_m = " << guard.enter_radius_m;
+  return os.str();
+}
+
+namespace {
+ExecutorOptions Checked(const ExecutorOptions& options) {
+  const std::string why = options.Validate();
+  if (!why.empty()) throw Error(ErrorKind::kMalformedInput, "executor: " + why);
+  return options;
+}
+bool Finite(const TetherState& q) {
+  return std::isfinite(q.length) && std::isfinite(q.elevation) && std::isfinite(q.azimuth);
+}
+bool Identical(const TetherState& a, const TetherState& b) {
+  return a.length == b.length && a.elevation == b.elevation && a.azimuth == b.azimuth;
+}
+}  // namespace
+
+Executor::Executor(const ExecutorOptions& options)
+    : options_(Checked(options)), dt_s_(1.0 / options.control_rate_hz),
+      position_(options.position) {}
+
+void Executor::Reset(const WaypointList& waypoints) {
+  waypoints_ = waypoints;
+  waypoint_tether_.clear();
+  waypoint_tether_.reserve(waypoints.size());
+  for (const Waypoint& w : waypoints_) waypoint_tether_.push_back(model::ToTether(w.position).state);
+  position_.Reset();
+  current_ = 0;
+  guard_active_ = false;
+  has_mode_ = false;
+  state_ = waypoints_.empty() ? ExecutorState::kCompleted : ExecutorState::kRunning;
+  fault_reason_ = "";
+  switches_ = 0;
+  best_distance_ = std::numeric_limits<double>::infinity();
+  last_progress_time_s_ = 0.0;
+  has_reading_ = false;
+  commanding_ = false;
+  unchanged_since_s_ = 0.0;
+  leg_start_ = waypoints_.empty() ? Vec3::Zero() : waypoints_.front().position;
+}
+
+ExecutorState Executor::Hold(ExecutorOutput& out, ExecutorState state) {
+  out.rates = TetherState{};
+  out.status = StepStatus::kHolding;
+  state_ = state;
+  commanding_ = false;
+  return state_;
+}
+
+bool Executor::Reached(const Vec3& p, int k) const {
+  const Waypoint& w = waypoints_[k];
+  const double d = (p - w.position).norm();
+  if (d <= w.acceptance_radius_m) return true;
+  // The last waypoint needs acceptance; the others also count as reached once the UAV, near
+  // enough, has crossed the plane through the waypoint normal to the leg ending there.
+  if (k + 1 >= static_cast<int>(waypoints_.size())) return false;
+  const Vec3 leg = w.position - leg_start_;
+  if (leg.squaredNorm() <= 0.0) return false;
+  return d <= options_.pass_radius_factor * w.acceptance_radius_m && (p - w.position).dot(leg) > 0.0;
+}
+
+TetherState Executor::PositionSetpoint(const Vec3& p) const {
+  // The composite's position control follows a point moving along the leg; the paper's position
+  // control (ControllerKind::kPosition) aims at the waypoint itself, as Eq. 3 states.
+  if (!(options_.controller == ControllerKind::kComposite && options_.guard.lookahead_m > 0.0))
+    return waypoint_tether_[current_];
+  const Vec3 a = leg_start_, b = waypoints_[current_].position;
+  const Vec3 leg = b - a;
+  const double length = leg.norm();
+  if (length <= 0.0) return waypoint_tether_[current_];
+  const double along = std::clamp((p - a).dot(leg) / length + options_.guard.lookahead_m, 0.0,
+                                  length);
+  return model::ToTether(a + leg * (along / length)).state;
+}
+
+Primitive Executor::ChooseMode(const TetherState& sensed, int k) {
+  switch (options_.controller) {
+    case ControllerKind::kPosition: return Primitive::kPosition;
+    case ControllerKind::kVelocity: return Primitive::kVelocity;
+    case ControllerKind::kComposite: break;
+  }
+  // Hysteresis on the sensed elevation and horizontal radius (Sec. VI: "switches to position
+  // control when the UAV comes close to singularity").
+  const SingularityGuard& g = options_.guard;
+  const double elevation_deg = sensed.elevation * model::kRadToDeg;
+  const double radius = sensed.length * std::cos(sensed.elevation);
+  if (guard_active_) {
+    if (elevation_deg < g.exit_elevation_deg && radius > g.exit_radius_m) guard_active_ = false;
+  } else if (elevation_deg >= g.enter_elevation_deg || radius <= g.enter_radius_m) {
+    guard_active_ = true;
+  }
+  return guard_active_ ? Primitive::kPosition : waypoints_[k].mode;
+}
+
+ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput& out) {
+  out.switched = false;
+  out.advanced = false;
+  out.waypoint = current_;
+  out.mode = mode_;
+  if (state_ != ExecutorState::kRunning) return Hold(out, state_);
+
+  // Faults first: a reading that cannot be trusted gets no command.
+  const TetherState& sensed = reading.tether;
+  if (!Finite(sensed) || !std::isfinite(reading.time_s)) {
+    fault_reason_ = "sensor_non_finite";
+    return Hold(out, ExecutorState::kFault);
+  }
+  const double now = reading.time_s;
+  if (!has_reading_ || !Identical(sensed, last_reading_)) {
+    last_reading_ = sensed;
+    unchanged_since_s_ = now;
+    has_reading_ = true;
+  } else if (commanding_ && now - unchanged_since_s_ >= options_.frozen_time_s) {
+    fault_reason_ = "sensor_frozen";
+    return Hold(out, ExecutorState::kFault);
+  }
+
+  const Vec3 p_s = model::ToCartesian(sensed);
+  out.sensed_position = p_s;
+  const int last = static_cast<int>(waypoints_.size()) - 1;
+  // Waypoint sequencing (several at once when the UAV is already past them).
+  while (Reached(p_s, current_)) {
+    out.advanced = true;
+    if (current_ == last) return Hold(out, ExecutorState::kCompleted);
+    leg_start_ = waypoints_[current_].position;
+    ++current_;
+    best_distance_ = (p_s - waypoints_[current_].position).norm();
+    last_progress_time_s_ = now;
+  }
+  out.waypoint = current_;
+
+  // Stuck: no progress towards the current waypoint for too long.
+  const double distance = (p_s - waypoints_[current_].position).norm();
+  if (distance < best_distance_ - options_.stuck_progress_m) {
+    best_distance_ = distance;
+    last_progress_time_s_ = now;
+  } else if (now - last_progress_time_s_ >= options_.stuck_time_s) {
+    return Hold(out, ExecutorState::kStuck);
+  }
+
+  const Primitive mode = ChooseMode(sensed, current_);
+  if (has_mode_ && mode != mode_) {
+    out.switched = true;
+    ++switches_;
+    // A fresh PD loop: the error history belongs to the other primitive's flight.
+    if (mode == Primitive::kPosition) position_.Reset();
+  }
+  mode_ = mode;
+  has_mode_ = true;
+  out.mode = mode;
+
+  StepStatus status = StepStatus::kOk;
+  if (mode == Primitive::kPosition) {
+    // Independent loops saturate independently.
+    out.rates = options_.limits.ClampEachAxis(
+        position_.Step(PositionSetpoint(p_s), sensed, dt_s_));
+  } else {
+    const VelocityCommand v = ComputeVelocityCommand(sensed, waypoints_[current_].position,
+                                                     waypoints_[current_].speed_mps,
+                                                     options_.velocity);
+    out.rates = options_.limits.ScaleUniformly(v.rates);
+    // Degraded: singular or damped, or so close to the apex that the exact rates are beyond the
+    // actuators and had to be scaled down.
+    if (v.degraded || !options_.limits.Contains(v.rates)) status = StepStatus::kDegraded;
+  }
+  out.status = status;
+  commanding_ = out.rates.length != 0.0 || out.rates.elevation != 0.0 || out.rates.azimuth != 0.0;
+  return state_;
+}
+
+}  // namespace tetherplan::control

@@ -1,0 +1,110 @@
+#include "tetherplan/control/flight.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/plant.hpp"
+
+namespace tetherplan::control {
+
+const char* ToString(TrialStatus s) {
+  switch (s) {
+    case TrialStatus::kCompleted: return "completed";
+    case TrialStatus::kTimeout: return "timeout";
+    case TrialStatus::kStuck: return "stuck";
+    case TrialStatus::kFault: return "fault";
+  }
+  return "completed";
+}
+
+std::string FlightOptions::Validate() const {
+  std::string why = executor.Validate();
+  if (!why.empty()) return why;
+  std::ostringstream os;
+  if (!(std::isfinite(log_rate_hz) && log_rate_hz > 0.0 && log_rate_hz <= 10000.0))
+    os << "log_rate_hz = " << log_rate_hz << " must be within (0, 10000]";
+  else if (!(std::isfinite(timeout_factor) && timeout_factor >= 1.0))
+    os << "timeout_factor = " << timeout_factor << " must be finite and >= 1";
+  else if (!(std::isfinite(timeout_margin_s) && timeout_margin_s >= 0.0))
+    os << "timeout_margin_s = " << timeout_margin_s << " must be finite and >= 0";
+  return os.str();
+}
+
+double TimeLimit(const WaypointList& waypoints, const FlightOptions& options) {
+  // Position control has no speed of its own; the leg's nominal speed still sets the pace.
+  double seconds = 0.0;
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    const double speed = std::max(waypoints[i].speed_mps, 1e-3);
+    seconds += (waypoints[i].position - waypoints[i - 1].position).norm() / speed;
+  }
+  return options.timeout_factor * seconds + options.timeout_margin_s;
+}
+
+FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_params,
+                 const FlightOptions& options, std::uint64_t seed) {
+  const std::string why = options.Validate();
+  if (!why.empty()) throw Error(ErrorKind::kMalformedInput, "flight: " + why);
+  model::Plant plant(plant_params);
+  Executor executor(options.executor);
+  executor.Reset(waypoints);
+
+  FlightRecord record;
+  record.time_limit_s = TimeLimit(waypoints, options);
+  const model::TetherState start =
+      waypoints.empty() ? model::TetherState{plant_params.min_length_m, 0.0, 0.0}
+                        : model::ToTether(waypoints.front().position).state;
+  plant.Reset(start, seed);
+
+  const double control_dt = 1.0 / options.executor.control_rate_hz;
+  const double log_dt = 1.0 / options.log_rate_hz;
+  record.samples.reserve(static_cast<std::size_t>(record.time_limit_s / log_dt) + 2);
+
+  ExecutorOutput out;
+  ExecutorState state = ExecutorState::kRunning;
+  std::int64_t control_tick = 0, log_tick = 0;
+  auto log_due = [&] { return static_cast<double>(log_tick) * log_dt <= plant.time_s() + 1e-12; };
+  auto log_sample = [&] {
+    FlightSample s;
+    s.t_s = static_cast<double>(log_tick) * log_dt;
+    s.position = plant.Position();
+    s.sensed_position = out.sensed_position;
+    s.tether = plant.state();
+    s.command = out.rates;
+    s.mode = out.mode;
+    s.waypoint = out.waypoint;
+    record.samples.push_back(s);
+    ++log_tick;
+  };
+
+  while (true) {
+    const model::SensorReading reading = plant.Sense();
+    state = executor.Step(reading, out);
+    ++record.control_steps;
+    if (out.status == StepStatus::kDegraded) ++record.degraded_steps;
+    if (out.switched) record.switches.push_back({plant.time_s(), out.mode, out.waypoint});
+    plant.Command(out.rates);
+    while (log_due()) log_sample();
+    if (state != ExecutorState::kRunning) break;
+    if (plant.time_s() >= record.time_limit_s) break;
+    ++control_tick;
+    const double next_control = static_cast<double>(control_tick) * control_dt;
+    while (plant.time_s() + 0.5 * plant.dt_s() < next_control) {
+      plant.Step();
+      while (log_due()) log_sample();
+    }
+  }
+  record.time_s = plant.time_s();
+  switch (state) {
+    case ExecutorState::kCompleted: record.status = TrialStatus::kCompleted; break;
+    case ExecutorState::kStuck: record.status = TrialStatus::kStuck; break;
+    case ExecutorState::kFault:
+      record.status = TrialStatus::kFault;
+      record.fault = executor.fault_reason();
+      break;
+    case ExecutorState::kRunning: record.status = TrialStatus::kTimeout; break;
+  }
+  return record;
+}
+
+}  // namespace tetherplan::control

@@ -1,0 +1,28 @@
+// The umbrella header of tetherplan: model -> control -> planner.
+#pragma once
+
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/kinematics.hpp"
+#include "tetherplan/model/plant.hpp"
+#include "tetherplan/model/plant_params.hpp"
+#include "tetherplan/model/polyline.hpp"
+#include "tetherplan/model/random.hpp"
+
+#include "tetherplan/control/executor.hpp"
+#include "tetherplan/control/flight.hpp"
+#include "tetherplan/control/metrics.hpp"
+#include "tetherplan/control/position_controller.hpp"
+#include "tetherplan/control/rate_limits.hpp"
+#include "tetherplan/control/velocity_controller.hpp"
+#include "tetherplan/control/waypoint.hpp"
+
+#include "tetherplan/planner/path_io.hpp"
+#include "tetherplan/planner/plan.hpp"
+#include "tetherplan/planner/planner.hpp"
+#include "tetherplan/planner/scene.hpp"
+#include "tetherplan/planner/spacing.hpp"
+
+namespace tetherplan {
+// The library's version, as CMake's project() states it.
+inline constexpr const char* kVersion = "0.1.0";
+}  // namespace tetherplan

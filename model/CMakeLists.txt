@@ -1,0 +1,11 @@
+# tetherplan::model — tether kinematics (the paper's Eq. 1, 2, 6), polyline geometry, and the
+# simulated tether plant.
+tetherplan_add_module(model SOURCES
+  src/error.cpp
+  src/kinematics.cpp
+  src/polyline.cpp
+  src/random.cpp
+  src/plant_params.cpp
+  src/plant_params_json.cpp
+  src/plant.cpp)
+target_link_libraries(tetherplan_model PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

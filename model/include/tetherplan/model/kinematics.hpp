@@ -1,0 +1,90 @@
+// Tether kinematics of the paper (Xiao, Dufek, Murphy, "Benchmarking Tether-based UAV Motion
+// Primitives"): tether coordinates <-> the reel frame (Eq. 1, 2), the Jacobian (Eq. 6) and its
+// closed-form inverse, and the singular cone above the reel.
+//
+// Reel frame: origin at the tether's exit from the reel, x east, y up, z north.
+// Tether coordinates: length L (m), elevation theta above the horizontal, azimuth phi from +z
+// towards +x, wrapped to (-pi, pi].
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace tetherplan::model {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kDegToRad = kPi / 180.0;
+inline constexpr double kRadToDeg = 180.0 / kPi;
+
+// The tether's configuration, or a rate of it (L-dot, theta-dot, phi-dot) for commands.
+struct TetherState {
+  double length = 0.0;     // m
+  double elevation = 0.0;  // rad, above the horizontal
+  double azimuth = 0.0;    // rad, from +z towards +x
+};
+
+// Wraps an angle to (-pi, pi]; idempotent; a non-finite angle is returned unchanged.
+double WrapAngle(double angle_rad);
+
+// Eq. 1: x = L cos(theta) sin(phi), y = L sin(theta), z = L cos(theta) cos(phi).
+Vec3 ToCartesian(const TetherState& q);
+
+// Eq. 2, written as theta = atan2(y, hypot(x, z)) so it stays accurate at the poles.
+struct TetherConversion {
+  TetherState state;
+  // False above or below the reel (x = z = 0) and at the origin, where the azimuth has no meaning;
+  // the azimuth is then 0 (and the elevation 0 at the origin): defined, finite, flagged.
+  bool azimuth_defined = true;
+};
+TetherConversion ToTether(const Vec3& p_reel);
+
+// Eq. 6: x-dot = J(q) u with u = (L-dot, theta-dot, phi-dot).
+// J = [e_L, L e_theta, L cos(theta) e_phi] with the orthonormal tether basis below, hence
+// |det J| = L^2 |cos(theta)| and singular values 1, L, L |cos(theta)|.
+Mat3 Jacobian(const TetherState& q);
+
+// The orthonormal tether basis at q: radial (along the tether), elevation and azimuth directions.
+struct TetherBasis {
+  Vec3 radial, elevation, azimuth;
+};
+TetherBasis Basis(const TetherState& q);
+
+enum class JacobianStatus {
+  kRegular,   // the inverse is exact
+  kSingular,  // L or cos(theta) below the guard: the inverse used the guarded value instead
+};
+const char* ToString(JacobianStatus status);
+
+struct JacobianInverse {
+  Mat3 matrix = Mat3::Identity();
+  double abs_determinant = 0.0;  // of J itself, L^2 |cos(theta)|
+  JacobianStatus status = JacobianStatus::kRegular;
+};
+
+// Closed form J^-1 = diag(1, 1/L, 1/(L cos(theta))) [e_L e_theta e_phi]^T.  Where L or
+// L |cos(theta)| falls below `min_scale_m` the divisor is clamped to it (keeping its sign), so
+// the result is always finite, and the status says kSingular.
+JacobianInverse InverseJacobian(const TetherState& q, double min_scale_m = 1e-9);
+
+// 2-norm condition number of J, max(1, L, L|cos|) / min(1, L, L|cos|); capped at
+// kMaxConditionNumber (a finite stand-in for infinity at the singularities).
+inline constexpr double kMaxConditionNumber = 1e16;
+double ConditionNumber(const TetherState& q);
+
+// The cone of half-angle kappa around the vertical above the reel: points whose elevation
+// exceeds 90 deg - kappa.  Velocity control (Eq. 10) is ill-conditioned inside it.
+struct SingularCone {
+  double half_angle_rad = 10.0 * kDegToRad;
+
+  // True for points strictly above the cone's edge elevation (the apex itself included).
+  bool Contains(const Vec3& p_reel) const;
+  // Euclidean distance from p to the cone's surface, positive outside, negative inside.
+  double SignedDistance(const Vec3& p_reel) const;
+  // The elevation of the cone's edge, 90 deg - kappa.
+  double EdgeElevation() const { return 0.5 * kPi - half_angle_rad; }
+};
+
+}  // namespace tetherplan::model

@@ -1,0 +1,11 @@
+# tetherplan::planner — input paths and scenes, waypoint spacing, the plan format, and planning
+# in tether coordinates (OMPL), density optimisation (Ipopt) and tuning (NLopt).
+tetherplan_add_module(planner SOURCES
+  src/path_io.cpp
+  src/spacing.cpp
+  src/scene.cpp
+  src/plan.cpp
+  src/planner.cpp)
+target_link_libraries(tetherplan_planner
+  PUBLIC tetherplan_control
+  PRIVATE nlohmann_json::nlohmann_json tetherplan_ompl PkgConfig::IPOPT NLopt::nlopt_cxx)

@@ -1,0 +1,175 @@
+#include "tetherplan/planner/plan.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "tetherplan/model/error.hpp"
+
+namespace tetherplan::planner {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+[[noreturn]] void Bad(const std::string& source, const std::string& what) {
+  throw Error(ErrorKind::kMalformedInput, source + ": " + what);
+}
+
+const Json& Need(const Json& obj, const char* key, const std::string& source, const std::string& where) {
+  if (!obj.is_object() || !obj.contains(key)) Bad(source, "missing key \"" + where + key + "\"");
+  return obj[key];
+}
+
+double Finite(const Json& v, const std::string& source, const std::string& key) {
+  if (!v.is_number()) Bad(source, "key \"" + key + "\" must be a number");
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) Bad(source, "key \"" + key + "\" must be finite");
+  return d;
+}
+
+}  // namespace
+
+std::string PlanToJson(const Plan& plan) {
+  Json doc;
+  doc["format"] = "tetherplan-plan";
+  doc["version"] = 1;
+  doc["controller"] = control::ToString(plan.controller);
+  doc["planning"] = plan.planning;
+  doc["seed"] = plan.seed;
+  Json reference = Json::array();
+  for (const auto& p : plan.reference) reference.push_back({p.x(), p.y(), p.z()});
+  doc["reference"] = reference;
+  Json waypoints = Json::array();
+  for (const auto& w : plan.waypoints) {
+    const model::TetherState q = model::ToTether(w.position).state;
+    Json j;
+    j["x"] = w.position.x();
+    j["y"] = w.position.y();
+    j["z"] = w.position.z();
+    j["length"] = q.length;
+    j["elevation"] = q.elevation;
+    j["azimuth"] = q.azimuth;
+    j["mode"] = control::ToString(w.mode);
+    j["acceptance_radius"] = w.acceptance_radius_m;
+    j["speed"] = w.speed_mps;
+    waypoints.push_back(j);
+  }
+  doc["waypoints"] = waypoints;
+  Json spacing;
+  if (plan.spacing.kind == SpacingSpec::Kind::kUniform) {
+    spacing["kind"] = "uniform";
+    spacing["interval_m"] = plan.spacing.interval_m;
+  } else {
+    spacing["kind"] = "optimized";
+  }
+  doc["spacing"] = spacing;
+  doc["objective"] = {{"smoothness_weight_m_per_deg", plan.smoothness_weight_m_per_deg}};
+  doc["predicted"] = {{"cross_track_error_m", plan.predicted.cross_track_error_m},
+                      {"angular_difference_deg", plan.predicted.angular_difference_deg},
+                      {"objective", plan.predicted.objective},
+                      {"trials", plan.predicted.trials}};
+  Json solver = {{"status", plan.solver.status},
+                 {"iterations", plan.solver.iterations},
+                 {"time_s", plan.solver.time_s}};
+  if (!plan.solver.message.empty()) solver["message"] = plan.solver.message;
+  doc["solver"] = solver;
+  return doc.dump(2) + "\n";
+}
+
+Plan ParsePlanJson(const std::string& text, const std::string& source) {
+  Json doc;
+  try {
+    doc = Json::parse(text);
+  } catch (const Json::exception& e) {
+    Bad(source, std::string("invalid JSON: ") + e.what());
+  }
+  if (!doc.is_object()) Bad(source, "a plan must be a JSON object");
+  const Json& format = Need(doc, "format", source, "");
+  if (!format.is_string() || format.get<std::string>() != "tetherplan-plan")
+    Bad(source, "key \"format\" must be \"tetherplan-plan\"");
+  const Json& version = Need(doc, "version", source, "");
+  if (!version.is_number_integer() || version.get<int>() != 1)
+    Bad(source, "key \"version\" = " + version.dump() + " is not supported (expected 1)");
+  Plan plan;
+  if (doc.contains("controller")) {
+    if (!doc["controller"].is_string() ||
+        !control::ParseControllerKind(doc["controller"].get<std::string>().c_str(), &plan.controller))
+      Bad(source, "key \"controller\" must be composite, position or velocity");
+  }
+  if (doc.contains("planning") && doc["planning"].is_string())
+    plan.planning = doc["planning"].get<std::string>();
+  if (doc.contains("seed") && doc["seed"].is_number_unsigned()) plan.seed = doc["seed"].get<std::uint64_t>();
+
+  const Json& wps = Need(doc, "waypoints", source, "");
+  if (!wps.is_array()) Bad(source, "key \"waypoints\" must be an array");
+  if (wps.size() < 2) Bad(source, "need at least 2 waypoints, found " + std::to_string(wps.size()));
+  for (std::size_t i = 0; i < wps.size(); ++i) {
+    const std::string where = "waypoints[" + std::to_string(i) + "].";
+    const Json& w = wps[i];
+    if (!w.is_object()) Bad(source, "key \"waypoints[" + std::to_string(i) + "]\" must be an object");
+    control::Waypoint wp;
+    wp.position = {Finite(Need(w, "x", source, where), source, where + "x"),
+                   Finite(Need(w, "y", source, where), source, where + "y"),
+                   Finite(Need(w, "z", source, where), source, where + "z")};
+    if (w.contains("mode")) {
+      if (!w["mode"].is_string() || !control::ParsePrimitive(w["mode"].get<std::string>().c_str(), &wp.mode))
+        Bad(source, "key \"" + where + "mode\" must be position or velocity");
+    } else {
+      wp.mode = plan.controller == control::ControllerKind::kPosition ? control::Primitive::kPosition
+                                                                      : control::Primitive::kVelocity;
+    }
+    if (w.contains("acceptance_radius")) {
+      wp.acceptance_radius_m = Finite(w["acceptance_radius"], source, where + "acceptance_radius");
+      if (!(wp.acceptance_radius_m > 0.0 && wp.acceptance_radius_m <= 10.0))
+        Bad(source, "key \"" + where + "acceptance_radius\" must be within (0, 10] m");
+    }
+    if (w.contains("speed")) {
+      wp.speed_mps = Finite(w["speed"], source, where + "speed");
+      if (!(wp.speed_mps > 0.0 && wp.speed_mps <= 10.0))
+        Bad(source, "key \"" + where + "speed\" must be within (0, 10] m/s");
+    }
+    plan.waypoints.push_back(wp);
+  }
+  if (doc.contains("reference")) {
+    const Json& ref = doc["reference"];
+    if (!ref.is_array()) Bad(source, "key \"reference\" must be an array of [x, y, z]");
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      const std::string key = "reference[" + std::to_string(i) + "]";
+      if (!ref[i].is_array() || ref[i].size() != 3) Bad(source, "key \"" + key + "\" must be [x, y, z]");
+      plan.reference.push_back({Finite(ref[i][0], source, key), Finite(ref[i][1], source, key),
+                                Finite(ref[i][2], source, key)});
+    }
+  }
+  if (plan.reference.size() < 2)
+    for (const auto& w : plan.waypoints) plan.reference.push_back(w.position);
+  if (doc.contains("spacing") && doc["spacing"].is_object()) {
+    const Json& s = doc["spacing"];
+    if (s.contains("kind") && s["kind"] == "uniform") {
+      plan.spacing.kind = SpacingSpec::Kind::kUniform;
+      if (s.contains("interval_m")) plan.spacing.interval_m = Finite(s["interval_m"], source, "spacing.interval_m");
+    }
+  }
+  if (doc.contains("objective") && doc["objective"].is_object() &&
+      doc["objective"].contains("smoothness_weight_m_per_deg"))
+    plan.smoothness_weight_m_per_deg =
+        Finite(doc["objective"]["smoothness_weight_m_per_deg"], source, "objective.smoothness_weight_m_per_deg");
+  if (doc.contains("predicted") && doc["predicted"].is_object()) {
+    const Json& p = doc["predicted"];
+    if (p.contains("cross_track_error_m"))
+      plan.predicted.cross_track_error_m = Finite(p["cross_track_error_m"], source, "predicted.cross_track_error_m");
+    if (p.contains("angular_difference_deg"))
+      plan.predicted.angular_difference_deg = Finite(p["angular_difference_deg"], source, "predicted.angular_difference_deg");
+    if (p.contains("objective")) plan.predicted.objective = Finite(p["objective"], source, "predicted.objective");
+    if (p.contains("trials") && p["trials"].is_number_integer()) plan.predicted.trials = p["trials"].get<int>();
+  }
+  if (doc.contains("solver") && doc["solver"].is_object()) {
+    const Json& s = doc["solver"];
+    if (s.contains("status") && s["status"].is_string()) plan.solver.status = s["status"].get<std::string>();
+    if (s.contains("iterations") && s["iterations"].is_number_integer()) plan.solver.iterations = s["iterations"].get<int>();
+    if (s.contains("time_s")) plan.solver.time_s = Finite(s["time_s"], source, "solver.time_s");
+    if (s.contains("message") && s["message"].is_string()) plan.solver.message = s["message"].get<std::string>();
+  }
+  return plan;
+}
+
+}  // namespace tetherplan::planner

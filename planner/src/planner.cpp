@@ -1,0 +1,154 @@
+#include "tetherplan/planner/planner.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "tetherplan/control/metrics.hpp"
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/random.hpp"
+
+namespace tetherplan::planner {
+
+const char* ToString(PlanningMode m) { return m == PlanningMode::kAuto ? "auto" : "off"; }
+
+std::string PlanRequest::Validate() const {
+  std::ostringstream os;
+  if (!(std::isfinite(smoothness_weight_m_per_deg) && smoothness_weight_m_per_deg >= 0.0))
+    os << "--smoothness-weight " << smoothness_weight_m_per_deg << " must be finite and >= 0";
+  else if (!(acceptance_radius_m > 0.0 && acceptance_radius_m <= 10.0))
+    os << "acceptance radius " << acceptance_radius_m << " m must be within (0, 10]";
+  else if (!(speed_mps > 0.0 && speed_mps <= 10.0))
+    os << "speed " << speed_mps << " m/s must be within (0, 10]";
+  else if (prediction_trials < 0 || prediction_trials > 1000)
+    os << "prediction_trials " << prediction_trials << " must be within [0, 1000]";
+  return os.str();
+}
+
+void AssignModes(control::ControllerKind controller, const control::SingularityGuard& guard,
+                 control::WaypointList& waypoints) {
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    control::Primitive mode = control::Primitive::kVelocity;
+    if (controller == control::ControllerKind::kPosition) {
+      mode = control::Primitive::kPosition;
+    } else if (controller == control::ControllerKind::kComposite && i > 0) {
+      // Sample the leg ending here: any point at or above the guard's exit elevation (or inside
+      // its radius) makes it a position-control leg.
+      const model::Vec3 a = waypoints[i - 1].position, b = waypoints[i].position;
+      const int samples = 1 + static_cast<int>((b - a).norm() / 0.01);
+      for (int k = 0; k <= samples && mode == control::Primitive::kVelocity; ++k) {
+        const model::Vec3 p = a + (b - a) * (static_cast<double>(k) / samples);
+        const model::TetherState q = model::ToTether(p).state;
+        if (q.elevation * model::kRadToDeg >= guard.exit_elevation_deg ||
+            q.length * std::cos(q.elevation) <= guard.exit_radius_m)
+          mode = control::Primitive::kPosition;
+      }
+    }
+    waypoints[i].mode = mode;
+  }
+  if (!waypoints.empty() && waypoints.size() > 1) waypoints[0].mode = waypoints[1].mode;
+}
+
+Prediction Predict(const Plan& plan, const model::PlantParams& plant,
+                   const control::FlightOptions& flight, int trials, std::uint64_t seed) {
+  Prediction p;
+  if (trials <= 0) return p;
+  control::FlightOptions options = flight;
+  options.executor.controller = plan.controller;
+  std::vector<control::TrialMetrics> metrics;
+  for (int t = 0; t < trials; ++t) {
+    const control::FlightRecord record =
+        control::Fly(plan.waypoints, plant, options, model::DeriveSeed(seed, 1000 + t));
+    metrics.push_back(control::EvaluateTrial(t, record, plan.reference, plan.smoothness_weight_m_per_deg));
+  }
+  const control::AggregateMetrics a = control::Aggregate(metrics);
+  p.cross_track_error_m = a.cross_track_error_mean_m;
+  p.angular_difference_deg = a.angular_difference_mean_deg;
+  p.objective = a.objective;
+  p.trials = trials;
+  return p;
+}
+
+namespace {
+
+std::string Coordinates(const model::Vec3& p) {
+  std::ostringstream os;
+  os.precision(4);
+  os << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return os.str();
+}
+
+// The first point of the straight leg [a, b] (checked every 1 cm) that breaks a limit.
+std::optional<Violation> CheckLeg(const Scene& scene, const model::Vec3& a, const model::Vec3& b) {
+  const int samples = 1 + static_cast<int>(std::ceil((b - a).norm() / 0.01));
+  for (int k = 0; k <= samples; ++k) {
+    const model::Vec3 p = a + (b - a) * (static_cast<double>(k) / samples);
+    if (auto v = CheckPoint(scene, p, true)) return v;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+PlanResult MakePlan(const PlanRequest& request) {
+  const std::string why = request.Validate();
+  if (!why.empty()) throw Error(ErrorKind::kUsage, why);
+  const std::string scene_why = request.scene.Validate();
+  if (!scene_why.empty()) throw Error(ErrorKind::kMalformedInput, "scene: " + scene_why);
+  if (request.spacing.kind == SpacingSpec::Kind::kOptimized)
+    throw Error(ErrorKind::kUsage,
+                "--spacing optimized is not available yet: the density optimiser has not landed; "
+                "use --spacing uniform:H (H in metres, e.g. uniform:0.5)");
+
+  PlanResult result;
+  model::Polyline corners = request.path;
+  const std::vector<int> dropped = MergeNearDuplicates(corners);
+  for (int i : dropped)
+    result.warnings.push_back(request.source + ": waypoint " + std::to_string(i + 1) +
+                              " duplicates its neighbour; merged");
+  if (corners.size() < 2)
+    throw Error(ErrorKind::kMalformedInput,
+                request.source + ": need at least 2 distinct waypoints after merging duplicates");
+
+  // Each corner's own limits.  The cone is a limit of the motion, not of a waypoint, when the
+  // input is flown as it is (the paper's path 2 crosses the apex).
+  const bool planning = request.planning == PlanningMode::kAuto;
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    if (auto v = CheckPoint(request.scene, corners[i], planning)) {
+      throw Error(ErrorKind::kInfeasible, request.source + ": waypoint " + std::to_string(i + 1) + " " +
+                                              Coordinates(corners[i]) + ": " + v->message);
+    }
+  }
+  if (planning) {
+    for (std::size_t i = 1; i < corners.size(); ++i) {
+      if (auto v = CheckLeg(request.scene, corners[i - 1], corners[i])) {
+        throw Error(ErrorKind::kNoPlan,
+                    request.source + ": the leg from waypoint " + std::to_string(i) + " to " +
+                        std::to_string(i + 1) + " is not valid (" + v->message +
+                        ") and needs a detour, which the OMPL planner does not provide yet; use "
+                        "--planning off to fly it as it is");
+      }
+    }
+  }
+
+  Plan& plan = result.plan;
+  plan.controller = request.controller;
+  plan.reference = corners;
+  plan.spacing = request.spacing;
+  plan.smoothness_weight_m_per_deg = request.smoothness_weight_m_per_deg;
+  plan.planning = ToString(request.planning);
+  plan.seed = request.seed;
+  for (const auto& p : UniformSpacing(corners, request.spacing.interval_m)) {
+    control::Waypoint w;
+    w.position = p;
+    w.acceptance_radius_m = request.acceptance_radius_m;
+    w.speed_mps = request.speed_mps;
+    plan.waypoints.push_back(w);
+  }
+  AssignModes(request.controller, request.flight.executor.guard, plan.waypoints);
+  plan.solver.status = "not_run";
+  plan.solver.message = "uniform spacing: no optimisation";
+  plan.predicted = Predict(plan, request.plant, request.flight, request.prediction_trials, request.seed);
+  return result;
+}
+
+}  // namespace tetherplan::planner

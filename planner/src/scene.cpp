@@ -1,0 +1,234 @@
+#include "tetherplan/planner/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tetherplan/model/error.hpp"
+
+namespace tetherplan::planner {
+
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+// Segment [a, b] against the slab box [lo, hi] (Kay-Kajiya slabs on the parameter t in [0, 1]).
+bool SegmentHitsBox(const Vec3& a, const Vec3& b, const Vec3& lo, const Vec3& hi) {
+  double t0 = 0.0, t1 = 1.0;
+  const Vec3 d = b - a;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(d[i]) < 1e-15) {
+      if (a[i] < lo[i] || a[i] > hi[i]) return false;
+      continue;
+    }
+    double ta = (lo[i] - a[i]) / d[i], tb = (hi[i] - a[i]) / d[i];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+double Obstacle::Distance(const Vec3& p) const {
+  if (type == Type::kBox) {
+    const Vec3 outside = (min - p).cwiseMax(p - max).cwiseMax(Vec3::Zero());
+    return outside.norm();
+  }
+  // Vertical cylinder: radial excess and axial excess combine like a 2-D box.
+  const double radial = std::hypot(p.x() - base.x(), p.z() - base.z()) - radius;
+  const double below = base.y() - p.y(), above = p.y() - (base.y() + height);
+  const double axial = std::max({below, above, 0.0});
+  return std::hypot(std::max(radial, 0.0), axial);
+}
+
+bool Obstacle::IntersectsSegment(const Vec3& a, const Vec3& b) const {
+  if (type == Type::kBox) return SegmentHitsBox(a, b, min, max);
+  // Cylinder: the segment's parameter interval inside the infinite cylinder (a quadratic in the
+  // horizontal plane), intersected with the interval between the caps.
+  const Vec3 d = b - a;
+  double t0 = 0.0, t1 = 1.0;
+  if (std::abs(d.y()) < 1e-15) {
+    if (a.y() < base.y() || a.y() > base.y() + height) return false;
+  } else {
+    double ta = (base.y() - a.y()) / d.y(), tb = (base.y() + height - a.y()) / d.y();
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  const double ox = a.x() - base.x(), oz = a.z() - base.z();
+  const double qa = d.x() * d.x() + d.z() * d.z();
+  const double qb = 2.0 * (ox * d.x() + oz * d.z());
+  const double qc = ox * ox + oz * oz - radius * radius;
+  if (qa < 1e-30) return qc <= 0.0;  // vertical segment: inside the circle or not
+  const double disc = qb * qb - 4.0 * qa * qc;
+  if (disc < 0.0) return false;
+  const double sq = std::sqrt(disc);
+  const double r0 = (-qb - sq) / (2.0 * qa), r1 = (-qb + sq) / (2.0 * qa);
+  return std::max(t0, r0) <= std::min(t1, r1);
+}
+
+std::string Scene::Validate() const {
+  std::ostringstream os;
+  if (!(std::isfinite(min_length_m) && min_length_m > 0.0))
+    os << "tether.min_length = " << min_length_m << " must be finite and > 0";
+  else if (!(std::isfinite(max_length_m) && max_length_m > min_length_m))
+    os << "tether.max_length = " << max_length_m << " must be finite and > tether.min_length = "
+       << min_length_m;
+  else if (!(std::isfinite(singular_cone_half_angle_deg) && singular_cone_half_angle_deg >= 0.0 &&
+             singular_cone_half_angle_deg < 90.0))
+    os << "singular_cone_half_angle_deg = " << singular_cone_half_angle_deg
+       << " must be within [0, 90)";
+  else if (!std::isfinite(min_height_m))
+    os << "min_height = " << min_height_m << " must be finite";
+  else if (!(std::isfinite(uav_radius_m) && uav_radius_m >= 0.0))
+    os << "uav_radius = " << uav_radius_m << " must be finite and >= 0";
+  if (os.tellp() != 0) return os.str();
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const Obstacle& o = obstacles[i];
+    const std::string name = "obstacles[" + std::to_string(i) + "]";
+    if (o.type == Obstacle::Type::kBox) {
+      for (int c = 0; c < 3; ++c)
+        if (!(o.min[c] < o.max[c]))
+          return name + ".min[" + std::to_string(c) + "] = " + Num(o.min[c]) + " must be < max[" +
+                 std::to_string(c) + "] = " + Num(o.max[c]);
+    } else {
+      if (!(o.radius > 0.0)) return name + ".radius = " + Num(o.radius) + " must be > 0";
+      if (!(o.height > 0.0)) return name + ".height = " + Num(o.height) + " must be > 0";
+    }
+  }
+  return {};
+}
+
+namespace {
+
+using Json = nlohmann::json;
+
+[[noreturn]] void Bad(const std::string& source, const std::string& what) {
+  throw Error(ErrorKind::kMalformedInput, source + ": " + what);
+}
+
+double Number(const Json& v, const std::string& source, const std::string& key) {
+  if (!v.is_number()) Bad(source, "key \"" + key + "\" must be a number");
+  const double d = v.get<double>();
+  if (!std::isfinite(d)) Bad(source, "key \"" + key + "\" must be finite");
+  return d;
+}
+
+Vec3 Point(const Json& v, const std::string& source, const std::string& key) {
+  if (!v.is_array() || v.size() != 3) Bad(source, "key \"" + key + "\" must be an array [x, y, z]");
+  return {Number(v[0], source, key + "[0]"), Number(v[1], source, key + "[1]"),
+          Number(v[2], source, key + "[2]")};
+}
+
+void OnlyKeys(const Json& obj, std::initializer_list<const char*> keys, const std::string& source,
+              const std::string& prefix) {
+  for (const auto& [key, unused] : obj.items()) {
+    bool ok = false;
+    for (const char* k : keys) ok = ok || key == k;
+    if (!ok) Bad(source, "unknown key \"" + prefix + key + "\"");
+  }
+}
+
+}  // namespace
+
+Scene ParseSceneJson(const std::string& text, const std::string& source) {
+  Json doc;
+  try {
+    doc = Json::parse(text);
+  } catch (const Json::exception& e) {
+    Bad(source, std::string("invalid JSON: ") + e.what());
+  }
+  if (!doc.is_object()) Bad(source, "a scene must be a JSON object");
+  OnlyKeys(doc, {"tether", "singular_cone_half_angle_deg", "min_height", "uav_radius", "obstacles"},
+           source, "");
+  Scene scene;
+  if (doc.contains("tether")) {
+    const Json& t = doc["tether"];
+    if (!t.is_object()) Bad(source, "key \"tether\" must be an object");
+    OnlyKeys(t, {"min_length", "max_length"}, source, "tether.");
+    if (t.contains("min_length")) scene.min_length_m = Number(t["min_length"], source, "tether.min_length");
+    if (t.contains("max_length")) scene.max_length_m = Number(t["max_length"], source, "tether.max_length");
+  }
+  if (doc.contains("singular_cone_half_angle_deg"))
+    scene.singular_cone_half_angle_deg =
+        Number(doc["singular_cone_half_angle_deg"], source, "singular_cone_half_angle_deg");
+  if (doc.contains("min_height")) scene.min_height_m = Number(doc["min_height"], source, "min_height");
+  if (doc.contains("uav_radius")) scene.uav_radius_m = Number(doc["uav_radius"], source, "uav_radius");
+  if (doc.contains("obstacles")) {
+    const Json& list = doc["obstacles"];
+    if (!list.is_array()) Bad(source, "key \"obstacles\" must be an array");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Json& o = list[i];
+      const std::string key = "obstacles[" + std::to_string(i) + "]";
+      if (!o.is_object() || !o.contains("type") || !o["type"].is_string())
+        Bad(source, "key \"" + key + ".type\" must be \"box\" or \"cylinder\"");
+      Obstacle ob;
+      const std::string type = o["type"].get<std::string>();
+      if (type == "box") {
+        OnlyKeys(o, {"type", "min", "max"}, source, key + ".");
+        if (!o.contains("min") || !o.contains("max")) Bad(source, "key \"" + key + "\" needs min and max");
+        ob.type = Obstacle::Type::kBox;
+        ob.min = Point(o["min"], source, key + ".min");
+        ob.max = Point(o["max"], source, key + ".max");
+      } else if (type == "cylinder") {
+        OnlyKeys(o, {"type", "base", "radius", "height"}, source, key + ".");
+        if (!o.contains("base") || !o.contains("radius") || !o.contains("height"))
+          Bad(source, "key \"" + key + "\" needs base, radius and height");
+        ob.type = Obstacle::Type::kCylinder;
+        ob.base = Point(o["base"], source, key + ".base");
+        ob.radius = Number(o["radius"], source, key + ".radius");
+        ob.height = Number(o["height"], source, key + ".height");
+      } else {
+        Bad(source, "key \"" + key + ".type\" = \"" + type + "\" must be \"box\" or \"cylinder\"");
+      }
+      scene.obstacles.push_back(ob);
+    }
+  }
+  const std::string why = scene.Validate();
+  if (!why.empty()) Bad(source, why);
+  return scene;
+}
+
+std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool check_cone) {
+  const double length = p.norm();
+  if (length > scene.max_length_m)
+    return Violation{Violation::Kind::kMaxLength, "waypoint needs tether length " + Num(length) +
+                                                      " m > max_length " + Num(scene.max_length_m) + " m"};
+  if (length < scene.min_length_m)
+    return Violation{Violation::Kind::kMinLength, "waypoint needs tether length " + Num(length) +
+                                                      " m < min_length " + Num(scene.min_length_m) + " m"};
+  if (p.y() < scene.min_height_m)
+    return Violation{Violation::Kind::kMinHeight, "waypoint height " + Num(p.y()) +
+                                                      " m < min_height " + Num(scene.min_height_m) + " m"};
+  if (check_cone && scene.cone().Contains(p)) {
+    const double elevation = model::ToTether(p).state.elevation * model::kRadToDeg;
+    return Violation{Violation::Kind::kSingularCone,
+                     "waypoint elevation " + Num(elevation) + " deg is inside the singular cone (> " +
+                         Num(90.0 - scene.singular_cone_half_angle_deg) + " deg)"};
+  }
+  for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const Obstacle& o = scene.obstacles[i];
+    const double clearance = o.Distance(p);
+    if (clearance < scene.uav_radius_m)
+      return Violation{Violation::Kind::kObstacle,
+                       "waypoint is " + Num(clearance) + " m from obstacles[" + std::to_string(i) +
+                           "] < uav_radius " + Num(scene.uav_radius_m) + " m"};
+    if (o.IntersectsSegment(Vec3::Zero(), p))
+      return Violation{Violation::Kind::kTether,
+                       "the tether to the waypoint passes through obstacles[" + std::to_string(i) + "]"};
+  }
+  return std::nullopt;
+}
+
+}  // namespace tetherplan::planner

@@ -1,0 +1,36 @@
+include(GoogleTest)
+
+# One test executable per module folder, mirroring the source tree.
+function(tetherplan_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  tetherplan_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+    PROPERTIES ENVIRONMENT "TETHERPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+tetherplan_test(model_tests
+  SOURCES model/kinematics_test.cpp model/polyline_test.cpp model/plant_test.cpp model/plant_params_test.cpp
+          model/alloc_counter.cpp
+  LIBS tetherplan::model)
+tetherplan_test(control_tests
+  SOURCES control/position_controller_test.cpp control/velocity_controller_test.cpp
+          control/executor_test.cpp control/flight_test.cpp control/metrics_test.cpp
+          model/alloc_counter.cpp
+  LIBS tetherplan::control)
+tetherplan_test(planner_tests
+  SOURCES planner/path_io_test.cpp planner/spacing_test.cpp planner/scene_test.cpp planner/plan_test.cpp
+  LIBS tetherplan::planner)
+tetherplan_test(cli_tests
+  SOURCES cli/paper_suite_test.cpp
+  LIBS tetherplan_cli_core)
+
+# The command line as a user meets it: exit codes, error lines, no partial output, determinism.
+add_test(NAME cli.contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/contract_test.sh
+  $<TARGET_FILE:tetherplan_cli> ${PROJECT_SOURCE_DIR})
+
+# The installed CMake package, consumed by a tiny project (find_package(tetherplan)).
+add_test(NAME install.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consume.sh
+  ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/install)
+set_tests_properties(install.consumer PROPERTIES TIMEOUT 600)

@@ -1,0 +1,135 @@
+#!/usr/bin/env bash
+# The command line as the contract fixes it: exit codes, one `error:` line, no partial output,
+# inputs never overwritten, byte-identical reruns.  Usage: contract_test.sh TETHERPLAN SOURCE_DIR
+set -u
+bin=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+passed=0
+failed=0
+
+# expect CODE DESCRIPTION -- COMMAND...: the exit code, and for non-zero codes exactly one stderr
+# line starting "error: " and nothing on stdout.
+expect() {
+  local code=$1 what=$2
+  shift 3
+  "$@" >out.txt 2>err.txt
+  local got=$?
+  local ok=1
+  [[ $got -eq $code ]] || ok=0
+  if [[ $code -ne 0 ]]; then
+    [[ $(grep -c '^error: ' err.txt) -eq 1 ]] || ok=0
+    [[ ! -s out.txt ]] || ok=0
+  fi
+  if [[ $ok -eq 1 ]]; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: $what: expected exit $code, got $got"
+    sed 's/^/  stderr: /' err.txt | head -5
+  fi
+}
+check() {
+  local what=$1
+  shift
+  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $what"; fi
+}
+
+cp "$src/data/paths/path1.csv" p1.csv
+cp "$src/data/paths/path2.csv" p2.csv
+printf 'x,y,z\n1,1,1\n' > one.csv
+printf '' > empty.csv
+printf '# nothing\n' > comments.csv
+printf 'x,y,z\n' > header.csv
+printf 'x,y,z\n1,1,1\n1,1\n' > fields.csv
+printf 'x,y,z\n1,1,1\nabc,1,1\n' > junk.csv
+printf 'x,y,z\n1,1,1\nnan,1,1\n' > nan.csv
+printf 'x,y,z\n1,1,1\n1e400,1,1\n' > big.csv
+printf 'x,y,z\n1,1,1\n0,1,52.3\n' > far.csv
+printf 'x,y,z\n1,1,1\n2,0.1,1\n' > low.csv
+printf '\xef\xbb\xbfx,y,z\r\n1.5,1.0,-1.5\r\n1.5,1.0,1.5  \r\n' > crlf.csv
+head -c 3000 /dev/urandom > binary.csv
+printf '{"tether": {"min_length": 5, "max_length": 2}}' > bad_scene.json
+printf '{"wind": 3}' > bad_plant.json
+
+P=(--spacing uniform:1 --planning off)
+expect 0 "plan path1" -- "$bin" plan p1.csv "${P[@]}" -o plan1.json
+check "plan1.json written" test -s plan1.json
+expect 0 "plan CRLF+BOM" -- "$bin" plan crlf.csv "${P[@]}" -o crlf.json
+expect 66 "missing input" -- "$bin" plan missing.csv "${P[@]}"
+expect 65 "empty file" -- "$bin" plan empty.csv "${P[@]}"
+expect 65 "only comments" -- "$bin" plan comments.csv "${P[@]}"
+expect 65 "header only" -- "$bin" plan header.csv "${P[@]}"
+expect 65 "one waypoint" -- "$bin" plan one.csv "${P[@]}"
+expect 65 "wrong field count" -- "$bin" plan fields.csv "${P[@]}"
+expect 65 "junk number" -- "$bin" plan junk.csv "${P[@]}"
+expect 65 "nan" -- "$bin" plan nan.csv "${P[@]}"
+expect 65 "1e400" -- "$bin" plan big.csv "${P[@]}"
+expect 65 "binary junk" -- "$bin" plan binary.csv "${P[@]}"
+expect 3 "beyond max_length" -- "$bin" plan far.csv "${P[@]}"
+check "message names value and limit" grep -q "waypoint needs tether length 52.3[0-9]* m > max_length 45 m" err.txt
+expect 3 "below min_height" -- "$bin" plan low.csv "${P[@]}"
+expect 65 "malformed scene" -- "$bin" plan p1.csv "${P[@]}" --scene bad_scene.json
+check "scene error names the key" grep -q "tether.max_length" err.txt
+expect 64 "unknown flag" -- "$bin" plan p1.csv --frobnicate
+expect 64 "missing argument" -- "$bin" plan
+expect 64 "bad spacing" -- "$bin" plan p1.csv --spacing uniform:abc --planning off
+expect 64 "bad controller" -- "$bin" plan p1.csv --controller warp "${P[@]}"
+expect 64 "optimized not yet available" -- "$bin" plan p1.csv --planning off
+expect 64 "no subcommand" -- "$bin"
+expect 0 "help" -- "$bin" --help
+expect 0 "version" -- "$bin" --version
+check "version printed" grep -q "^tetherplan " out.txt
+
+# Output safety: a directory, the input itself, an unwritable place: 73 and nothing written.
+mkdir outdir
+expect 73 "output is a directory" -- "$bin" plan p1.csv "${P[@]}" -o outdir
+cp p1.csv keep.csv
+expect 73 "output is the input" -- "$bin" plan keep.csv "${P[@]}" -o keep.csv
+check "input untouched" cmp -s keep.csv p1.csv
+expect 73 "output directory missing" -- "$bin" plan p1.csv "${P[@]}" -o nodir/plan.json
+check "no temporary files left" bash -c '! ls | grep -q "\.tmp\."'
+# An error after the output was named leaves no file behind.
+expect 3 "infeasible with -o" -- "$bin" plan far.csv "${P[@]}" -o far.json
+check "no partial plan" test ! -e far.json
+
+# Determinism: same input and seed, same bytes.
+"$bin" plan p1.csv "${P[@]}" --seed 7 > a.json 2>/dev/null
+"$bin" plan p1.csv "${P[@]}" --seed 7 > b.json 2>/dev/null
+check "plan byte-identical" cmp -s a.json b.json
+expect 0 "simulate" -- "$bin" simulate plan1.json --trials 3 --seed 5 --trajectory t1.csv --metrics m1.json
+"$bin" simulate plan1.json --trials 3 --seed 5 --trajectory t2.csv --metrics m2.json 2>/dev/null
+check "trajectory byte-identical" cmp -s t1.csv t2.csv
+check "metrics byte-identical" cmp -s m1.json m2.json
+check "trajectory header" bash -c "head -1 t1.csv | grep -q '^trial,t,x,y,z,x_sensed,y_sensed,z_sensed,length,elevation,azimuth,mode,waypoint'"
+check "trajectory 120 Hz" bash -c "awk -F, 'NR==3{print \$2}' t1.csv | grep -q '^0.00833[0-9]*'"
+check "metrics fields" bash -c "grep -q cross_track_error_mean_m m1.json && grep -q angular_difference_mean_deg m1.json && grep -q '\"aggregate\"' m1.json"
+"$bin" simulate plan1.json --trials 3 --seed 6 --trajectory t3.csv 2>/dev/null
+check "another seed, another flight" bash -c "! cmp -s t1.csv t3.csv"
+expect 0 "simulate summary on stdout" -- "$bin" simulate plan1.json
+check "summary printed" grep -q "^simulated 1 trial" out.txt
+expect 65 "bad plant config" -- "$bin" simulate plan1.json --plant bad_plant.json
+check "plant error names the key" grep -q 'unknown key "wind"' err.txt
+expect 65 "plan is not a plan" -- "$bin" simulate p1.csv
+expect 64 "bad trial count" -- "$bin" simulate plan1.json --trials 0
+expect 66 "missing plan" -- "$bin" simulate nothere.json
+printf '{"sensor_fault": "non_finite", "sensor_fault_time_s": 1.0}' > fault.json
+expect 0 "sensor fault is a trial status, not a crash" -- "$bin" simulate plan1.json --plant fault.json --metrics mf.json
+check "fault recorded" grep -q '"status": "fault"' mf.json
+
+# The benchmark suite writes its files; same seed, same results.
+expect 0 "bench" -- "$bin" bench --suite paper --trials 2 --out b1 --quiet
+"$bin" bench --suite paper --trials 2 --out b2 --quiet 2>/dev/null
+check "bench results byte-identical" cmp -s b1/results.csv b2/results.csv
+for f in results.csv results.json results.md top_view_path1_position.svg top_view_path2_position.svg \
+         accuracy_path1.svg accuracy_path2.svg smoothness_path1.svg; do
+  check "bench wrote $f" test -s "b1/$f"
+done
+check "bench covers 30 configurations x 2 trials" bash -c "test \$(tail -n +2 b1/results.csv | wc -l) -eq 60"
+check "no progress bar off a terminal" bash -c "! grep -q '\[#' err.txt"
+expect 64 "unknown suite" -- "$bin" bench --suite nope
+
+echo "$passed passed, $failed failed"
+[[ $failed -eq 0 ]]

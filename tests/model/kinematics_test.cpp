@@ -1,0 +1,178 @@
+#include "tetherplan/model/kinematics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tetherplan/model/random.hpp"
+
+namespace tetherplan::model {
+namespace {
+
+constexpr std::uint64_t kSeed = 20261214;
+
+TetherState RandomState(Rng& rng, double max_elevation = 0.5 * kPi - 1e-3) {
+  return {0.01 + 45.0 * rng.Uniform01(), -max_elevation + 2.0 * max_elevation * rng.Uniform01(),
+          WrapAngle(-kPi + 2.0 * kPi * rng.Uniform01())};
+}
+
+TEST(WrapAngle, LandsInHalfOpenIntervalAndIsIdempotent) {
+  // The full circle in 1 degree steps, several turns each way (ArduPilot's sweep).
+  for (int deg = -1080; deg <= 1080; ++deg) {
+    const double a = deg * kDegToRad;
+    const double w = WrapAngle(a);
+    ASSERT_GT(w, -kPi) << deg;
+    ASSERT_LE(w, kPi) << deg;
+    ASSERT_EQ(WrapAngle(w), w) << deg;
+    ASSERT_NEAR(std::remainder(a - w, 2.0 * kPi), 0.0, 1e-12) << deg;
+  }
+}
+
+TEST(WrapAngle, PlusMinusPiMapToPlusPi) {
+  EXPECT_EQ(WrapAngle(kPi), kPi);
+  EXPECT_EQ(WrapAngle(-kPi), kPi);
+  EXPECT_NEAR(WrapAngle(3.0 * kPi), kPi, 1e-12);
+  EXPECT_NEAR(WrapAngle(-kPi + 1e-9), -kPi + 1e-9, 1e-15);
+  EXPECT_TRUE(std::isnan(WrapAngle(std::nan(""))));
+}
+
+TEST(Kinematics, Eq1MatchesHandComputedCase) {
+  // L = 2, theta = 30 deg, phi = 60 deg: x = 2 cos30 sin60 = 1.5, y = 1, z = 2 cos30 cos60.
+  const Vec3 p = ToCartesian({2.0, 30.0 * kDegToRad, 60.0 * kDegToRad});
+  EXPECT_NEAR(p.x(), 1.5, 1e-12);
+  EXPECT_NEAR(p.y(), 1.0, 1e-12);
+  EXPECT_NEAR(p.z(), std::sqrt(3.0) / 2.0, 1e-12);
+}
+
+TEST(Kinematics, RoundTripsOverSeededRandomStates) {
+  Rng rng(kSeed);
+  for (int i = 0; i < 100000; ++i) {
+    const TetherState q = RandomState(rng);
+    const TetherConversion back = ToTether(ToCartesian(q));
+    ASSERT_TRUE(back.azimuth_defined);
+    // Cartesian -> tether -> Cartesian within 1e-9 L.
+    const Vec3 p = ToCartesian(q);
+    ASSERT_LE((ToCartesian(back.state) - p).norm(), 1e-9 * q.length) << "seed " << kSeed << " i " << i;
+    ASSERT_NEAR(back.state.length, q.length, 1e-9 * q.length);
+    ASSERT_NEAR(back.state.elevation, q.elevation, 1e-9);
+  }
+}
+
+TEST(Kinematics, PolesAndOriginAreDefinedAndFlagged) {
+  const TetherConversion up = ToTether(Vec3(0.0, 2.0, 0.0));
+  EXPECT_FALSE(up.azimuth_defined);
+  EXPECT_EQ(up.state.azimuth, 0.0);
+  EXPECT_DOUBLE_EQ(up.state.elevation, 0.5 * kPi);
+  EXPECT_DOUBLE_EQ(up.state.length, 2.0);
+  const TetherConversion origin = ToTether(Vec3::Zero());
+  EXPECT_FALSE(origin.azimuth_defined);
+  EXPECT_EQ(origin.state.length, 0.0);
+  EXPECT_EQ(origin.state.elevation, 0.0);
+  // Just off the pole, atan2 keeps full accuracy where asin(y/L) would lose it.
+  const TetherConversion near = ToTether(Vec3(1e-12, 1.0, 0.0));
+  EXPECT_TRUE(near.azimuth_defined);
+  EXPECT_NEAR(near.state.elevation, 0.5 * kPi - 1e-12, 1e-15);
+}
+
+TEST(Jacobian, MatchesCentralFiniteDifferences) {
+  Rng rng(kSeed + 1);
+  for (int i = 0; i < 2000; ++i) {
+    const TetherState q = RandomState(rng);
+    const Mat3 j = Jacobian(q);
+    const double h = 1e-6;
+    for (int c = 0; c < 3; ++c) {
+      TetherState plus = q, minus = q;
+      double* pp = c == 0 ? &plus.length : c == 1 ? &plus.elevation : &plus.azimuth;
+      double* pm = c == 0 ? &minus.length : c == 1 ? &minus.elevation : &minus.azimuth;
+      *pp += h;
+      *pm -= h;
+      const Vec3 fd = (ToCartesian(plus) - ToCartesian(minus)) / (2.0 * h);
+      ASSERT_LE((fd - j.col(c)).norm(), 1e-6 * std::max(1.0, q.length)) << "i " << i << " column " << c;
+    }
+  }
+}
+
+TEST(Jacobian, Eq6TermByTerm) {
+  const TetherState q{2.0, 30.0 * kDegToRad, 60.0 * kDegToRad};
+  const double ct = std::cos(q.elevation), st = std::sin(q.elevation);
+  const double cp = std::cos(q.azimuth), sp = std::sin(q.azimuth), L = q.length;
+  Mat3 expected;
+  expected << ct * sp, -L * st * sp, L * ct * cp,  //
+      st, L * ct, 0.0,                             //
+      ct * cp, -L * st * cp, -L * ct * sp;
+  EXPECT_LE((Jacobian(q) - expected).norm(), 1e-14);
+}
+
+TEST(Jacobian, InverseTimesJacobianIsIdentityAwayFromSingularities) {
+  Rng rng(kSeed + 2);
+  for (int i = 0; i < 10000; ++i) {
+    TetherState q = RandomState(rng, 85.0 * kDegToRad);
+    q.length += 0.1;
+    const JacobianInverse inv = InverseJacobian(q);
+    ASSERT_EQ(inv.status, JacobianStatus::kRegular);
+    ASSERT_LE((Jacobian(q) * inv.matrix - Mat3::Identity()).norm(), 1e-10) << i;
+    ASSERT_NEAR(inv.abs_determinant, std::abs(Jacobian(q).determinant()), 1e-9 * inv.abs_determinant + 1e-12);
+    ASSERT_NEAR(inv.abs_determinant, q.length * q.length * std::cos(q.elevation), 1e-9 * q.length * q.length);
+  }
+}
+
+TEST(Jacobian, SingularAtTheApexAndAtZeroLengthIsFiniteAndFlagged) {
+  for (const TetherState q : {TetherState{2.0, 0.5 * kPi, 0.3}, TetherState{0.0, 0.2, 0.1},
+                              TetherState{2.0, -0.5 * kPi, 0.0}, TetherState{0.0, 0.5 * kPi, 0.0}}) {
+    const JacobianInverse inv = InverseJacobian(q);
+    EXPECT_EQ(inv.status, JacobianStatus::kSingular);
+    EXPECT_TRUE(inv.matrix.allFinite());
+    EXPECT_TRUE(std::isfinite(ConditionNumber(q)));
+    EXPECT_EQ(ConditionNumber(q), kMaxConditionNumber);
+  }
+}
+
+TEST(Jacobian, ConditionNumberMatchesSingularValues) {
+  Rng rng(kSeed + 3);
+  for (int i = 0; i < 500; ++i) {
+    TetherState q = RandomState(rng, 80.0 * kDegToRad);
+    q.length += 0.1;
+    Eigen::JacobiSVD<Mat3> svd(Jacobian(q));
+    const auto s = svd.singularValues();
+    ASSERT_NEAR(ConditionNumber(q), s(0) / s(2), 1e-8 * s(0) / s(2));
+  }
+}
+
+TEST(SingularCone, MembershipAndSignedDistanceAtTheEdge) {
+  const SingularCone cone{10.0 * kDegToRad};
+  const double edge = cone.EdgeElevation();
+  const Vec3 inside = ToCartesian({2.0, edge + 1e-6, 0.4});
+  const Vec3 outside = ToCartesian({2.0, edge - 1e-6, 0.4});
+  EXPECT_TRUE(cone.Contains(inside));
+  EXPECT_FALSE(cone.Contains(outside));
+  EXPECT_LT(cone.SignedDistance(inside), 0.0);
+  EXPECT_GT(cone.SignedDistance(outside), 0.0);
+  EXPECT_TRUE(cone.Contains(Vec3(0.0, 1.0, 0.0)));
+  // On the vertical axis at height h, the distance to a 10 deg cone is h sin(10 deg).
+  EXPECT_NEAR(cone.SignedDistance(Vec3(0.0, 2.0, 0.0)), -2.0 * std::sin(10.0 * kDegToRad), 1e-12);
+  // A horizontal point at distance r: r sin(80 deg).
+  EXPECT_NEAR(cone.SignedDistance(Vec3(3.0, 0.0, 0.0)), 3.0 * std::sin(80.0 * kDegToRad), 1e-12);
+  // Below the reel, the apex is the nearest point.
+  EXPECT_NEAR(cone.SignedDistance(Vec3(0.0, -2.0, 0.0)), 2.0, 1e-12);
+  EXPECT_EQ(cone.SignedDistance(Vec3::Zero()), 0.0);
+}
+
+TEST(Rng, SameSeedSameStreamAndNormalMoments) {
+  Rng a(7), b(7), c(8);
+  for (int i = 0; i < 100; ++i) ASSERT_EQ(a.NextU64(), b.NextU64());
+  EXPECT_NE(Rng(7).NextU64(), c.NextU64());
+  Rng n(kSeed);
+  double sum = 0, sum2 = 0;
+  const int count = 200000;
+  for (int i = 0; i < count; ++i) {
+    const double x = n.StandardNormal();
+    ASSERT_TRUE(std::isfinite(x));
+    sum += x;
+    sum2 += x * x;
+  }
+  EXPECT_NEAR(sum / count, 0.0, 0.01);
+  EXPECT_NEAR(sum2 / count, 1.0, 0.01);
+}
+
+}  // namespace
+}  // namespace tetherplan::model

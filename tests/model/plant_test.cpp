@@ -1,0 +1,214 @@
+#include "tetherplan/model/plant.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "alloc_counter.hpp"
+#include "tetherplan/model/error.hpp"
+
+namespace tetherplan::model {
+namespace {
+
+PlantParams Quiet() {
+  PlantParams p;
+  p.gust_std_mps = 0.0;
+  p.length_noise_std_m = 0.0;
+  p.direction_noise_std_deg = 0.0;
+  p.localisation_drift_std_m = 0.0;
+  return p;
+}
+
+TEST(Plant, SameSeedSameBytesDifferentSeedDifferentFlight) {
+  auto run = [](std::uint64_t seed) {
+    Plant plant{PlantParams{}};
+    plant.Reset({2.0, 0.5, 0.3}, seed);
+    std::vector<double> out;
+    for (int i = 0; i < 3000; ++i) {
+      plant.Command({0.1 * std::sin(i * 1e-3), 0.2, -0.1});
+      plant.Step();
+      if (i % 20 == 0) {
+        const SensorReading r = plant.Sense();
+        out.insert(out.end(), {plant.state().length, plant.state().elevation, plant.state().azimuth,
+                               r.tether.length, r.tether.elevation, r.tether.azimuth});
+      }
+    }
+    return out;
+  };
+  const auto a = run(42), b = run(42), c = run(43);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+  EXPECT_NE(std::memcmp(a.data(), c.data(), a.size() * sizeof(double)), 0);
+}
+
+TEST(Plant, EachAxisLagsItsCommandTheReelFasterThanTheAirframe) {
+  const PlantParams params = Quiet();
+  Plant plant{params};
+  plant.Reset({2.0, 0.3, 0.0}, 1);
+  plant.Command({0.1, 0.1, 0.1});
+  // After one reel time constant the length rate is at 1 - 1/e of its command (within the
+  // acceleration limit, which 0.1 m/s in 0.08 s does not reach).
+  plant.AdvanceTo(params.reel_time_constant_s);
+  EXPECT_NEAR(plant.rates().length, 0.1 * (1.0 - std::exp(-1.0)), 0.003);
+  EXPECT_LT(plant.rates().elevation, 0.5 * plant.rates().length);
+  plant.AdvanceTo(params.airframe_time_constant_s);
+  EXPECT_NEAR(plant.rates().elevation, 0.1 * (1.0 - std::exp(-1.0)), 0.003);
+  EXPECT_NEAR(plant.rates().azimuth, 0.1 * (1.0 - std::exp(-1.0)), 0.003);
+}
+
+TEST(Plant, RateAndAccelerationLimitsHold) {
+  const PlantParams params = Quiet();
+  Plant plant{params};
+  plant.Reset({5.0, 0.3, 0.0}, 1);
+  plant.Command({100.0, -100.0, 100.0});
+  double previous = 0.0;
+  for (int i = 0; i < 3000; ++i) {
+    plant.Step();
+    ASSERT_LE(std::abs(plant.rates().length), params.max_length_rate_mps + 1e-12);
+    ASSERT_LE(std::abs(plant.rates().elevation), params.max_elevation_rate_radps + 1e-12);
+    ASSERT_LE(std::abs(plant.rates().azimuth), params.max_azimuth_rate_radps + 1e-12);
+    ASSERT_LE(std::abs(plant.rates().azimuth - previous), params.max_angular_accel_radps2 * plant.dt_s() + 1e-12);
+    previous = plant.rates().azimuth;
+  }
+  EXPECT_NEAR(plant.rates().length, params.max_length_rate_mps, 1e-9);
+}
+
+TEST(Plant, LengthStaysWithinLimitsUnderGustsAndCommands) {
+  PlantParams params;
+  params.gust_std_mps = 2.0;  // a storm
+  params.max_length_m = 3.0;
+  Plant plant{params};
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    plant.Reset({2.9, 0.4, 0.0}, seed);
+    for (int i = 0; i < 20000; ++i) {
+      plant.Command({(i / 2000) % 2 ? 5.0 : -5.0, 0.0, 0.0});
+      plant.Step();
+      ASSERT_LE(plant.state().length, params.max_length_m) << seed;
+      ASSERT_GE(plant.state().length, params.min_length_m) << seed;
+      ASSERT_GE(plant.state().elevation, params.min_elevation_deg * kDegToRad) << seed;
+      ASSERT_LE(plant.state().elevation, params.max_elevation_deg * kDegToRad) << seed;
+    }
+  }
+}
+
+TEST(Plant, ElevationStopsShortOfVertical) {
+  const PlantParams params = Quiet();
+  Plant plant{params};
+  plant.Reset({2.0, 1.3, 0.0}, 1);
+  plant.Command({0.0, 1.0, 0.0});
+  plant.AdvanceTo(5.0);
+  EXPECT_DOUBLE_EQ(plant.state().elevation, params.max_elevation_deg * kDegToRad);
+  EXPECT_EQ(plant.rates().elevation, 0.0);
+  plant.Command({0.0, -1.0, 0.0});
+  plant.AdvanceTo(15.0);
+  EXPECT_DOUBLE_EQ(plant.state().elevation, 0.0);  // the ground
+}
+
+TEST(Plant, StartIsClampedIntoTheLimits) {
+  Plant plant{Quiet()};
+  plant.Reset({100.0, 2.0, 7.0}, 0);
+  EXPECT_EQ(plant.state().length, 45.0);
+  EXPECT_DOUBLE_EQ(plant.state().elevation, 85.0 * kDegToRad);
+  EXPECT_NEAR(plant.state().azimuth, WrapAngle(7.0), 1e-15);
+  plant.Reset({std::nan(""), std::nan(""), std::nan("")}, 0);
+  EXPECT_TRUE(std::isfinite(plant.state().length));
+}
+
+TEST(Plant, NonFiniteCommandsCountAsZero) {
+  Plant plant{Quiet()};
+  plant.Reset({2.0, 0.3, 0.0}, 0);
+  plant.Command({std::nan(""), INFINITY, -INFINITY});
+  plant.AdvanceTo(1.0);
+  EXPECT_EQ(plant.rates().length, 0.0);
+  EXPECT_DOUBLE_EQ(plant.state().elevation, 0.3);
+}
+
+TEST(Plant, AzimuthNoiseGrowsLikeOneOverCosElevation) {
+  PlantParams params = Quiet();
+  params.direction_noise_std_deg = 1.0;
+  auto azimuth_std = [&](double elevation) {
+    Plant plant{params};
+    plant.Reset({2.0, elevation, 0.5}, 7);
+    double sum2 = 0.0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) {
+      const double e = WrapAngle(plant.Sense().tether.azimuth - 0.5);
+      sum2 += e * e;
+    }
+    return std::sqrt(sum2 / n);
+  };
+  const double at0 = azimuth_std(0.0), at60 = azimuth_std(60.0 * kDegToRad), at80 = azimuth_std(80.0 * kDegToRad);
+  EXPECT_NEAR(at0, 1.0 * kDegToRad, 0.05 * kDegToRad);
+  EXPECT_NEAR(at60 / at0, 2.0, 0.1);
+  EXPECT_NEAR(at80 / at0, 1.0 / std::cos(80.0 * kDegToRad), 0.4);
+}
+
+TEST(Plant, LocalisationDriftHasItsStationaryStd) {
+  PlantParams params = Quiet();
+  params.localisation_drift_std_m = 0.14;
+  Plant plant{params};
+  double sum2 = 0.0;
+  int n = 0;
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    plant.Reset({2.0, 0.3, 0.0}, seed);
+    for (int k = 0; k < 60; ++k) {
+      plant.AdvanceTo(k * 2.0);
+      sum2 += plant.localisation_drift_m().squaredNorm();
+      n += 3;
+    }
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.14, 0.02);
+}
+
+TEST(Plant, InjectedSensorFaults) {
+  PlantParams params;
+  params.sensor_fault = SensorFault::kNonFinite;
+  params.sensor_fault_time_s = 1.0;
+  Plant plant{params};
+  plant.Reset({2.0, 0.3, 0.0}, 0);
+  plant.AdvanceTo(0.5);
+  EXPECT_TRUE(std::isfinite(plant.Sense().tether.length));
+  plant.AdvanceTo(1.0);
+  EXPECT_TRUE(std::isnan(plant.Sense().tether.length));
+
+  params.sensor_fault = SensorFault::kFrozen;
+  Plant frozen{params};
+  frozen.Reset({2.0, 0.3, 0.0}, 0);
+  frozen.AdvanceTo(0.99);
+  const SensorReading before = frozen.Sense();
+  frozen.Command({0.2, 0.2, 0.2});
+  frozen.AdvanceTo(2.0);
+  const SensorReading after = frozen.Sense();
+  EXPECT_EQ(after.tether.length, before.tether.length);
+  EXPECT_EQ(after.tether.azimuth, before.tether.azimuth);
+}
+
+TEST(Plant, StepAndSenseAllocateNothing) {
+  Plant plant{PlantParams{}};
+  plant.Reset({2.0, 0.3, 0.0}, 0);
+  const std::size_t before = tetherplan::testing::AllocationCount();
+  for (int i = 0; i < 10000; ++i) {
+    plant.Command({0.1, 0.1, 0.1});
+    plant.Step();
+    if (i % 20 == 0) (void)plant.Sense();
+  }
+  EXPECT_EQ(tetherplan::testing::AllocationCount(), before);
+}
+
+TEST(Plant, InvalidParamsAreRejectedNamingTheField) {
+  PlantParams p;
+  p.min_length_m = 50.0;
+  try {
+    Plant plant{p};
+    FAIL() << "accepted min_length_m > max_length_m";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kMalformedInput);
+    EXPECT_NE(std::string(e.what()).find("min_length_m = 50"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("max_length_m = 45"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace tetherplan::model
