@@ -165,7 +165,10 @@ void WriteFigures(const std::vector<Run>& runs, const std::string& dir) {
                       " waypoints): " + r->metrics.front().status;
         panel.reference = r->plan.reference;
         for (const auto& w : r->plan.waypoints) panel.waypoints.push_back(w.position);
-        panel.trajectory = control::TruthTrajectory(r->records.front());
+        // Drawn at 30 Hz: a quarter of the 120 Hz log is finer than the figure can show.
+        const model::Polyline truth = control::TruthTrajectory(r->records.front());
+        for (std::size_t k = 0; k < truth.size(); k += 4) panel.trajectory.push_back(truth[k]);
+        if (!truth.empty()) panel.trajectory.push_back(truth.back());
         panels.push_back(panel);
         a.x.push_back(r->experiment.interval_m);
         a.y.push_back(r->aggregate.cross_track_error_mean_m);

@@ -26,6 +26,7 @@ struct SimulateArgs {
   std::string trajectory;
   std::string metrics;
   std::string plant;
+  std::string velocity_form = "paper";  // paper | dls
 };
 int RunSimulate(const SimulateArgs& args);
 

@@ -47,6 +47,9 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--trajectory", sim.trajectory, "trajectory CSV to write");
   sim_cmd->add_option("--metrics", sim.metrics, "metrics JSON to write");
   sim_cmd->add_option("--plant", sim.plant, "plant parameters JSON");
+  sim_cmd->add_option("--velocity-form", sim.velocity_form,
+                      "paper (Eq. 10 exactly) | dls (damped least squares near the apex)")
+      ->capture_default_str();
 
   BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand("bench", "run a benchmark suite (the paper's experiments)");

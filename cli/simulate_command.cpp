@@ -29,6 +29,7 @@ nlohmann::ordered_json TrialJson(const control::TrialMetrics& m, const control::
   j["objective"] = m.objective;
   j["mode_switches"] = r.switches.size();
   j["degraded_steps"] = r.degraded_steps;
+  j["control_steps"] = r.control_steps;
   return j;
 }
 }  // namespace
@@ -36,6 +37,10 @@ nlohmann::ordered_json TrialJson(const control::TrialMetrics& m, const control::
 int RunSimulate(const SimulateArgs& args) {
   if (args.trials < 1 || args.trials > 100000)
     throw Error(ErrorKind::kUsage, "--trials " + std::to_string(args.trials) + " must be within [1, 100000]");
+  control::VelocityForm form = control::VelocityForm::kPaper;
+  if (args.velocity_form == "dls") form = control::VelocityForm::kDampedLeastSquares;
+  else if (args.velocity_form != "paper")
+    throw Error(ErrorKind::kUsage, "--velocity-form: '" + args.velocity_form + "' is not paper or dls");
   const std::vector<std::string> inputs{args.plan, args.plant};
   if (!args.trajectory.empty()) CheckWritable(args.trajectory, inputs);
   if (!args.metrics.empty()) CheckWritable(args.metrics, inputs);
@@ -46,6 +51,7 @@ int RunSimulate(const SimulateArgs& args) {
   control::FlightOptions options;
   options.executor.controller = plan.controller;
   options.executor.limits = control::RateLimits::FromPlant(plant);
+  options.executor.velocity.form = form;
 
   std::vector<control::FlightRecord> records(static_cast<std::size_t>(args.trials));
   std::vector<control::TrialMetrics> metrics(records.size());

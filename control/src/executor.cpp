@@ -131,7 +131,7 @@ TetherState Executor::PositionSetpoint(const Vec3& p) const {
   return model::ToTether(a + leg * (along / length)).state;
 }
 
-Primitive Executor::ChooseMode(const TetherState& sensed, int k) {
+Primitive Executor::ChooseMode(const TetherState& sensed, const Vec3& p_sensed, int k) {
   switch (options_.controller) {
     case ControllerKind::kPosition: return Primitive::kPosition;
     case ControllerKind::kVelocity: return Primitive::kVelocity;
@@ -141,7 +141,7 @@ Primitive Executor::ChooseMode(const TetherState& sensed, int k) {
   // control when the UAV comes close to singularity").
   const SingularityGuard& g = options_.guard;
   const double elevation_deg = sensed.elevation * model::kRadToDeg;
-  const double radius = sensed.length * std::cos(sensed.elevation);
+  const double radius = std::hypot(p_sensed.x(), p_sensed.z());
   if (guard_active_) {
     if (elevation_deg < g.exit_elevation_deg && radius > g.exit_radius_m) guard_active_ = false;
   } else if (elevation_deg >= g.enter_elevation_deg || radius <= g.enter_radius_m) {
@@ -196,7 +196,7 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
     return Hold(out, ExecutorState::kStuck);
   }
 
-  const Primitive mode = ChooseMode(sensed, current_);
+  const Primitive mode = ChooseMode(sensed, p_s, current_);
   if (has_mode_ && mode != mode_) {
     out.switched = true;
     ++switches_;

@@ -22,7 +22,10 @@ std::string VelocityOptions::Validate() const {
 VelocityCommand ComputeVelocityCommand(const TetherState& sensed, const Vec3& target,
                                        double speed_mps, const VelocityOptions& options) {
   VelocityCommand out;
-  const Vec3 p_s = model::ToCartesian(sensed);
+  // J = [e_L, e_theta, e_phi] diag(1, L, L cos(theta)) with an orthonormal basis, so its SVD is
+  // at hand from one evaluation of the basis: U = the basis, singular values s = (1, L, L cos).
+  const model::TetherBasis b = model::Basis(sensed);
+  const Vec3 p_s = sensed.length * b.radial;  // Eq. 1 without recomputing the trigonometry
   const Vec3 to_target = target - p_s;
   const double distance = to_target.norm();
   if (!(std::isfinite(distance) && std::isfinite(speed_mps)) || distance < 1e-9) {
@@ -34,22 +37,22 @@ VelocityCommand ComputeVelocityCommand(const TetherState& sensed, const Vec3& ta
   // Eq. 8: x-dot = alpha (p_d - p_s) / ||p_d - p_s||.
   out.cartesian_velocity = speed_mps * to_target / distance;
 
-  // J = [e_L, e_theta, e_phi] diag(1, L, L cos(theta)) with an orthonormal basis, so its SVD is
-  // at hand: U = the basis, singular values s = (1, L, L cos(theta)).
-  const model::TetherBasis b = model::Basis(sensed);
-  const double s[3] = {1.0, sensed.length, sensed.length * std::cos(sensed.elevation)};
-  const double projected[3] = {b.radial.dot(out.cartesian_velocity),
-                               b.elevation.dot(out.cartesian_velocity),
+  const double s[3] = {1.0, sensed.length, sensed.length * b.elevation.y()};  // e_theta.y = cos
+  const double projected[3] = {b.radial.dot(out.cartesian_velocity), b.elevation.dot(out.cartesian_velocity),
                                b.azimuth.dot(out.cartesian_velocity)};
   double u[3];
   if (options.form == VelocityForm::kPaper) {
-    // Eq. 10: u = J^-1 x-dot, i.e. the projection divided by each singular value.
-    const model::JacobianInverse inv = model::InverseJacobian(sensed);
-    const Vec3 rates = inv.matrix * out.cartesian_velocity;
-    u[0] = rates.x();
-    u[1] = rates.y();
-    u[2] = rates.z();
-    out.degraded = inv.status == model::JacobianStatus::kSingular;
+    // Eq. 10: u = J^-1 x-dot = diag(1/s) U^T x-dot, the same closed form as
+    // model::InverseJacobian, with the same guard against dividing by a vanishing L or L cos.
+    constexpr double kMinScale = 1e-9;
+    for (int i = 0; i < 3; ++i) {
+      double scale = s[i];
+      if (std::abs(scale) < kMinScale) {
+        scale = scale < 0.0 ? -kMinScale : kMinScale;
+        out.degraded = true;
+      }
+      u[i] = projected[i] / scale;
+    }
   } else {
     // u = V diag(s / (s^2 + lambda^2)) U^T x-dot with lambda^2 = lambda_max^2 (1 - (s_min/eps)^2)
     // below the threshold eps.

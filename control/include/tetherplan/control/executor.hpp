@@ -90,7 +90,7 @@ class Executor {
   int switches() const { return switches_; }
 
  private:
-  Primitive ChooseMode(const TetherState& sensed, int waypoint);
+  Primitive ChooseMode(const TetherState& sensed, const Vec3& p_sensed, int waypoint);
   bool Reached(const Vec3& p_sensed, int k) const;
   TetherState PositionSetpoint(const Vec3& p_sensed) const;
   ExecutorState Hold(ExecutorOutput& out, ExecutorState state);
