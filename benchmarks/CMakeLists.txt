@@ -2,3 +2,9 @@
 add_executable(tetherplan_benchmarks perf_benchmarks.cpp)
 target_link_libraries(tetherplan_benchmarks PRIVATE tetherplan_cli_core benchmark::benchmark)
 tetherplan_warnings(tetherplan_benchmarks)
+
+add_executable(tetherplan_planner_benchmark planner_benchmark.cpp)
+target_include_directories(tetherplan_planner_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
+target_compile_definitions(tetherplan_planner_benchmark PRIVATE TETHERPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(tetherplan_planner_benchmark PRIVATE tetherplan::planner tetherplan_ompl)
+tetherplan_warnings(tetherplan_planner_benchmark)

@@ -16,6 +16,8 @@ struct PlanArgs {
   std::string planning = "auto";
   double smoothness_weight = 0.01;
   std::uint64_t seed = 0;
+  std::string planner = "rrtconnect";
+  double planning_time_s = 1.0;
 };
 int RunPlan(const PlanArgs& args);
 

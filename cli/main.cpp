@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--smoothness-weight", plan.smoothness_weight, "w of J = CTE + w * angle (m/deg)")
       ->capture_default_str();
   plan_cmd->add_option("--seed", plan.seed, "random seed")->capture_default_str();
+  plan_cmd->add_option("--planner", plan.planner, "rrtconnect|rrtstar|bitstar|prmstar (detours)")->capture_default_str();
+  plan_cmd->add_option("--planning-time", plan.planning_time_s, "time limit per detour (s)")->capture_default_str();
 
   SimulateArgs sim;
   CLI::App* sim_cmd = app.add_subcommand("simulate", "fly a plan in the simulated tether plant");

@@ -10,6 +10,8 @@
 namespace tetherplan::cli {
 
 int RunPlan(const PlanArgs& args) {
+  // Before anything else touches OMPL: its seed only takes effect before its first random number.
+  planner::ConfigureOmpl(args.seed);
   planner::PlanRequest request;
   // Options first: a usage error is reported before any file is read.
   if (!control::ParseControllerKind(args.controller.c_str(), &request.controller))
@@ -19,6 +21,9 @@ int RunPlan(const PlanArgs& args) {
   else if (args.planning == "off") request.planning = planner::PlanningMode::kOff;
   else throw Error(ErrorKind::kUsage, "--planning: '" + args.planning + "' is not auto or off");
   request.spacing = planner::ParseSpacingSpec(args.spacing);
+  if (!planner::ParsePlannerKind(args.planner, &request.detour.planner))
+    throw Error(ErrorKind::kUsage, "--planner: '" + args.planner + "' is not rrtconnect, rrtstar, bitstar or prmstar");
+  request.detour.time_limit_s = args.planning_time_s;
   request.smoothness_weight_m_per_deg = args.smoothness_weight;
   request.seed = args.seed;
   {

@@ -5,7 +5,10 @@ tetherplan_add_module(planner SOURCES
   src/spacing.cpp
   src/scene.cpp
   src/plan.cpp
-  src/planner.cpp)
+  src/planner.cpp
+  src/motion_validity.cpp
+  src/ompl_tether_space.cpp
+  src/detour.cpp)
 target_link_libraries(tetherplan_planner
   PUBLIC tetherplan_control
   PRIVATE nlohmann_json::nlohmann_json tetherplan_ompl PkgConfig::IPOPT NLopt::nlopt_cxx)

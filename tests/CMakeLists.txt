@@ -21,7 +21,10 @@ tetherplan_test(control_tests
   LIBS tetherplan::control)
 tetherplan_test(planner_tests
   SOURCES planner/path_io_test.cpp planner/spacing_test.cpp planner/scene_test.cpp planner/plan_test.cpp
-  LIBS tetherplan::planner)
+          planner/motion_validity_test.cpp planner/tether_space_test.cpp planner/detour_test.cpp
+  LIBS tetherplan::planner tetherplan_ompl)
+# The OMPL adapters are private to the planner; their tests reach into planner/src/.
+target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
 tetherplan_test(cli_tests
   SOURCES cli/paper_suite_test.cpp
   LIBS tetherplan_cli_core)
@@ -34,3 +37,10 @@ add_test(NAME cli.contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/contract
 add_test(NAME install.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consume.sh
   ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/install)
 set_tests_properties(install.consumer PROPERTIES TIMEOUT 600)
+
+# The planner benchmark's OMPL log loads into ompl_benchmark_statistics' SQLite database.
+if(TETHERPLAN_BUILD_BENCHMARKS)
+  add_test(NAME planner.benchmark_log_loads COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/planner/benchmark_log_test.sh
+    $<TARGET_FILE:tetherplan_planner_benchmark>)
+  set_tests_properties(planner.benchmark_log_loads PROPERTIES TIMEOUT 300)
+endif()

@@ -36,6 +36,12 @@ std::string PlanToJson(const Plan& plan) {
   doc["controller"] = control::ToString(plan.controller);
   doc["planning"] = plan.planning;
   doc["seed"] = plan.seed;
+  if (!plan.detours.empty()) {
+    Json detours = Json::array();
+    for (const auto& d : plan.detours)
+      detours.push_back({{"leg", d.leg}, {"reason", d.reason}, {"planner", d.planner}, {"points", d.points}});
+    doc["detours"] = detours;
+  }
   Json reference = Json::array();
   for (const auto& p : plan.reference) reference.push_back({p.x(), p.y(), p.z()});
   doc["reference"] = reference;
@@ -99,6 +105,17 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
   if (doc.contains("planning") && doc["planning"].is_string())
     plan.planning = doc["planning"].get<std::string>();
   if (doc.contains("seed") && doc["seed"].is_number_unsigned()) plan.seed = doc["seed"].get<std::uint64_t>();
+  if (doc.contains("detours") && doc["detours"].is_array()) {
+    for (const Json& d : doc["detours"]) {
+      if (!d.is_object()) continue;
+      DetourRecord r;
+      if (d.contains("leg") && d["leg"].is_number_integer()) r.leg = d["leg"].get<int>();
+      if (d.contains("reason") && d["reason"].is_string()) r.reason = d["reason"].get<std::string>();
+      if (d.contains("planner") && d["planner"].is_string()) r.planner = d["planner"].get<std::string>();
+      if (d.contains("points") && d["points"].is_number_integer()) r.points = d["points"].get<int>();
+      plan.detours.push_back(r);
+    }
+  }
 
   const Json& wps = Need(doc, "waypoints", source, "");
   if (!wps.is_array()) Bad(source, "key \"waypoints\" must be an array");

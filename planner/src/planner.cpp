@@ -6,6 +6,7 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/motion_validity.hpp"
 
 namespace tetherplan::planner {
 
@@ -21,7 +22,8 @@ std::string PlanRequest::Validate() const {
     os << "speed " << speed_mps << " m/s must be within (0, 10]";
   else if (prediction_trials < 0 || prediction_trials > 1000)
     os << "prediction_trials " << prediction_trials << " must be within [0, 1000]";
-  return os.str();
+  if (os.tellp() != 0) return os.str();
+  return detour.Validate();
 }
 
 void AssignModes(control::ControllerKind controller, const control::SingularityGuard& guard,
@@ -77,16 +79,6 @@ std::string Coordinates(const model::Vec3& p) {
   return os.str();
 }
 
-// The first point of the straight leg [a, b] (checked every 1 cm) that breaks a limit.
-std::optional<Violation> CheckLeg(const Scene& scene, const model::Vec3& a, const model::Vec3& b) {
-  const int samples = 1 + static_cast<int>(std::ceil((b - a).norm() / 0.01));
-  for (int k = 0; k <= samples; ++k) {
-    const model::Vec3 p = a + (b - a) * (static_cast<double>(k) / samples);
-    if (auto v = CheckPoint(scene, p, true)) return v;
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
 PlanResult MakePlan(const PlanRequest& request) {
@@ -118,26 +110,45 @@ PlanResult MakePlan(const PlanRequest& request) {
                                               Coordinates(corners[i]) + ": " + v->message);
     }
   }
+  // Keep each valid straight leg; replace each invalid one by an OMPL detour between its ends.
+  Plan& plan = result.plan;
+  model::Polyline reference{corners.front()};
+  for (std::size_t i = 1; i < corners.size(); ++i) {
+    const std::optional<Violation> broken = planning ? CheckMotion(request.scene, corners[i - 1], corners[i]) : std::nullopt;
+    if (!broken) {
+      reference.push_back(corners[i]);
+      continue;
+    }
+    const DetourResult detour = PlanDetour(request.scene, corners[i - 1], corners[i], request.detour);
+    const std::string leg = "the leg from waypoint " + std::to_string(i) + " to " + std::to_string(i + 1);
+    if (detour.status != DetourStatus::kFound)
+      throw Error(ErrorKind::kNoPlan, request.source + ": " + leg + " is not valid (" + broken->message + ") and " +
+                                          detour.message);
+    reference.insert(reference.end(), detour.path.begin() + 1, detour.path.end());
+    plan.detours.push_back({static_cast<int>(i), broken->message, ToString(request.detour.planner),
+                            static_cast<int>(detour.path.size()), detour.time_s});
+    std::ostringstream os;
+    os.precision(3);
+    os << request.source << ": " << leg << " is not valid (" << broken->message << "); replaced by a " << detour.path.size() << "-point " << ToString(request.detour.planner) << " detour";
+    result.warnings.push_back(os.str());
+  }
+  // The reference that will be written, re-checked every 1 cm: a plan that fails is never written.
   if (planning) {
-    for (std::size_t i = 1; i < corners.size(); ++i) {
-      if (auto v = CheckLeg(request.scene, corners[i - 1], corners[i])) {
-        throw Error(ErrorKind::kNoPlan,
-                    request.source + ": the leg from waypoint " + std::to_string(i) + " to " +
-                        std::to_string(i + 1) + " is not valid (" + v->message +
-                        ") and needs a detour, which the OMPL planner does not provide yet; use "
-                        "--planning off to fly it as it is");
-      }
+    if (auto failure = DenseRecheck(request.scene, reference, request.detour.recheck_step_m)) {
+      std::ostringstream os;
+      os << request.source << ": the planned reference fails the dense re-check at " << failure->arc_length_m
+         << " m along it: " << failure->violation.message;
+      throw Error(ErrorKind::kNoPlan, os.str());
     }
   }
 
-  Plan& plan = result.plan;
   plan.controller = request.controller;
-  plan.reference = corners;
+  plan.reference = reference;
   plan.spacing = request.spacing;
   plan.smoothness_weight_m_per_deg = request.smoothness_weight_m_per_deg;
   plan.planning = ToString(request.planning);
   plan.seed = request.seed;
-  for (const auto& p : UniformSpacing(corners, request.spacing.interval_m)) {
+  for (const auto& p : UniformSpacing(reference, request.spacing.interval_m)) {
     control::Waypoint w;
     w.position = p;
     w.acceptance_radius_m = request.acceptance_radius_m;

@@ -25,6 +25,15 @@ struct Prediction {
   int trials = 0;  // simulated trials behind the prediction
 };
 
+// One leg of the input replaced by a planned detour.
+struct DetourRecord {
+  int leg = 0;              // 1-based: the leg from input waypoint `leg` to `leg + 1`
+  std::string reason;       // the limit the straight leg broke
+  std::string planner;
+  int points = 0;           // points of the detour, its ends included
+  double time_s = 0.0;      // wall time; reported on stderr, never written (plans are byte-stable)
+};
+
 struct Plan {
   control::ControllerKind controller = control::ControllerKind::kComposite;
   model::Polyline reference;           // what the flight is measured against
@@ -34,6 +43,7 @@ struct Plan {
   Prediction predicted;
   SolverSummary solver;
   std::string planning = "off";        // "auto" or "off"
+  std::vector<DetourRecord> detours;
   std::uint64_t seed = 0;
 };
 

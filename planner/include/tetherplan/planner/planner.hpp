@@ -8,6 +8,7 @@
 
 #include "tetherplan/control/flight.hpp"
 #include "tetherplan/model/plant_params.hpp"
+#include "tetherplan/planner/detour.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/scene.hpp"
 
@@ -26,6 +27,7 @@ struct PlanRequest {
   control::ControllerKind controller = control::ControllerKind::kComposite;
   SpacingSpec spacing;
   PlanningMode planning = PlanningMode::kAuto;
+  DetourOptions detour;
   double smoothness_weight_m_per_deg = 0.01;
   std::uint64_t seed = 0;
   double acceptance_radius_m = 0.4;

@@ -1,0 +1,58 @@
+// Detours with OMPL in tether coordinates: a path between two valid points that keeps out of the
+// singular cone, above min_height, within the tether limits, and clear of every obstacle with the
+// UAV and with its tether.  docs/planner.md has the design.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "tetherplan/model/polyline.hpp"
+#include "tetherplan/planner/scene.hpp"
+
+namespace tetherplan::planner {
+
+enum class PlannerKind { kRRTConnect, kRRTstar, kBITstar, kPRMstar };
+const char* ToString(PlannerKind k);
+bool ParsePlannerKind(const std::string& text, PlannerKind* out);
+
+struct DetourOptions {
+  PlannerKind planner = PlannerKind::kRRTConnect;
+  double time_limit_s = 1.0;
+  // The asymptotically optimal planners also stop after this many iterations once they have a
+  // solution, so that a fixed seed gives the same path whatever the machine's speed.
+  unsigned optimizing_iterations = 3000;
+  bool simplify = true;
+  // OMPL samples tether lengths up to max(L_start, L_goal) * factor + 0.5 m (within the scene's
+  // limits), so a detour stays in the neighbourhood of its leg instead of exploring 45 m of sky.
+  double length_region_factor = 1.5;
+  double recheck_step_m = 0.01;
+
+  std::string Validate() const;
+};
+
+enum class DetourStatus {
+  kFound,
+  kInvalidStart,   // the start breaks a limit: no plan can start there
+  kInvalidGoal,
+  kTimeout,        // no solution within the time limit
+  kApproximate,    // OMPL returned an approximate solution: it does not reach the goal, a failure
+  kRecheckFailed,  // the final path failed the dense re-check (never written)
+};
+const char* ToString(DetourStatus s);
+
+struct DetourResult {
+  DetourStatus status = DetourStatus::kTimeout;
+  model::Polyline path;  // start ... goal, for kFound
+  double time_s = 0.0;   // planning + simplification wall time
+  std::string message;
+};
+
+// Routes OMPL's log to stderr (warnings and errors only) and seeds its random generator.  OMPL
+// accepts a seed only before its first random number is drawn in the process: the CLI calls this
+// first thing.  Returns false when the seed came too late to take effect.
+bool ConfigureOmpl(std::uint64_t seed);
+
+// Plans a detour from start to goal.  Never throws for a planning failure (see the status).
+DetourResult PlanDetour(const Scene& scene, const Vec3& start, const Vec3& goal, const DetourOptions& options);
+
+}  // namespace tetherplan::planner

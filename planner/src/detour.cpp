@@ -1,0 +1,161 @@
+#include "tetherplan/planner/detour.hpp"
+
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/terminationconditions/IterationTerminationCondition.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "ompl_tether_space.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/motion_validity.hpp"
+
+namespace tetherplan::planner {
+
+const char* ToString(PlannerKind k) {
+  switch (k) {
+    case PlannerKind::kRRTConnect: return "rrtconnect";
+    case PlannerKind::kRRTstar: return "rrtstar";
+    case PlannerKind::kBITstar: return "bitstar";
+    case PlannerKind::kPRMstar: return "prmstar";
+  }
+  return "rrtconnect";
+}
+
+bool ParsePlannerKind(const std::string& text, PlannerKind* out) {
+  for (PlannerKind k : {PlannerKind::kRRTConnect, PlannerKind::kRRTstar, PlannerKind::kBITstar, PlannerKind::kPRMstar})
+    if (text == ToString(k)) {
+      *out = k;
+      return true;
+    }
+  return false;
+}
+
+const char* ToString(DetourStatus s) {
+  switch (s) {
+    case DetourStatus::kFound: return "found";
+    case DetourStatus::kInvalidStart: return "invalid_start";
+    case DetourStatus::kInvalidGoal: return "invalid_goal";
+    case DetourStatus::kTimeout: return "timeout";
+    case DetourStatus::kApproximate: return "approximate";
+    case DetourStatus::kRecheckFailed: return "recheck_failed";
+  }
+  return "timeout";
+}
+
+std::string DetourOptions::Validate() const {
+  std::ostringstream os;
+  if (!(std::isfinite(time_limit_s) && time_limit_s > 0.0 && time_limit_s <= 600.0))
+    os << "planning time limit " << time_limit_s << " s must be within (0, 600]";
+  else if (!(std::isfinite(recheck_step_m) && recheck_step_m > 0.0 && recheck_step_m <= 0.1))
+    os << "recheck_step_m = " << recheck_step_m << " must be within (0, 0.1]";
+  else if (!(std::isfinite(length_region_factor) && length_region_factor >= 1.0))
+    os << "length_region_factor = " << length_region_factor << " must be finite and >= 1";
+  else if (optimizing_iterations == 0)
+    os << "optimizing_iterations must be > 0";
+  return os.str();
+}
+
+namespace {
+
+// OMPL's messages go to stderr, never to stdout (where the plan may be written).
+class StderrOutputHandler : public ompl::msg::OutputHandler {
+ public:
+  void log(const std::string& text, ompl::msg::LogLevel level, const char*, int) override {
+    if (level >= ompl::msg::LOG_WARN) std::fprintf(stderr, "ompl: %s\n", text.c_str());
+  }
+};
+
+void RouteOmplLog() {
+  // Never destroyed: OMPL keeps the pointer and may log during static destruction at exit.
+  static auto* handler = new StderrOutputHandler;
+  ompl::msg::useOutputHandler(handler);
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+}
+
+}  // namespace
+
+bool ConfigureOmpl(std::uint64_t seed) {
+  RouteOmplLog();
+  // OMPL takes a 32-bit seed; 0 is not a usable seed there.
+  const auto seed32 = static_cast<std::uint_fast32_t>(model::DeriveSeed(seed, 0x0417) % 0xFFFFFFFBu + 1u);
+  ompl::RNG::setSeed(seed32);
+  return ompl::RNG::getSeed() == seed32;
+}
+
+DetourResult PlanDetour(const Scene& scene, const Vec3& start, const Vec3& goal, const DetourOptions& options) {
+  RouteOmplLog();
+  DetourResult result;
+  if (auto v = CheckPoint(scene, start)) {
+    result.status = DetourStatus::kInvalidStart;
+    result.message = v->message;
+    return result;
+  }
+  if (auto v = CheckPoint(scene, goal)) {
+    result.status = DetourStatus::kInvalidGoal;
+    result.message = v->message;
+    return result;
+  }
+  const auto begin = std::chrono::steady_clock::now();
+  Scene region = scene;
+  region.max_length_m = std::min(scene.max_length_m,
+                                 std::max(start.norm(), goal.norm()) * options.length_region_factor + 0.5);
+  auto setup = internal::MakeSetup(region, options.planner);
+  const auto* space = setup->getStateSpace()->as<internal::TetherStateSpace>();
+  ompl::base::ScopedState<> s(setup->getStateSpace()), g(setup->getStateSpace());
+  space->Set(s.get(), model::ToTether(start).state);
+  space->Set(g.get(), model::ToTether(goal).state);
+  setup->setStartAndGoalStates(s, g);
+
+  namespace ob = ompl::base;
+  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(options.time_limit_s);
+  // Optimizing planners refine until told to stop: stop them by iteration count (deterministic)
+  // or the time limit, whichever comes first.  (The counter must outlive the condition.)
+  ob::IterationTerminationCondition iterations(options.optimizing_iterations);
+  if (options.planner != PlannerKind::kRRTConnect)
+    ptc = ob::plannerOrTerminationCondition(ptc, static_cast<ob::PlannerTerminationCondition>(iterations));
+  ob::PlannerStatus status;
+  try {
+    status = setup->solve(ptc);
+  } catch (const std::exception& e) {
+    // OMPL reports misuse by exception; a planning failure is a status here, never a crash.
+    result.status = DetourStatus::kTimeout;
+    result.message = std::string("the planner failed: ") + e.what();
+    return result;
+  }
+  if (status != ob::PlannerStatus::EXACT_SOLUTION || !setup->haveExactSolutionPath()) {
+    result.status = status == ob::PlannerStatus::APPROXIMATE_SOLUTION ? DetourStatus::kApproximate : DetourStatus::kTimeout;
+    std::ostringstream os;
+    os << "no detour found by " << ToString(options.planner) << " within " << options.time_limit_s << " s ("
+       << status.asString() << ")";
+    result.message = os.str();
+    result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    return result;
+  }
+  if (options.simplify) setup->simplifySolution();
+  const auto& path = setup->getSolutionPath();
+  for (unsigned i = 0; i < static_cast<unsigned>(path.getStateCount()); ++i)
+    result.path.push_back(internal::TetherStateSpace::Position(path.getState(i)));
+  // The exact ends, not their round trip through tether coordinates.
+  result.path.front() = start;
+  result.path.back() = goal;
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  // Simplified and interpolated states were never checked as such: re-check the whole path.
+  if (auto failure = DenseRecheck(scene, result.path, options.recheck_step_m)) {
+    result.status = DetourStatus::kRecheckFailed;
+    std::ostringstream os;
+    os << "the detour failed the dense re-check at " << failure->arc_length_m << " m: " << failure->violation.message;
+    result.message = os.str();
+    result.path.clear();
+    return result;
+  }
+  result.status = DetourStatus::kFound;
+  return result;
+}
+
+}  // namespace tetherplan::planner

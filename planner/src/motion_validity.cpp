@@ -1,0 +1,139 @@
+#include "tetherplan/planner/motion_validity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace tetherplan::planner {
+
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os.precision(4);
+  os << v;
+  return os.str();
+}
+
+// The obstacle grown by `margin` in every direction: a superset of its Minkowski sum with a ball.
+Obstacle Grown(const Obstacle& o, double margin) {
+  Obstacle g = o;
+  if (o.type == Obstacle::Type::kBox) {
+    g.min -= Vec3::Constant(margin);
+    g.max += Vec3::Constant(margin);
+  } else {
+    g.radius += margin;
+    g.base.y() -= margin;
+    g.height += 2.0 * margin;
+  }
+  return g;
+}
+
+}  // namespace
+
+bool SegmentEntersCone(const Scene& scene, const Vec3& a, const Vec3& b) {
+  // Inside the cone: y > 0 and x^2 + z^2 < (y tan(kappa))^2.  Along p(t) = a + t d the difference
+  // g(t) = (tan(kappa) y)^2 - (x^2 + z^2) is a quadratic; the segment enters the cone if g > 0
+  // somewhere in [0, 1] with y > 0 there.
+  const double k = std::tan(scene.singular_cone_half_angle_deg * model::kDegToRad);
+  const Vec3 d = b - a;
+  const double qa = k * k * d.y() * d.y() - d.x() * d.x() - d.z() * d.z();
+  const double qb = 2.0 * (k * k * a.y() * d.y() - a.x() * d.x() - a.z() * d.z());
+  const double qc = k * k * a.y() * a.y() - a.x() * a.x() - a.z() * a.z();
+  auto inside = [&](double t) {
+    if (t < 0.0 || t > 1.0) return false;
+    const Vec3 p = a + t * d;
+    return p.y() > 0.0 && scene.cone().Contains(p);
+  };
+  if (inside(0.0) || inside(1.0)) return true;
+  // Candidates: the vertex of the parabola and, to be safe against rounding, the midpoints
+  // between the roots (g > 0 between them when qa < 0).
+  if (std::abs(qa) > 1e-300) {
+    const double vertex = -qb / (2.0 * qa);
+    if (inside(vertex)) return true;
+    const double disc = qb * qb - 4.0 * qa * qc;
+    if (disc > 0.0) {
+      const double s = std::sqrt(disc);
+      const double r0 = (-qb - s) / (2.0 * qa), r1 = (-qb + s) / (2.0 * qa);
+      const double lo = std::max(0.0, std::min(r0, r1)), hi = std::min(1.0, std::max(r0, r1));
+      if (lo < hi && (inside(0.5 * (lo + hi)) || inside(lo + 1e-9 * (hi - lo)) || inside(hi - 1e-9 * (hi - lo))))
+        return true;
+      // qa > 0: g > 0 outside the roots; the ends were already checked.
+    }
+  } else if (std::abs(qb) > 1e-300) {
+    const double root = -qc / qb;
+    if (inside(std::clamp(root + 1e-9, 0.0, 1.0)) || inside(std::clamp(root - 1e-9, 0.0, 1.0))) return true;
+  }
+  return false;
+}
+
+std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Vec3& b) {
+  // The ends carry every point-wise limit, the tether to each end included.
+  if (auto v = CheckPoint(scene, a)) return v;
+  if (auto v = CheckPoint(scene, b)) return v;
+  // Height is linear and length convex along a segment: the ends settle min_height and
+  // max_length.  The minimum length is at the point nearest the reel.
+  const Vec3 d = b - a;
+  const double len2 = d.squaredNorm();
+  if (len2 > 0.0) {
+    const double t = std::clamp(-a.dot(d) / len2, 0.0, 1.0);
+    const double nearest = (a + t * d).norm();
+    if (nearest < scene.min_length_m)
+      return Violation{Violation::Kind::kMinLength, "the motion passes " + Num(nearest) + " m from the reel < min_length " +
+                                                        Num(scene.min_length_m) + " m"};
+  }
+  if (SegmentEntersCone(scene, a, b))
+    return Violation{Violation::Kind::kSingularCone, "the motion passes through the singular cone (elevation > " +
+                                                         Num(90.0 - scene.singular_cone_half_angle_deg) + " deg)"};
+  const double length = std::sqrt(len2);
+  for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const Obstacle& o = scene.obstacles[i];
+    const std::string name = "obstacles[" + std::to_string(i) + "]";
+    // The UAV's sphere: sphere tracing on the exact (1-Lipschitz) distance to the obstacle.
+    if (length > 0.0) {
+      double s = 0.0;
+      while (true) {
+        const Vec3 p = a + d * (s / length);
+        const double clearance = o.Distance(p) - scene.uav_radius_m;
+        if (clearance < kContactToleranceM)
+          return Violation{Violation::Kind::kObstacle, "the motion brings the UAV within " +
+                                                           Num(std::max(0.0, clearance + scene.uav_radius_m)) +
+                                                           " m of " + name + " < uav_radius " + Num(scene.uav_radius_m) + " m"};
+        if (s >= length) break;
+        s = std::min(length, s + clearance);
+      }
+    }
+    // The tether's sweep: a fan of tethers, tips at most kTetherSweepResolutionM apart, against
+    // the obstacle grown by half that (every point of the triangle is that close to a fan line).
+    const Obstacle grown = Grown(o, 0.5 * kTetherSweepResolutionM);
+    const int fans = 1 + static_cast<int>(std::ceil(length / kTetherSweepResolutionM));
+    for (int k = 0; k <= fans; ++k) {
+      const Vec3 tip = a + d * (static_cast<double>(k) / fans);
+      if (grown.IntersectsSegment(Vec3::Zero(), tip))
+        return Violation{Violation::Kind::kTether, "the tether sweeps through " + name + " during the motion"};
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<RecheckFailure> DenseRecheck(const Scene& scene, const model::Polyline& path, double step_m) {
+  double arc = 0.0;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (i > 0) {
+      const Vec3 a = path[i - 1], b = path[i];
+      const double len = (b - a).norm();
+      const int n = std::max(1, static_cast<int>(std::ceil(len / step_m)));
+      for (int k = 0; k <= n; ++k) {
+        const Vec3 p = a + (b - a) * (static_cast<double>(k) / n);
+        if (auto v = CheckPoint(scene, p)) return RecheckFailure{arc + len * k / n, p, *v};
+      }
+      if (auto v = CheckMotion(scene, a, b)) return RecheckFailure{arc, a, *v};
+      arc += len;
+    } else if (auto v = CheckPoint(scene, path[0])) {
+      return RecheckFailure{0.0, path[0], *v};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace tetherplan::planner

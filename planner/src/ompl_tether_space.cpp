@@ -1,0 +1,132 @@
+#include "ompl_tether_space.hpp"
+
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/samplers/informed/RejectionInfSampler.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "tetherplan/planner/motion_validity.hpp"
+
+namespace tetherplan::planner::internal {
+
+TetherStateSpace::TetherStateSpace(const Scene& scene) : max_length_(scene.max_length_m) {
+  setName("Tether");
+  auto length_elevation = std::make_shared<ob::RealVectorStateSpace>(2);
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, scene.min_length_m);
+  bounds.setHigh(0, scene.max_length_m);
+  // The ground below, the singular cone above: theta in [0, 90 deg - kappa].
+  bounds.setLow(1, 0.0);
+  bounds.setHigh(1, scene.cone().EdgeElevation());
+  length_elevation->setBounds(bounds);
+  addSubspace(length_elevation, 1.0);
+  addSubspace(std::make_shared<ob::SO2StateSpace>(), 1.0);
+  lock();
+}
+
+model::TetherState TetherStateSpace::Get(const ob::State* s) {
+  const auto* c = s->as<ob::CompoundState>();
+  const auto* le = c->as<ob::RealVectorStateSpace::StateType>(0);
+  return {le->values[0], le->values[1], c->as<ob::SO2StateSpace::StateType>(1)->value};
+}
+
+void TetherStateSpace::Set(ob::State* s, const model::TetherState& q) const {
+  auto* c = s->as<ob::CompoundState>();
+  auto* le = c->as<ob::RealVectorStateSpace::StateType>(0);
+  le->values[0] = q.length;
+  le->values[1] = q.elevation;
+  auto* phi = c->as<ob::SO2StateSpace::StateType>(1);
+  phi->value = q.azimuth;
+  getSubspace(1)->enforceBounds(phi);  // SO2 spans [-pi, pi); WrapAngle gives (-pi, pi]
+}
+
+Vec3 TetherStateSpace::Position(const ob::State* s) { return model::ToCartesian(Get(s)); }
+
+double TetherStateSpace::distance(const ob::State* a, const ob::State* b) const {
+  return (Position(a) - Position(b)).norm();
+}
+
+void TetherStateSpace::interpolate(const ob::State* from, const ob::State* to, double t, ob::State* out) const {
+  // The ends exactly (OMPL's sanity checks compare them to machine epsilon).
+  if (t <= 0.0) return copyState(out, from);
+  if (t >= 1.0) return copyState(out, to);
+  const Vec3 p = Position(from) + t * (Position(to) - Position(from));
+  const model::TetherConversion q = model::ToTether(p);
+  model::TetherState state = q.state;
+  // Above the reel the azimuth is undefined: keep the start's rather than an arbitrary 0.
+  if (!q.azimuth_defined) state.azimuth = Get(from).azimuth;
+  Set(out, state);
+}
+
+double TetherStateSpace::getMaximumExtent() const { return 2.0 * max_length_; }
+
+bool TetherValidityChecker::isValid(const ob::State* state) const {
+  return si_->satisfiesBounds(state) && !CheckPoint(scene_, TetherStateSpace::Position(state));
+}
+
+double TetherValidityChecker::clearance(const ob::State* state) const {
+  const Vec3 p = TetherStateSpace::Position(state);
+  double c = scene_.cone().SignedDistance(p);
+  for (const Obstacle& o : scene_.obstacles) c = std::min(c, o.Distance(p) - scene_.uav_radius_m);
+  return c;
+}
+
+bool TetherMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
+  // OMPL's valid_/invalid_ counters are left alone: incrementing them from several threads would
+  // be a data race, and this validator promises to be thread-safe.
+  return !CheckMotion(scene_, TetherStateSpace::Position(s1), TetherStateSpace::Position(s2));
+}
+
+bool TetherMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
+                                        std::pair<ob::State*, double>& last_valid) const {
+  if (checkMotion(s1, s2)) return true;
+  // The last valid fraction, to 1 cm: bisection would assume one transition, so walk.
+  const Vec3 a = TetherStateSpace::Position(s1), b = TetherStateSpace::Position(s2);
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.01)));
+  double good = 0.0;
+  for (int k = 1; k <= n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    if (CheckMotion(scene_, a, a + t * (b - a))) break;
+    good = t;
+  }
+  last_valid.second = good;
+  if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, good, last_valid.first);
+  return false;
+}
+
+namespace {
+// Path length in metres (the space's distance).  OMPL's default informed sampler for path length
+// supports only RealVector, SE2 and SE3 spaces; rejection sampling against the same admissible
+// heuristic works in any space, this one included (BIT* always samples informed).
+class TetherPathLength : public ob::PathLengthOptimizationObjective {
+ public:
+  using ob::PathLengthOptimizationObjective::PathLengthOptimizationObjective;
+  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& problem,
+                                                   unsigned int max_calls) const override {
+    return std::make_shared<ob::RejectionInfSampler>(problem, max_calls);
+  }
+};
+}  // namespace
+
+std::unique_ptr<og::SimpleSetup> MakeSetup(const Scene& scene, PlannerKind planner) {
+  auto space = std::make_shared<TetherStateSpace>(scene);
+  auto setup = std::make_unique<og::SimpleSetup>(space);
+  const ob::SpaceInformationPtr& si = setup->getSpaceInformation();
+  setup->setStateValidityChecker(std::make_shared<TetherValidityChecker>(si, scene));
+  si->setMotionValidator(std::make_shared<TetherMotionValidator>(si, scene));
+  setup->setOptimizationObjective(std::make_shared<TetherPathLength>(si));
+  switch (planner) {
+    case PlannerKind::kRRTConnect: setup->setPlanner(std::make_shared<og::RRTConnect>(si)); break;
+    case PlannerKind::kRRTstar: setup->setPlanner(std::make_shared<og::RRTstar>(si)); break;
+    case PlannerKind::kBITstar: setup->setPlanner(std::make_shared<og::BITstar>(si)); break;
+    case PlannerKind::kPRMstar: setup->setPlanner(std::make_shared<og::PRMstar>(si)); break;
+  }
+  return setup;
+}
+
+}  // namespace tetherplan::planner::internal

@@ -1,0 +1,185 @@
+// OMPL detours, OMPL's own habits: random queries per scene, re-checked densely and
+// independently; an impossible query; the paper's path 2; a tether-only collision; determinism.
+#include "tetherplan/planner/detour.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/motion_validity.hpp"
+#include "tetherplan/planner/path_io.hpp"
+#include "tetherplan/planner/planner.hpp"
+
+namespace tetherplan::planner {
+namespace {
+
+using model::kDegToRad;
+
+Scene LoadScene(const std::string& name) {
+  const char* root = std::getenv("TETHERPLAN_SOURCE_DIR");
+  if (!root) throw std::runtime_error("TETHERPLAN_SOURCE_DIR is not set");
+  const std::string path = std::string(root) + "/data/scenes/" + name;
+  return ParseSceneJson(ReadTextFile(path), path);
+}
+
+// Independent of CheckMotion: every 1 cm point of the path, each with its straight tether.
+int ViolationsEveryCentimetre(const Scene& scene, const model::Polyline& path) {
+  int violations = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const int n = 1 + static_cast<int>((path[i] - path[i - 1]).norm() / 0.01);
+    for (int k = 0; k <= n; ++k)
+      violations += CheckPoint(scene, path[i - 1] + (path[i] - path[i - 1]) * (static_cast<double>(k) / n)) ? 1 : 0;
+  }
+  return violations;
+}
+
+Vec3 RandomValidPoint(const Scene& scene, model::Rng& rng) {
+  while (true) {
+    const Vec3 p = model::ToCartesian({0.8 + 3.2 * rng.Uniform01(), (5.0 + 70.0 * rng.Uniform01()) * kDegToRad,
+                                       model::WrapAngle(6.2832 * rng.Uniform01())});
+    if (!CheckPoint(scene, p)) return p;
+  }
+}
+
+class RandomQueries : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RandomQueries, AtLeast95PercentExactAndNoViolations) {
+  ConfigureOmpl(7);
+  const Scene scene = GetParam() == "default" ? Scene{} : LoadScene(GetParam());
+  model::Rng rng(11);
+  int found = 0, violations = 0;
+  DetourOptions options;
+  options.time_limit_s = 1.0;
+  for (int q = 0; q < 100; ++q) {
+    const Vec3 a = RandomValidPoint(scene, rng), b = RandomValidPoint(scene, rng);
+    const DetourResult r = PlanDetour(scene, a, b, options);
+    if (r.status != DetourStatus::kFound) continue;
+    ++found;
+    ASSERT_EQ(r.path.front(), a);
+    ASSERT_EQ(r.path.back(), b);
+    violations += ViolationsEveryCentimetre(scene, r.path);
+    ASSERT_FALSE(DenseRecheck(scene, r.path)) << "query " << q;
+  }
+  EXPECT_GE(found, 95) << GetParam();
+  EXPECT_EQ(violations, 0) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, RandomQueries,
+                         ::testing::Values("default", "studio_pillar.json", "tether_wall.json"),
+                         [](const auto& param_info) { return param_info.param.substr(0, param_info.param.find('.')); });
+
+TEST(Detour, ImpossibleQueryReturnsWithinItsTimeLimit) {
+  ConfigureOmpl(3);
+  const Scene scene = LoadScene("walled_goal.json");
+  const Vec3 goal{0.0, 1.0, 3.0}, start{2.5, 1.0, 0.0};
+  ASSERT_FALSE(CheckPoint(scene, goal)) << "the goal itself must be valid (its tether passes the slit)";
+  ASSERT_FALSE(CheckPoint(scene, start));
+  DetourOptions options;
+  options.time_limit_s = 0.3;
+  const auto begin = std::chrono::steady_clock::now();
+  const DetourResult r = PlanDetour(scene, start, goal, options);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  EXPECT_TRUE(r.status == DetourStatus::kTimeout || r.status == DetourStatus::kApproximate) << ToString(r.status);
+  EXPECT_TRUE(r.path.empty());
+  EXPECT_LT(elapsed, options.time_limit_s + 0.5);
+}
+
+TEST(Detour, InvalidEndsAreReportedNotPlanned) {
+  const Scene scene;
+  EXPECT_EQ(PlanDetour(scene, {0.0, 2.0, 0.0}, {1.0, 1.0, 1.0}, {}).status, DetourStatus::kInvalidStart);
+  EXPECT_EQ(PlanDetour(scene, {1.0, 1.0, 1.0}, {0.0, 0.1, 1.0}, {}).status, DetourStatus::kInvalidGoal);
+}
+
+TEST(Detour, PapersPath2GoesAroundTheCone) {
+  ConfigureOmpl(1);
+  const Scene scene;
+  const Vec3 a{1.06, 1.5, 1.06}, b{-1.06, 1.5, -1.06};
+  ASSERT_TRUE(CheckMotion(scene, a, b));  // the straight line crosses the cone
+  for (PlannerKind k : {PlannerKind::kRRTConnect, PlannerKind::kRRTstar, PlannerKind::kBITstar, PlannerKind::kPRMstar}) {
+    DetourOptions options;
+    options.planner = k;
+    const DetourResult r = PlanDetour(scene, a, b, options);
+    ASSERT_EQ(r.status, DetourStatus::kFound) << ToString(k) << ": " << r.message;
+    EXPECT_GE(r.path.size(), 3u);
+    EXPECT_EQ(ViolationsEveryCentimetre(scene, r.path), 0);
+    // Every point keeps out of the cone; and the detour is not absurdly long (straight: 3.0 m).
+    EXPECT_LT(model::ArcLength(r.path), 6.0) << ToString(k);
+  }
+}
+
+TEST(MakePlan, AutoReplacesOnlyTheInvalidLegAndKeepsTheRest) {
+  ConfigureOmpl(2);
+  PlanRequest request;
+  request.path = {{1.5, 1.0, -1.5}, {1.06, 1.5, 1.06}, {-1.06, 1.5, -1.06}, {-1.5, 1.0, -1.5}};
+  request.spacing = ParseSpacingSpec("uniform:0.5");
+  request.prediction_trials = 0;
+  const PlanResult result = MakePlan(request);
+  const Plan& plan = result.plan;
+  ASSERT_EQ(plan.detours.size(), 1u);
+  EXPECT_EQ(plan.detours[0].leg, 2);
+  EXPECT_EQ(result.warnings.size(), 1u);
+  // The valid legs survive as they are: the first two corners and the last two stay consecutive.
+  EXPECT_EQ(plan.reference[0], request.path[0]);
+  EXPECT_EQ(plan.reference[1], request.path[1]);
+  EXPECT_EQ(plan.reference.back(), request.path[3]);
+  EXPECT_EQ(plan.reference[plan.reference.size() - 2], request.path[2]);
+  EXPECT_FALSE(DenseRecheck(Scene{}, plan.reference));
+}
+
+TEST(MakePlan, OnlyTheTetherHitsTheWallAndTheDetourClearsIt) {
+  // Behind tether_wall.json's wall, a leg at 2.2 m height and 4 m north: the UAV flies well above
+  // the 1 m wall, and the ends' tethers pass beside it, but mid-leg the tether cuts through it.
+  ConfigureOmpl(5);
+  PlanRequest request;
+  request.scene = LoadScene("tether_wall.json");
+  request.path = {{-5.0, 2.2, 4.0}, {5.0, 2.2, 4.0}};
+  request.spacing = ParseSpacingSpec("uniform:1");
+  request.prediction_trials = 0;
+  for (double t = 0; t <= 1.0; t += 0.01)
+    ASSERT_GT(request.scene.obstacles[0].Distance(request.path[0] + t * (request.path[1] - request.path[0])),
+              request.scene.uav_radius_m);
+  const auto broken = CheckMotion(request.scene, request.path[0], request.path[1]);
+  ASSERT_TRUE(broken);
+  EXPECT_EQ(broken->kind, Violation::Kind::kTether);
+  const Plan plan = MakePlan(request).plan;
+  ASSERT_EQ(plan.detours.size(), 1u);
+  EXPECT_EQ(ViolationsEveryCentimetre(request.scene, plan.reference), 0);
+  EXPECT_FALSE(DenseRecheck(request.scene, plan.reference));
+}
+
+TEST(MakePlan, WaypointInsideTheConeIsInfeasibleWithAuto) {
+  PlanRequest request;
+  request.path = {{1.0, 1.0, 1.0}, {0.05, 2.0, 0.05}};
+  request.spacing = ParseSpacingSpec("uniform:1");
+  try {
+    MakePlan(request);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInfeasible);
+    EXPECT_NE(std::string(e.what()).find("inside the singular cone"), std::string::npos) << e.what();
+  }
+  request.planning = PlanningMode::kOff;  // the paper's way: flown as it is
+  EXPECT_NO_THROW(MakePlan(request));
+}
+
+TEST(MakePlan, UnreachableGoalIsNoPlanExit4) {
+  ConfigureOmpl(9);
+  PlanRequest request;
+  request.scene = LoadScene("walled_goal.json");
+  request.path = {{2.5, 1.0, 0.0}, {0.0, 1.0, 3.0}};
+  request.spacing = ParseSpacingSpec("uniform:1");
+  request.detour.time_limit_s = 0.2;
+  try {
+    MakePlan(request);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kNoPlan);
+    EXPECT_EQ(ExitCode(e.kind()), 4);
+  }
+}
+
+}  // namespace
+}  // namespace tetherplan::planner
