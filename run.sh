@@ -11,11 +11,15 @@ bin=build/run/bin/tetherplan
 
 out=${TETHERPLAN_OUT:-out}
 mkdir -p "$out"
-# One plan of each path written the way a user would (the paper's 1 m density, composite).
-"$bin" plan data/paths/path1.csv --spacing uniform:1 --planning off -o "$out/path1_plan.json"
-"$bin" plan data/paths/path2.csv --spacing uniform:1 --planning off -o "$out/path2_plan.json"
+# The paper's paths planned the way a user would (composite executor, 1 m density): path 1 as it
+# is; path 2 flown as the paper flew it (over the reel) and as the planner routes it (round the
+# singular cone).
+"$bin" plan data/paths/path1.csv --spacing uniform:1 -o "$out/path1_plan.json"
+"$bin" plan data/paths/path2.csv --spacing uniform:1 --planning off -o "$out/path2_over_the_reel.json"
+"$bin" plan data/paths/path2.csv --spacing uniform:1 -o "$out/path2_detour.json"
 "$bin" simulate "$out/path1_plan.json" --trials 3 --seed 1
-"$bin" simulate "$out/path2_plan.json" --trials 3 --seed 1
+"$bin" simulate "$out/path2_over_the_reel.json" --trials 3 --seed 1
+"$bin" simulate "$out/path2_detour.json" --trials 3 --seed 1
 echo
 # The paper's experiments: every primitive at the five densities (figures in $out/bench/).
 "$bin" bench --suite paper --trials 3 --out "$out/bench"

@@ -67,12 +67,7 @@ int main(int argc, char** argv) {
       {"tether_wall", load("tether_wall.json"), {-5.0, 2.2, 4.0}, {5.0, 2.2, 4.0}},
   };
   for (const Query& q : queries) {
-    auto setup = tp::planner::internal::MakeSetup(q.scene, tp::planner::PlannerKind::kRRTConnect);
-    const auto* space = setup->getStateSpace()->as<tp::planner::internal::TetherStateSpace>();
-    ob::ScopedState<> s(setup->getStateSpace()), g(setup->getStateSpace());
-    space->Set(s.get(), tp::model::ToTether(q.start).state);
-    space->Set(g.get(), tp::model::ToTether(q.goal).state);
-    setup->setStartAndGoalStates(s, g);
+    auto setup = tp::planner::internal::MakeQuerySetup(q.scene, q.start, q.goal, tp::planner::DetourOptions{});
     const ob::SpaceInformationPtr& si = setup->getSpaceInformation();
     ompl::tools::Benchmark benchmark(*setup, q.name);
     benchmark.addPlanner(std::make_shared<WithoutProgress<og::RRTConnect>>(si));
@@ -92,15 +87,18 @@ int main(int argc, char** argv) {
   }
 
   // The whole detour of path 2 as `tetherplan plan` runs it, RRTConnect.
-  std::vector<double> ms;
+  std::vector<double> ms, lengths;
   int found = 0;
   for (int r = 0; r < std::max(runs, 50); ++r) {
     const auto result = tp::planner::PlanDetour(tp::planner::Scene{}, queries[0].start, queries[0].goal, {});
     found += result.status == tp::planner::DetourStatus::kFound ? 1 : 0;
     ms.push_back(result.time_s * 1e3);
+    if (!result.path.empty()) lengths.push_back(tp::model::ArcLength(result.path));
   }
   std::sort(ms.begin(), ms.end());
-  std::printf("path2 detour (rrtconnect, simplify, dense re-check): %d/%zu found, median %.2f ms, max %.2f ms\n",
-              found, ms.size(), ms[ms.size() / 2], ms.back());
+  std::sort(lengths.begin(), lengths.end());
+  std::printf("path2 detour (rrtconnect, simplify, dense re-check): %d/%zu found, median %.2f ms, max %.2f ms, "
+              "median length %.3f m (straight line 3.0 m)\n",
+              found, ms.size(), ms[ms.size() / 2], ms.back(), lengths.empty() ? 0.0 : lengths[lengths.size() / 2]);
   return 0;
 }

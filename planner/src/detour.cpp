@@ -102,15 +102,7 @@ DetourResult PlanDetour(const Scene& scene, const Vec3& start, const Vec3& goal,
     return result;
   }
   const auto begin = std::chrono::steady_clock::now();
-  Scene region = scene;
-  region.max_length_m = std::min(scene.max_length_m,
-                                 std::max(start.norm(), goal.norm()) * options.length_region_factor + 0.5);
-  auto setup = internal::MakeSetup(region, options.planner);
-  const auto* space = setup->getStateSpace()->as<internal::TetherStateSpace>();
-  ompl::base::ScopedState<> s(setup->getStateSpace()), g(setup->getStateSpace());
-  space->Set(s.get(), model::ToTether(start).state);
-  space->Set(g.get(), model::ToTether(goal).state);
-  setup->setStartAndGoalStates(s, g);
+  auto setup = internal::MakeQuerySetup(scene, start, goal, options);
 
   namespace ob = ompl::base;
   ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(options.time_limit_s);

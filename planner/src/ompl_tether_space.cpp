@@ -130,3 +130,21 @@ std::unique_ptr<og::SimpleSetup> MakeSetup(const Scene& scene, PlannerKind plann
 }
 
 }  // namespace tetherplan::planner::internal
+
+namespace tetherplan::planner::internal {
+
+std::unique_ptr<og::SimpleSetup> MakeQuerySetup(const Scene& scene, const Vec3& start, const Vec3& goal,
+                                                const DetourOptions& options) {
+  Scene region = scene;
+  region.max_length_m =
+      std::min(scene.max_length_m, std::max(start.norm(), goal.norm()) * options.length_region_factor + 0.5);
+  auto setup = MakeSetup(region, options.planner);
+  const auto* space = setup->getStateSpace()->as<TetherStateSpace>();
+  ob::ScopedState<> s(setup->getStateSpace()), g(setup->getStateSpace());
+  space->Set(s.get(), model::ToTether(start).state);
+  space->Set(g.get(), model::ToTether(goal).state);
+  setup->setStartAndGoalStates(s, g);
+  return setup;
+}
+
+}  // namespace tetherplan::planner::internal

@@ -68,4 +68,9 @@ class TetherMotionValidator : public ob::MotionValidator {
 // A SimpleSetup with the space, the checkers and the chosen planner.
 std::unique_ptr<og::SimpleSetup> MakeSetup(const Scene& scene, PlannerKind planner);
 
+// The setup of one detour query as PlanDetour plans it (and the benchmark measures it): the
+// sampling region bounded near the leg (DetourOptions::length_region_factor), start and goal set.
+std::unique_ptr<og::SimpleSetup> MakeQuerySetup(const Scene& scene, const Vec3& start, const Vec3& goal,
+                                                const DetourOptions& options);
+
 }  // namespace tetherplan::planner::internal

@@ -129,7 +129,8 @@ PlanResult MakePlan(const PlanRequest& request) {
                             static_cast<int>(detour.path.size()), detour.time_s});
     std::ostringstream os;
     os.precision(3);
-    os << request.source << ": " << leg << " is not valid (" << broken->message << "); replaced by a " << detour.path.size() << "-point " << ToString(request.detour.planner) << " detour";
+    os << request.source << ": " << leg << " is not valid (" << broken->message << "); replaced by a " << detour.path.size() << "-point " << ToString(request.detour.planner)
+       << " detour in " << detour.time_s * 1e3 << " ms";
     result.warnings.push_back(os.str());
   }
   // The reference that will be written, re-checked every 1 cm: a plan that fails is never written.

@@ -78,6 +78,7 @@ expect 64 "missing argument" -- "$bin" plan
 expect 64 "bad spacing" -- "$bin" plan p1.csv --spacing uniform:abc --planning off
 expect 64 "bad controller" -- "$bin" plan p1.csv --controller warp "${P[@]}"
 expect 64 "optimized not yet available" -- "$bin" plan p1.csv --planning off
+check "says what exists" grep -q "uniform:H" err.txt
 expect 64 "no subcommand" -- "$bin"
 expect 0 "help" -- "$bin" --help
 expect 0 "version" -- "$bin" --version
@@ -118,6 +119,31 @@ expect 66 "missing plan" -- "$bin" simulate nothere.json
 printf '{"sensor_fault": "non_finite", "sensor_fault_time_s": 1.0}' > fault.json
 expect 0 "sensor fault is a trial status, not a crash" -- "$bin" simulate plan1.json --plant fault.json --metrics mf.json
 check "fault recorded" grep -q '"status": "fault"' mf.json
+
+# Planning (--planning auto, the default): the cone detour for path 2, OMPL kept off stdout.
+expect 0 "auto-planned path 2" -- "$bin" plan p2.csv --spacing uniform:0.5 --seed 3 -o auto2.json
+check "detour recorded" grep -q '"detours"' auto2.json
+check "detour warned on stderr" grep -q "replaced by a" err.txt
+"$bin" plan p2.csv --spacing uniform:0.5 --seed 3 > auto_a.json 2>/dev/null
+"$bin" plan p2.csv --spacing uniform:0.5 --seed 3 > auto_b.json 2>/dev/null
+check "auto plan on stdout is pure JSON" python3 -c "import json,sys; json.load(open('auto_a.json'))"
+check "auto plan byte-identical for a seed" cmp -s auto_a.json auto_b.json
+expect 0 "simulate the detour" -- "$bin" simulate auto2.json --trials 2
+for planner in rrtstar bitstar prmstar; do
+  expect 0 "plan with $planner" -- "$bin" plan p2.csv --spacing uniform:1 --planner $planner --planning-time 0.5
+done
+expect 64 "unknown planner" -- "$bin" plan p2.csv --spacing uniform:1 --planner astar
+expect 64 "bad planning time" -- "$bin" plan p2.csv --spacing uniform:1 --planning-time -1
+printf 'x,y,z\n1,1,1\n0.05,2,0.05\n' > cone.csv
+expect 3 "waypoint inside the cone" -- "$bin" plan cone.csv --spacing uniform:1
+check "cone message" grep -q "inside the singular cone" err.txt
+expect 0 "the same flown as it is" -- "$bin" plan cone.csv --spacing uniform:1 --planning off
+printf 'x,y,z\n2.5,1,0\n0,1,3\n' > walled.csv
+expect 4 "walled-off goal" -- "$bin" plan walled.csv --spacing uniform:1 --scene "$src/data/scenes/walled_goal.json" --planning-time 0.2 -o walled.json
+check "no plan written for exit 4" test ! -e walled.json
+printf 'x,y,z\n-5,2.2,4\n5,2.2,4\n' > behind.csv
+expect 0 "tether-only collision detoured" -- "$bin" plan behind.csv --spacing uniform:1 --scene "$src/data/scenes/tether_wall.json" -o behind.json
+check "tether reason recorded" grep -q "tether sweeps through" behind.json
 
 # The benchmark suite writes its files; same seed, same results.
 expect 0 "bench" -- "$bin" bench --suite paper --trials 2 --out b1 --quiet
