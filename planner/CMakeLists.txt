@@ -1,6 +1,7 @@
 # tetherplan::planner — input paths and scenes, waypoint spacing, the plan format, and planning
 # in tether coordinates (OMPL), density optimisation (Ipopt) and tuning (NLopt).
 tetherplan_add_module(planner SOURCES
+  src/text_util.cpp
   src/path_io.cpp
   src/spacing.cpp
   src/scene.cpp

@@ -44,3 +44,21 @@ if(TETHERPLAN_BUILD_BENCHMARKS)
     $<TARGET_FILE:tetherplan_planner_benchmark>)
   set_tests_properties(planner.benchmark_log_loads PROPERTIES TIMEOUT 300)
 endif()
+
+# Fuzz targets for every parser (tests/fuzz/).  With Clang and TETHERPLAN_BUILD_FUZZERS=ON they are
+# libFuzzer binaries (scripts/fuzz.sh runs them); otherwise each replays its committed seed corpus
+# (data/fuzz/NAME/) as a regression test.
+option(TETHERPLAN_BUILD_FUZZERS "Build libFuzzer targets (Clang only)" OFF)
+foreach(target path scene plan plant)
+  set(name fuzz_${target})
+  if(TETHERPLAN_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_executable(${name} fuzz/${name}.cpp)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(${name} fuzz/${name}.cpp fuzz/replay_main.cpp)
+    add_test(NAME fuzz.${target}.corpus COMMAND ${name} ${PROJECT_SOURCE_DIR}/data/fuzz/${target})
+  endif()
+  target_link_libraries(${name} PRIVATE tetherplan::planner)
+  tetherplan_warnings(${name})
+endforeach()

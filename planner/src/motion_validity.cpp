@@ -1,19 +1,15 @@
 #include "tetherplan/planner/motion_validity.hpp"
 
+#include "text_util.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace tetherplan::planner {
 
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os.precision(4);
-  os << v;
-  return os.str();
-}
+std::string Num(double v) { return internal::FormatNumber(v); }
 
 // The obstacle grown by `margin` in every direction: a superset of its Minkowski sum with a ball.
 Obstacle Grown(const Obstacle& o, double margin) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tetherplan/model/error.hpp"
+#include "text_util.hpp"
 
 namespace tetherplan::planner {
 
@@ -174,18 +175,7 @@ model::Polyline ParsePathCsv(const std::string& text, const std::string& source)
 
 model::Polyline ParsePathJson(const std::string& text, const std::string& source) {
   using Json = nlohmann::json;
-  Json doc;
-  try {
-    doc = Json::parse(text);
-  } catch (const Json::exception& e) {
-    // nlohmann reports a byte offset; turn it into a line number.
-    std::string where = source;
-    if (const auto* pe = dynamic_cast<const Json::parse_error*>(&e)) {
-      const std::size_t upto = std::min<std::size_t>(pe->byte, text.size());
-      where += ":" + std::to_string(1 + std::count(text.begin(), text.begin() + upto, '\n'));
-    }
-    Malformed(where + ": invalid JSON: " + e.what());
-  }
+  const Json doc = internal::ParseJsonDocument<Json>(text, source);
   if (!doc.is_object() || !doc.contains("waypoints"))
     Malformed(source + ": expected an object with a \"waypoints\" array");
   const Json& list = doc["waypoints"];

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tetherplan/model/error.hpp"
+#include "text_util.hpp"
 
 namespace tetherplan::planner {
 
@@ -83,12 +84,7 @@ std::string PlanToJson(const Plan& plan) {
 }
 
 Plan ParsePlanJson(const std::string& text, const std::string& source) {
-  Json doc;
-  try {
-    doc = Json::parse(text);
-  } catch (const Json::exception& e) {
-    Bad(source, std::string("invalid JSON: ") + e.what());
-  }
+  const Json doc = internal::ParseJsonDocument<Json>(text, source);
   if (!doc.is_object()) Bad(source, "a plan must be a JSON object");
   const Json& format = Need(doc, "format", source, "");
   if (!format.is_string() || format.get<std::string>() != "tetherplan-plan")

@@ -7,17 +7,13 @@
 #include <sstream>
 
 #include "tetherplan/model/error.hpp"
+#include "text_util.hpp"
 
 namespace tetherplan::planner {
 
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os.precision(4);
-  os << v;
-  return os.str();
-}
+std::string Num(double v) { return internal::FormatNumber(v); }
 
 // Segment [a, b] against the slab box [lo, hi] (Kay-Kajiya slabs on the parameter t in [0, 1]).
 bool SegmentHitsBox(const Vec3& a, const Vec3& b, const Vec3& lo, const Vec3& hi) {
@@ -143,12 +139,7 @@ void OnlyKeys(const Json& obj, std::initializer_list<const char*> keys, const st
 }  // namespace
 
 Scene ParseSceneJson(const std::string& text, const std::string& source) {
-  Json doc;
-  try {
-    doc = Json::parse(text);
-  } catch (const Json::exception& e) {
-    Bad(source, std::string("invalid JSON: ") + e.what());
-  }
+  const Json doc = internal::ParseJsonDocument<Json>(text, source);
   if (!doc.is_object()) Bad(source, "a scene must be a JSON object");
   OnlyKeys(doc, {"tether", "singular_cone_half_angle_deg", "min_height", "uav_radius", "obstacles"},
            source, "");

@@ -68,6 +68,10 @@ expect 65 "junk number" -- "$bin" plan junk.csv "${P[@]}"
 expect 65 "nan" -- "$bin" plan nan.csv "${P[@]}"
 expect 65 "1e400" -- "$bin" plan big.csv "${P[@]}"
 expect 65 "binary junk" -- "$bin" plan binary.csv "${P[@]}"
+head -c $((17 * 1024 * 1024)) /dev/zero | tr '\0' '1' > huge.csv
+expect 65 "a 17 MB file" -- "$bin" plan huge.csv "${P[@]}"
+check "size limit named" grep -q "larger than the limit" err.txt
+rm -f huge.csv
 expect 3 "beyond max_length" -- "$bin" plan far.csv "${P[@]}"
 check "message names value and limit" grep -q "waypoint needs tether length 52.3[0-9]* m > max_length 45 m" err.txt
 expect 3 "below min_height" -- "$bin" plan low.csv "${P[@]}"

@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
+
+#include <Eigen/Geometry>
 
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/random.hpp"
@@ -90,6 +93,48 @@ TEST(Flight, LegAcrossAzimuthPiTakesTheShortWay) {
     EXPECT_EQ(r.status, TrialStatus::kCompleted) << ToString(kind);
     for (const auto& s : r.samples) ASSERT_GT(std::abs(s.tether.azimuth), 150.0 * kDegToRad) << ToString(kind);
     EXPECT_LT(r.time_s, 10.0) << ToString(kind);
+  }
+}
+
+TEST(Flight, CompositeGrazingTheConeSwitchesOnceInAndOnceOut) {
+  // A straight leg at 1.5 m height passing 0.30 m from the vertical axis, 4 cm outside the 10 deg
+  // cone: the elevation peaks at 78.7 deg, past the guard's 75 deg entry by enough that a gust
+  // cannot push the flight clear of it, with the sensor noise and gusts on top.  The
+  // hysteresis must give one switch in and one out, not a chatter.  (The slow localisation drift
+  // is off: it shifts the whole sensed line by up to 0.3 m, so the leg would not graze at all.)
+  const model::Polyline leg{{-2.0, 1.5, 0.30}, {2.0, 1.5, 0.30}};
+  model::PlantParams plant;
+  plant.localisation_drift_std_m = 0.0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const FlightRecord r = Fly(Waypoints(leg), plant, With(ControllerKind::kComposite), seed);
+    EXPECT_EQ(r.status, TrialStatus::kCompleted) << seed;
+    EXPECT_GE(r.switches.size(), 1u) << "seed " << seed << ": the guard never engaged, the test proves nothing";
+    EXPECT_LE(r.switches.size(), 2u) << "seed " << seed;
+  }
+}
+
+TEST(Flight, RotatingTheSceneAboutTheReelChangesNothing) {
+  // Without noise the plant and controllers are symmetric about the vertical axis: the same leg
+  // rotated so that it crosses azimuth +-pi flies the same flight, rotated.
+  model::PlantParams quiet;
+  quiet.gust_std_mps = 0.0;
+  quiet.localisation_drift_std_m = 0.0;
+  quiet.direction_noise_std_deg = 0.0;
+  quiet.length_noise_std_m = 0.0;
+  const model::Polyline leg{{1.5, 1.0, -1.5}, {1.5, 1.0, 1.5}};
+  for (ControllerKind kind : {ControllerKind::kPosition, ControllerKind::kVelocity}) {
+    const FlightRecord base = Fly(Waypoints(leg), quiet, With(kind), 1);
+    const TrialMetrics mb = EvaluateTrial(0, base, leg, 0.01);
+    for (double deg : {90.0, 180.0, -135.0}) {
+      const Eigen::AngleAxisd rot(deg * kDegToRad, model::Vec3::UnitY());
+      const model::Polyline turned{rot * leg[0], rot * leg[1]};
+      const FlightRecord r = Fly(Waypoints(turned), quiet, With(kind), 1);
+      const TrialMetrics m = EvaluateTrial(0, r, turned, 0.01);
+      EXPECT_EQ(r.status, TrialStatus::kCompleted) << ToString(kind) << " " << deg;
+      EXPECT_NEAR(m.cross_track_error_mean_m, mb.cross_track_error_mean_m, 1e-6) << ToString(kind) << " " << deg;
+      EXPECT_NEAR(m.time_s, mb.time_s, 1e-9) << ToString(kind) << " " << deg;
+      EXPECT_LE((r.samples.back().position - rot * base.samples.back().position).norm(), 1e-6);
+    }
   }
 }
 
