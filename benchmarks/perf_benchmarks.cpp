@@ -45,8 +45,9 @@ static void BM_ControlStep(benchmark::State& state) {
   tp::model::Rng rng(3);
   std::vector<tp::model::SensorReading> readings;
   for (int k = 0; k < 4096; ++k)
-    readings.push_back({0.02 * k, {2.3 + 0.01 * rng.StandardNormal(), 0.45 + 0.01 * rng.StandardNormal(),
-                                   -0.8 + 0.01 * rng.StandardNormal()}});
+    readings.push_back(
+        {0.02 * k,
+         {2.3 + 0.01 * rng.StandardNormal(), 0.45 + 0.01 * rng.StandardNormal(), -0.8 + 0.01 * rng.StandardNormal()}});
   tp::control::ExecutorOutput out;
   std::size_t k = 0;
   for (auto _ : state) {
@@ -79,7 +80,8 @@ static void BM_Simulate200TrialsPath1(benchmark::State& state) {
   for (auto _ : state) {
     std::vector<double> times(200);
     tp::cli::ParallelFor(200, [&](int t) {
-      times[t] = tp::control::Fly(plan.waypoints, tp::model::PlantParams{}, options, tp::model::DeriveSeed(1, t)).time_s;
+      times[t] =
+          tp::control::Fly(plan.waypoints, tp::model::PlantParams{}, options, tp::model::DeriveSeed(1, t)).time_s;
     });
     for (double t : times) simulated += t;
   }

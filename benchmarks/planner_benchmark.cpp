@@ -50,10 +50,14 @@ int main(int argc, char** argv) {
   std::string scenes = std::string(TETHERPLAN_SOURCE_DIR) + "/data/scenes";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
-    if (flag == "--runs") runs = std::max(1, std::atoi(value.c_str()));
-    else if (flag == "--time-limit") time_limit = std::atof(value.c_str());
-    else if (flag == "--out") out = value;
-    else if (flag == "--scenes") scenes = value;
+    if (flag == "--runs")
+      runs = std::max(1, std::atoi(value.c_str()));
+    else if (flag == "--time-limit")
+      time_limit = std::atof(value.c_str());
+    else if (flag == "--out")
+      out = value;
+    else if (flag == "--scenes")
+      scenes = value;
   }
   tp::planner::ConfigureOmpl(1);
   std::filesystem::create_directories(out);
@@ -97,8 +101,9 @@ int main(int argc, char** argv) {
   }
   std::sort(ms.begin(), ms.end());
   std::sort(lengths.begin(), lengths.end());
-  std::printf("path2 detour (rrtconnect, simplify, dense re-check): %d/%zu found, median %.2f ms, max %.2f ms, "
-              "median length %.3f m (straight line 3.0 m)\n",
-              found, ms.size(), ms[ms.size() / 2], ms.back(), lengths.empty() ? 0.0 : lengths[lengths.size() / 2]);
+  std::printf(
+      "path2 detour (rrtconnect, simplify, dense re-check): %d/%zu found, median %.2f ms, max %.2f ms, "
+      "median length %.3f m (straight line 3.0 m)\n",
+      found, ms.size(), ms[ms.size() / 2], ms.back(), lengths.empty() ? 0.0 : lengths[lengths.size() / 2]);
   return 0;
 }

@@ -130,12 +130,14 @@ std::string ResultsMarkdown(const std::vector<Run>& runs, const BenchArgs& args)
       std::ostringstream row;
       for (auto c : controllers)
         for (const Run& r : runs)
-          if (r.experiment.path == static_cast<int>(p) && r.experiment.controller == c && r.experiment.interval_m == h) {
+          if (r.experiment.path == static_cast<int>(p) && r.experiment.controller == c &&
+              r.experiment.interval_m == h) {
             waypoints = std::to_string(r.plan.waypoints.size());
             int done = 0;
             for (const auto& m : r.metrics) done += m.completed ? 1 : 0;
             row << " " << Fixed(r.aggregate.cross_track_error_mean_m, 3) << " | "
-                << Fixed(r.aggregate.angular_difference_mean_deg, 2) << " | " << done << "/" << r.metrics.size() << " |";
+                << Fixed(r.aggregate.angular_difference_mean_deg, 2) << " | " << done << "/" << r.metrics.size()
+                << " |";
           }
       s << "| " << Fixed(h, 1) << " | " << waypoints << " |" << row.str() << "\n";
     }
@@ -144,7 +146,9 @@ std::string ResultsMarkdown(const std::vector<Run>& runs, const BenchArgs& args)
   std::ostringstream unfinished;
   for (const Run& r : runs)
     for (const auto& m : r.metrics)
-      if (!m.completed) unfinished << "- " << Name(r) << " trial " << m.trial << ": " << m.status << " at " << Fixed(m.time_s, 1) << " s\n";
+      if (!m.completed)
+        unfinished << "- " << Name(r) << " trial " << m.trial << ": " << m.status << " at " << Fixed(m.time_s, 1)
+                   << " s\n";
   const std::string u = unfinished.str();
   s << "\n## Trials that did not complete\n\n" << (u.empty() ? "None.\n" : u);
   return s.str();
@@ -176,17 +180,17 @@ void WriteFigures(const std::vector<Run>& runs, const std::string& dir) {
         sm.y.push_back(r->aggregate.angular_difference_mean_deg);
       }
       const std::string name = PaperPaths()[p].name + "_" + control::ToString(controller);
-      WriteFileAtomically(dir + "/top_view_" + name + ".svg",
-                          TopViewSvg("Top view, " + PaperPaths()[p].name + ", " + control::ToString(controller) +
-                                         " control (trial 0)",
-                                     panels));
+      WriteFileAtomically(
+          dir + "/top_view_" + name + ".svg",
+          TopViewSvg("Top view, " + PaperPaths()[p].name + ", " + control::ToString(controller) + " control (trial 0)",
+                     panels));
       accuracy.push_back(a);
       smoothness.push_back(sm);
     }
     const std::string path = PaperPaths()[p].name;
-    WriteFileAtomically(dir + "/accuracy_" + path + ".svg",
-                        LineChartSvg("Flight accuracy, " + path, "waypoint interval (m)",
-                                     "cross-track error, mean (m)", accuracy));
+    WriteFileAtomically(
+        dir + "/accuracy_" + path + ".svg",
+        LineChartSvg("Flight accuracy, " + path, "waypoint interval (m)", "cross-track error, mean (m)", accuracy));
     WriteFileAtomically(dir + "/smoothness_" + path + ".svg",
                         LineChartSvg("Path smoothness, " + path, "waypoint interval (m)",
                                      "angular difference, mean (deg)", smoothness));

@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--smoothness-weight", plan.smoothness_weight, "w of J = CTE + w * angle (m/deg)")
       ->capture_default_str();
   plan_cmd->add_option("--seed", plan.seed, "random seed")->capture_default_str();
-  plan_cmd->add_option("--planner", plan.planner, "rrtconnect|rrtstar|bitstar|prmstar (detours)")->capture_default_str();
+  plan_cmd->add_option("--planner", plan.planner, "rrtconnect|rrtstar|bitstar|prmstar (detours)")
+      ->capture_default_str();
   plan_cmd->add_option("--planning-time", plan.planning_time_s, "time limit per detour (s)")->capture_default_str();
 
   SimulateArgs sim;
@@ -49,8 +50,9 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--trajectory", sim.trajectory, "trajectory CSV to write");
   sim_cmd->add_option("--metrics", sim.metrics, "metrics JSON to write");
   sim_cmd->add_option("--plant", sim.plant, "plant parameters JSON");
-  sim_cmd->add_option("--velocity-form", sim.velocity_form,
-                      "paper (Eq. 10 exactly) | dls (damped least squares near the apex)")
+  sim_cmd
+      ->add_option("--velocity-form", sim.velocity_form,
+                   "paper (Eq. 10 exactly) | dls (damped least squares near the apex)")
       ->capture_default_str();
 
   BenchArgs bench;

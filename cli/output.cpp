@@ -36,8 +36,7 @@ void CheckWritable(const std::string& path, const std::vector<std::string>& inpu
   if (fs::exists(path, ec) && access(path.c_str(), W_OK) != 0) CannotWrite(path, std::strerror(errno));
 }
 
-void WriteFileAtomically(const std::string& path, const std::string& content,
-                         const std::vector<std::string>& inputs) {
+void WriteFileAtomically(const std::string& path, const std::string& content, const std::vector<std::string>& inputs) {
   CheckWritable(path, inputs);
   const std::string tmp = path + ".tmp." + std::to_string(getpid());
   {

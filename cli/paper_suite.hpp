@@ -11,9 +11,9 @@
 namespace tetherplan::cli {
 
 struct PaperPath {
-  std::string name;           // "path1", "path2"
+  std::string name;  // "path1", "path2"
   std::string description;
-  model::Polyline corners;    // reel frame
+  model::Polyline corners;                 // reel frame
   std::vector<int> paper_waypoint_counts;  // at the paper's five intervals
 };
 

@@ -15,11 +15,13 @@ int RunPlan(const PlanArgs& args) {
   planner::PlanRequest request;
   // Options first: a usage error is reported before any file is read.
   if (!control::ParseControllerKind(args.controller.c_str(), &request.controller))
-    throw Error(ErrorKind::kUsage, "--controller: '" + args.controller +
-                                       "' is not composite, position or velocity");
-  if (args.planning == "auto") request.planning = planner::PlanningMode::kAuto;
-  else if (args.planning == "off") request.planning = planner::PlanningMode::kOff;
-  else throw Error(ErrorKind::kUsage, "--planning: '" + args.planning + "' is not auto or off");
+    throw Error(ErrorKind::kUsage, "--controller: '" + args.controller + "' is not composite, position or velocity");
+  if (args.planning == "auto")
+    request.planning = planner::PlanningMode::kAuto;
+  else if (args.planning == "off")
+    request.planning = planner::PlanningMode::kOff;
+  else
+    throw Error(ErrorKind::kUsage, "--planning: '" + args.planning + "' is not auto or off");
   request.spacing = planner::ParseSpacingSpec(args.spacing);
   if (!planner::ParsePlannerKind(args.planner, &request.detour.planner))
     throw Error(ErrorKind::kUsage, "--planner: '" + args.planner + "' is not rrtconnect, rrtstar, bitstar or prmstar");
@@ -34,8 +36,7 @@ int RunPlan(const PlanArgs& args) {
 
   request.path = planner::ReadPathFile(args.input);
   request.source = args.input;
-  if (!args.scene.empty())
-    request.scene = planner::ParseSceneJson(planner::ReadTextFile(args.scene), args.scene);
+  if (!args.scene.empty()) request.scene = planner::ParseSceneJson(planner::ReadTextFile(args.scene), args.scene);
 
   const planner::PlanResult result = planner::MakePlan(request);
   for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
@@ -45,8 +46,8 @@ int RunPlan(const PlanArgs& args) {
   } else {
     WriteFileAtomically(args.output, json, {args.input, args.scene});
     std::cerr << "tetherplan: wrote " << args.output << " (" << result.plan.waypoints.size()
-              << " waypoints, predicted cross-track error "
-              << Fixed(result.plan.predicted.cross_track_error_m, 3) << " m)\n";
+              << " waypoints, predicted cross-track error " << Fixed(result.plan.predicted.cross_track_error_m, 3)
+              << " m)\n";
   }
   return 0;
 }

@@ -38,7 +38,8 @@ int RunSimulate(const SimulateArgs& args) {
   if (args.trials < 1 || args.trials > 100000)
     throw Error(ErrorKind::kUsage, "--trials " + std::to_string(args.trials) + " must be within [1, 100000]");
   control::VelocityForm form = control::VelocityForm::kPaper;
-  if (args.velocity_form == "dls") form = control::VelocityForm::kDampedLeastSquares;
+  if (args.velocity_form == "dls")
+    form = control::VelocityForm::kDampedLeastSquares;
   else if (args.velocity_form != "paper")
     throw Error(ErrorKind::kUsage, "--velocity-form: '" + args.velocity_form + "' is not paper or dls");
   const std::vector<std::string> inputs{args.plan, args.plant};
@@ -90,8 +91,10 @@ int RunSimulate(const SimulateArgs& args) {
           << Fixed(agg.time_s, 2) << " s\n";
   for (const auto& m : metrics)
     if (!m.completed) summary << "  trial " << m.trial << ": " << m.status << " at " << Fixed(m.time_s, 2) << " s\n";
-  if (args.trajectory.empty() && args.metrics.empty()) WriteStdout(summary.str());
-  else std::cerr << summary.str();
+  if (args.trajectory.empty() && args.metrics.empty())
+    WriteStdout(summary.str());
+  else
+    std::cerr << summary.str();
   return 0;
 }
 

@@ -16,16 +16,20 @@ const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
 std::string Escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
 
 struct Box {
-  double x0, y0, w, h;          // pixels
+  double x0, y0, w, h;            // pixels
   double lo_x, hi_x, lo_y, hi_y;  // data
   double X(double v) const { return x0 + (v - lo_x) / (hi_x - lo_x) * w; }
   double Y(double v) const { return y0 + h - (v - lo_y) / (hi_y - lo_y) * h; }
@@ -34,9 +38,8 @@ struct Box {
 std::string PolylineSvg(const Box& b, const std::vector<std::pair<double, double>>& pts, const char* colour,
                         double width, const char* dash = nullptr) {
   if (pts.empty()) return {};
-  std::string s = "<polyline fill=\"none\" stroke=\"" + std::string(colour) + "\" stroke-width=\"" +
-                  Fixed(width, 1) + "\"" + (dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : "") +
-                  " points=\"";
+  std::string s = "<polyline fill=\"none\" stroke=\"" + std::string(colour) + "\" stroke-width=\"" + Fixed(width, 1) +
+                  "\"" + (dash ? std::string(" stroke-dasharray=\"") + dash + "\"" : "") + " points=\"";
   for (const auto& [x, y] : pts) s += Fixed(b.X(x), 1) + "," + Fixed(b.Y(y), 1) + " ";
   return s + "\"/>\n";
 }
@@ -51,15 +54,19 @@ double NiceStep(double range) {
 
 std::string Axes(const Box& b, const std::string& x_label, const std::string& y_label) {
   std::ostringstream s;
-  s << "<rect x=\"" << Fixed(b.x0, 1) << "\" y=\"" << Fixed(b.y0, 1) << "\" width=\"" << Fixed(b.w, 1)
-    << "\" height=\"" << Fixed(b.h, 1) << "\" fill=\"none\" stroke=\"#444\"/>\n";
+  s << "<rect x=\"" << Fixed(b.x0, 1) << "\" y=\"" << Fixed(b.y0, 1) << "\" width=\"" << Fixed(b.w, 1) << "\" height=\""
+    << Fixed(b.h, 1) << "\" fill=\"none\" stroke=\"#444\"/>\n";
   const double sx = NiceStep(b.hi_x - b.lo_x), sy = NiceStep(b.hi_y - b.lo_y);
   for (double v = std::ceil(b.lo_x / sx) * sx; v <= b.hi_x + 1e-9; v += sx)
     s << "<text x=\"" << Fixed(b.X(v), 1) << "\" y=\"" << Fixed(b.y0 + b.h + 14, 1)
       << "\" font-size=\"10\" text-anchor=\"middle\">" << Fixed(v, sx < 1 ? 1 : 0) << "</text>\n";
   for (double v = std::ceil(b.lo_y / sy) * sy; v <= b.hi_y + 1e-9; v += sy)
     s << "<text x=\"" << Fixed(b.x0 - 4, 1) << "\" y=\"" << Fixed(b.Y(v) + 3, 1)
-      << "\" font-size=\"10\" text-anchor=\"end\">" << Fixed(v, sy < 0.1 ? 2 : sy < 1 ? 1 : 0) << "</text>\n";
+      << "\" font-size=\"10\" text-anchor=\"end\">"
+      << Fixed(v, sy < 0.1 ? 2
+                  : sy < 1 ? 1
+                           : 0)
+      << "</text>\n";
   s << "<text x=\"" << Fixed(b.x0 + b.w / 2, 1) << "\" y=\"" << Fixed(b.y0 + b.h + 30, 1)
     << "\" font-size=\"11\" text-anchor=\"middle\">" << Escape(x_label) << "</text>\n";
   s << "<text x=\"" << Fixed(b.x0 - 38, 1) << "\" y=\"" << Fixed(b.y0 + b.h / 2, 1)
@@ -74,8 +81,8 @@ std::string TopViewSvg(const std::string& title, const std::vector<TopViewPanel>
   const double panel = 220, margin = 45;
   const double width = margin + static_cast<double>(panels.size()) * (panel + margin), height = panel + 2 * margin + 20;
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << Fixed(width, 0) << "\" height=\""
-    << Fixed(height, 0) << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << Fixed(width, 0) << "\" height=\"" << Fixed(height, 0)
+    << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
     << "<text x=\"" << Fixed(width / 2, 0) << "\" y=\"18\" font-size=\"14\" text-anchor=\"middle\">" << Escape(title)
     << "</text>\n";
   for (std::size_t i = 0; i < panels.size(); ++i) {
@@ -102,8 +109,8 @@ std::string TopViewSvg(const std::string& title, const std::vector<TopViewPanel>
     s << PolylineSvg(b, xz(p.reference), "#888", 1.5, "5,3");
     s << PolylineSvg(b, xz(p.trajectory), kColours[0], 1.2);
     for (const auto& w : p.waypoints)
-      s << "<circle cx=\"" << Fixed(b.X(w.x()), 1) << "\" cy=\"" << Fixed(b.Y(w.z()), 1)
-        << "\" r=\"2.5\" fill=\"" << kColours[1] << "\"/>\n";
+      s << "<circle cx=\"" << Fixed(b.X(w.x()), 1) << "\" cy=\"" << Fixed(b.Y(w.z()), 1) << "\" r=\"2.5\" fill=\""
+        << kColours[1] << "\"/>\n";
   }
   const double ly = height - 12;
   s << "<text x=\"" << Fixed(margin, 0) << "\" y=\"" << Fixed(ly, 0) << "\" font-size=\"11\">"

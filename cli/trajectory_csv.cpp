@@ -15,9 +15,16 @@ std::string TrajectoryCsv(const std::vector<control::FlightRecord>& records) {
     const std::string trial = std::to_string(t);
     for (const auto& s : records[t].samples) {
       out += trial;
-      const double values[] = {s.t_s, s.position.x(), s.position.y(), s.position.z(),
-                               s.sensed_position.x(), s.sensed_position.y(), s.sensed_position.z(),
-                               s.tether.length, s.tether.elevation, s.tether.azimuth};
+      const double values[] = {s.t_s,
+                               s.position.x(),
+                               s.position.y(),
+                               s.position.z(),
+                               s.sensed_position.x(),
+                               s.sensed_position.y(),
+                               s.sensed_position.z(),
+                               s.tether.length,
+                               s.tether.elevation,
+                               s.tether.azimuth};
       for (double v : values) {
         out += ',';
         out += Fixed(v, 6);

@@ -11,19 +11,26 @@ namespace tetherplan::control {
 
 const char* ToString(ExecutorState s) {
   switch (s) {
-    case ExecutorState::kRunning: return "running";
-    case ExecutorState::kCompleted: return "completed";
-    case ExecutorState::kStuck: return "stuck";
-    case ExecutorState::kFault: return "fault";
+    case ExecutorState::kRunning:
+      return "running";
+    case ExecutorState::kCompleted:
+      return "completed";
+    case ExecutorState::kStuck:
+      return "stuck";
+    case ExecutorState::kFault:
+      return "fault";
   }
   return "running";
 }
 
 const char* ToString(StepStatus s) {
   switch (s) {
-    case StepStatus::kOk: return "ok";
-    case StepStatus::kDegraded: return "degraded";
-    case StepStatus::kHolding: return "holding";
+    case StepStatus::kOk:
+      return "ok";
+    case StepStatus::kDegraded:
+      return "degraded";
+    case StepStatus::kHolding:
+      return "holding";
   }
   return "ok";
 }
@@ -35,8 +42,7 @@ std::string ExecutorOptions::Validate() const {
   if (!why.empty()) return why;
   std::ostringstream os;
   auto positive = [&](const char* name, double v) {
-    if (os.tellp() == 0 && !(std::isfinite(v) && v > 0.0))
-      os << name << " = " << v << " must be finite and > 0";
+    if (os.tellp() == 0 && !(std::isfinite(v) && v > 0.0)) os << name << " = " << v << " must be finite and > 0";
   };
   positive("control_rate_hz", control_rate_hz);
   positive("pass_radius_factor", pass_radius_factor);
@@ -74,8 +80,7 @@ bool Identical(const TetherState& a, const TetherState& b) {
 }  // namespace
 
 Executor::Executor(const ExecutorOptions& options)
-    : options_(Checked(options)), dt_s_(1.0 / options.control_rate_hz),
-      position_(options.position) {}
+    : options_(Checked(options)), dt_s_(1.0 / options.control_rate_hz), position_(options.position) {}
 
 void Executor::Reset(const WaypointList& waypoints) {
   waypoints_ = waypoints;
@@ -126,16 +131,18 @@ TetherState Executor::PositionSetpoint(const Vec3& p) const {
   const Vec3 leg = b - a;
   const double length = leg.norm();
   if (length <= 0.0) return waypoint_tether_[current_];
-  const double along = std::clamp((p - a).dot(leg) / length + options_.guard.lookahead_m, 0.0,
-                                  length);
+  const double along = std::clamp((p - a).dot(leg) / length + options_.guard.lookahead_m, 0.0, length);
   return model::ToTether(a + leg * (along / length)).state;
 }
 
 Primitive Executor::ChooseMode(const TetherState& sensed, const Vec3& p_sensed, int k) {
   switch (options_.controller) {
-    case ControllerKind::kPosition: return Primitive::kPosition;
-    case ControllerKind::kVelocity: return Primitive::kVelocity;
-    case ControllerKind::kComposite: break;
+    case ControllerKind::kPosition:
+      return Primitive::kPosition;
+    case ControllerKind::kVelocity:
+      return Primitive::kVelocity;
+    case ControllerKind::kComposite:
+      break;
   }
   // Hysteresis on the sensed elevation and horizontal radius (Sec. VI: "switches to position
   // control when the UAV comes close to singularity").
@@ -210,12 +217,10 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
   StepStatus status = StepStatus::kOk;
   if (mode == Primitive::kPosition) {
     // Independent loops saturate independently.
-    out.rates = options_.limits.ClampEachAxis(
-        position_.Step(PositionSetpoint(p_s), sensed, dt_s_));
+    out.rates = options_.limits.ClampEachAxis(position_.Step(PositionSetpoint(p_s), sensed, dt_s_));
   } else {
     const VelocityCommand v = ComputeVelocityCommand(sensed, waypoints_[current_].position,
-                                                     waypoints_[current_].speed_mps,
-                                                     options_.velocity);
+                                                     waypoints_[current_].speed_mps, options_.velocity);
     out.rates = options_.limits.ScaleUniformly(v.rates);
     // Degraded: singular or damped, or so close to the apex that the exact rates are beyond the
     // actuators and had to be scaled down.

@@ -10,10 +10,14 @@ namespace tetherplan::control {
 
 const char* ToString(TrialStatus s) {
   switch (s) {
-    case TrialStatus::kCompleted: return "completed";
-    case TrialStatus::kTimeout: return "timeout";
-    case TrialStatus::kStuck: return "stuck";
-    case TrialStatus::kFault: return "fault";
+    case TrialStatus::kCompleted:
+      return "completed";
+    case TrialStatus::kTimeout:
+      return "timeout";
+    case TrialStatus::kStuck:
+      return "stuck";
+    case TrialStatus::kFault:
+      return "fault";
   }
   return "completed";
 }
@@ -41,8 +45,8 @@ double TimeLimit(const WaypointList& waypoints, const FlightOptions& options) {
   return options.timeout_factor * seconds + options.timeout_margin_s;
 }
 
-FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_params,
-                 const FlightOptions& options, std::uint64_t seed) {
+FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_params, const FlightOptions& options,
+                 std::uint64_t seed) {
   const std::string why = options.Validate();
   if (!why.empty()) throw Error(ErrorKind::kMalformedInput, "flight: " + why);
   model::Plant plant(plant_params);
@@ -51,9 +55,8 @@ FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_
 
   FlightRecord record;
   record.time_limit_s = TimeLimit(waypoints, options);
-  const model::TetherState start =
-      waypoints.empty() ? model::TetherState{plant_params.min_length_m, 0.0, 0.0}
-                        : model::ToTether(waypoints.front().position).state;
+  const model::TetherState start = waypoints.empty() ? model::TetherState{plant_params.min_length_m, 0.0, 0.0}
+                                                     : model::ToTether(waypoints.front().position).state;
   plant.Reset(start, seed);
 
   const double control_dt = 1.0 / options.executor.control_rate_hz;
@@ -96,13 +99,19 @@ FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_
   }
   record.time_s = plant.time_s();
   switch (state) {
-    case ExecutorState::kCompleted: record.status = TrialStatus::kCompleted; break;
-    case ExecutorState::kStuck: record.status = TrialStatus::kStuck; break;
+    case ExecutorState::kCompleted:
+      record.status = TrialStatus::kCompleted;
+      break;
+    case ExecutorState::kStuck:
+      record.status = TrialStatus::kStuck;
+      break;
     case ExecutorState::kFault:
       record.status = TrialStatus::kFault;
       record.fault = executor.fault_reason();
       break;
-    case ExecutorState::kRunning: record.status = TrialStatus::kTimeout; break;
+    case ExecutorState::kRunning:
+      record.status = TrialStatus::kTimeout;
+      break;
   }
   return record;
 }

@@ -5,8 +5,7 @@
 
 namespace tetherplan::control {
 
-CrossTrackError ComputeCrossTrackError(const model::Polyline& trajectory,
-                                       const model::Polyline& reference) {
+CrossTrackError ComputeCrossTrackError(const model::Polyline& trajectory, const model::Polyline& reference) {
   CrossTrackError out;
   const model::Polyline samples = model::ResampleByArcLength(trajectory, kCrossTrackStepM);
   if (samples.empty() || reference.empty()) return out;
@@ -24,8 +23,7 @@ double ComputeAngularDifferenceDeg(const model::Polyline& trajectory) {
   model::Polyline samples = model::ResampleByArcLength(trajectory, kAngularStepM);
   // Only whole 0.1 m chords: a short remainder chord would weigh a few millimetres as much as a
   // full step.
-  if (samples.size() >= 2 &&
-      (samples.back() - samples[samples.size() - 2]).norm() < kAngularStepM * (1.0 - 1e-9))
+  if (samples.size() >= 2 && (samples.back() - samples[samples.size() - 2]).norm() < kAngularStepM * (1.0 - 1e-9))
     samples.pop_back();
   if (samples.size() < 3) return 0.0;
   double sum = 0.0;

@@ -8,9 +8,9 @@
 namespace tetherplan::control {
 
 std::string PositionGains::Validate() const {
-  const std::pair<const char*, double> fields[] = {
-      {"kp.length", kp.length}, {"kp.elevation", kp.elevation}, {"kp.azimuth", kp.azimuth},
-      {"kd.length", kd.length}, {"kd.elevation", kd.elevation}, {"kd.azimuth", kd.azimuth}};
+  const std::pair<const char*, double> fields[] = {{"kp.length", kp.length},       {"kp.elevation", kp.elevation},
+                                                   {"kp.azimuth", kp.azimuth},     {"kd.length", kd.length},
+                                                   {"kd.elevation", kd.elevation}, {"kd.azimuth", kd.azimuth}};
   for (const auto& [name, v] : fields) {
     if (!(std::isfinite(v) && v >= 0.0)) {
       std::ostringstream os;
@@ -20,8 +20,7 @@ std::string PositionGains::Validate() const {
   }
   if (!(std::isfinite(derivative_filter_time_constant_s) && derivative_filter_time_constant_s > 0)) {
     std::ostringstream os;
-    os << "derivative_filter_time_constant_s = " << derivative_filter_time_constant_s
-       << " must be finite and > 0";
+    os << "derivative_filter_time_constant_s = " << derivative_filter_time_constant_s << " must be finite and > 0";
     return os.str();
   }
   return {};
@@ -43,12 +42,9 @@ TetherState PositionController::TrackingError(const TetherState& d, const Tether
   return {d.length - s.length, d.elevation - s.elevation, model::WrapAngle(d.azimuth - s.azimuth)};
 }
 
-TetherState PositionController::Step(const TetherState& desired, const TetherState& sensed,
-                                     double dt_s) {
+TetherState PositionController::Step(const TetherState& desired, const TetherState& sensed, double dt_s) {
   const TetherState e = TrackingError(desired, sensed);
-  if (!(std::isfinite(e.length) && std::isfinite(e.elevation) && std::isfinite(e.azimuth) &&
-        dt_s > 0.0))
-    return {};
+  if (!(std::isfinite(e.length) && std::isfinite(e.elevation) && std::isfinite(e.azimuth) && dt_s > 0.0)) return {};
   if (has_history_) {
     // e-dot through a first-order low-pass (discrete, exact for a held raw derivative).
     const double a = std::exp(-dt_s / gains_.derivative_filter_time_constant_s);

@@ -11,10 +11,9 @@ RateLimits RateLimits::FromPlant(const model::PlantParams& plant) {
 }
 
 std::string RateLimits::Validate() const {
-  const std::pair<const char*, double> fields[] = {
-      {"max_length_rate_mps", max_length_rate_mps},
-      {"max_elevation_rate_radps", max_elevation_rate_radps},
-      {"max_azimuth_rate_radps", max_azimuth_rate_radps}};
+  const std::pair<const char*, double> fields[] = {{"max_length_rate_mps", max_length_rate_mps},
+                                                   {"max_elevation_rate_radps", max_elevation_rate_radps},
+                                                   {"max_azimuth_rate_radps", max_azimuth_rate_radps}};
   for (const auto& [name, v] : fields) {
     if (!(std::isfinite(v) && v > 0.0)) {
       std::ostringstream os;
@@ -36,19 +35,17 @@ TetherState RateLimits::ClampEachAxis(const TetherState& u) const {
 }
 
 TetherState RateLimits::ScaleUniformly(const TetherState& u) const {
-  if (!(std::isfinite(u.length) && std::isfinite(u.elevation) && std::isfinite(u.azimuth)))
-    return {};
-  const double ratio = std::max({1.0, std::abs(u.length) / max_length_rate_mps,
-                                 std::abs(u.elevation) / max_elevation_rate_radps,
-                                 std::abs(u.azimuth) / max_azimuth_rate_radps});
+  if (!(std::isfinite(u.length) && std::isfinite(u.elevation) && std::isfinite(u.azimuth))) return {};
+  const double ratio =
+      std::max({1.0, std::abs(u.length) / max_length_rate_mps, std::abs(u.elevation) / max_elevation_rate_radps,
+                std::abs(u.azimuth) / max_azimuth_rate_radps});
   // Clamp as well: the division can leave a component one ulp over its limit.
   return ClampEachAxis({u.length / ratio, u.elevation / ratio, u.azimuth / ratio});
 }
 
 bool RateLimits::Contains(const TetherState& u, double tol) const {
   return std::isfinite(u.length) && std::isfinite(u.elevation) && std::isfinite(u.azimuth) &&
-         std::abs(u.length) <= max_length_rate_mps + tol &&
-         std::abs(u.elevation) <= max_elevation_rate_radps + tol &&
+         std::abs(u.length) <= max_length_rate_mps + tol && std::abs(u.elevation) <= max_elevation_rate_radps + tol &&
          std::abs(u.azimuth) <= max_azimuth_rate_radps + tol;
 }
 

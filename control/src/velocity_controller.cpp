@@ -6,9 +6,7 @@
 
 namespace tetherplan::control {
 
-const char* ToString(VelocityForm f) {
-  return f == VelocityForm::kPaper ? "paper" : "damped_least_squares";
-}
+const char* ToString(VelocityForm f) { return f == VelocityForm::kPaper ? "paper" : "damped_least_squares"; }
 
 std::string VelocityOptions::Validate() const {
   std::ostringstream os;
@@ -19,8 +17,8 @@ std::string VelocityOptions::Validate() const {
   return os.str();
 }
 
-VelocityCommand ComputeVelocityCommand(const TetherState& sensed, const Vec3& target,
-                                       double speed_mps, const VelocityOptions& options) {
+VelocityCommand ComputeVelocityCommand(const TetherState& sensed, const Vec3& target, double speed_mps,
+                                       const VelocityOptions& options) {
   VelocityCommand out;
   // J = [e_L, e_theta, e_phi] diag(1, L, L cos(theta)) with an orthonormal basis, so its SVD is
   // at hand from one evaluation of the basis: U = the basis, singular values s = (1, L, L cos).

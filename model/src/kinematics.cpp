@@ -16,8 +16,7 @@ double WrapAngle(double a) {
 Vec3 ToCartesian(const TetherState& q) {
   // Eq. 1.
   const double c = std::cos(q.elevation);
-  return {q.length * c * std::sin(q.azimuth), q.length * std::sin(q.elevation),
-          q.length * c * std::cos(q.azimuth)};
+  return {q.length * c * std::sin(q.azimuth), q.length * std::sin(q.elevation), q.length * c * std::cos(q.azimuth)};
 }
 
 TetherConversion ToTether(const Vec3& p) {
@@ -52,9 +51,7 @@ Mat3 Jacobian(const TetherState& q) {
   return j;
 }
 
-const char* ToString(JacobianStatus status) {
-  return status == JacobianStatus::kRegular ? "regular" : "singular";
-}
+const char* ToString(JacobianStatus status) { return status == JacobianStatus::kRegular ? "regular" : "singular"; }
 
 namespace {
 double Guarded(double v, double min_abs, bool& clamped) {
@@ -86,9 +83,7 @@ double ConditionNumber(const TetherState& q) {
   return hi / lo;
 }
 
-bool SingularCone::Contains(const Vec3& p) const {
-  return ToTether(p).state.elevation > EdgeElevation();
-}
+bool SingularCone::Contains(const Vec3& p) const { return ToTether(p).state.elevation > EdgeElevation(); }
 
 double SingularCone::SignedDistance(const Vec3& p) const {
   const double r = p.norm();

@@ -12,8 +12,7 @@ namespace {
 
 // One axis: a first-order lag towards the commanded rate, the acceleration bounded, the rate
 // bounded.  Returns the new rate.
-inline double LagAxis(double rate, double target, double time_constant, double max_accel,
-                      double max_rate, double dt) {
+inline double LagAxis(double rate, double target, double time_constant, double max_accel, double max_rate, double dt) {
   const double accel = std::clamp((target - rate) / time_constant, -max_accel, max_accel);
   return std::clamp(rate + accel * dt, -max_rate, max_rate);
 }
@@ -32,8 +31,7 @@ Plant::Plant(const PlantParams& params) : params_(params) {
   slow_decay_gust_ = std::exp(-slow_dt / params_.gust_time_constant_s);
   slow_kick_gust_ = params_.gust_std_mps * std::sqrt(1.0 - slow_decay_gust_ * slow_decay_gust_);
   slow_decay_drift_ = std::exp(-slow_dt / params_.localisation_drift_time_constant_s);
-  slow_kick_drift_ =
-      params_.localisation_drift_std_m * std::sqrt(1.0 - slow_decay_drift_ * slow_decay_drift_);
+  slow_kick_drift_ = params_.localisation_drift_std_m * std::sqrt(1.0 - slow_decay_drift_ * slow_decay_drift_);
   min_elev_ = params_.min_elevation_deg * kDegToRad;
   max_elev_ = params_.max_elevation_deg * kDegToRad;
   Reset(TetherState{params_.min_length_m, min_elev_, 0.0}, 0);
@@ -85,15 +83,12 @@ void Plant::Step() {
   if (step_count_ % kSlowDivider == 0) UpdateSlowProcesses();
   const PlantParams& p = params_;
   // The gust adds to what each axis' loop is driven towards; the loops' limits still hold.
-  rates_.length = LagAxis(rates_.length, command_.length + gust_rates_.length,
-                          p.reel_time_constant_s, p.max_length_accel_mps2, p.max_length_rate_mps,
-                          dt_);
-  rates_.elevation = LagAxis(rates_.elevation, command_.elevation + gust_rates_.elevation,
-                             p.airframe_time_constant_s, p.max_angular_accel_radps2,
-                             p.max_elevation_rate_radps, dt_);
-  rates_.azimuth = LagAxis(rates_.azimuth, command_.azimuth + gust_rates_.azimuth,
-                           p.airframe_time_constant_s, p.max_angular_accel_radps2,
-                           p.max_azimuth_rate_radps, dt_);
+  rates_.length = LagAxis(rates_.length, command_.length + gust_rates_.length, p.reel_time_constant_s,
+                          p.max_length_accel_mps2, p.max_length_rate_mps, dt_);
+  rates_.elevation = LagAxis(rates_.elevation, command_.elevation + gust_rates_.elevation, p.airframe_time_constant_s,
+                             p.max_angular_accel_radps2, p.max_elevation_rate_radps, dt_);
+  rates_.azimuth = LagAxis(rates_.azimuth, command_.azimuth + gust_rates_.azimuth, p.airframe_time_constant_s,
+                           p.max_angular_accel_radps2, p.max_azimuth_rate_radps, dt_);
 
   state_.length += rates_.length * dt_;
   state_.elevation += rates_.elevation * dt_;
@@ -135,8 +130,7 @@ SensorReading Plant::Sense() {
   // The tether direction with isotropic angular noise: a tangential perturbation of the unit
   // vector, so the azimuth's error grows like 1/cos(theta) and vanishes into noise at the apex.
   TetherState seen = state_;
-  seen.elevation -= p.catenary_sag_deg_per_m * kDegToRad * state_.length *
-                    p.catenary_residual_fraction;
+  seen.elevation -= p.catenary_sag_deg_per_m * kDegToRad * state_.length * p.catenary_residual_fraction;
   const TetherBasis b = Basis(seen);
   const double sigma = p.direction_noise_std_deg * kDegToRad;
   const double n1 = sensor_rng_.StandardNormal(), n2 = sensor_rng_.StandardNormal();

@@ -7,9 +7,12 @@ namespace tetherplan::model {
 
 const char* ToString(SensorFault fault) {
   switch (fault) {
-    case SensorFault::kNone: return "none";
-    case SensorFault::kNonFinite: return "non_finite";
-    case SensorFault::kFrozen: return "frozen";
+    case SensorFault::kNone:
+      return "none";
+    case SensorFault::kNonFinite:
+      return "non_finite";
+    case SensorFault::kFrozen:
+      return "frozen";
   }
   return "none";
 }

@@ -60,10 +60,14 @@ PlantParams ParsePlantParamsJson(const std::string& text, const std::string& sou
     if (key == "sensor_fault") {
       if (!value.is_string()) Fail(source, "key \"sensor_fault\" must be a string");
       const std::string s = value.get<std::string>();
-      if (s == "none") params.sensor_fault = SensorFault::kNone;
-      else if (s == "non_finite") params.sensor_fault = SensorFault::kNonFinite;
-      else if (s == "frozen") params.sensor_fault = SensorFault::kFrozen;
-      else Fail(source, "key \"sensor_fault\" = \"" + s + "\" must be none, non_finite or frozen");
+      if (s == "none")
+        params.sensor_fault = SensorFault::kNone;
+      else if (s == "non_finite")
+        params.sensor_fault = SensorFault::kNonFinite;
+      else if (s == "frozen")
+        params.sensor_fault = SensorFault::kFrozen;
+      else
+        Fail(source, "key \"sensor_fault\" = \"" + s + "\" must be none, non_finite or frozen");
       continue;
     }
     bool known = false;

@@ -19,10 +19,14 @@ namespace tetherplan::planner {
 
 const char* ToString(PlannerKind k) {
   switch (k) {
-    case PlannerKind::kRRTConnect: return "rrtconnect";
-    case PlannerKind::kRRTstar: return "rrtstar";
-    case PlannerKind::kBITstar: return "bitstar";
-    case PlannerKind::kPRMstar: return "prmstar";
+    case PlannerKind::kRRTConnect:
+      return "rrtconnect";
+    case PlannerKind::kRRTstar:
+      return "rrtstar";
+    case PlannerKind::kBITstar:
+      return "bitstar";
+    case PlannerKind::kPRMstar:
+      return "prmstar";
   }
   return "rrtconnect";
 }
@@ -38,12 +42,18 @@ bool ParsePlannerKind(const std::string& text, PlannerKind* out) {
 
 const char* ToString(DetourStatus s) {
   switch (s) {
-    case DetourStatus::kFound: return "found";
-    case DetourStatus::kInvalidStart: return "invalid_start";
-    case DetourStatus::kInvalidGoal: return "invalid_goal";
-    case DetourStatus::kTimeout: return "timeout";
-    case DetourStatus::kApproximate: return "approximate";
-    case DetourStatus::kRecheckFailed: return "recheck_failed";
+    case DetourStatus::kFound:
+      return "found";
+    case DetourStatus::kInvalidStart:
+      return "invalid_start";
+    case DetourStatus::kInvalidGoal:
+      return "invalid_goal";
+    case DetourStatus::kTimeout:
+      return "timeout";
+    case DetourStatus::kApproximate:
+      return "approximate";
+    case DetourStatus::kRecheckFailed:
+      return "recheck_failed";
   }
   return "timeout";
 }
@@ -121,7 +131,8 @@ DetourResult PlanDetour(const Scene& scene, const Vec3& start, const Vec3& goal,
     return result;
   }
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !setup->haveExactSolutionPath()) {
-    result.status = status == ob::PlannerStatus::APPROXIMATE_SOLUTION ? DetourStatus::kApproximate : DetourStatus::kTimeout;
+    result.status =
+        status == ob::PlannerStatus::APPROXIMATE_SOLUTION ? DetourStatus::kApproximate : DetourStatus::kTimeout;
     std::ostringstream os;
     os << "no detour found by " << ToString(options.planner) << " within " << options.time_limit_s << " s ("
        << status.asString() << ")";

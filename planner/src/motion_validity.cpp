@@ -75,8 +75,9 @@ std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Ve
     const double t = std::clamp(-a.dot(d) / len2, 0.0, 1.0);
     const double nearest = (a + t * d).norm();
     if (nearest < scene.min_length_m)
-      return Violation{Violation::Kind::kMinLength, "the motion passes " + Num(nearest) + " m from the reel < min_length " +
-                                                        Num(scene.min_length_m) + " m"};
+      return Violation{
+          Violation::Kind::kMinLength,
+          "the motion passes " + Num(nearest) + " m from the reel < min_length " + Num(scene.min_length_m) + " m"};
   }
   if (SegmentEntersCone(scene, a, b))
     return Violation{Violation::Kind::kSingularCone, "the motion passes through the singular cone (elevation > " +
@@ -92,9 +93,9 @@ std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Ve
         const Vec3 p = a + d * (s / length);
         const double clearance = o.Distance(p) - scene.uav_radius_m;
         if (clearance < kContactToleranceM)
-          return Violation{Violation::Kind::kObstacle, "the motion brings the UAV within " +
-                                                           Num(std::max(0.0, clearance + scene.uav_radius_m)) +
-                                                           " m of " + name + " < uav_radius " + Num(scene.uav_radius_m) + " m"};
+          return Violation{Violation::Kind::kObstacle,
+                           "the motion brings the UAV within " + Num(std::max(0.0, clearance + scene.uav_radius_m)) +
+                               " m of " + name + " < uav_radius " + Num(scene.uav_radius_m) + " m"};
         if (s >= length) break;
         s = std::min(length, s + clearance);
       }

@@ -121,10 +121,18 @@ std::unique_ptr<og::SimpleSetup> MakeSetup(const Scene& scene, PlannerKind plann
   si->setMotionValidator(std::make_shared<TetherMotionValidator>(si, scene));
   setup->setOptimizationObjective(std::make_shared<TetherPathLength>(si));
   switch (planner) {
-    case PlannerKind::kRRTConnect: setup->setPlanner(std::make_shared<og::RRTConnect>(si)); break;
-    case PlannerKind::kRRTstar: setup->setPlanner(std::make_shared<og::RRTstar>(si)); break;
-    case PlannerKind::kBITstar: setup->setPlanner(std::make_shared<og::BITstar>(si)); break;
-    case PlannerKind::kPRMstar: setup->setPlanner(std::make_shared<og::PRMstar>(si)); break;
+    case PlannerKind::kRRTConnect:
+      setup->setPlanner(std::make_shared<og::RRTConnect>(si));
+      break;
+    case PlannerKind::kRRTstar:
+      setup->setPlanner(std::make_shared<og::RRTstar>(si));
+      break;
+    case PlannerKind::kBITstar:
+      setup->setPlanner(std::make_shared<og::BITstar>(si));
+      break;
+    case PlannerKind::kPRMstar:
+      setup->setPlanner(std::make_shared<og::PRMstar>(si));
+      break;
   }
   return setup;
 }

@@ -16,9 +16,7 @@ namespace tetherplan::planner {
 
 namespace {
 
-[[noreturn]] void Malformed(const std::string& message) {
-  throw Error(ErrorKind::kMalformedInput, message);
-}
+[[noreturn]] void Malformed(const std::string& message) { throw Error(ErrorKind::kMalformedInput, message); }
 
 std::string Trim(const std::string& s) {
   const char* ws = " \t\r\v\f";
@@ -33,8 +31,7 @@ std::vector<std::string> SplitComma(const std::string& line) {
   std::size_t start = 0;
   while (true) {
     const auto comma = line.find(',', start);
-    out.push_back(Trim(line.substr(start, comma == std::string::npos ? std::string::npos
-                                                                       : comma - start)));
+    out.push_back(Trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -81,8 +78,7 @@ NumberStatus ParseFiniteDouble(const std::string& token, double* value) {
   const auto [ptr, ec] = std::from_chars(begin, end, v, std::chars_format::general);
   if (ec == std::errc::result_out_of_range) {
     // Overflow (1e400) is non-finite; underflow (1e-400) is a perfectly good zero.
-    const bool overflow = unsigned_part.find('e') != std::string::npos &&
-                          unsigned_part.find("e-") == std::string::npos;
+    const bool overflow = unsigned_part.find('e') != std::string::npos && unsigned_part.find("e-") == std::string::npos;
     if (overflow) return NumberStatus::kNonFinite;
     *value = 0.0;
     return ptr == end ? NumberStatus::kOk : NumberStatus::kJunk;
@@ -97,8 +93,7 @@ std::string ReadTextFile(const std::string& path, std::size_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;
-    throw Error(ErrorKind::kCannotOpen,
-                path + ": cannot open: " + (err ? std::strerror(err) : "unknown error"));
+    throw Error(ErrorKind::kCannotOpen, path + ": cannot open: " + (err ? std::strerror(err) : "unknown error"));
   }
   std::string text;
   char buffer[1 << 16];
@@ -129,8 +124,7 @@ model::Polyline ParsePathCsv(const std::string& text, const std::string& source)
     pos = nl + 1;
     ++line_no;
     const std::string where = source + ":" + std::to_string(line_no) + ": ";
-    if (line.find('\0') != std::string::npos)
-      Malformed(where + "binary data (NUL byte) in a text path file");
+    if (line.find('\0') != std::string::npos) Malformed(where + "binary data (NUL byte) in a text path file");
     const std::string trimmed = Trim(line);
     if (trimmed.empty() || trimmed[0] == '#') continue;
     const std::vector<std::string> fields = SplitComma(trimmed);
@@ -154,10 +148,8 @@ model::Polyline ParsePathCsv(const std::string& text, const std::string& source)
       double v = 0.0;
       const NumberStatus st = ParseFiniteDouble(fields[c], &v);
       const std::string column = "column " + std::to_string(c + 1) + " (" + "xyz"[c] + ")";
-      if (st == NumberStatus::kJunk)
-        Malformed(where + column + ": not a number: " + Quoted(fields[c]));
-      if (st == NumberStatus::kNonFinite)
-        Malformed(where + column + ": non-finite coordinate " + Quoted(fields[c]));
+      if (st == NumberStatus::kJunk) Malformed(where + column + ": not a number: " + Quoted(fields[c]));
+      if (st == NumberStatus::kNonFinite) Malformed(where + column + ": non-finite coordinate " + Quoted(fields[c]));
       p[c] = v;
     }
     if (points.size() >= kMaxPathPoints) {
@@ -228,10 +220,9 @@ model::Polyline ParsePath(const std::string& text, const std::string& source) {
   first = text.find_first_not_of(" \t\r\n", first);
   const bool json_content = first != std::string::npos && text[first] == '{';
   if (json_name || json_content) {
-    return ParsePathJson(first != std::string::npos && first >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0
-                             ? text.substr(3)
-                             : text,
-                         source);
+    return ParsePathJson(
+        first != std::string::npos && first >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? text.substr(3) : text,
+        source);
   }
   return ParsePathCsv(text, source);
 }

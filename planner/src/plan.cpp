@@ -75,9 +75,8 @@ std::string PlanToJson(const Plan& plan) {
                       {"angular_difference_deg", plan.predicted.angular_difference_deg},
                       {"objective", plan.predicted.objective},
                       {"trials", plan.predicted.trials}};
-  Json solver = {{"status", plan.solver.status},
-                 {"iterations", plan.solver.iterations},
-                 {"time_s", plan.solver.time_s}};
+  Json solver = {
+      {"status", plan.solver.status}, {"iterations", plan.solver.iterations}, {"time_s", plan.solver.time_s}};
   if (!plan.solver.message.empty()) solver["message"] = plan.solver.message;
   doc["solver"] = solver;
   return doc.dump(2) + "\n";
@@ -98,8 +97,7 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
         !control::ParseControllerKind(doc["controller"].get<std::string>().c_str(), &plan.controller))
       Bad(source, "key \"controller\" must be composite, position or velocity");
   }
-  if (doc.contains("planning") && doc["planning"].is_string())
-    plan.planning = doc["planning"].get<std::string>();
+  if (doc.contains("planning") && doc["planning"].is_string()) plan.planning = doc["planning"].get<std::string>();
   if (doc.contains("seed") && doc["seed"].is_number_unsigned()) plan.seed = doc["seed"].get<std::uint64_t>();
   if (doc.contains("detours") && doc["detours"].is_array()) {
     for (const Json& d : doc["detours"]) {
@@ -149,8 +147,8 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
     for (std::size_t i = 0; i < ref.size(); ++i) {
       const std::string key = "reference[" + std::to_string(i) + "]";
       if (!ref[i].is_array() || ref[i].size() != 3) Bad(source, "key \"" + key + "\" must be [x, y, z]");
-      plan.reference.push_back({Finite(ref[i][0], source, key), Finite(ref[i][1], source, key),
-                                Finite(ref[i][2], source, key)});
+      plan.reference.push_back(
+          {Finite(ref[i][0], source, key), Finite(ref[i][1], source, key), Finite(ref[i][2], source, key)});
     }
   }
   if (plan.reference.size() < 2)
@@ -171,14 +169,16 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
     if (p.contains("cross_track_error_m"))
       plan.predicted.cross_track_error_m = Finite(p["cross_track_error_m"], source, "predicted.cross_track_error_m");
     if (p.contains("angular_difference_deg"))
-      plan.predicted.angular_difference_deg = Finite(p["angular_difference_deg"], source, "predicted.angular_difference_deg");
+      plan.predicted.angular_difference_deg =
+          Finite(p["angular_difference_deg"], source, "predicted.angular_difference_deg");
     if (p.contains("objective")) plan.predicted.objective = Finite(p["objective"], source, "predicted.objective");
     if (p.contains("trials") && p["trials"].is_number_integer()) plan.predicted.trials = p["trials"].get<int>();
   }
   if (doc.contains("solver") && doc["solver"].is_object()) {
     const Json& s = doc["solver"];
     if (s.contains("status") && s["status"].is_string()) plan.solver.status = s["status"].get<std::string>();
-    if (s.contains("iterations") && s["iterations"].is_number_integer()) plan.solver.iterations = s["iterations"].get<int>();
+    if (s.contains("iterations") && s["iterations"].is_number_integer())
+      plan.solver.iterations = s["iterations"].get<int>();
     if (s.contains("time_s")) plan.solver.time_s = Finite(s["time_s"], source, "solver.time_s");
     if (s.contains("message") && s["message"].is_string()) plan.solver.message = s["message"].get<std::string>();
   }

@@ -50,8 +50,8 @@ void AssignModes(control::ControllerKind controller, const control::SingularityG
   if (!waypoints.empty() && waypoints.size() > 1) waypoints[0].mode = waypoints[1].mode;
 }
 
-Prediction Predict(const Plan& plan, const model::PlantParams& plant,
-                   const control::FlightOptions& flight, int trials, std::uint64_t seed) {
+Prediction Predict(const Plan& plan, const model::PlantParams& plant, const control::FlightOptions& flight, int trials,
+                   std::uint64_t seed) {
   Prediction p;
   if (trials <= 0) return p;
   control::FlightOptions options = flight;
@@ -114,7 +114,8 @@ PlanResult MakePlan(const PlanRequest& request) {
   Plan& plan = result.plan;
   model::Polyline reference{corners.front()};
   for (std::size_t i = 1; i < corners.size(); ++i) {
-    const std::optional<Violation> broken = planning ? CheckMotion(request.scene, corners[i - 1], corners[i]) : std::nullopt;
+    const std::optional<Violation> broken =
+        planning ? CheckMotion(request.scene, corners[i - 1], corners[i]) : std::nullopt;
     if (!broken) {
       reference.push_back(corners[i]);
       continue;
@@ -122,15 +123,16 @@ PlanResult MakePlan(const PlanRequest& request) {
     const DetourResult detour = PlanDetour(request.scene, corners[i - 1], corners[i], request.detour);
     const std::string leg = "the leg from waypoint " + std::to_string(i) + " to " + std::to_string(i + 1);
     if (detour.status != DetourStatus::kFound)
-      throw Error(ErrorKind::kNoPlan, request.source + ": " + leg + " is not valid (" + broken->message + ") and " +
-                                          detour.message);
+      throw Error(ErrorKind::kNoPlan,
+                  request.source + ": " + leg + " is not valid (" + broken->message + ") and " + detour.message);
     reference.insert(reference.end(), detour.path.begin() + 1, detour.path.end());
     plan.detours.push_back({static_cast<int>(i), broken->message, ToString(request.detour.planner),
                             static_cast<int>(detour.path.size()), detour.time_s});
     std::ostringstream os;
     os.precision(3);
-    os << request.source << ": " << leg << " is not valid (" << broken->message << "); replaced by a " << detour.path.size() << "-point " << ToString(request.detour.planner)
-       << " detour in " << detour.time_s * 1e3 << " ms";
+    os << request.source << ": " << leg << " is not valid (" << broken->message << "); replaced by a "
+       << detour.path.size() << "-point " << ToString(request.detour.planner) << " detour in " << detour.time_s * 1e3
+       << " ms";
     result.warnings.push_back(os.str());
   }
   // The reference that will be written, re-checked every 1 cm: a plan that fails is never written.

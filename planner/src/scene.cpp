@@ -79,12 +79,10 @@ std::string Scene::Validate() const {
   if (!(std::isfinite(min_length_m) && min_length_m > 0.0))
     os << "tether.min_length = " << min_length_m << " must be finite and > 0";
   else if (!(std::isfinite(max_length_m) && max_length_m > min_length_m))
-    os << "tether.max_length = " << max_length_m << " must be finite and > tether.min_length = "
-       << min_length_m;
+    os << "tether.max_length = " << max_length_m << " must be finite and > tether.min_length = " << min_length_m;
   else if (!(std::isfinite(singular_cone_half_angle_deg) && singular_cone_half_angle_deg >= 0.0 &&
              singular_cone_half_angle_deg < 90.0))
-    os << "singular_cone_half_angle_deg = " << singular_cone_half_angle_deg
-       << " must be within [0, 90)";
+    os << "singular_cone_half_angle_deg = " << singular_cone_half_angle_deg << " must be within [0, 90)";
   else if (!std::isfinite(min_height_m))
     os << "min_height = " << min_height_m << " must be finite";
   else if (!(std::isfinite(uav_radius_m) && uav_radius_m >= 0.0))
@@ -96,8 +94,8 @@ std::string Scene::Validate() const {
     if (o.type == Obstacle::Type::kBox) {
       for (int c = 0; c < 3; ++c)
         if (!(o.min[c] < o.max[c]))
-          return name + ".min[" + std::to_string(c) + "] = " + Num(o.min[c]) + " must be < max[" +
-                 std::to_string(c) + "] = " + Num(o.max[c]);
+          return name + ".min[" + std::to_string(c) + "] = " + Num(o.min[c]) + " must be < max[" + std::to_string(c) +
+                 "] = " + Num(o.max[c]);
     } else {
       if (!(o.radius > 0.0)) return name + ".radius = " + Num(o.radius) + " must be > 0";
       if (!(o.height > 0.0)) return name + ".height = " + Num(o.height) + " must be > 0";
@@ -123,8 +121,7 @@ double Number(const Json& v, const std::string& source, const std::string& key) 
 
 Vec3 Point(const Json& v, const std::string& source, const std::string& key) {
   if (!v.is_array() || v.size() != 3) Bad(source, "key \"" + key + "\" must be an array [x, y, z]");
-  return {Number(v[0], source, key + "[0]"), Number(v[1], source, key + "[1]"),
-          Number(v[2], source, key + "[2]")};
+  return {Number(v[0], source, key + "[0]"), Number(v[1], source, key + "[1]"), Number(v[2], source, key + "[2]")};
 }
 
 void OnlyKeys(const Json& obj, std::initializer_list<const char*> keys, const std::string& source,
@@ -141,8 +138,7 @@ void OnlyKeys(const Json& obj, std::initializer_list<const char*> keys, const st
 Scene ParseSceneJson(const std::string& text, const std::string& source) {
   const Json doc = internal::ParseJsonDocument<Json>(text, source);
   if (!doc.is_object()) Bad(source, "a scene must be a JSON object");
-  OnlyKeys(doc, {"tether", "singular_cone_half_angle_deg", "min_height", "uav_radius", "obstacles"},
-           source, "");
+  OnlyKeys(doc, {"tether", "singular_cone_half_angle_deg", "min_height", "uav_radius", "obstacles"}, source, "");
   Scene scene;
   if (doc.contains("tether")) {
     const Json& t = doc["tether"];
@@ -194,27 +190,27 @@ Scene ParseSceneJson(const std::string& text, const std::string& source) {
 std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool check_cone) {
   const double length = p.norm();
   if (length > scene.max_length_m)
-    return Violation{Violation::Kind::kMaxLength, "waypoint needs tether length " + Num(length) +
-                                                      " m > max_length " + Num(scene.max_length_m) + " m"};
+    return Violation{Violation::Kind::kMaxLength, "waypoint needs tether length " + Num(length) + " m > max_length " +
+                                                      Num(scene.max_length_m) + " m"};
   if (length < scene.min_length_m)
-    return Violation{Violation::Kind::kMinLength, "waypoint needs tether length " + Num(length) +
-                                                      " m < min_length " + Num(scene.min_length_m) + " m"};
+    return Violation{Violation::Kind::kMinLength, "waypoint needs tether length " + Num(length) + " m < min_length " +
+                                                      Num(scene.min_length_m) + " m"};
   if (p.y() < scene.min_height_m)
-    return Violation{Violation::Kind::kMinHeight, "waypoint height " + Num(p.y()) +
-                                                      " m < min_height " + Num(scene.min_height_m) + " m"};
+    return Violation{Violation::Kind::kMinHeight,
+                     "waypoint height " + Num(p.y()) + " m < min_height " + Num(scene.min_height_m) + " m"};
   if (check_cone && scene.cone().Contains(p)) {
     const double elevation = model::ToTether(p).state.elevation * model::kRadToDeg;
-    return Violation{Violation::Kind::kSingularCone,
-                     "waypoint elevation " + Num(elevation) + " deg is inside the singular cone (> " +
-                         Num(90.0 - scene.singular_cone_half_angle_deg) + " deg)"};
+    return Violation{Violation::Kind::kSingularCone, "waypoint elevation " + Num(elevation) +
+                                                         " deg is inside the singular cone (> " +
+                                                         Num(90.0 - scene.singular_cone_half_angle_deg) + " deg)"};
   }
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
     const Obstacle& o = scene.obstacles[i];
     const double clearance = o.Distance(p);
     if (clearance < scene.uav_radius_m)
-      return Violation{Violation::Kind::kObstacle,
-                       "waypoint is " + Num(clearance) + " m from obstacles[" + std::to_string(i) +
-                           "] < uav_radius " + Num(scene.uav_radius_m) + " m"};
+      return Violation{Violation::Kind::kObstacle, "waypoint is " + Num(clearance) + " m from obstacles[" +
+                                                       std::to_string(i) + "] < uav_radius " + Num(scene.uav_radius_m) +
+                                                       " m"};
     if (o.IntersectsSegment(Vec3::Zero(), p))
       return Violation{Violation::Kind::kTether,
                        "the tether to the waypoint passes through obstacles[" + std::to_string(i) + "]"};

@@ -62,10 +62,9 @@ SpacingSpec ParseSpacingSpec(const std::string& text) {
     double h = 0.0;
     const std::string value = text.substr(prefix.size());
     if (ParseFiniteDouble(value, &h) != NumberStatus::kOk || !(h > 0.0))
-      throw Error(ErrorKind::kUsage, "--spacing: interval '" + value +
-                                         "' must be a finite number of metres > 0 (e.g. uniform:0.5)");
-    if (h < 0.01)
-      throw Error(ErrorKind::kUsage, "--spacing: interval " + value + " m is below the limit of 0.01 m");
+      throw Error(ErrorKind::kUsage,
+                  "--spacing: interval '" + value + "' must be a finite number of metres > 0 (e.g. uniform:0.5)");
+    if (h < 0.01) throw Error(ErrorKind::kUsage, "--spacing: interval " + value + " m is below the limit of 0.01 m");
     spec.kind = SpacingSpec::Kind::kUniform;
     spec.interval_m = h;
     return spec;

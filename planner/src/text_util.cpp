@@ -23,7 +23,8 @@ JsonT ParseJsonDocument(const std::string& text, const std::string& source) {
     std::string where = source;
     if (const auto* pe = dynamic_cast<const typename JsonT::parse_error*>(&e)) {
       const std::size_t upto = std::min<std::size_t>(pe->byte, text.size());
-      where += ":" + std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n'));
+      where +=
+          ":" + std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n'));
     }
     throw Error(ErrorKind::kMalformedInput, where + ": invalid JSON: " + e.what());
   }

@@ -15,6 +15,7 @@ template <class JsonT>
 JsonT ParseJsonDocument(const std::string& text, const std::string& source);
 
 extern template nlohmann::json ParseJsonDocument<nlohmann::json>(const std::string&, const std::string&);
-extern template nlohmann::ordered_json ParseJsonDocument<nlohmann::ordered_json>(const std::string&, const std::string&);
+extern template nlohmann::ordered_json ParseJsonDocument<nlohmann::ordered_json>(const std::string&,
+                                                                                 const std::string&);
 
 }  // namespace tetherplan::planner::internal

@@ -46,8 +46,8 @@ TEST(VelocityController, ApexIsFiniteAndDegradedInBothForms) {
   for (VelocityForm form : {VelocityForm::kPaper, VelocityForm::kDampedLeastSquares}) {
     VelocityOptions o;
     o.form = form;
-    for (const TetherState q : {TetherState{1.5, 0.5 * kPi, 0.0}, TetherState{1.5, 0.5 * kPi - 1e-12, 2.0},
-                                TetherState{0.0, 0.3, 0.0}}) {
+    for (const TetherState q :
+         {TetherState{1.5, 0.5 * kPi, 0.0}, TetherState{1.5, 0.5 * kPi - 1e-12, 2.0}, TetherState{0.0, 0.3, 0.0}}) {
       const VelocityCommand c = ComputeVelocityCommand(q, {1.0, 1.5, 0.0}, 0.3, o);
       EXPECT_TRUE(std::isfinite(c.rates.length) && std::isfinite(c.rates.elevation) && std::isfinite(c.rates.azimuth));
       EXPECT_TRUE(c.degraded) << ToString(form);

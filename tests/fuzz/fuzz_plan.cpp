@@ -6,7 +6,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const auto plan = tetherplan::planner::ParsePlanJson(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");
+    const auto plan =
+        tetherplan::planner::ParsePlanJson(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");
     (void)tetherplan::planner::PlanToJson(plan);
   } catch (const tetherplan::Error&) {
   }

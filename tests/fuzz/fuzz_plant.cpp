@@ -6,7 +6,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const auto params = tetherplan::model::ParsePlantParamsJson(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");
+    const auto params =
+        tetherplan::model::ParsePlantParamsJson(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");
     // Accepted parameters must give a plant that steps.
     tetherplan::model::Plant plant(params);
     plant.Reset({2.0, 0.3, 0.0}, 1);

@@ -31,8 +31,8 @@ TEST(Plant, SameSeedSameBytesDifferentSeedDifferentFlight) {
       plant.Step();
       if (i % 20 == 0) {
         const SensorReading r = plant.Sense();
-        out.insert(out.end(), {plant.state().length, plant.state().elevation, plant.state().azimuth,
-                               r.tether.length, r.tether.elevation, r.tether.azimuth});
+        out.insert(out.end(), {plant.state().length, plant.state().elevation, plant.state().azimuth, r.tether.length,
+                               r.tether.elevation, r.tether.azimuth});
       }
     }
     return out;

@@ -67,8 +67,7 @@ TEST_P(RandomQueries, AtLeast95PercentExactAndNoViolations) {
   EXPECT_EQ(violations, 0) << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, RandomQueries,
-                         ::testing::Values("default", "studio_pillar.json", "tether_wall.json"),
+INSTANTIATE_TEST_SUITE_P(Scenes, RandomQueries, ::testing::Values("default", "studio_pillar.json", "tether_wall.json"),
                          [](const auto& param_info) { return param_info.param.substr(0, param_info.param.find('.')); });
 
 TEST(Detour, ImpossibleQueryReturnsWithinItsTimeLimit) {
@@ -98,7 +97,8 @@ TEST(Detour, PapersPath2GoesAroundTheCone) {
   const Scene scene;
   const Vec3 a{1.06, 1.5, 1.06}, b{-1.06, 1.5, -1.06};
   ASSERT_TRUE(CheckMotion(scene, a, b));  // the straight line crosses the cone
-  for (PlannerKind k : {PlannerKind::kRRTConnect, PlannerKind::kRRTstar, PlannerKind::kBITstar, PlannerKind::kPRMstar}) {
+  for (PlannerKind k :
+       {PlannerKind::kRRTConnect, PlannerKind::kRRTstar, PlannerKind::kBITstar, PlannerKind::kPRMstar}) {
     DetourOptions options;
     options.planner = k;
     const DetourResult r = PlanDetour(scene, a, b, options);

@@ -62,7 +62,8 @@ TEST(CheckMotion, NeverPassesWhatBruteForceRejects) {
     cyl.height = 0.5 + 2.0 * rng.Uniform01();
     s.obstacles.push_back(cyl);
     for (int i = 0; i < 50; ++i) {
-      const Vec3 a = RandomPoint(rng), b = a + 1.5 * Vec3(rng.StandardNormal(), 0.3 * rng.StandardNormal(), rng.StandardNormal());
+      const Vec3 a = RandomPoint(rng),
+                 b = a + 1.5 * Vec3(rng.StandardNormal(), 0.3 * rng.StandardNormal(), rng.StandardNormal());
       const bool fast = !CheckMotion(s, a, b);
       const bool brute = BruteForceValid(s, a, b);
       if (fast) {

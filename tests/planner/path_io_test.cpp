@@ -25,7 +25,8 @@ TEST(PathCsv, AcceptsHeaderVariantsBomCrlfCommentsAndBlanks) {
   const auto a = ParsePath("x,y,z\n1,2,3\n4,5,6\n", "p.csv");
   ASSERT_EQ(a.size(), 2u);
   EXPECT_EQ(a[1].z(), 6.0);
-  const auto b = ParsePath("\xEF\xBB\xBF# a comment\r\nx_m, y_m , z_m\r\n\r\n 1.5 , -2e-1, +3 \r\n# mid\r\n4,5,6   \r\n", "p.csv");
+  const auto b =
+      ParsePath("\xEF\xBB\xBF# a comment\r\nx_m, y_m , z_m\r\n\r\n 1.5 , -2e-1, +3 \r\n# mid\r\n4,5,6   \r\n", "p.csv");
   ASSERT_EQ(b.size(), 2u);
   EXPECT_DOUBLE_EQ(b[0].y(), -0.2);
   EXPECT_DOUBLE_EQ(b[0].z(), 3.0);
@@ -49,7 +50,10 @@ TEST(PathCsv, RejectsEachBadInputWithLineAndReason) {
     const std::string e = ErrorOf(std::string("x,y,z\n1,2,3\n") + bad + ",2,3\n");
     EXPECT_TRUE(Contains(e, "path.csv:3: column 1 (x): non-finite coordinate")) << bad << " -> " << e;
   }
-  EXPECT_TRUE(Contains(ErrorOf(std::string("x,y,z\n1,2,3\n4,5,\0" "6\n", 19)), "NUL byte"));
+  EXPECT_TRUE(Contains(ErrorOf(std::string("x,y,z\n1,2,3\n4,5,\0"
+                                           "6\n",
+                                           19)),
+                       "NUL byte"));
 }
 
 TEST(PathCsv, SameUnderAnyLocale) {

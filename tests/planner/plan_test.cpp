@@ -52,12 +52,16 @@ TEST(Plan, MalformedPlansNameTheKey) {
   EXPECT_NE(message(R"({"format": "tetherplan-plan", "version": 1, "waypoints": [{"x":1,"y":1,"z":1},{"x":1,"y":1}]})")
                 .find("waypoints[1].z"),
             std::string::npos);
-  EXPECT_NE(message(R"({"format": "tetherplan-plan", "version": 1, "waypoints": [{"x":1,"y":1,"z":1,"mode":"fly"},{"x":1,"y":1,"z":2}]})")
-                .find("waypoints[0].mode"),
-            std::string::npos);
-  EXPECT_NE(message(R"({"format": "tetherplan-plan", "version": 1, "waypoints": [{"x":1,"y":1,"z":1,"speed":0},{"x":1,"y":1,"z":2}]})")
-                .find("speed"),
-            std::string::npos);
+  EXPECT_NE(
+      message(
+          R"({"format": "tetherplan-plan", "version": 1, "waypoints": [{"x":1,"y":1,"z":1,"mode":"fly"},{"x":1,"y":1,"z":2}]})")
+          .find("waypoints[0].mode"),
+      std::string::npos);
+  EXPECT_NE(
+      message(
+          R"({"format": "tetherplan-plan", "version": 1, "waypoints": [{"x":1,"y":1,"z":1,"speed":0},{"x":1,"y":1,"z":2}]})")
+          .find("speed"),
+      std::string::npos);
 }
 
 TEST(MakePlan, WaypointBeyondTheTetherIsInfeasibleWithValueAndLimit) {
@@ -68,8 +72,9 @@ TEST(MakePlan, WaypointBeyondTheTetherIsInfeasibleWithValueAndLimit) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kInfeasible);
-    EXPECT_NE(std::string(e.what()).find("waypoint 3 (0, 1, 52.3): waypoint needs tether length 52.31 m > max_length 45 m"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("waypoint 3 (0, 1, 52.3): waypoint needs tether length 52.31 m > max_length 45 m"),
+        std::string::npos)
         << e.what();
   }
 }

@@ -33,7 +33,8 @@ TEST(Scene, DefaultsAreTheContractsAndValid) {
 TEST(Scene, ParsesObstacles) {
   const Scene s = ParseSceneJson(R"({"tether": {"min_length": 1, "max_length": 10},
     "obstacles": [{"type": "box", "min": [0,0,0], "max": [1,1,1]},
-                  {"type": "cylinder", "base": [2,0,2], "radius": 0.5, "height": 2}]})", "scene.json");
+                  {"type": "cylinder", "base": [2,0,2], "radius": 0.5, "height": 2}]})",
+                                 "scene.json");
   ASSERT_EQ(s.obstacles.size(), 2u);
   EXPECT_EQ(s.obstacles[1].type, Obstacle::Type::kCylinder);
   EXPECT_EQ(s.max_length_m, 10.0);

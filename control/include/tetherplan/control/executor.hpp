@@ -58,18 +58,18 @@ const char* ToString(ExecutorState s);
 
 enum class StepStatus {
   kOk,
-  kDegraded,    // velocity control at or near its singularity, or a saturated command
-  kHolding,     // zero rates: finished, stuck or faulted
+  kDegraded,  // velocity control at or near its singularity, or a saturated command
+  kHolding,   // zero rates: finished, stuck or faulted
 };
 const char* ToString(StepStatus s);
 
 struct ExecutorOutput {
-  TetherState rates;               // the command: finite, within the limits
+  TetherState rates;  // the command: finite, within the limits
   Primitive mode = Primitive::kVelocity;
-  int waypoint = 0;                // index of the waypoint being flown to
+  int waypoint = 0;  // index of the waypoint being flown to
   StepStatus status = StepStatus::kOk;
-  bool switched = false;           // the primitive changed at this step
-  bool advanced = false;           // a waypoint was reached at this step
+  bool switched = false;  // the primitive changed at this step
+  bool advanced = false;  // a waypoint was reached at this step
   Vec3 sensed_position = Vec3::Zero();
 };
 

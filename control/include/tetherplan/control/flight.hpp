@@ -58,7 +58,7 @@ double TimeLimit(const WaypointList& waypoints, const FlightOptions& options);
 
 // Flies `waypoints` from rest at the first waypoint.  Deterministic in `seed`.
 // Throws tetherplan::Error(kMalformedInput) on invalid options or plant parameters.
-FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant,
-                 const FlightOptions& options, std::uint64_t seed);
+FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant, const FlightOptions& options,
+                 std::uint64_t seed);
 
 }  // namespace tetherplan::control

@@ -21,8 +21,7 @@ struct CrossTrackError {
 
 // Resample the trajectory every 0.05 m of arc length; for each sample, the distance to the
 // nearest point of the reference; mean and max.  A trajectory that never moves is one sample.
-CrossTrackError ComputeCrossTrackError(const model::Polyline& trajectory,
-                                       const model::Polyline& reference);
+CrossTrackError ComputeCrossTrackError(const model::Polyline& trajectory, const model::Polyline& reference);
 
 // Resample every 0.1 m of arc length; the mean absolute angle between consecutive chords, in
 // degrees.  Fewer than two full chords: 0.

@@ -37,7 +37,7 @@ struct VelocityCommand {
 };
 
 // Eq. 8-10 at the sensed state.  `speed_mps` is alpha.  Within 1e-9 m of the target, zero.
-VelocityCommand ComputeVelocityCommand(const TetherState& sensed, const Vec3& target,
-                                       double speed_mps, const VelocityOptions& options);
+VelocityCommand ComputeVelocityCommand(const TetherState& sensed, const Vec3& target, double speed_mps,
+                                       const VelocityOptions& options);
 
 }  // namespace tetherplan::control

@@ -24,10 +24,10 @@ const char* ToString(ControllerKind k);
 bool ParseControllerKind(const char* text, ControllerKind* out);
 
 struct Waypoint {
-  Vec3 position = Vec3::Zero();        // reel frame, m
+  Vec3 position = Vec3::Zero();  // reel frame, m
   Primitive mode = Primitive::kVelocity;
-  double acceptance_radius_m = 0.4;    // the paper's: its best onboard localisation accuracy
-  double speed_mps = 0.3;              // velocity control's alpha (Eq. 8) on the leg ending here
+  double acceptance_radius_m = 0.4;  // the paper's: its best onboard localisation accuracy
+  double speed_mps = 0.3;            // velocity control's alpha (Eq. 8) on the leg ending here
 };
 
 using WaypointList = std::vector<Waypoint>;

@@ -19,8 +19,8 @@ class Rng {
   void Seed(std::uint64_t seed);
 
   std::uint64_t NextU64();
-  double Uniform01();        // in [0, 1)
-  double StandardNormal();   // N(0, 1)
+  double Uniform01();       // in [0, 1)
+  double StandardNormal();  // N(0, 1)
 
  private:
   std::uint64_t s_[4] = {0, 0, 0, 0};

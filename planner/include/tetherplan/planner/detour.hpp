@@ -32,7 +32,7 @@ struct DetourOptions {
 
 enum class DetourStatus {
   kFound,
-  kInvalidStart,   // the start breaks a limit: no plan can start there
+  kInvalidStart,  // the start breaks a limit: no plan can start there
   kInvalidGoal,
   kTimeout,        // no solution within the time limit
   kApproximate,    // OMPL returned an approximate solution: it does not reach the goal, a failure

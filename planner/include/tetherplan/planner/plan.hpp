@@ -15,7 +15,7 @@ struct SolverSummary {
   std::string status = "not_run";  // e.g. Solve_Succeeded; "not_run" for uniform spacing
   int iterations = 0;
   double time_s = 0.0;
-  std::string message;             // fallbacks and warnings, empty otherwise
+  std::string message;  // fallbacks and warnings, empty otherwise
 };
 
 struct Prediction {
@@ -27,22 +27,22 @@ struct Prediction {
 
 // One leg of the input replaced by a planned detour.
 struct DetourRecord {
-  int leg = 0;              // 1-based: the leg from input waypoint `leg` to `leg + 1`
-  std::string reason;       // the limit the straight leg broke
+  int leg = 0;         // 1-based: the leg from input waypoint `leg` to `leg + 1`
+  std::string reason;  // the limit the straight leg broke
   std::string planner;
-  int points = 0;           // points of the detour, its ends included
-  double time_s = 0.0;      // wall time; reported on stderr, never written (plans are byte-stable)
+  int points = 0;       // points of the detour, its ends included
+  double time_s = 0.0;  // wall time; reported on stderr, never written (plans are byte-stable)
 };
 
 struct Plan {
   control::ControllerKind controller = control::ControllerKind::kComposite;
-  model::Polyline reference;           // what the flight is measured against
+  model::Polyline reference;  // what the flight is measured against
   control::WaypointList waypoints;
   SpacingSpec spacing;
   double smoothness_weight_m_per_deg = 0.01;
   Prediction predicted;
   SolverSummary solver;
-  std::string planning = "off";        // "auto" or "off"
+  std::string planning = "off";  // "auto" or "off"
   std::vector<DetourRecord> detours;
   std::uint64_t seed = 0;
 };

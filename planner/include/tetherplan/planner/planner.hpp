@@ -21,7 +21,7 @@ enum class PlanningMode {
 const char* ToString(PlanningMode m);
 
 struct PlanRequest {
-  model::Polyline path;  // the input corners, reel frame
+  model::Polyline path;         // the input corners, reel frame
   std::string source = "path";  // for messages
   Scene scene;
   control::ControllerKind controller = control::ControllerKind::kComposite;
@@ -55,7 +55,7 @@ void AssignModes(control::ControllerKind controller, const control::SingularityG
                  control::WaypointList& waypoints);
 
 // Flies the plan `trials` times and averages the contract's metrics.
-Prediction Predict(const Plan& plan, const model::PlantParams& plant,
-                   const control::FlightOptions& flight, int trials, std::uint64_t seed);
+Prediction Predict(const Plan& plan, const model::PlantParams& plant, const control::FlightOptions& flight, int trials,
+                   std::uint64_t seed);
 
 }  // namespace tetherplan::planner

@@ -15,8 +15,8 @@ using model::Vec3;
 struct Obstacle {
   enum class Type { kBox, kCylinder } type = Type::kBox;
   Vec3 min = Vec3::Zero(), max = Vec3::Zero();  // box corners
-  Vec3 base = Vec3::Zero();                      // cylinder: centre of the bottom face
-  double radius = 0.0, height = 0.0;             // cylinder (vertical, along +y)
+  Vec3 base = Vec3::Zero();                     // cylinder: centre of the bottom face
+  double radius = 0.0, height = 0.0;            // cylinder (vertical, along +y)
 
   // Distance from p to the solid (0 inside).
   double Distance(const Vec3& p) const;
@@ -33,9 +33,7 @@ struct Scene {
   std::vector<Obstacle> obstacles;
 
   std::string Validate() const;
-  model::SingularCone cone() const {
-    return model::SingularCone{singular_cone_half_angle_deg * model::kDegToRad};
-  }
+  model::SingularCone cone() const { return model::SingularCone{singular_cone_half_angle_deg * model::kDegToRad}; }
 };
 
 // Parses the scene JSON (every key optional; unknown keys, wrong types and impossible values
