@@ -34,6 +34,16 @@ FlightOptions With(ControllerKind kind) {
   return o;
 }
 
+// The plant without wind, noise or drift: its flights are exactly repeatable and symmetric.
+model::PlantParams QuietPlant() {
+  model::PlantParams p;
+  p.gust_std_mps = 0.0;
+  p.localisation_drift_std_m = 0.0;
+  p.direction_noise_std_deg = 0.0;
+  p.length_noise_std_m = 0.0;
+  return p;
+}
+
 const model::Polyline kPath1{{1.5, 1.0, -1.5}, {1.5, 1.0, 1.5}, {-1.5, 2.0, 1.5}};
 
 TEST(Flight, EachPrimitiveFliesThePapersPath1) {
@@ -62,11 +72,7 @@ TEST(Flight, LogsGroundTruthAt120Hz) {
 TEST(Flight, PositionControlArcsBetweenEqualLengthWaypoints) {
   // The paper's Fig. 6: two waypoints of equal tether length, so the PD loops leave L alone and
   // the UAV swings along the sphere instead of the chord.
-  model::PlantParams quiet;
-  quiet.gust_std_mps = 0.0;
-  quiet.localisation_drift_std_m = 0.0;
-  quiet.direction_noise_std_deg = 0.0;
-  quiet.length_noise_std_m = 0.0;
+  const model::PlantParams quiet = QuietPlant();
   const model::Polyline leg{{1.5, 1.0, -1.5}, {1.5, 1.0, 1.5}};
   const FlightRecord pos = Fly(Waypoints(leg), quiet, With(ControllerKind::kPosition), 1);
   const FlightRecord vel = Fly(Waypoints(leg), quiet, With(ControllerKind::kVelocity), 1);
@@ -116,11 +122,7 @@ TEST(Flight, CompositeGrazingTheConeSwitchesOnceInAndOnceOut) {
 TEST(Flight, RotatingTheSceneAboutTheReelChangesNothing) {
   // Without noise the plant and controllers are symmetric about the vertical axis: the same leg
   // rotated so that it crosses azimuth +-pi flies the same flight, rotated.
-  model::PlantParams quiet;
-  quiet.gust_std_mps = 0.0;
-  quiet.localisation_drift_std_m = 0.0;
-  quiet.direction_noise_std_deg = 0.0;
-  quiet.length_noise_std_m = 0.0;
+  const model::PlantParams quiet = QuietPlant();
   const model::Polyline leg{{1.5, 1.0, -1.5}, {1.5, 1.0, 1.5}};
   for (ControllerKind kind : {ControllerKind::kPosition, ControllerKind::kVelocity}) {
     const FlightRecord base = Fly(Waypoints(leg), quiet, With(kind), 1);
