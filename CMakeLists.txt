@@ -23,6 +23,10 @@ add_subdirectory(model)
 add_subdirectory(control)
 add_subdirectory(planner)
 
+# The version header, generated from project(): the one place the version is written.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/tetherplan/version.hpp @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/include/tetherplan/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tetherplan)
+
 # The umbrella target tetherplan::tetherplan (the executable owns the plain name "tetherplan").
 add_library(tetherplan_all INTERFACE)
 add_library(tetherplan::tetherplan ALIAS tetherplan_all)
@@ -30,6 +34,7 @@ set_target_properties(tetherplan_all PROPERTIES EXPORT_NAME tetherplan)
 target_link_libraries(tetherplan_all INTERFACE tetherplan_model tetherplan_control tetherplan_planner)
 target_include_directories(tetherplan_all INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 add_subdirectory(cli)

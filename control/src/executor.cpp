@@ -180,7 +180,10 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
     return Hold(out, ExecutorState::kFault);
   }
 
-  const Vec3 p_s = model::ToCartesian(sensed);
+  // The tether basis once per step: it gives the sensed position (Eq. 1) and the velocity
+  // command's Jacobian alike.
+  const model::TetherBasis basis = model::Basis(sensed);
+  const Vec3 p_s = sensed.length * basis.radial;
   out.sensed_position = p_s;
   const int last = static_cast<int>(waypoints_.size()) - 1;
   // Waypoint sequencing (several at once when the UAV is already past them).
@@ -219,7 +222,7 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
     // Independent loops saturate independently.
     out.rates = options_.limits.ClampEachAxis(position_.Step(PositionSetpoint(p_s), sensed, dt_s_));
   } else {
-    const VelocityCommand v = ComputeVelocityCommand(sensed, waypoints_[current_].position,
+    const VelocityCommand v = ComputeVelocityCommand(sensed, basis, waypoints_[current_].position,
                                                      waypoints_[current_].speed_mps, options_.velocity);
     out.rates = options_.limits.ScaleUniformly(v.rates);
     // Degraded: singular or damped, or so close to the apex that the exact rates are beyond the

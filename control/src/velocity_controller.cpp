@@ -19,10 +19,14 @@ std::string VelocityOptions::Validate() const {
 
 VelocityCommand ComputeVelocityCommand(const TetherState& sensed, const Vec3& target, double speed_mps,
                                        const VelocityOptions& options) {
+  return ComputeVelocityCommand(sensed, model::Basis(sensed), target, speed_mps, options);
+}
+
+VelocityCommand ComputeVelocityCommand(const TetherState& sensed, const model::TetherBasis& b, const Vec3& target,
+                                       double speed_mps, const VelocityOptions& options) {
   VelocityCommand out;
   // J = [e_L, e_theta, e_phi] diag(1, L, L cos(theta)) with an orthonormal basis, so its SVD is
   // at hand from one evaluation of the basis: U = the basis, singular values s = (1, L, L cos).
-  const model::TetherBasis b = model::Basis(sensed);
   const Vec3 p_s = sensed.length * b.radial;  // Eq. 1 without recomputing the trigonometry
   const Vec3 to_target = target - p_s;
   const double distance = to_target.norm();
@@ -40,17 +44,13 @@ VelocityCommand ComputeVelocityCommand(const TetherState& sensed, const Vec3& ta
                                b.azimuth.dot(out.cartesian_velocity)};
   double u[3];
   if (options.form == VelocityForm::kPaper) {
-    // Eq. 10: u = J^-1 x-dot = diag(1/s) U^T x-dot, the same closed form as
-    // model::InverseJacobian, with the same guard against dividing by a vanishing L or L cos.
-    constexpr double kMinScale = 1e-9;
-    for (int i = 0; i < 3; ++i) {
-      double scale = s[i];
-      if (std::abs(scale) < kMinScale) {
-        scale = scale < 0.0 ? -kMinScale : kMinScale;
-        out.degraded = true;
-      }
-      u[i] = projected[i] / scale;
-    }
+    // Eq. 10: u = J^-1 x-dot, J^-1 = diag(1, 1/L, 1/(L cos)) U^T in closed form (model/).
+    const model::JacobianInverse inv = model::InverseJacobian(sensed, b);
+    const Vec3 rates = inv.matrix * out.cartesian_velocity;
+    u[0] = rates.x();
+    u[1] = rates.y();
+    u[2] = rates.z();
+    out.degraded = inv.status == model::JacobianStatus::kSingular;
   } else {
     // u = V diag(s / (s^2 + lambda^2)) U^T x-dot with lambda^2 = lambda_max^2 (1 - (s_min/eps)^2)
     // below the threshold eps.

@@ -22,7 +22,4 @@
 #include "tetherplan/planner/scene.hpp"
 #include "tetherplan/planner/spacing.hpp"
 
-namespace tetherplan {
-// The library's version, as CMake's project() states it.
-inline constexpr const char* kVersion = "0.1.0";
-}  // namespace tetherplan
+#include "tetherplan/version.hpp"

@@ -62,8 +62,11 @@ double Guarded(double v, double min_abs, bool& clamped) {
 }  // namespace
 
 JacobianInverse InverseJacobian(const TetherState& q, double min_scale_m) {
-  const TetherBasis b = Basis(q);
-  const double c = std::cos(q.elevation);
+  return InverseJacobian(q, Basis(q), min_scale_m);
+}
+
+JacobianInverse InverseJacobian(const TetherState& q, const TetherBasis& b, double min_scale_m) {
+  const double c = b.elevation.y();  // e_theta = (-sin t sin p, cos t, -sin t cos p)
   bool clamped = false;
   const double s_theta = Guarded(q.length, min_scale_m, clamped);
   const double s_phi = Guarded(q.length * c, min_scale_m, clamped);

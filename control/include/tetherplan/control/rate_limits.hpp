@@ -11,9 +11,10 @@ namespace tetherplan::control {
 using model::TetherState;
 
 struct RateLimits {
-  double max_length_rate_mps = 0.6;
-  double max_elevation_rate_radps = 0.8;
-  double max_azimuth_rate_radps = 0.8;
+  // By default the default plant's limits (model::PlantParams).
+  double max_length_rate_mps = model::PlantParams{}.max_length_rate_mps;
+  double max_elevation_rate_radps = model::PlantParams{}.max_elevation_rate_radps;
+  double max_azimuth_rate_radps = model::PlantParams{}.max_azimuth_rate_radps;
 
   static RateLimits FromPlant(const model::PlantParams& plant);
   std::string Validate() const;

@@ -39,5 +39,8 @@ struct VelocityCommand {
 // Eq. 8-10 at the sensed state.  `speed_mps` is alpha.  Within 1e-9 m of the target, zero.
 VelocityCommand ComputeVelocityCommand(const TetherState& sensed, const Vec3& target, double speed_mps,
                                        const VelocityOptions& options);
+// The same with the tether basis at `sensed` already evaluated (the executor has it).
+VelocityCommand ComputeVelocityCommand(const TetherState& sensed, const model::TetherBasis& basis, const Vec3& target,
+                                       double speed_mps, const VelocityOptions& options);
 
 }  // namespace tetherplan::control

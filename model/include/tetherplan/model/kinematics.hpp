@@ -68,6 +68,8 @@ struct JacobianInverse {
 // L |cos(theta)| falls below `min_scale_m` the divisor is clamped to it (keeping its sign), so
 // the result is always finite, and the status says kSingular.
 JacobianInverse InverseJacobian(const TetherState& q, double min_scale_m = 1e-9);
+// The same from the basis at q, for callers that already have it (the velocity controller).
+JacobianInverse InverseJacobian(const TetherState& q, const TetherBasis& basis, double min_scale_m = 1e-9);
 
 // 2-norm condition number of J, max(1, L, L|cos|) / min(1, L, L|cos|); capped at
 // kMaxConditionNumber (a finite stand-in for infinity at the singularities).
