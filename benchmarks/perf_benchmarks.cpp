@@ -7,7 +7,7 @@
 
 #include "commands.hpp"
 #include "paper_suite.hpp"
-#include "parallel.hpp"
+#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/control/executor.hpp"
 #include "tetherplan/control/flight.hpp"
 #include "tetherplan/model/plant.hpp"
@@ -79,7 +79,7 @@ static void BM_Simulate200TrialsPath1(benchmark::State& state) {
   double simulated = 0.0;
   for (auto _ : state) {
     std::vector<double> times(200);
-    tp::cli::ParallelFor(200, [&](int t) {
+    tp::control::ParallelFor(200, [&](int t) {
       times[t] =
           tp::control::Fly(plan.waypoints, tp::model::PlantParams{}, options, tp::model::DeriveSeed(1, t)).time_s;
     });

@@ -12,8 +12,9 @@
 #include "commands.hpp"
 #include "output.hpp"
 #include "paper_suite.hpp"
-#include "parallel.hpp"
+#include "tetherplan/control/parallel.hpp"
 #include "svg_figures.hpp"
+#include "bench_common.hpp"
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
@@ -199,16 +200,36 @@ void WriteFigures(const std::vector<Run>& runs, const std::string& dir) {
 
 }  // namespace
 
-int RunBench(const BenchArgs& args) {
-  if (args.suite != "paper") throw Error(ErrorKind::kUsage, "--suite: '" + args.suite + "' is not a suite (paper)");
+std::string PrepareOutputDirectory(const std::string& dir) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+    throw Error(ErrorKind::kCannotWrite, dir + ": cannot write: not a directory");
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(ErrorKind::kCannotWrite, dir + ": cannot create: " + ec.message());
+  CheckWritable(dir + "/results.csv");
+  return dir;
+}
+
+std::function<void(int, int)> ProgressBar() {
+  if (isatty(STDERR_FILENO) == 0) return {};
+  return [](int done, int total) {
+    const int width = 40, filled = done * width / total;
+    std::fprintf(stderr, "\r[%.*s%*s] %d/%d trials", filled, "########################################", width - filled,
+                 "", done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  };
+}
+
+int RunBench(const BenchArgs& given) {
+  BenchArgs args = given;
+  if (args.suite != "paper" && args.suite != "optimizer")
+    throw Error(ErrorKind::kUsage, "--suite: '" + args.suite + "' is not a suite (paper, optimizer)");
+  // 0: the suite's own default (the paper ran 3 trials; the optimiser's comparison needs more).
+  if (args.trials == 0) args.trials = args.suite == "paper" ? 3 : 40;
   if (args.trials < 1 || args.trials > 1000)
     throw Error(ErrorKind::kUsage, "--trials " + std::to_string(args.trials) + " must be within [1, 1000]");
-  std::error_code ec;
-  if (std::filesystem::exists(args.out, ec) && !std::filesystem::is_directory(args.out, ec))
-    throw Error(ErrorKind::kCannotWrite, args.out + ": cannot write: not a directory");
-  std::filesystem::create_directories(args.out, ec);
-  if (ec) throw Error(ErrorKind::kCannotWrite, args.out + ": cannot create: " + ec.message());
-  CheckWritable(args.out + "/results.csv");
+  if (args.suite == "optimizer") return RunOptimizerBench(args);
+  PrepareOutputDirectory(args.out);
 
   std::vector<Run> runs;
   for (const Experiment& e : PaperExperiments()) {
@@ -220,15 +241,8 @@ int RunBench(const BenchArgs& args) {
     runs.push_back(std::move(r));
   }
   const int jobs = static_cast<int>(runs.size()) * args.trials;
-  const bool bar = isatty(STDERR_FILENO) != 0;
-  auto progress = [&](int done, int total) {
-    if (!bar) return;
-    const int width = 40, filled = done * width / total;
-    std::fprintf(stderr, "\r[%.*s%*s] %d/%d trials", filled, "########################################", width - filled,
-                 "", done, total);
-    if (done == total) std::fprintf(stderr, "\n");
-  };
-  ParallelFor(
+  const std::function<void(int, int)> progress = ProgressBar();
+  control::ParallelFor(
       jobs,
       [&](int job) {
         Run& r = runs[job / args.trials];

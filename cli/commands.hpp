@@ -18,6 +18,13 @@ struct PlanArgs {
   std::uint64_t seed = 0;
   std::string planner = "rrtconnect";
   double planning_time_s = 1.0;
+  std::string plant;   // the plant to optimise for (default: the model's)
+  std::string pareto;  // CSV of the Pareto front over the smoothness weight (an SVG beside it)
+  double max_speed = 0.0;          // used when max_speed_given; else what the plant can follow
+  bool max_speed_given = false;
+  double plant_band = 0.3;         // fraction of the band of plants around --plant
+  int verification_trials = 16;    // per candidate plan
+  bool verbose = false;            // the optimiser's report and wall times on stderr
 };
 int RunPlan(const PlanArgs& args);
 
@@ -34,7 +41,7 @@ int RunSimulate(const SimulateArgs& args);
 
 struct BenchArgs {
   std::string suite = "paper";
-  int trials = 3;
+  int trials = 0;  // 0: the suite's default (paper 3, optimizer 40)
   std::string out = "bench-out";
   std::uint64_t seed = 1;
   bool quiet = false;  // no summary on stdout

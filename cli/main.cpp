@@ -41,6 +41,15 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--planner", plan.planner, "rrtconnect|rrtstar|bitstar|prmstar (detours)")
       ->capture_default_str();
   plan_cmd->add_option("--planning-time", plan.planning_time_s, "time limit per detour (s)")->capture_default_str();
+  plan_cmd->add_option("--plant", plan.plant, "plant parameters JSON to optimise for (as simulate --plant)");
+  plan_cmd->add_option("--pareto", plan.pareto, "write the Pareto front over the smoothness weight (CSV, SVG beside)");
+  CLI::Option* max_speed =
+      plan_cmd->add_option("--max-speed", plan.max_speed, "highest speed a leg may be given (m/s; default: the reel's)");
+  plan_cmd->add_option("--plant-band", plan.plant_band, "optimise over plants off --plant by up to this fraction")
+      ->capture_default_str();
+  plan_cmd->add_option("--verify-trials", plan.verification_trials, "simulated trials per verified candidate")
+      ->capture_default_str();
+  plan_cmd->add_flag("--verbose", plan.verbose, "the optimiser's report and wall times on stderr");
 
   SimulateArgs sim;
   CLI::App* sim_cmd = app.add_subcommand("simulate", "fly a plan in the simulated tether plant");
@@ -57,8 +66,8 @@ int main(int argc, char** argv) {
 
   BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand("bench", "run a benchmark suite (the paper's experiments)");
-  bench_cmd->add_option("--suite", bench.suite, "suite name")->capture_default_str();
-  bench_cmd->add_option("--trials", bench.trials, "trials per configuration")->capture_default_str();
+  bench_cmd->add_option("--suite", bench.suite, "paper | optimizer")->capture_default_str();
+  bench_cmd->add_option("--trials", bench.trials, "trials per configuration (default: paper 3, optimizer 40)");
   bench_cmd->add_option("--out", bench.out, "output directory")->capture_default_str();
   bench_cmd->add_option("--seed", bench.seed, "random seed")->capture_default_str();
   bench_cmd->add_flag("--quiet", bench.quiet, "no summary on stdout");
@@ -75,6 +84,7 @@ int main(int argc, char** argv) {
     return Fail(std::string(e.what()) + " (run 'tetherplan --help')", 64);
   }
 
+  plan.max_speed_given = max_speed->count() > 0;
   try {
     if (app.got_subcommand(plan_cmd)) return tetherplan::cli::RunPlan(plan);
     if (app.got_subcommand(sim_cmd)) return tetherplan::cli::RunSimulate(sim);

@@ -1,13 +1,54 @@
 // `tetherplan plan INPUT`: a Cartesian path in, a waypoint plan out.
+#include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include "commands.hpp"
 #include "output.hpp"
+#include "svg_figures.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/planner.hpp"
 
 namespace tetherplan::cli {
+
+namespace {
+
+// The weights of the front: a decade either side of the default 0.01 m/deg.
+std::vector<double> ParetoWeights() { return {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1}; }
+
+std::string SvgBeside(const std::string& csv) {
+  const std::string ext = ".csv";
+  if (csv.size() > ext.size() && csv.compare(csv.size() - ext.size(), ext.size(), ext) == 0)
+    return csv.substr(0, csv.size() - ext.size()) + ".svg";
+  return csv + ".svg";
+}
+
+std::string ParetoCsv(const std::vector<planner::ParetoPoint>& front) {
+  std::string s =
+      "smoothness_weight_m_per_deg,waypoints,model_cross_track_error_m,model_angular_difference_deg,"
+      "cross_track_error_m,angular_difference_deg,completion_rate\n";
+  for (const auto& p : front)
+    s += Fixed(p.smoothness_weight_m_per_deg, 4) + "," + std::to_string(p.waypoints) + "," +
+         Fixed(p.model_cross_track_error_m, 4) + "," + Fixed(p.model_angular_difference_deg, 3) + "," +
+         Fixed(p.cross_track_error_m, 4) + "," + Fixed(p.angular_difference_deg, 3) + "," +
+         Fixed(p.completion_rate, 3) + "\n";
+  return s;
+}
+
+std::string ParetoSvg(const std::vector<planner::ParetoPoint>& front) {
+  Series model{"predicted (model)", {}, {}}, flown{"flown (band of plants)", {}, {}};
+  for (const auto& p : front) {
+    model.x.push_back(p.model_angular_difference_deg);
+    model.y.push_back(p.model_cross_track_error_m);
+    flown.x.push_back(p.angular_difference_deg);
+    flown.y.push_back(p.cross_track_error_m);
+  }
+  return LineChartSvg("Pareto front over the smoothness weight (0.001 to 0.1 m/deg)",
+                      "angular difference, mean (deg)", "cross-track error, mean (m)", {model, flown});
+}
+
+}  // namespace
 
 int RunPlan(const PlanArgs& args) {
   // Before anything else touches OMPL: its seed only takes effect before its first random number.
@@ -28,26 +69,53 @@ int RunPlan(const PlanArgs& args) {
   request.detour.time_limit_s = args.planning_time_s;
   request.smoothness_weight_m_per_deg = args.smoothness_weight;
   request.seed = args.seed;
+  if (args.max_speed_given) request.optimizer.bounds.max_speed_mps = args.max_speed;
+  request.optimizer.band.fraction = args.plant_band;
+  if (args.plant_band == 0.0) request.optimizer.band.plants = 1;
+  request.optimizer.verification_trials = args.verification_trials;
+  request.optimizer.min_verification_trials = std::min(request.optimizer.min_verification_trials,
+                                                       std::max(1, args.verification_trials));
+  if (!args.pareto.empty()) {
+    if (request.spacing.kind != planner::SpacingSpec::Kind::kOptimized)
+      throw Error(ErrorKind::kUsage, "--pareto needs --spacing optimized (the front is the optimiser's)");
+    request.pareto_weights = ParetoWeights();
+  }
   {
     const std::string why = request.Validate();
     if (!why.empty()) throw Error(ErrorKind::kUsage, why);
   }
-  if (!args.output.empty()) CheckWritable(args.output, {args.input, args.scene});
+  const std::vector<std::string> inputs{args.input, args.scene, args.plant};
+  if (!args.output.empty()) CheckWritable(args.output, inputs);
+  if (!args.pareto.empty()) {
+    CheckWritable(args.pareto, inputs);
+    CheckWritable(SvgBeside(args.pareto), inputs);
+  }
 
   request.path = planner::ReadPathFile(args.input);
   request.source = args.input;
   if (!args.scene.empty()) request.scene = planner::ParseSceneJson(planner::ReadTextFile(args.scene), args.scene);
+  if (!args.plant.empty()) {
+    request.plant = model::ParsePlantParamsJson(planner::ReadTextFile(args.plant), args.plant);
+    // The default top speed is what the plant's reel can follow.
+    if (!args.max_speed_given) request.optimizer.bounds.max_speed_mps = request.plant.max_length_rate_mps;
+  }
 
   const planner::PlanResult result = planner::MakePlan(request);
   for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
+  if (args.verbose && request.spacing.kind == planner::SpacingSpec::Kind::kOptimized)
+    std::cerr << result.optimizer.BriefReport();
   const std::string json = planner::PlanToJson(result.plan);
+  if (!args.pareto.empty()) {
+    WriteFileAtomically(args.pareto, ParetoCsv(result.pareto), inputs);
+    WriteFileAtomically(SvgBeside(args.pareto), ParetoSvg(result.pareto), inputs);
+  }
   if (args.output.empty()) {
     WriteStdout(json);
   } else {
     WriteFileAtomically(args.output, json, {args.input, args.scene});
     std::cerr << "tetherplan: wrote " << args.output << " (" << result.plan.waypoints.size()
               << " waypoints, predicted cross-track error " << Fixed(result.plan.predicted.cross_track_error_m, 3)
-              << " m)\n";
+              << " m, J " << Fixed(result.plan.predicted.objective, 4) << ")\n";
   }
   return 0;
 }

@@ -5,7 +5,7 @@
 
 #include "commands.hpp"
 #include "output.hpp"
-#include "parallel.hpp"
+#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
@@ -57,7 +57,7 @@ int RunSimulate(const SimulateArgs& args) {
   std::vector<control::FlightRecord> records(static_cast<std::size_t>(args.trials));
   std::vector<control::TrialMetrics> metrics(records.size());
   const bool keep_samples = !args.trajectory.empty();
-  ParallelFor(args.trials, [&](int t) {
+  control::ParallelFor(args.trials, [&](int t) {
     control::FlightRecord r = control::Fly(plan.waypoints, plant, options, model::DeriveSeed(args.seed, t));
     metrics[t] = control::EvaluateTrial(t, r, plan.reference, plan.smoothness_weight_m_per_deg);
     if (!keep_samples) r.samples = {};

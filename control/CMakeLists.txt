@@ -9,4 +9,4 @@ tetherplan_add_module(control SOURCES
   src/executor.cpp
   src/flight.cpp
   src/metrics.cpp)
-target_link_libraries(tetherplan_control PUBLIC tetherplan_model)
+target_link_libraries(tetherplan_control PUBLIC tetherplan_model Threads::Threads)

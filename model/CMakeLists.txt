@@ -7,5 +7,6 @@ tetherplan_add_module(model SOURCES
   src/random.cpp
   src/plant_params.cpp
   src/plant_params_json.cpp
-  src/plant.cpp)
+  src/plant.cpp
+  src/plant_band.cpp)
 target_link_libraries(tetherplan_model PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

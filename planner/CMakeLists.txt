@@ -9,7 +9,12 @@ tetherplan_add_module(planner SOURCES
   src/planner.cpp
   src/motion_validity.cpp
   src/ompl_tether_space.cpp
-  src/detour.cpp)
+  src/detour.cpp
+  src/optimizer/prediction_model.cpp
+  src/optimizer/spacing_problem.cpp
+  src/optimizer/ipopt_solver.cpp
+  src/optimizer/nlopt_global.cpp
+  src/optimizer/optimizer.cpp)
 target_link_libraries(tetherplan_planner
   PUBLIC tetherplan_control
   PRIVATE nlohmann_json::nlohmann_json tetherplan_ompl PkgConfig::IPOPT NLopt::nlopt_cxx)

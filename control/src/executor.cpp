@@ -79,6 +79,18 @@ bool Identical(const TetherState& a, const TetherState& b) {
 }
 }  // namespace
 
+bool LegNearApex(const Vec3& a, const Vec3& b, const SingularityGuard& guard) {
+  const int samples = 1 + static_cast<int>((b - a).norm() / 0.01);
+  for (int k = 0; k <= samples; ++k) {
+    const Vec3 p = a + (b - a) * (static_cast<double>(k) / samples);
+    const model::TetherState q = model::ToTether(p).state;
+    if (q.elevation * model::kRadToDeg >= guard.exit_elevation_deg ||
+        q.length * std::cos(q.elevation) <= guard.exit_radius_m)
+      return true;
+  }
+  return false;
+}
+
 Executor::Executor(const ExecutorOptions& options)
     : options_(Checked(options)), dt_s_(1.0 / options.control_rate_hz), position_(options.position) {}
 
@@ -87,6 +99,10 @@ void Executor::Reset(const WaypointList& waypoints) {
   waypoint_tether_.clear();
   waypoint_tether_.reserve(waypoints.size());
   for (const Waypoint& w : waypoints_) waypoint_tether_.push_back(model::ToTether(w.position).state);
+  leg_near_apex_.assign(waypoints_.size(), 0);
+  if (options_.controller == ControllerKind::kComposite)
+    for (std::size_t k = 1; k < waypoints_.size(); ++k)
+      leg_near_apex_[k] = LegNearApex(waypoints_[k - 1].position, waypoints_[k].position, options_.guard) ? 1 : 0;
   position_.Reset();
   current_ = 0;
   guard_active_ = false;
@@ -125,7 +141,8 @@ bool Executor::Reached(const Vec3& p, int k) const {
 TetherState Executor::PositionSetpoint(const Vec3& p) const {
   // The composite's position control follows a point moving along the leg; the paper's position
   // control (ControllerKind::kPosition) aims at the waypoint itself, as Eq. 3 states.
-  if (!(options_.controller == ControllerKind::kComposite && options_.guard.lookahead_m > 0.0))
+  if (!(options_.controller == ControllerKind::kComposite && options_.guard.lookahead_m > 0.0 &&
+        (guard_active_ || leg_near_apex_[current_])))
     return waypoint_tether_[current_];
   const Vec3 a = leg_start_, b = waypoints_[current_].position;
   const Vec3 leg = b - a;

@@ -68,15 +68,43 @@ std::string PlanToJson(const Plan& plan) {
     spacing["interval_m"] = plan.spacing.interval_m;
   } else {
     spacing["kind"] = "optimized";
+    if (!plan.selected.empty()) spacing["selected"] = plan.selected;
   }
   doc["spacing"] = spacing;
+  if (!plan.legs.empty()) {
+    Json legs = Json::array();
+    for (std::size_t i = 0; i < plan.legs.size(); ++i) {
+      const LegRecord& l = plan.legs[i];
+      legs.push_back({{"leg", i + 1},
+                      {"segments", l.segments},
+                      {"mode", control::ToString(l.mode)},
+                      {"speed", l.speed_mps},
+                      {"acceptance_radius", l.acceptance_radius_m},
+                      {"predicted_cross_track_error_m", l.predicted_cross_track_error_m},
+                      {"predicted_angular_difference_deg", l.predicted_angular_difference_deg}});
+    }
+    doc["legs"] = legs;
+  }
   doc["objective"] = {{"smoothness_weight_m_per_deg", plan.smoothness_weight_m_per_deg}};
-  doc["predicted"] = {{"cross_track_error_m", plan.predicted.cross_track_error_m},
-                      {"angular_difference_deg", plan.predicted.angular_difference_deg},
-                      {"objective", plan.predicted.objective},
-                      {"trials", plan.predicted.trials}};
-  Json solver = {
-      {"status", plan.solver.status}, {"iterations", plan.solver.iterations}, {"time_s", plan.solver.time_s}};
+  const Prediction& pr = plan.predicted;
+  Json predicted = {{"cross_track_error_m", pr.cross_track_error_m},
+                    {"angular_difference_deg", pr.angular_difference_deg},
+                    {"objective", pr.objective},
+                    {"trials", pr.trials},
+                    {"completion_rate", pr.completion_rate}};
+  if (pr.has_band)
+    predicted["band"] = {{"plants", pr.band_plants},       {"fraction", pr.band_fraction},
+                         {"objective_min", pr.objective_min}, {"objective_max", pr.objective_max},
+                         {"completion_min", pr.completion_min}};
+  if (pr.has_model)
+    predicted["model"] = {{"cross_track_error_m", pr.model_cross_track_error_m},
+                          {"angular_difference_deg", pr.model_angular_difference_deg},
+                          {"objective", pr.model_objective}};
+  doc["predicted"] = predicted;
+  Json solver = {{"status", plan.solver.status},
+                 {"iterations", plan.solver.iterations},
+                 {"objective", plan.solver.objective},
+                 {"time_s", plan.solver.time_s}};
   if (!plan.solver.message.empty()) solver["message"] = plan.solver.message;
   doc["solver"] = solver;
   return doc.dump(2) + "\n";
@@ -159,6 +187,33 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
       plan.spacing.kind = SpacingSpec::Kind::kUniform;
       if (s.contains("interval_m")) plan.spacing.interval_m = Finite(s["interval_m"], source, "spacing.interval_m");
     }
+    if (s.contains("selected") && s["selected"].is_string()) plan.selected = s["selected"].get<std::string>();
+  }
+  if (doc.contains("legs")) {
+    const Json& legs = doc["legs"];
+    if (!legs.is_array()) Bad(source, "key \"legs\" must be an array");
+    for (std::size_t i = 0; i < legs.size(); ++i) {
+      const std::string where = "legs[" + std::to_string(i) + "].";
+      const Json& l = legs[i];
+      if (!l.is_object()) Bad(source, "key \"legs[" + std::to_string(i) + "]\" must be an object");
+      LegRecord r;
+      const Json& segments = Need(l, "segments", source, where);
+      if (!segments.is_number_integer() || segments.get<long long>() < 1 || segments.get<long long>() > 1000000)
+        Bad(source, "key \"" + where + "segments\" must be an integer within [1, 1000000]");
+      r.segments = segments.get<int>();
+      const Json& mode = Need(l, "mode", source, where);
+      if (!mode.is_string() || !control::ParsePrimitive(mode.get<std::string>().c_str(), &r.mode))
+        Bad(source, "key \"" + where + "mode\" must be position or velocity");
+      r.speed_mps = Finite(Need(l, "speed", source, where), source, where + "speed");
+      r.acceptance_radius_m = Finite(Need(l, "acceptance_radius", source, where), source, where + "acceptance_radius");
+      if (l.contains("predicted_cross_track_error_m"))
+        r.predicted_cross_track_error_m =
+            Finite(l["predicted_cross_track_error_m"], source, where + "predicted_cross_track_error_m");
+      if (l.contains("predicted_angular_difference_deg"))
+        r.predicted_angular_difference_deg =
+            Finite(l["predicted_angular_difference_deg"], source, where + "predicted_angular_difference_deg");
+      plan.legs.push_back(r);
+    }
   }
   if (doc.contains("objective") && doc["objective"].is_object() &&
       doc["objective"].contains("smoothness_weight_m_per_deg"))
@@ -173,12 +228,39 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
           Finite(p["angular_difference_deg"], source, "predicted.angular_difference_deg");
     if (p.contains("objective")) plan.predicted.objective = Finite(p["objective"], source, "predicted.objective");
     if (p.contains("trials") && p["trials"].is_number_integer()) plan.predicted.trials = p["trials"].get<int>();
+    if (p.contains("completion_rate"))
+      plan.predicted.completion_rate = Finite(p["completion_rate"], source, "predicted.completion_rate");
+    if (p.contains("band") && p["band"].is_object()) {
+      const Json& b = p["band"];
+      plan.predicted.has_band = true;
+      if (b.contains("plants") && b["plants"].is_number_integer()) plan.predicted.band_plants = b["plants"].get<int>();
+      if (b.contains("fraction")) plan.predicted.band_fraction = Finite(b["fraction"], source, "predicted.band.fraction");
+      if (b.contains("objective_min"))
+        plan.predicted.objective_min = Finite(b["objective_min"], source, "predicted.band.objective_min");
+      if (b.contains("objective_max"))
+        plan.predicted.objective_max = Finite(b["objective_max"], source, "predicted.band.objective_max");
+      if (b.contains("completion_min"))
+        plan.predicted.completion_min = Finite(b["completion_min"], source, "predicted.band.completion_min");
+    }
+    if (p.contains("model") && p["model"].is_object()) {
+      const Json& m = p["model"];
+      plan.predicted.has_model = true;
+      if (m.contains("cross_track_error_m"))
+        plan.predicted.model_cross_track_error_m =
+            Finite(m["cross_track_error_m"], source, "predicted.model.cross_track_error_m");
+      if (m.contains("angular_difference_deg"))
+        plan.predicted.model_angular_difference_deg =
+            Finite(m["angular_difference_deg"], source, "predicted.model.angular_difference_deg");
+      if (m.contains("objective"))
+        plan.predicted.model_objective = Finite(m["objective"], source, "predicted.model.objective");
+    }
   }
   if (doc.contains("solver") && doc["solver"].is_object()) {
     const Json& s = doc["solver"];
     if (s.contains("status") && s["status"].is_string()) plan.solver.status = s["status"].get<std::string>();
     if (s.contains("iterations") && s["iterations"].is_number_integer())
       plan.solver.iterations = s["iterations"].get<int>();
+    if (s.contains("objective")) plan.solver.objective = Finite(s["objective"], source, "solver.objective");
     if (s.contains("time_s")) plan.solver.time_s = Finite(s["time_s"], source, "solver.time_s");
     if (s.contains("message") && s["message"].is_string()) plan.solver.message = s["message"].get<std::string>();
   }

@@ -6,6 +6,7 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
+#include "optimizer/optimize.hpp"
 #include "tetherplan/planner/motion_validity.hpp"
 
 namespace tetherplan::planner {
@@ -14,16 +15,24 @@ const char* ToString(PlanningMode m) { return m == PlanningMode::kAuto ? "auto" 
 
 std::string PlanRequest::Validate() const {
   std::ostringstream os;
-  if (!(std::isfinite(smoothness_weight_m_per_deg) && smoothness_weight_m_per_deg >= 0.0))
-    os << "--smoothness-weight " << smoothness_weight_m_per_deg << " must be finite and >= 0";
+  if (!(std::isfinite(smoothness_weight_m_per_deg) && smoothness_weight_m_per_deg > 0.0 &&
+        smoothness_weight_m_per_deg <= kMaxSmoothnessWeightMPerDeg))
+    os << "--smoothness-weight " << smoothness_weight_m_per_deg << " m/deg must be within (0, "
+       << kMaxSmoothnessWeightMPerDeg << "]";
   else if (!(acceptance_radius_m > 0.0 && acceptance_radius_m <= 10.0))
     os << "acceptance radius " << acceptance_radius_m << " m must be within (0, 10]";
   else if (!(speed_mps > 0.0 && speed_mps <= 10.0))
     os << "speed " << speed_mps << " m/s must be within (0, 10]";
   else if (prediction_trials < 0 || prediction_trials > 1000)
     os << "prediction_trials " << prediction_trials << " must be within [0, 1000]";
+  for (double w : pareto_weights)
+    if (os.tellp() == 0 && !(std::isfinite(w) && w > 0.0 && w <= kMaxSmoothnessWeightMPerDeg))
+      os << "Pareto weight " << w << " m/deg must be within (0, " << kMaxSmoothnessWeightMPerDeg << "]";
   if (os.tellp() != 0) return os.str();
-  return detour.Validate();
+  std::string why = detour.Validate();
+  if (why.empty() && spacing.kind == SpacingSpec::Kind::kOptimized) why = optimizer.Validate();
+  if (why.empty()) why = plant.Validate();
+  return why;
 }
 
 void AssignModes(control::ControllerKind controller, const control::SingularityGuard& guard,
@@ -33,17 +42,9 @@ void AssignModes(control::ControllerKind controller, const control::SingularityG
     if (controller == control::ControllerKind::kPosition) {
       mode = control::Primitive::kPosition;
     } else if (controller == control::ControllerKind::kComposite && i > 0) {
-      // Sample the leg ending here: any point at or above the guard's exit elevation (or inside
-      // its radius) makes it a position-control leg.
-      const model::Vec3 a = waypoints[i - 1].position, b = waypoints[i].position;
-      const int samples = 1 + static_cast<int>((b - a).norm() / 0.01);
-      for (int k = 0; k <= samples && mode == control::Primitive::kVelocity; ++k) {
-        const model::Vec3 p = a + (b - a) * (static_cast<double>(k) / samples);
-        const model::TetherState q = model::ToTether(p).state;
-        if (q.elevation * model::kRadToDeg >= guard.exit_elevation_deg ||
-            q.length * std::cos(q.elevation) <= guard.exit_radius_m)
-          mode = control::Primitive::kPosition;
-      }
+      // A leg that comes within the guard's exit thresholds is a position-control leg.
+      if (control::LegNearApex(waypoints[i - 1].position, waypoints[i].position, guard))
+        mode = control::Primitive::kPosition;
     }
     waypoints[i].mode = mode;
   }
@@ -86,10 +87,6 @@ PlanResult MakePlan(const PlanRequest& request) {
   if (!why.empty()) throw Error(ErrorKind::kUsage, why);
   const std::string scene_why = request.scene.Validate();
   if (!scene_why.empty()) throw Error(ErrorKind::kMalformedInput, "scene: " + scene_why);
-  if (request.spacing.kind == SpacingSpec::Kind::kOptimized)
-    throw Error(ErrorKind::kUsage,
-                "--spacing optimized is not available yet: the density optimiser has not landed; "
-                "use --spacing uniform:H (H in metres, e.g. uniform:0.5)");
 
   PlanResult result;
   model::Polyline corners = request.path;
@@ -151,6 +148,18 @@ PlanResult MakePlan(const PlanRequest& request) {
   plan.smoothness_weight_m_per_deg = request.smoothness_weight_m_per_deg;
   plan.planning = ToString(request.planning);
   plan.seed = request.seed;
+  if (request.spacing.kind == SpacingSpec::Kind::kOptimized) {
+    internal::OptimizedPlan optimized = internal::OptimizeReference(reference, request);
+    plan.waypoints = std::move(optimized.waypoints);
+    plan.selected = optimized.selected;
+    plan.legs = std::move(optimized.legs);
+    plan.predicted = optimized.predicted;
+    plan.solver = optimized.solver;
+    result.optimizer = std::move(optimized.summary);
+    result.pareto = std::move(optimized.pareto);
+    if (result.optimizer.fell_back) result.warnings.push_back(request.source + ": " + result.optimizer.message);
+    return result;
+  }
   for (const auto& p : UniformSpacing(reference, request.spacing.interval_m)) {
     control::Waypoint w;
     w.position = p;
@@ -161,7 +170,9 @@ PlanResult MakePlan(const PlanRequest& request) {
   AssignModes(request.controller, request.flight.executor.guard, plan.waypoints);
   plan.solver.status = "not_run";
   plan.solver.message = "uniform spacing: no optimisation";
-  plan.predicted = Predict(plan, request.plant, request.flight, request.prediction_trials, request.seed);
+  control::FlightOptions flight = request.flight;
+  flight.executor.limits = control::RateLimits::FromPlant(request.plant);
+  plan.predicted = Predict(plan, request.plant, flight, request.prediction_trials, request.seed);
   return result;
 }
 

@@ -81,8 +81,35 @@ expect 64 "unknown flag" -- "$bin" plan p1.csv --frobnicate
 expect 64 "missing argument" -- "$bin" plan
 expect 64 "bad spacing" -- "$bin" plan p1.csv --spacing uniform:abc --planning off
 expect 64 "bad controller" -- "$bin" plan p1.csv --controller warp "${P[@]}"
-expect 64 "optimized not yet available" -- "$bin" plan p1.csv --planning off
-check "says what exists" grep -q "uniform:H" err.txt
+# The optimised plan (the default --spacing optimized): Ipopt's solve, verified in flight.
+expect 0 "optimized plan (the default)" -- "$bin" plan p1.csv -o opt.json --seed 2
+check "optimized spacing recorded" grep -q '"kind": "optimized"' opt.json
+check "solver status recorded" grep -q '"status": "Solve_Succeeded"' opt.json
+check "prediction over the band" python3 -c "
+import json; p = json.load(open('opt.json'))['predicted']
+assert p['band']['plants'] == 8 and p['completion_rate'] == 1.0 and p['band']['objective_min'] <= p['objective']"
+check "no wall time in the plan" python3 -c "import json; assert json.load(open('opt.json'))['solver']['time_s'] == 0"
+"$bin" plan p1.csv --seed 2 > opt_a.json 2>/dev/null
+check "optimized plan byte-identical for a seed" cmp -s opt.json opt_a.json
+expect 0 "simulate the optimized plan" -- "$bin" simulate opt.json --trials 5 --seed 1 --metrics mopt.json
+check "optimized plan completes" grep -q '"completed": 1.0' mopt.json
+expect 0 "verbose report on stderr only" -- "$bin" plan p1.csv --seed 2 --verbose -o optv.json
+check "report names Ipopt" grep -q "optimizer: Ipopt Solve_Succeeded" err.txt
+check "verbose plan is the same plan" cmp -s opt.json optv.json
+for w in 0 -0.5 nan 2 1e9; do
+  expect 64 "smoothness weight $w" -- "$bin" plan p1.csv --smoothness-weight "$w"
+done
+check "weight message names the limit" grep -q "must be within (0, 1\]" err.txt
+expect 0 "pareto front" -- "$bin" plan p1.csv --pareto front.csv -o optp.json
+check "pareto csv has 7 weights" bash -c "test \$(tail -n +2 front.csv | wc -l) -eq 7"
+check "pareto svg beside it" grep -q "<svg" front.svg
+expect 64 "pareto needs optimized" -- "$bin" plan p1.csv --spacing uniform:1 --pareto f2.csv
+printf '{"airframe_time_constant_s": 0.45, "gust_std_mps": 0.05}' > slow.json
+expect 0 "optimise for a given plant" -- "$bin" plan p1.csv --plant slow.json --plant-band 0 -o opt_slow.json
+check "one plant, no band" python3 -c "import json; assert json.load(open('opt_slow.json'))['predicted']['band']['plants'] == 1"
+expect 65 "bad plant for plan" -- "$bin" plan p1.csv --plant bad_plant.json
+expect 64 "bad plant band" -- "$bin" plan p1.csv --plant-band 1.5
+expect 64 "bad max speed" -- "$bin" plan p1.csv --max-speed 0
 expect 64 "no subcommand" -- "$bin"
 expect 0 "help" -- "$bin" --help
 expect 0 "version" -- "$bin" --version
@@ -160,6 +187,8 @@ done
 check "bench covers 30 configurations x 2 trials" bash -c "test \$(tail -n +2 b1/results.csv | wc -l) -eq 60"
 check "no progress bar off a terminal" bash -c "! grep -q '\[#' err.txt"
 expect 64 "unknown suite" -- "$bin" bench --suite nope
+expect 0 "optimizer suite" -- "$bin" bench --suite optimizer --trials 2 --out ob --quiet
+check "optimizer suite: 8 missions x 4 plants" python3 -c "import json; assert json.load(open('ob/results.json'))['summary']['cells'] == 32"
 
 echo "$passed passed, $failed failed"
 [[ $failed -eq 0 ]]

@@ -140,6 +140,27 @@ TEST(Flight, RotatingTheSceneAboutTheReelChangesNothing) {
   }
 }
 
+// A position leg of the composite away from the apex is the paper's primitive exactly (it aims at
+// its waypoint, Eq. 3): the optimiser's position legs fly as the position controller does.  Near
+// the apex the composite keeps its look-ahead, or a two-waypoint leg over the reel would draw the
+// semicircle (Fig. 10).
+TEST(Flight, CompositePositionLegsAwayFromTheApexAreThePapersPositionControl) {
+  const model::Polyline path{{1.5, 1.0, -1.5}, {1.5, 1.0, 1.5}, {-1.5, 2.0, 1.5}};
+  const FlightRecord composite = Fly(Waypoints(path, Primitive::kPosition), model::PlantParams{},
+                                     With(ControllerKind::kComposite), 9);
+  const FlightRecord position = Fly(Waypoints(path, Primitive::kPosition), model::PlantParams{},
+                                    With(ControllerKind::kPosition), 9);
+  ASSERT_EQ(composite.samples.size(), position.samples.size());
+  for (std::size_t k = 0; k < composite.samples.size(); ++k)
+    ASSERT_EQ(composite.samples[k].position, position.samples[k].position) << "sample " << k;
+  // Over the reel the composite's position legs still follow the line (no semicircle).
+  const model::Polyline over{{1.06, 1.5, 1.06}, {-1.06, 1.5, -1.06}};
+  const FlightRecord apex = Fly(Waypoints(over, Primitive::kPosition), QuietPlant(), With(ControllerKind::kComposite), 1);
+  const FlightRecord arc = Fly(Waypoints(over, Primitive::kPosition), QuietPlant(), With(ControllerKind::kPosition), 1);
+  EXPECT_LT(ComputeCrossTrackError(TruthTrajectory(apex), over).mean_m, 0.25);
+  EXPECT_GT(ComputeCrossTrackError(TruthTrajectory(arc), over).mean_m, 0.6);
+}
+
 TEST(Flight, SameSeedSameRecord) {
   const auto a = Fly(Waypoints(kPath1), model::PlantParams{}, With(ControllerKind::kComposite), 5);
   const auto b = Fly(Waypoints(kPath1), model::PlantParams{}, With(ControllerKind::kComposite), 5);

@@ -79,18 +79,6 @@ TEST(MakePlan, WaypointBeyondTheTetherIsInfeasibleWithValueAndLimit) {
   }
 }
 
-TEST(MakePlan, OptimizedSpacingIsRefusedUntilTheOptimiserExists) {
-  PlanRequest r = Path2Request();
-  r.spacing = SpacingSpec{};
-  try {
-    MakePlan(r);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_NE(std::string(e.what()).find("uniform:H"), std::string::npos);
-  }
-}
-
 TEST(MakePlan, DuplicatePointsAreMergedWithAWarning) {
   PlanRequest r = Path2Request();
   r.path.insert(r.path.begin() + 1, r.path.front());

@@ -26,12 +26,20 @@ struct SingularityGuard {
   double exit_elevation_deg = 70.0;
   double enter_radius_m = 0.3;
   double exit_radius_m = 0.4;
-  // In composite mode, position control aims at the point of the current leg this far ahead
-  // of the UAV's projection onto it (capped at the waypoint) instead of at the waypoint itself:
-  // the paper's finding that position control needs dense guidance, applied continuously.
-  // 0 aims at the waypoint.
+  // In composite mode, near the apex (the guard engaged, or a leg that comes within the guard's
+  // exit thresholds: LegNearApex), position control aims at the point of the current leg this far
+  // ahead of the UAV's projection onto it (capped at the waypoint) instead of at the waypoint
+  // itself: the paper's finding that position control needs dense guidance, applied continuously
+  // where a far waypoint would make the PD loops draw the semicircle round the reel (Fig. 10).
+  // Elsewhere a position leg is the paper's primitive exactly (Eq. 3, aiming at its waypoint).
+  // 0 always aims at the waypoint.
   double lookahead_m = 0.5;
 };
+
+// Whether the straight leg a -> b comes within the guard's exit thresholds (elevation at or above
+// exit_elevation_deg, or horizontal radius at or below exit_radius_m), sampled every 1 cm: the
+// legs the composite flies by position control (planner::AssignModes) and with its look-ahead.
+bool LegNearApex(const Vec3& a, const Vec3& b, const SingularityGuard& guard);
 
 struct ExecutorOptions {
   ControllerKind controller = ControllerKind::kComposite;
@@ -100,6 +108,7 @@ class Executor {
   PositionController position_;
   WaypointList waypoints_;
   std::vector<TetherState> waypoint_tether_;
+  std::vector<char> leg_near_apex_;  // per waypoint: the leg ending there is LegNearApex
   Vec3 leg_start_ = Vec3::Zero();
   int current_ = 0;
   bool guard_active_ = false;

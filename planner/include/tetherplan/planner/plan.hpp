@@ -14,6 +14,8 @@ namespace tetherplan::planner {
 struct SolverSummary {
   std::string status = "not_run";  // e.g. Solve_Succeeded; "not_run" for uniform spacing
   int iterations = 0;
+  double objective = 0.0;  // the prediction model's J at the solution (optimized spacing)
+  // Always 0 in a file: plans are byte-stable, so wall time goes to stderr (plan --verbose).
   double time_s = 0.0;
   std::string message;  // fallbacks and warnings, empty otherwise
 };
@@ -23,6 +25,24 @@ struct Prediction {
   double angular_difference_deg = 0.0;
   double objective = 0.0;
   int trials = 0;  // simulated trials behind the prediction
+  double completion_rate = 1.0;
+  // Optimized plans: the trials were flown over a band of plants; the spread of the plants' means.
+  bool has_band = false;
+  int band_plants = 0;
+  double band_fraction = 0.0;
+  double objective_min = 0.0, objective_max = 0.0, completion_min = 0.0;
+  // Optimized plans: what the calibrated prediction model expected.
+  bool has_model = false;
+  double model_cross_track_error_m = 0.0, model_angular_difference_deg = 0.0, model_objective = 0.0;
+};
+
+// Optimized plans: what was chosen for each leg of the reference (corner to corner).
+struct LegRecord {
+  int segments = 1;
+  double speed_mps = 0.3;
+  double acceptance_radius_m = 0.4;
+  control::Primitive mode = control::Primitive::kVelocity;
+  double predicted_cross_track_error_m = 0.0, predicted_angular_difference_deg = 0.0;
 };
 
 // One leg of the input replaced by a planned detour.
@@ -39,6 +59,9 @@ struct Plan {
   model::Polyline reference;  // what the flight is measured against
   control::WaypointList waypoints;
   SpacingSpec spacing;
+  // Optimized plans: the plan the verification kept, "optimized" or a uniform one ("uniform:0.5").
+  std::string selected;
+  std::vector<LegRecord> legs;  // optimized plans whose selection is "optimized"
   double smoothness_weight_m_per_deg = 0.01;
   Prediction predicted;
   SolverSummary solver;

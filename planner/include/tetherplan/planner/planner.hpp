@@ -9,6 +9,7 @@
 #include "tetherplan/control/flight.hpp"
 #include "tetherplan/model/plant_params.hpp"
 #include "tetherplan/planner/detour.hpp"
+#include "tetherplan/planner/optimizer.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/scene.hpp"
 
@@ -32,10 +33,15 @@ struct PlanRequest {
   std::uint64_t seed = 0;
   double acceptance_radius_m = 0.4;
   double speed_mps = 0.3;
-  // The prediction flies the plan this many times in the default plant.
+  // Uniform spacing: the prediction flies the plan this many times in `plant`.
   int prediction_trials = 3;
+  // The plant to plan for (`plan --plant`); optimized spacing calibrates and verifies over a band
+  // of plants around it (optimizer.band).
   model::PlantParams plant;
   control::FlightOptions flight;
+  OptimizerOptions optimizer;
+  // Optimized spacing: also solve and fly the plan at each of these weights (`--pareto`).
+  std::vector<double> pareto_weights;
 
   std::string Validate() const;
 };
@@ -43,7 +49,13 @@ struct PlanRequest {
 struct PlanResult {
   Plan plan;
   std::vector<std::string> warnings;  // for stderr
+  OptimizerSummary optimizer;         // optimized spacing: what the optimiser did (plan --verbose)
+  std::vector<ParetoPoint> pareto;    // for request.pareto_weights
 };
+
+// The smoothness weight's limits: J = CTE + w * angle must stay a trade-off (w > 0), and above
+// 1 m/deg a degree of angle would outweigh a metre of error.
+inline constexpr double kMaxSmoothnessWeightMPerDeg = 1.0;
 
 // Throws tetherplan::Error: kUsage for options that cannot be honoured, kInfeasible for a waypoint
 // that breaks a limit, kNoPlan when a needed detour cannot be found.

@@ -1,4 +1,4 @@
-// Runs independent jobs on the available cores.  Results are stored by index, so the output is
+// Runs independent jobs (flights) on the available cores.  Results are stored by index, so the output is
 // the same whatever the scheduling.
 #pragma once
 
@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-namespace tetherplan::cli {
+namespace tetherplan::control {
 
 // Calls job(i) for i in [0, n) on up to `threads` threads (0: hardware concurrency), and
 // progress(done, n) after each one from the finishing thread (serialised).  The first exception
@@ -45,4 +45,4 @@ inline void ParallelFor(int n, const std::function<void(int)>& job, unsigned thr
   if (error) std::rethrow_exception(error);
 }
 
-}  // namespace tetherplan::cli
+}  // namespace tetherplan::control

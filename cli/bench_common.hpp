@@ -1,0 +1,20 @@
+// What every `tetherplan bench` suite shares: the output directory and the progress bar.
+#pragma once
+
+#include <functional>
+#include <string>
+
+namespace tetherplan::cli {
+
+// Creates DIR if needed and checks that DIR/results.csv can be written; returns DIR.
+// Throws Error(kCannotWrite).
+std::string PrepareOutputDirectory(const std::string& dir);
+
+// A progress bar on stderr, drawn only when stderr is a terminal (the contract).
+std::function<void(int, int)> ProgressBar();
+
+// Runs `bench --suite optimizer` (optimizer_bench.cpp).
+struct BenchArgs;
+int RunOptimizerBench(const BenchArgs& args);
+
+}  // namespace tetherplan::cli

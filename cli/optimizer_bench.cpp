@@ -1,0 +1,233 @@
+// `tetherplan bench --suite optimizer`: the optimised plan proven in flight against the fifteen
+// plans a user could pick (the paper's five densities with position, velocity or composite
+// control), on eight missions and in four plants.  The fifteen are chosen in hindsight in the
+// judging plant on selection seeds and measured with the optimised plan on evaluation seeds; the
+// optimiser itself only ever saw the default plant and its band.
+#include <algorithm>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "bench_common.hpp"
+#include "commands.hpp"
+#include "optimizer_suite.hpp"
+#include "output.hpp"
+#include "paper_suite.hpp"
+#include "tetherplan/control/metrics.hpp"
+#include "tetherplan/control/parallel.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/plan.hpp"
+
+namespace tetherplan::cli {
+
+namespace {
+
+struct Candidate {
+  std::string name;  // "optimized" or "position/0.5" ...
+  planner::Plan plan;
+  planner::OptimizerSummary optimizer;  // the optimised plan's
+};
+
+struct Cell {  // one candidate in one plant
+  control::AggregateMetrics selection, evaluation;
+};
+
+std::string CandidateName(control::ControllerKind c, double h) {
+  return std::string(control::ToString(c)) + "/" + Fixed(h, 1);
+}
+
+}  // namespace
+
+int RunOptimizerBench(const BenchArgs& args) {
+  planner::ConfigureOmpl(args.seed);  // the obstacle mission's detour: before any OMPL use
+  const int trials = args.trials;
+  const std::string out = PrepareOutputDirectory(args.out);
+  const auto& missions = OptimizerMissions();
+  const auto& plants = OptimizerPlants();
+
+  // The plans: for every mission, the fifteen uniform ones and the optimised one.
+  std::vector<std::vector<Candidate>> plans(missions.size());
+  for (std::size_t m = 0; m < missions.size(); ++m) {
+    planner::PlanRequest base;
+    base.path = missions[m].corners;
+    base.source = missions[m].name;
+    base.scene = missions[m].scene;
+    base.planning = missions[m].planning;
+    base.seed = args.seed;
+    base.prediction_trials = 0;
+    // One reference for all sixteen plans: OMPL's generator is seeded once per process and moves
+    // on with every detour, so planning each plan's detour anew would compare different paths.
+    {
+      planner::PlanRequest r = base;
+      r.spacing.kind = planner::SpacingSpec::Kind::kUniform;
+      r.spacing.interval_m = 1.0;
+      base.path = planner::MakePlan(r).plan.reference;
+      base.planning = planner::PlanningMode::kOff;  // the reference is already valid in the scene
+    }
+    for (control::ControllerKind c :
+         {control::ControllerKind::kPosition, control::ControllerKind::kVelocity, control::ControllerKind::kComposite})
+      for (double h : PaperIntervals()) {
+        planner::PlanRequest r = base;
+        r.controller = c;
+        r.spacing.kind = planner::SpacingSpec::Kind::kUniform;
+        r.spacing.interval_m = h;
+        plans[m].push_back({CandidateName(c, h), planner::MakePlan(r).plan, {}});
+      }
+    planner::PlanRequest r = base;
+    r.controller = control::ControllerKind::kComposite;
+    const planner::PlanResult optimized = planner::MakePlan(r);
+    plans[m].push_back({"optimized", optimized.plan, optimized.optimizer});
+    std::cerr << "tetherplan: " << missions[m].name << ": optimised (" << optimized.plan.selected << ", "
+              << optimized.plan.waypoints.size() << " waypoints)\n";
+  }
+  const int per_mission = static_cast<int>(plans.front().size());
+  const int optimized_index = per_mission - 1;
+
+  // Every flight: mission x plant x candidate x (selection + evaluation) trials, in fixed slots.
+  const int sets = 2;
+  const int jobs = static_cast<int>(missions.size() * plants.size()) * per_mission * sets * trials;
+  std::vector<control::TrialMetrics> metrics(static_cast<std::size_t>(jobs));
+  const std::uint64_t selection_seed = model::DeriveSeed(args.seed, 0x73656c), evaluation_seed = model::DeriveSeed(args.seed, 0x6576616c);
+  control::ParallelFor(
+      jobs,
+      [&](int job) {
+        int rest = job;
+        const int t = rest % trials;
+        rest /= trials;
+        const int set = rest % sets;
+        rest /= sets;
+        const int k = rest % per_mission;
+        rest /= per_mission;
+        const int p = rest % static_cast<int>(plants.size());
+        const int m = rest / static_cast<int>(plants.size());
+        const planner::Plan& plan = plans[m][k].plan;
+        control::FlightOptions options;
+        options.executor.controller = plan.controller;  // configured for the default plant
+        // Common random numbers: trial t of a set has the same seed for every candidate.
+        const std::uint64_t seed = model::DeriveSeed(set == 0 ? selection_seed : evaluation_seed,
+                                                     static_cast<std::uint64_t>(m * 1000 + p * 100000 + t));
+        const control::FlightRecord record = control::Fly(plan.waypoints, plants[p].params, options, seed);
+        metrics[job] = control::EvaluateTrial(t, record, plan.reference, plan.smoothness_weight_m_per_deg);
+      },
+      0, ProgressBar());
+
+  auto cell = [&](std::size_t m, std::size_t p, int k) {
+    Cell c;
+    for (int set = 0; set < sets; ++set) {
+      const std::size_t first =
+          ((((m * plants.size() + p) * per_mission + static_cast<std::size_t>(k)) * sets + set) * trials);
+      std::vector<control::TrialMetrics> v(metrics.begin() + static_cast<long>(first),
+                                           metrics.begin() + static_cast<long>(first + trials));
+      (set == 0 ? c.selection : c.evaluation) = control::Aggregate(v);
+    }
+    return c;
+  };
+
+  using Json = nlohmann::ordered_json;
+  Json doc;
+  doc["suite"] = "optimizer";
+  doc["trials"] = trials;
+  doc["seed"] = args.seed;
+  doc["results"] = Json::array();
+  std::ostringstream md;
+  md << "# tetherplan bench --suite optimizer\n\n"
+     << trials << " selection and " << trials << " evaluation trials per plan and plant, seed " << args.seed
+     << ". J = CTE + 0.01 m/deg x angle, means over the evaluation trials. The optimised plan (composite) was "
+        "planned for the default plant and its band only; the hindsight best of the fifteen uniform plans was "
+        "chosen on the selection trials in the judging plant itself.\n";
+  std::string csv =
+      "mission,plant,plan,waypoints,selection_objective,selection_completion,objective,cross_track_error_m,"
+      "angular_difference_deg,completion\n";
+  int within = 0, under_median = 0, complete = 0, cells = 0, beats = 0;
+  double ratio_sum = 0.0;
+  for (std::size_t p = 0; p < plants.size(); ++p) {
+    md << "\n## Plant `" << plants[p].name << "`: " << plants[p].description << "\n\n"
+       << "| mission | optimised: kept | waypoints | J | CTE (m) | angle (deg) | done | hindsight best | its J | "
+          "optimised / hindsight | median of 15 | best of 15 on these seeds | predicted J (band) |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    double plant_ratio = 0.0;
+    for (std::size_t m = 0; m < missions.size(); ++m) {
+      std::vector<Cell> c;
+      for (int k = 0; k < per_mission; ++k) c.push_back(cell(m, p, k));
+      int hindsight = 0;
+      for (int k = 1; k < optimized_index; ++k) {
+        const auto &a = c[k].selection, &b = c[hindsight].selection;
+        if (a.completion_rate > b.completion_rate ||
+            (a.completion_rate == b.completion_rate && a.objective < b.objective))
+          hindsight = k;
+      }
+      std::vector<double> eval;
+      int oracle = 0;
+      for (int k = 0; k < optimized_index; ++k) {
+        eval.push_back(c[k].evaluation.objective);
+        if (c[k].evaluation.objective < c[oracle].evaluation.objective) oracle = k;
+      }
+      std::sort(eval.begin(), eval.end());
+      const double median = eval[eval.size() / 2];
+      const control::AggregateMetrics& o = c[optimized_index].evaluation;
+      const double hb = c[hindsight].evaluation.objective;
+      const double ratio = o.objective / hb;
+      ++cells;
+      within += ratio <= 1.05 ? 1 : 0;
+      beats += ratio < 1.0 ? 1 : 0;
+      under_median += o.objective <= median ? 1 : 0;
+      complete += o.completion_rate == 1.0 ? 1 : 0;
+      ratio_sum += ratio;
+      plant_ratio += ratio;
+      const Candidate& opt = plans[m][optimized_index];
+      md << "| " << missions[m].name << " | " << opt.plan.selected << " | " << opt.plan.waypoints.size() << " | "
+         << Fixed(o.objective, 4) << " | " << Fixed(o.cross_track_error_mean_m, 3) << " | "
+         << Fixed(o.angular_difference_mean_deg, 2) << " | " << Fixed(o.completion_rate * 100.0, 0) << " % | "
+         << plans[m][hindsight].name << " | " << Fixed(hb, 4) << " | " << Fixed(ratio, 3) << " | " << Fixed(median, 4)
+         << " | " << plans[m][oracle].name << " " << Fixed(c[oracle].evaluation.objective, 4) << " | "
+         << Fixed(opt.plan.predicted.objective, 4) << " (" << Fixed(opt.plan.predicted.objective_min, 3) << "-"
+         << Fixed(opt.plan.predicted.objective_max, 3) << ") |\n";
+      Json r;
+      r["mission"] = missions[m].name;
+      r["plant"] = plants[p].name;
+      r["optimized"] = {{"selected", opt.plan.selected},
+                        {"waypoints", opt.plan.waypoints.size()},
+                        {"objective", o.objective},
+                        {"cross_track_error_m", o.cross_track_error_mean_m},
+                        {"angular_difference_deg", o.angular_difference_mean_deg},
+                        {"completion", o.completion_rate},
+                        {"predicted_objective", opt.plan.predicted.objective},
+                        {"model_objective", opt.plan.predicted.model_objective}};
+      r["hindsight_best"] = {{"plan", plans[m][hindsight].name}, {"objective", hb}};
+      r["ratio"] = ratio;
+      r["median"] = median;
+      r["best_on_evaluation_seeds"] = {{"plan", plans[m][oracle].name},
+                                       {"objective", c[oracle].evaluation.objective}};
+      doc["results"].push_back(r);
+      for (int k = 0; k < per_mission; ++k)
+        csv += missions[m].name + "," + plants[p].name + "," + plans[m][k].name + "," +
+               std::to_string(plans[m][k].plan.waypoints.size()) + "," + Fixed(c[k].selection.objective, 5) + "," +
+               Fixed(c[k].selection.completion_rate, 3) + "," + Fixed(c[k].evaluation.objective, 5) + "," +
+               Fixed(c[k].evaluation.cross_track_error_mean_m, 5) + "," +
+               Fixed(c[k].evaluation.angular_difference_mean_deg, 4) + "," + Fixed(c[k].evaluation.completion_rate, 3) +
+               "\n";
+    }
+    md << "\nMean optimised / hindsight best in `" << plants[p].name << "`: "
+       << Fixed(plant_ratio / static_cast<double>(missions.size()), 3) << "\n";
+  }
+  md << "\n## Summary\n\n"
+     << "- within 5 % of the hindsight best: " << within << " of " << cells << "\n"
+     << "- better than the hindsight best: " << beats << " of " << cells << "\n"
+     << "- no worse than the median of the fifteen: " << under_median << " of " << cells << "\n"
+     << "- completed every evaluation trial: " << complete << " of " << cells << "\n"
+     << "- mean optimised / hindsight best: " << Fixed(ratio_sum / cells, 3) << "\n";
+  doc["summary"] = {{"cells", cells},
+                    {"within_5_percent", within},
+                    {"better_than_hindsight", beats},
+                    {"no_worse_than_median", under_median},
+                    {"completed_every_trial", complete},
+                    {"mean_ratio", ratio_sum / cells}};
+  WriteFileAtomically(out + "/results.csv", csv);
+  WriteFileAtomically(out + "/results.json", doc.dump(2) + "\n");
+  WriteFileAtomically(out + "/results.md", md.str());
+  if (!args.quiet) WriteStdout(md.str());
+  std::cerr << "tetherplan: wrote " << out << "/results.{csv,json,md}\n";
+  return 0;
+}
+
+}  // namespace tetherplan::cli

@@ -1,0 +1,99 @@
+#include "optimizer_suite.hpp"
+
+#include "paper_suite.hpp"
+
+namespace tetherplan::cli {
+
+const std::vector<SuiteMission>& OptimizerMissions() {
+  static const std::vector<SuiteMission> missions = [] {
+    std::vector<SuiteMission> m;
+    const auto& paper = PaperPaths();
+    m.push_back({"path1", paper[0].description, paper[0].corners, {}, planner::PlanningMode::kAuto});
+    m.push_back({"path2", paper[1].description + " (flown over the reel, --planning off)", paper[1].corners, {},
+                 planner::PlanningMode::kOff});
+    m.push_back({"square", "a 4 m square round the reel at 1 m height, back to its start",
+                 {{2, 1, 2}, {2, 1, -2}, {-2, 1, -2}, {-2, 1, 2}, {2, 1, 2}},
+                 {},
+                 planner::PlanningMode::kAuto});
+    m.push_back({"outdoor_leg", "a 20 m leg 25 m out at 8 m height, and a 10 m climb back towards the reel",
+                 {{-10, 8, 25}, {10, 8, 25}, {4, 14, 18}},
+                 {},
+                 planner::PlanningMode::kAuto});
+    m.push_back({"zigzag", "four 1.4 m legs turning 90 deg each, at 1.2 m height",
+                 {{-2, 1.2, 1.5}, {-1, 1.2, 2.5}, {0, 1.2, 1.5}, {1, 1.2, 2.5}, {2, 1.2, 1.5}},
+                 {},
+                 planner::PlanningMode::kAuto});
+    m.push_back({"near_apex", "a horizontal diagonal at 2 m height passing 0.71 m from the reel's axis (70.5 deg)",
+                 {{1.5, 2, -0.5}, {-0.5, 2, 1.5}},
+                 {},
+                 planner::PlanningMode::kAuto});
+    m.push_back({"climb", "a climb outwards (4.2 m), then a traverse back at 3.5 m height",
+                 {{1.5, 0.6, 0.5}, {3, 3.5, 1.5}, {0.5, 3.5, 3}},
+                 {},
+                 planner::PlanningMode::kAuto});
+    // The box of issue 9's first scene, straight across the path: the planner detours it.
+    planner::Scene box;
+    box.singular_cone_half_angle_deg = 12.0;
+    box.uav_radius_m = 0.2;
+    planner::Obstacle o;
+    o.type = planner::Obstacle::Type::kBox;
+    o.min = {-0.4, 0.0, 0.6};
+    o.max = {0.4, 1.8, 1.4};
+    box.obstacles.push_back(o);
+    m.push_back({"obstacle", "(-1.5, 1, 1) to (1.5, 1, 1) through a 0.8 x 1.8 x 0.8 m box: an OMPL detour",
+                 {{-1.5, 1, 1}, {1.5, 1, 1}},
+                 box,
+                 planner::PlanningMode::kAuto});
+    return m;
+  }();
+  return missions;
+}
+
+const std::vector<SuitePlant>& OptimizerPlants() {
+  static const std::vector<SuitePlant> plants = [] {
+    std::vector<SuitePlant> p;
+    const model::PlantParams d;
+    p.push_back({"default", "the model's plant (docs/model.md)", d});
+    model::PlantParams s = d;
+    s.reel_time_constant_s *= 1.3;
+    s.airframe_time_constant_s *= 1.3;
+    s.max_length_rate_mps *= 0.75;
+    s.max_elevation_rate_radps *= 0.75;
+    s.max_azimuth_rate_radps *= 0.75;
+    s.max_length_accel_mps2 *= 0.75;
+    s.max_angular_accel_radps2 *= 0.75;
+    s.gust_std_mps *= 1.3;
+    s.localisation_drift_std_m *= 1.3;
+    s.direction_noise_std_deg *= 1.3;
+    s.length_noise_std_m *= 1.3;
+    p.push_back({"sluggish", "lags +30 %, rate and acceleration limits -25 %, gusts, drift and noise +30 %", s});
+    model::PlantParams n = d;
+    n.reel_time_constant_s *= 0.7;
+    n.airframe_time_constant_s *= 0.7;
+    n.max_length_rate_mps *= 1.3;
+    n.max_elevation_rate_radps *= 1.3;
+    n.max_azimuth_rate_radps *= 1.3;
+    n.max_length_accel_mps2 *= 1.3;
+    n.max_angular_accel_radps2 *= 1.3;
+    n.gust_std_mps *= 0.7;
+    n.localisation_drift_std_m *= 0.7;
+    n.direction_noise_std_deg *= 0.7;
+    n.length_noise_std_m *= 0.7;
+    p.push_back({"nimble", "lags -30 %, rate and acceleration limits +30 %, gusts, drift and noise -30 %", n});
+    model::PlantParams g = d;
+    g.gust_std_mps *= 1.3;
+    g.gust_time_constant_s *= 0.7;
+    g.localisation_drift_std_m *= 1.3;
+    g.localisation_drift_time_constant_s *= 0.7;
+    g.direction_noise_std_deg *= 1.3;
+    g.airframe_time_constant_s *= 1.15;
+    g.max_azimuth_rate_radps *= 0.85;
+    p.push_back({"gusty", "gusts and drift +30 % and quicker (time constants -30 %), direction noise +30 %, "
+                          "airframe lag +15 %, azimuth rate -15 %",
+                 g});
+    return p;
+  }();
+  return plants;
+}
+
+}  // namespace tetherplan::cli

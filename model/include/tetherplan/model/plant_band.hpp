@@ -1,0 +1,29 @@
+// A band of plants around a nominal one: the airframe a plan will meet is never exactly the model,
+// so the optimiser calibrates and verifies over plants whose lags, rate limits, gusts, drift and
+// sensing noise are each off the nominal by up to a given fraction.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "tetherplan/model/plant_params.hpp"
+
+namespace tetherplan::model {
+
+struct PlantBandOptions {
+  int plants = 8;          // the nominal plant first, then plants - 1 perturbed ones
+  double fraction = 0.3;   // each perturbed field is scaled by a factor within [1 - f, 1 + f]
+  std::uint64_t seed = 0;  // the perturbations are drawn from this seed
+
+  // Empty when valid, else the field, its value and its limit.
+  std::string Validate() const;
+};
+
+// The band: element 0 is `nominal` itself.  Each perturbed plant scales every perturbed field
+// (reel and airframe time constants, rate and acceleration limits, gust std, localisation drift
+// std, direction and length noise std) by its own factor, stratified per field over the band
+// (a Latin hypercube) so that even a small band spans the whole range.  Deterministic in the seed.
+// Throws Error(kUsage) for invalid options.
+std::vector<PlantParams> PlantBand(const PlantParams& nominal, const PlantBandOptions& options);
+
+}  // namespace tetherplan::model

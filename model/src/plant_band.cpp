@@ -1,0 +1,51 @@
+#include "tetherplan/model/plant_band.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/random.hpp"
+
+namespace tetherplan::model {
+
+std::string PlantBandOptions::Validate() const {
+  std::ostringstream os;
+  if (plants < 1 || plants > 1000)
+    os << "plant band size " << plants << " must be within [1, 1000]";
+  else if (!(std::isfinite(fraction) && fraction >= 0.0 && fraction <= 0.9))
+    os << "plant band fraction " << fraction << " must be within [0, 0.9]";
+  return os.str();
+}
+
+std::vector<PlantParams> PlantBand(const PlantParams& nominal, const PlantBandOptions& options) {
+  const std::string why = options.Validate();
+  if (!why.empty()) throw Error(ErrorKind::kUsage, why);
+  std::vector<PlantParams> band(static_cast<std::size_t>(options.plants), nominal);
+  const int perturbed = options.plants - 1;
+  if (perturbed == 0 || options.fraction == 0.0) return band;
+
+  // The fields the band perturbs, in a fixed order (the draw order is part of determinism).
+  double PlantParams::*fields[] = {
+      &PlantParams::reel_time_constant_s,     &PlantParams::airframe_time_constant_s,
+      &PlantParams::max_length_rate_mps,      &PlantParams::max_elevation_rate_radps,
+      &PlantParams::max_azimuth_rate_radps,   &PlantParams::max_length_accel_mps2,
+      &PlantParams::max_angular_accel_radps2, &PlantParams::gust_std_mps,
+      &PlantParams::localisation_drift_std_m, &PlantParams::direction_noise_std_deg,
+      &PlantParams::length_noise_std_m,
+  };
+  Rng rng(DeriveSeed(options.seed, 0x62616e64));  // "band"
+  for (double PlantParams::*field : fields) {
+    // Latin hypercube: one factor per stratum of [-1, 1], the strata shuffled (Fisher-Yates).
+    std::vector<double> u(static_cast<std::size_t>(perturbed));
+    for (int k = 0; k < perturbed; ++k) u[k] = -1.0 + 2.0 * (k + rng.Uniform01()) / perturbed;
+    for (int k = perturbed - 1; k > 0; --k) {
+      const int j = static_cast<int>(rng.NextU64() % static_cast<std::uint64_t>(k + 1));
+      std::swap(u[k], u[j]);
+    }
+    for (int k = 0; k < perturbed; ++k) band[k + 1].*field = nominal.*field * (1.0 + options.fraction * u[k]);
+  }
+  return band;
+}
+
+}  // namespace tetherplan::model

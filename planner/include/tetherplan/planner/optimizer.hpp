@@ -1,0 +1,87 @@
+// The density optimiser behind `--spacing optimized` (the contract's default).
+//
+//   1. Calibrate: fly the reference's legs in the simulated plant over a band of plants, each
+//      flight giving every leg a random count, speed, radius and primitive, and fit the prediction
+//      model (prediction_model.hpp) by least squares on what the legs measured.
+//   2. Optimise: Ipopt minimises the model's J over every leg's (count, speed, radius, primitive)
+//      with exact first and second derivatives, from the best point of a coarse grid; the counts
+//      and primitives are rounded and the rounding repaired leg by leg on the model.
+//   3. Verify, do not trust: the optimised plan and the uniform plans the model ranks highest are
+//      flown over the band with common random numbers, and the best measured one is kept.
+//
+// On any Ipopt failure the verified best uniform plan is kept and the summary says why.
+// docs/optimizer.md has the design and the measurements.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tetherplan/model/plant_band.hpp"
+#include "tetherplan/planner/prediction_model.hpp"
+
+namespace tetherplan::planner {
+
+struct OptimizerOptions {
+  LegBounds bounds;
+  model::PlantBandOptions band;  // the plants calibrated and verified over (band.seed: the plan's)
+  // Calibration: about this many leg observations per primitive, in flights of the whole path.
+  int calibration_observations = 48;
+  int min_calibration_flights = 4;
+  int max_calibration_flights = 48;
+  // Verification: trials per candidate, fewer for long paths so that a candidate's flights stay
+  // within verification_budget_s of simulated time (never fewer than min_verification_trials).
+  int verification_trials = 16;
+  int min_verification_trials = 4;
+  double verification_budget_s = 720.0;
+  // The uniform densities (of the paper's five), ranked by the model, verified beside it; for the
+  // composite each both as `uniform:H` (velocity legs) and `uniform:H/position`.
+  int uniform_alternatives = 5;
+  // The best few after the first round fly twice as many trials again before the choice.
+  int finalists = 3;
+  double max_cpu_time_s = 1.0;   // Ipopt's limit
+  int max_iterations = 200;      // Ipopt's limit
+
+  std::string Validate() const;
+};
+
+// One plan the verification flew.
+struct VerifiedCandidate {
+  std::string name;  // "optimized" or "uniform:H"
+  int waypoints = 0;
+  double model_objective = 0.0;  // what the prediction model expected
+  double objective = 0.0, cross_track_error_m = 0.0, angular_difference_deg = 0.0;  // measured means
+  double completion_rate = 0.0;
+  // Over the band: the worst and best plant's mean J and the worst plant's completion.
+  double objective_min = 0.0, objective_max = 0.0, completion_min = 0.0;
+  int trials = 0;
+};
+
+// What the optimiser did, in the style of Ceres' Solver::Summary.
+struct OptimizerSummary {
+  int legs = 0;
+  int calibration_flights = 0, calibration_observations = 0;
+  PredictionModel model;
+  std::string ipopt_status = "not_run";
+  int ipopt_iterations = 0;
+  double relaxed_objective = 0.0;  // model J at Ipopt's continuous solution
+  double rounded_objective = 0.0;  // model J after rounding the counts and primitives
+  std::vector<VerifiedCandidate> candidates;
+  int chosen = -1;  // index into candidates
+  bool fell_back = false;
+  std::string message;
+  // Wall-clock seconds: for --verbose on stderr, never written into a plan (plans are byte-stable).
+  double calibration_time_s = 0.0, solve_time_s = 0.0, verification_time_s = 0.0;
+
+  // A few lines: calibration, solve, verification and the choice.
+  std::string BriefReport() const;
+};
+
+// One point of the Pareto front over the smoothness weight.
+struct ParetoPoint {
+  double smoothness_weight_m_per_deg = 0.0;
+  int waypoints = 0;
+  double model_cross_track_error_m = 0.0, model_angular_difference_deg = 0.0;
+  double cross_track_error_m = 0.0, angular_difference_deg = 0.0, completion_rate = 0.0;  // flown
+};
+
+}  // namespace tetherplan::planner

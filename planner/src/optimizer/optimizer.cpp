@@ -1,0 +1,468 @@
+#include "tetherplan/planner/optimizer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "optimize.hpp"
+#include "spacing_problem.hpp"
+#include "tetherplan/control/metrics.hpp"
+#include "tetherplan/control/parallel.hpp"
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/spacing.hpp"
+
+namespace tetherplan::planner {
+
+std::string OptimizerOptions::Validate() const {
+  std::string why = bounds.Validate();
+  if (why.empty()) why = band.Validate();
+  if (!why.empty()) return why;
+  std::ostringstream os;
+  if (calibration_observations < 1 || calibration_observations > 100000)
+    os << "calibration_observations " << calibration_observations << " must be within [1, 100000]";
+  else if (min_calibration_flights < 1 || max_calibration_flights < min_calibration_flights ||
+           max_calibration_flights > 10000)
+    os << "calibration flights [" << min_calibration_flights << ", " << max_calibration_flights
+       << "] must satisfy 1 <= min <= max <= 10000";
+  else if (min_verification_trials < 1 || verification_trials < min_verification_trials || verification_trials > 10000)
+    os << "verification trials " << verification_trials << " (min " << min_verification_trials
+       << ") must satisfy 1 <= min <= trials <= 10000";
+  else if (!(std::isfinite(verification_budget_s) && verification_budget_s > 0.0))
+    os << "verification_budget_s " << verification_budget_s << " must be finite and > 0";
+  else if (finalists < 0 || finalists > 20)
+    os << "finalists " << finalists << " must be within [0, 20]";
+  else if (uniform_alternatives < 1 || uniform_alternatives > 5)
+    os << "uniform_alternatives " << uniform_alternatives << " must be within [1, 5]";
+  else if (!(std::isfinite(max_cpu_time_s) && max_cpu_time_s > 0.0 && max_cpu_time_s <= 3600.0))
+    os << "max_cpu_time_s " << max_cpu_time_s << " must be within (0, 3600]";
+  else if (max_iterations < 0 || max_iterations > 100000)
+    os << "max_iterations " << max_iterations << " must be within [0, 100000]";
+  return os.str();
+}
+
+std::string OptimizerSummary::BriefReport() const {
+  std::ostringstream os;
+  os.precision(4);
+  os << "optimizer: " << legs << " legs; calibrated on " << calibration_flights << " flights ("
+     << calibration_observations << " leg observations; velocity fit " << model.velocity.observations
+     << " obs, rms " << model.velocity.error_rms_residual_m << " m / " << model.velocity.angle_rms_residual_deg
+     << " deg; position fit " << model.position.observations << " obs, rms " << model.position.error_rms_residual_m
+     << " m / " << model.position.angle_rms_residual_deg << " deg) in " << calibration_time_s * 1e3 << " ms\n";
+  os << "optimizer: Ipopt " << ipopt_status << " after " << ipopt_iterations << " iterations, model J "
+     << relaxed_objective << " relaxed, " << rounded_objective << " rounded, in " << solve_time_s * 1e3 << " ms\n";
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const VerifiedCandidate& c = candidates[i];
+    os << "optimizer: " << (static_cast<int>(i) == chosen ? "* " : "  ") << c.name << " (" << c.waypoints
+       << " waypoints): model J " << c.model_objective << ", flown J " << c.objective << " (CTE "
+       << c.cross_track_error_m << " m, angle " << c.angular_difference_deg << " deg, completed "
+       << c.completion_rate * 100.0 << " %, band J " << c.objective_min << "-" << c.objective_max << ") over "
+       << c.trials << " trials\n";
+  }
+  os << "optimizer: verification in " << verification_time_s * 1e3 << " ms";
+  if (fell_back) os << "; fell back: " << message;
+  os << "\n";
+  return os.str();
+}
+
+namespace internal {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+// Distinct streams of the plan's seed.
+constexpr std::uint64_t kCalibrationStream = 0x63616c00;   // "cal"
+constexpr std::uint64_t kVerificationStream = 0x76657200;  // "ver"
+
+double Uniform(model::Rng& rng, double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); }
+
+// The flights of one candidate over the band, trial t in plant t mod |band| with seed t: the same
+// for every candidate (common random numbers), so their differences are not noise.
+// Trials first_trial ... first_trial + trials - 1.
+std::vector<control::TrialMetrics> FlyOverBand(const control::WaypointList& waypoints, const model::Polyline& reference,
+                                               const std::vector<model::PlantParams>& band,
+                                               const control::FlightOptions& flight, int trials, double weight,
+                                               std::uint64_t seed, int first_trial) {
+  std::vector<control::TrialMetrics> metrics(static_cast<std::size_t>(trials));
+  control::ParallelFor(trials, [&](int k) {
+    const int t = first_trial + k;
+    const control::FlightRecord r = control::Fly(waypoints, band[t % band.size()], flight,
+                                                 model::DeriveSeed(seed, kVerificationStream + t));
+    metrics[k] = control::EvaluateTrial(t, r, reference, weight);
+  });
+  return metrics;
+}
+
+VerifiedCandidate Summarise(const std::string& name, const control::WaypointList& waypoints, double model_objective,
+                            const std::vector<control::TrialMetrics>& metrics, std::size_t band_size) {
+  VerifiedCandidate c;
+  c.name = name;
+  c.waypoints = static_cast<int>(waypoints.size());
+  c.model_objective = model_objective;
+  const control::AggregateMetrics a = control::Aggregate(metrics);
+  c.objective = a.objective;
+  c.cross_track_error_m = a.cross_track_error_mean_m;
+  c.angular_difference_deg = a.angular_difference_mean_deg;
+  c.completion_rate = a.completion_rate;
+  c.trials = a.trials;
+  // Per plant of the band.
+  c.objective_min = 1e300;
+  c.objective_max = -1e300;
+  c.completion_min = 1.0;
+  for (std::size_t p = 0; p < band_size; ++p) {
+    std::vector<control::TrialMetrics> mine;
+    for (std::size_t t = p; t < metrics.size(); t += band_size) mine.push_back(metrics[t]);
+    if (mine.empty()) continue;
+    const control::AggregateMetrics pa = control::Aggregate(mine);
+    c.objective_min = std::min(c.objective_min, pa.objective);
+    c.objective_max = std::max(c.objective_max, pa.objective);
+    c.completion_min = std::min(c.completion_min, pa.completion_rate);
+  }
+  if (c.objective_min > c.objective_max) c.objective_min = c.objective_max = c.objective;
+  return c;
+}
+
+// The choices a uniform plan at interval H makes (the paper's rule, the request's speed and radius).
+// With `position_legs`, every leg is flown by position control (the composite's variant that
+// equals the paper's position controller away from the apex).
+std::vector<LegChoice> UniformChoices(const std::vector<LegGeometry>& legs, double interval_m,
+                                      const PlanRequest& request, bool position_legs = false) {
+  std::vector<LegChoice> out;
+  for (const LegGeometry& leg : legs)
+    out.push_back(LegChoice{static_cast<double>(UniformParts(leg.start, leg.end, interval_m)), request.speed_mps,
+                            request.acceptance_radius_m, leg.velocity_allowed && !position_legs ? 1.0 : 0.0});
+  return out;
+}
+
+// The share's admissible values for a leg.
+std::vector<double> Shares(const LegGeometry& leg, control::ControllerKind controller) {
+  if (controller == control::ControllerKind::kVelocity) return {1.0};
+  if (controller == control::ControllerKind::kPosition || !leg.velocity_allowed) return {0.0};
+  return {0.0, 1.0};
+}
+
+// The best point of a coarse grid, leg by leg (J is a sum over the legs): Ipopt's start.
+std::vector<LegChoice> GridStart(const SpacingProblem& problem) {
+  std::vector<double> lower, upper;
+  problem.Bounds(lower, upper);
+  std::vector<LegChoice> out;
+  for (std::size_t i = 0; i < problem.legs->size(); ++i) {
+    const LegGeometry& leg = (*problem.legs)[i];
+    const double* lo = &lower[kVariablesPerLeg * i];
+    const double* hi = &upper[kVariablesPerLeg * i];
+    LegChoice best;
+    double best_value = 1e300;
+    constexpr int kCounts = 10, kSpeeds = 5, kRadii = 5;
+    for (int a = 0; a < kCounts; ++a) {
+      const double x = std::round(std::exp(std::log(hi[0]) * a / (kCounts - 1)));
+      for (int b = 0; b < kSpeeds; ++b)
+        for (int c = 0; c < kRadii; ++c)
+          for (double share : Shares(leg, problem.model->controller)) {
+            const LegChoice choice{std::clamp(x, lo[0], hi[0]), lo[1] + (hi[1] - lo[1]) * b / (kSpeeds - 1),
+                                   lo[2] + (hi[2] - lo[2]) * c / (kRadii - 1), share};
+            const double v = problem.model->Leg(leg, choice, problem.smoothness_weight_m_per_deg).value;
+            if (v < best_value) {
+              best_value = v;
+              best = choice;
+            }
+          }
+    }
+    out.push_back(best);
+  }
+  return out;
+}
+
+// Integer counts and a definite primitive per leg: the better (on the model) of floor and ceil,
+// and of the two primitives; speed and radius kept to the millimetre.
+std::vector<LegChoice> Round(const SpacingProblem& problem, const std::vector<LegChoice>& relaxed) {
+  std::vector<LegChoice> out;
+  for (std::size_t i = 0; i < relaxed.size(); ++i) {
+    const LegGeometry& leg = (*problem.legs)[i];
+    LegChoice base = relaxed[i];
+    base.speed_mps = std::clamp(std::round(base.speed_mps * 1000.0) / 1000.0, leg.min_speed_mps, leg.max_speed_mps);
+    base.acceptance_radius_m = std::clamp(std::round(base.acceptance_radius_m * 1000.0) / 1000.0,
+                                          leg.min_acceptance_radius_m, leg.max_acceptance_radius_m);
+    LegChoice best = base;
+    double best_value = 1e300;
+    const double lo = std::clamp(std::floor(relaxed[i].segments), 1.0, leg.max_segments);
+    const double hi = std::clamp(std::ceil(relaxed[i].segments), 1.0, leg.max_segments);
+    for (double x : {lo, hi})
+      for (double share : Shares(leg, problem.model->controller)) {
+        LegChoice c = base;
+        c.segments = x;
+        c.velocity_share = share;
+        const double v = problem.model->Leg(leg, c, problem.smoothness_weight_m_per_deg).value;
+        if (v < best_value) {
+          best_value = v;
+          best = c;
+        }
+      }
+    out.push_back(best);
+  }
+  return out;
+}
+
+struct Solved {
+  IpoptOutcome ipopt;
+  std::vector<LegChoice> rounded;
+  double rounded_objective = 0.0;
+};
+
+Solved Solve(const PredictionModel& model, const std::vector<LegGeometry>& legs, double weight,
+             const PlanRequest& request) {
+  SpacingProblem problem;
+  problem.model = &model;
+  problem.legs = &legs;
+  problem.smoothness_weight_m_per_deg = weight;
+  problem.nominal_speed_mps = request.speed_mps;
+  IpoptSettings settings;
+  settings.max_cpu_time_s = request.optimizer.max_cpu_time_s;
+  settings.max_iterations = request.optimizer.max_iterations;
+  Solved s;
+  s.ipopt = SolveWithIpopt(problem, GridStart(problem), settings);
+  if (s.ipopt.succeeded) {
+    s.rounded = Round(problem, s.ipopt.choices);
+    s.rounded_objective = model.Plan(legs, s.rounded, weight).objective;
+  }
+  return s;
+}
+
+std::string UniformName(double h) {
+  std::ostringstream os;
+  os << "uniform:" << h;
+  return os.str();
+}
+
+}  // namespace
+
+OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequest& request) {
+  const OptimizerOptions& opt = request.optimizer;
+  const std::string why = opt.Validate();
+  if (!why.empty()) throw Error(ErrorKind::kUsage, "optimizer: " + why);
+  OptimizedPlan out;
+  OptimizerSummary& summary = out.summary;
+  const double w = request.smoothness_weight_m_per_deg;
+  const control::ControllerKind controller = request.controller;
+
+  model::PlantBandOptions band_options = opt.band;
+  band_options.seed = request.seed;
+  const std::vector<model::PlantParams> band = model::PlantBand(request.plant, band_options);
+  control::FlightOptions flight = request.flight;
+  flight.executor.controller = controller;
+  // The executor is configured for the plant it was told about; the band's plants differ from it
+  // as a real airframe does.
+  flight.executor.limits = control::RateLimits::FromPlant(request.plant);
+
+  const std::vector<LegGeometry> legs =
+      DescribeLegs(reference, controller, flight.executor.guard, request.plant, opt.bounds);
+  summary.legs = static_cast<int>(legs.size());
+  double nominal_duration_s = 0.0;
+  for (const auto& leg : legs) nominal_duration_s += leg.length_m / request.speed_mps;
+
+  // 1. Calibration: every flight draws a random choice per leg.
+  auto t0 = Clock::now();
+  const int primitives = controller == control::ControllerKind::kComposite ? 2 : 1;
+  const int flights = std::clamp(
+      (primitives * opt.calibration_observations + summary.legs - 1) / std::max(summary.legs, 1),
+      opt.min_calibration_flights, opt.max_calibration_flights);
+  std::vector<std::vector<LegObservation>> per_flight(static_cast<std::size_t>(flights));
+  control::ParallelFor(flights, [&](int f) {
+    model::Rng rng(model::DeriveSeed(request.seed, kCalibrationStream + f));
+    std::vector<LegChoice> choices;
+    for (const LegGeometry& leg : legs) {
+      LegChoice c;
+      c.segments = std::round(std::exp(std::log(leg.max_segments) * rng.Uniform01()));
+      c.speed_mps = Uniform(rng, leg.min_speed_mps, leg.max_speed_mps);
+      c.acceptance_radius_m = Uniform(rng, leg.min_acceptance_radius_m, leg.max_acceptance_radius_m);
+      const std::vector<double> shares = Shares(leg, controller);
+      c.velocity_share = shares[shares.size() == 1 ? 0 : (rng.Uniform01() < 0.5 ? 0 : 1)];
+      choices.push_back(c);
+    }
+    std::vector<int> first;
+    const control::WaypointList waypoints = BuildWaypoints(legs, choices, controller, request.acceptance_radius_m, &first);
+    const control::FlightRecord record =
+        control::Fly(waypoints, band[f % band.size()], flight, model::DeriveSeed(request.seed, kCalibrationStream + f));
+    per_flight[f] = ObserveLegs(record, reference, legs, choices, first);
+  });
+  std::vector<LegObservation> observations;
+  for (const auto& v : per_flight) observations.insert(observations.end(), v.begin(), v.end());
+  summary.calibration_flights = flights;
+  summary.calibration_observations = static_cast<int>(observations.size());
+  summary.model = FitPredictionModel(controller, legs, observations);
+  summary.calibration_time_s = Seconds(t0);
+
+  // 2. The solve.
+  t0 = Clock::now();
+  Solved solved;
+  const bool calibrated = !observations.empty();
+  if (calibrated) {
+    solved = Solve(summary.model, legs, w, request);
+  } else {
+    solved.ipopt.status = "not_run";
+    solved.ipopt.message = "no calibration flight finished a leg";
+  }
+  summary.ipopt_status = solved.ipopt.status;
+  summary.ipopt_iterations = solved.ipopt.iterations;
+  summary.relaxed_objective = solved.ipopt.objective;
+  summary.rounded_objective = solved.rounded_objective;
+  summary.solve_time_s = Seconds(t0);
+
+  // 3. Verification: the optimised plan and the uniform plans the model ranks highest.
+  t0 = Clock::now();
+  const int trials = std::clamp(static_cast<int>(opt.verification_budget_s / std::max(nominal_duration_s, 1e-3)),
+                                opt.min_verification_trials, opt.verification_trials);
+  struct Candidate {
+    std::string name;
+    std::vector<LegChoice> choices;
+    double model_objective;
+  };
+  std::vector<Candidate> candidates;
+  const bool optimised = calibrated && solved.ipopt.succeeded;
+  if (optimised) candidates.push_back({"optimized", solved.rounded, solved.rounded_objective});
+  std::vector<Candidate> uniform;
+  bool any_velocity_leg = false;
+  for (const LegGeometry& leg : legs) any_velocity_leg = any_velocity_leg || leg.velocity_allowed;
+  for (double h : {0.2, 0.5, 1.0, 1.5, 3.0}) {
+    std::vector<LegChoice> c = UniformChoices(legs, h, request);
+    uniform.push_back({UniformName(h), c, summary.model.Plan(legs, c, w).objective});
+    // The composite may fly any leg by position control: the same density with position legs.
+    if (controller == control::ControllerKind::kComposite && any_velocity_leg) {
+      std::vector<LegChoice> p = UniformChoices(legs, h, request, true);
+      uniform.push_back({UniformName(h) + "/position", p, summary.model.Plan(legs, p, w).objective});
+    }
+  }
+  std::stable_sort(uniform.begin(), uniform.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.model_objective < b.model_objective; });
+  const int variants = static_cast<int>(uniform.size()) / 5;
+  for (int k = 0; k < std::min<int>(static_cast<int>(uniform.size()), opt.uniform_alternatives * variants); ++k)
+    candidates.push_back(uniform[k]);
+
+  // Successive halving: every candidate flies `trials` trials, the best few fly `2 trials` more,
+  // and the choice is made on all of a finalist's trials (fewer chances to keep a lucky plan).
+  std::vector<control::WaypointList> waypoint_lists;
+  std::vector<std::vector<control::TrialMetrics>> flown;
+  for (const Candidate& c : candidates) {
+    waypoint_lists.push_back(BuildWaypoints(legs, c.choices, controller, request.acceptance_radius_m));
+    flown.push_back(FlyOverBand(waypoint_lists.back(), reference, band, flight, trials, w, request.seed, 0));
+    summary.candidates.push_back(Summarise(c.name, waypoint_lists.back(), c.model_objective, flown.back(), band.size()));
+  }
+  // The better of two: more trials completed, then the lower mean J; the earlier on a tie (the
+  // optimised plan comes first).
+  auto better = [&](int a, int b) {
+    const VerifiedCandidate &x = summary.candidates[a], &y = summary.candidates[b];
+    if (x.completion_rate != y.completion_rate) return x.completion_rate > y.completion_rate;
+    if (x.objective != y.objective) return x.objective < y.objective;
+    return a < b;
+  };
+  std::vector<int> order(candidates.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  std::sort(order.begin(), order.end(), better);
+  const int finalists = std::min<int>(opt.finalists, static_cast<int>(order.size()));
+  if (finalists > 1) {
+    for (int f = 0; f < finalists; ++f) {
+      const int k = order[f];
+      const std::vector<control::TrialMetrics> more =
+          FlyOverBand(waypoint_lists[k], reference, band, flight, 2 * trials, w, request.seed, trials);
+      flown[k].insert(flown[k].end(), more.begin(), more.end());
+      summary.candidates[k] =
+          Summarise(candidates[k].name, waypoint_lists[k], candidates[k].model_objective, flown[k], band.size());
+    }
+    std::sort(order.begin(), order.begin() + finalists, better);
+  }
+  const int chosen = order.front();
+  summary.chosen = chosen;
+  summary.verification_time_s = Seconds(t0);
+  if (!optimised) {
+    summary.fell_back = true;
+    summary.message = calibrated ? "Ipopt ended " + solved.ipopt.status +
+                                       (solved.ipopt.message.empty() ? "" : " (" + solved.ipopt.message + ")") +
+                                       "; kept the best verified uniform plan, " + candidates[chosen].name
+                                 : solved.ipopt.message + "; kept the best verified uniform plan, " +
+                                       candidates[chosen].name;
+  }
+
+  // The plan.
+  const Candidate& best = candidates[chosen];
+  const VerifiedCandidate& verified = summary.candidates[chosen];
+  out.waypoints = waypoint_lists[chosen];
+  out.selected = best.name;
+  if (best.name == "optimized") {
+    for (std::size_t i = 0; i < legs.size(); ++i) {
+      const LegObjective o = summary.model.Leg(legs[i], best.choices[i], w);
+      LegRecord r;
+      r.segments = static_cast<int>(best.choices[i].segments);
+      r.speed_mps = best.choices[i].speed_mps;
+      r.acceptance_radius_m = best.choices[i].acceptance_radius_m;
+      r.mode = out.waypoints[std::min<std::size_t>(out.waypoints.size() - 1, 1)].mode;
+      r.predicted_cross_track_error_m = o.error_m;
+      r.predicted_angular_difference_deg = o.angle_deg;
+      out.legs.push_back(r);
+    }
+    // Each leg's primitive from the waypoints themselves (BuildWaypoints' rule).
+    std::size_t k = 1;
+    for (std::size_t i = 0; i < legs.size(); ++i) {
+      out.legs[i].mode = out.waypoints[k].mode;
+      k += static_cast<std::size_t>(out.legs[i].segments);
+    }
+  }
+  Prediction& p = out.predicted;
+  p.cross_track_error_m = verified.cross_track_error_m;
+  p.angular_difference_deg = verified.angular_difference_deg;
+  p.objective = verified.objective;
+  p.trials = verified.trials;
+  p.completion_rate = verified.completion_rate;
+  p.has_band = true;
+  p.band_plants = static_cast<int>(band.size());
+  p.band_fraction = band_options.fraction;
+  p.objective_min = verified.objective_min;
+  p.objective_max = verified.objective_max;
+  p.completion_min = verified.completion_min;
+  if (calibrated) {
+    const PredictionModel::Totals t = summary.model.Plan(legs, best.choices, w);
+    p.has_model = true;
+    p.model_cross_track_error_m = t.error_m;
+    p.model_angular_difference_deg = t.angle_deg;
+    p.model_objective = t.objective;
+  }
+  out.solver.status = solved.ipopt.status;
+  out.solver.iterations = solved.ipopt.iterations;
+  out.solver.objective = solved.ipopt.objective;
+  if (summary.fell_back) {
+    out.solver.message = summary.message;
+  } else if (best.name != "optimized") {
+    std::ostringstream os;
+    os.precision(4);
+    os << "verification kept " << best.name << " (flown J " << verified.objective << ") over the optimised plan (flown J "
+       << summary.candidates[0].objective << ")";
+    out.solver.message = os.str();
+  }
+
+  // The Pareto front, each point solved and flown like the plan itself.
+  if (calibrated) {
+    for (double pw : request.pareto_weights) {
+      const Solved s = Solve(summary.model, legs, pw, request);
+      ParetoPoint point;
+      point.smoothness_weight_m_per_deg = pw;
+      if (!s.ipopt.succeeded) continue;
+      const control::WaypointList wl = BuildWaypoints(legs, s.rounded, controller, request.acceptance_radius_m);
+      const PredictionModel::Totals t = summary.model.Plan(legs, s.rounded, pw);
+      const control::AggregateMetrics a =
+          control::Aggregate(FlyOverBand(wl, reference, band, flight, trials, pw, request.seed, 0));
+      point.waypoints = static_cast<int>(wl.size());
+      point.model_cross_track_error_m = t.error_m;
+      point.model_angular_difference_deg = t.angle_deg;
+      point.cross_track_error_m = a.cross_track_error_mean_m;
+      point.angular_difference_deg = a.angular_difference_mean_deg;
+      point.completion_rate = a.completion_rate;
+      out.pareto.push_back(point);
+    }
+  }
+  return out;
+}
+
+}  // namespace internal
+
+}  // namespace tetherplan::planner

@@ -1,0 +1,89 @@
+#include "spacing_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tetherplan::planner::internal {
+
+void SpacingProblem::Bounds(std::vector<double>& lower, std::vector<double>& upper) const {
+  const int n = variables();
+  lower.assign(n, 0.0);
+  upper.assign(n, 0.0);
+  for (std::size_t i = 0; i < legs->size(); ++i) {
+    const LegGeometry& leg = (*legs)[i];
+    double* lo = &lower[kVariablesPerLeg * i];
+    double* hi = &upper[kVariablesPerLeg * i];
+    lo[0] = 1.0;
+    hi[0] = leg.max_segments;
+    lo[2] = leg.min_acceptance_radius_m;
+    hi[2] = leg.max_acceptance_radius_m;
+    const bool has_velocity = leg.velocity_allowed && model->controller != control::ControllerKind::kPosition;
+    const bool has_position = model->controller != control::ControllerKind::kVelocity;
+    lo[3] = has_position ? 0.0 : 1.0;
+    hi[3] = has_velocity ? 1.0 : 0.0;
+    if (has_velocity) {
+      lo[1] = leg.min_speed_mps;
+      hi[1] = leg.max_speed_mps;
+    } else {
+      // Position control ignores the speed: fixed at the nominal one (within the leg's cap).
+      lo[1] = hi[1] = std::clamp(nominal_speed_mps, leg.min_speed_mps, leg.max_speed_mps);
+    }
+  }
+}
+
+std::vector<double> SpacingProblem::Pack(const std::vector<LegChoice>& choices) {
+  std::vector<double> x;
+  x.reserve(kVariablesPerLeg * choices.size());
+  for (const auto& c : choices) x.insert(x.end(), {c.segments, c.speed_mps, c.acceptance_radius_m, c.velocity_share});
+  return x;
+}
+
+std::vector<LegChoice> SpacingProblem::Unpack(const double* x, int legs) {
+  std::vector<LegChoice> out(static_cast<std::size_t>(legs));
+  for (int i = 0; i < legs; ++i)
+    out[i] = LegChoice{x[kVariablesPerLeg * i], x[kVariablesPerLeg * i + 1], x[kVariablesPerLeg * i + 2],
+                       x[kVariablesPerLeg * i + 3]};
+  return out;
+}
+
+void SpacingProblem::HessianStructure(int legs, int* rows, int* cols) {
+  int k = 0;
+  for (int i = 0; i < legs; ++i)
+    for (int r = 0; r < kVariablesPerLeg; ++r)
+      for (int c = 0; c <= r; ++c) {
+        rows[k] = kVariablesPerLeg * i + r;
+        cols[k] = kVariablesPerLeg * i + c;
+        ++k;
+      }
+}
+
+double SpacingProblem::Evaluate(const double* x, double* gradient, double* hessian_values) const {
+  double total_length = 0.0;
+  for (const auto& leg : *legs) total_length += leg.length_m;
+  double value = 0.0;
+  int h = 0;
+  for (std::size_t i = 0; i < legs->size(); ++i) {
+    const LegGeometry& leg = (*legs)[i];
+    const double* xi = x + kVariablesPerLeg * i;
+    const LegChoice choice{xi[0], xi[1], xi[2], xi[3]};
+    const LegObjective o = model->Leg(leg, choice, smoothness_weight_m_per_deg);
+    const double weight = leg.length_m / total_length;
+    const double dv = (xi[1] - nominal_speed_mps) / nominal_speed_mps;
+    value += weight * o.value + speed_regularisation * dv * dv;
+    if (gradient) {
+      for (int k = 0; k < kVariablesPerLeg; ++k) gradient[kVariablesPerLeg * i + k] = weight * o.gradient[k];
+      gradient[kVariablesPerLeg * i + 1] += 2.0 * speed_regularisation * dv / nominal_speed_mps;
+    }
+    if (hessian_values) {
+      for (int r = 0; r < kVariablesPerLeg; ++r)
+        for (int c = 0; c <= r; ++c) {
+          double v = weight * o.hessian[r][c];
+          if (r == 1 && c == 1) v += 2.0 * speed_regularisation / (nominal_speed_mps * nominal_speed_mps);
+          hessian_values[h++] = v;
+        }
+    }
+  }
+  return value;
+}
+
+}  // namespace tetherplan::planner::internal

@@ -1,0 +1,73 @@
+// The density optimisation as a problem in the project's types: minimise the prediction model's J
+// over every leg's (segments, speed, acceptance radius, velocity share) within the legs' bounds.
+// Solved by Ipopt (ipopt_solver.cpp); NLopt's global algorithms cross-check it (nlopt_global.cpp).
+// Private to the planner.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "tetherplan/planner/prediction_model.hpp"
+
+namespace tetherplan::planner::internal {
+
+inline constexpr int kVariablesPerLeg = 4;  // segments, speed, radius, velocity share
+
+struct SpacingProblem {
+  const PredictionModel* model = nullptr;
+  const std::vector<LegGeometry>* legs = nullptr;
+  double smoothness_weight_m_per_deg = 0.01;
+  // A tiny pull towards the nominal speed, so that a leg whose J does not depend on its speed
+  // (position control) has a unique optimum instead of a flat direction.
+  double nominal_speed_mps = 0.3;
+  double speed_regularisation = 1e-6;
+
+  int variables() const { return kVariablesPerLeg * static_cast<int>(legs->size()); }
+  // Lower and upper bounds of variable k; equal bounds fix it (position legs' speed and share).
+  void Bounds(std::vector<double>& lower, std::vector<double>& upper) const;
+  // The objective (model J plus the regularisation) and, when asked, its gradient and the
+  // lower triangle of its block-diagonal Hessian (10 entries per leg, in HessianStructure order).
+  double Evaluate(const double* x, double* gradient, double* hessian_values) const;
+  static void HessianStructure(int legs, int* rows, int* cols);
+  static int HessianEntries(int legs) { return 10 * legs; }
+
+  static std::vector<double> Pack(const std::vector<LegChoice>& choices);
+  static std::vector<LegChoice> Unpack(const double* x, int legs);
+};
+
+struct IpoptSettings {
+  double max_cpu_time_s = 1.0;
+  int max_iterations = 200;
+  double tolerance = 1e-8;
+  // Runs Ipopt's second-order derivative checker and writes its report to this file (tests).
+  std::string derivative_test_file;
+};
+
+struct IpoptOutcome {
+  bool succeeded = false;          // Solve_Succeeded or Solved_To_Acceptable_Level
+  std::string status = "not_run";  // Ipopt's ApplicationReturnStatus, by name
+  int iterations = 0;
+  double objective = 0.0;  // model J at the solution (without the regularisation)
+  std::vector<LegChoice> choices;
+  std::string message;
+};
+
+// Solves from `start`.  Serialised process-wide: Ipopt 3.11's MUMPS is not thread-safe, and a
+// mutex around OptimizeTNLP alone was not enough (../shared/docs/dependencies.md), so one lock is
+// held over the application's whole life.  Never throws for a solver failure.
+IpoptOutcome SolveWithIpopt(const SpacingProblem& problem, const std::vector<LegChoice>& start,
+                            const IpoptSettings& settings);
+
+struct GlobalOutcome {
+  bool succeeded = false;
+  std::string algorithm;
+  int evaluations = 0;
+  double objective = 0.0;
+  std::vector<LegChoice> choices;
+};
+// NLopt's DIRECT-L over the whole box, then a local BOBYQA polish: a derivative-free global
+// optimum of the same problem, to cross-check Ipopt's.
+GlobalOutcome SolveGloballyWithNlopt(const SpacingProblem& problem, int max_evaluations);
+
+}  // namespace tetherplan::planner::internal

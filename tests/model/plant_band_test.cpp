@@ -1,0 +1,55 @@
+#include "tetherplan/model/plant_band.hpp"
+
+#include <gtest/gtest.h>
+
+#include "tetherplan/model/error.hpp"
+
+namespace tetherplan::model {
+namespace {
+
+TEST(PlantBand, NominalFirstEveryPlantValidAndWithinTheFraction) {
+  const PlantParams nominal;
+  PlantBandOptions o;
+  o.plants = 16;
+  o.fraction = 0.3;
+  o.seed = 5;
+  const auto band = PlantBand(nominal, o);
+  ASSERT_EQ(band.size(), 16u);
+  EXPECT_EQ(band[0].airframe_time_constant_s, nominal.airframe_time_constant_s);
+  EXPECT_EQ(band[0].localisation_drift_std_m, nominal.localisation_drift_std_m);
+  double lo = 10, hi = 0;
+  for (const auto& p : band) {
+    EXPECT_TRUE(p.IsValid());
+    const double f = p.airframe_time_constant_s / nominal.airframe_time_constant_s;
+    EXPECT_GE(f, 0.7 - 1e-12);
+    EXPECT_LE(f, 1.3 + 1e-12);
+    EXPECT_GE(p.gust_std_mps / nominal.gust_std_mps, 0.7 - 1e-12);
+    EXPECT_LE(p.max_azimuth_rate_radps / nominal.max_azimuth_rate_radps, 1.3 + 1e-12);
+    EXPECT_EQ(p.max_elevation_deg, nominal.max_elevation_deg);  // geometry is not perturbed
+    lo = std::min(lo, f);
+    hi = std::max(hi, f);
+  }
+  // Stratified: 15 perturbed plants span nearly the whole range.
+  EXPECT_LT(lo, 0.75);
+  EXPECT_GT(hi, 1.25);
+  const auto again = PlantBand(nominal, o);
+  for (std::size_t k = 0; k < band.size(); ++k) EXPECT_EQ(band[k].gust_std_mps, again[k].gust_std_mps);
+  o.seed = 6;
+  EXPECT_NE(PlantBand(nominal, o)[1].gust_std_mps, band[1].gust_std_mps);
+}
+
+TEST(PlantBand, ZeroFractionIsTheNominalPlantAndBadOptionsAreUsageErrors) {
+  PlantBandOptions o;
+  o.fraction = 0.0;
+  for (const auto& p : PlantBand(PlantParams{}, o)) EXPECT_EQ(p.reel_time_constant_s, PlantParams{}.reel_time_constant_s);
+  o.fraction = 0.9;  // just inside
+  EXPECT_NO_THROW(PlantBand(PlantParams{}, o));
+  o.fraction = 0.91;  // just outside
+  EXPECT_THROW(PlantBand(PlantParams{}, o), Error);
+  o.fraction = 0.3;
+  o.plants = 0;
+  EXPECT_NE(o.Validate().find("plant band size 0"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tetherplan::model

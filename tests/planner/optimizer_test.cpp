@@ -1,0 +1,340 @@
+// The optimiser: the prediction model's derivatives against finite differences (and Ipopt's own
+// derivative checker), the fit, Ipopt against a global NLopt search on the same model, and the
+// whole optimised plan (verification, fallback, determinism, bad weights).
+#include "tetherplan/planner/optimizer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "optimizer/spacing_problem.hpp"
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/plan.hpp"
+#include "tetherplan/planner/planner.hpp"
+
+namespace tetherplan::planner {
+namespace {
+
+const model::Polyline kPath1{{1.5, 1.0, -1.5}, {1.5, 1.0, 1.5}, {-1.5, 2.0, 1.5}};
+
+// A model with random non-negative coefficients of realistic size (seeded).
+PredictionModel RandomModel(model::Rng& rng, control::ControllerKind controller) {
+  PredictionModel m;
+  m.controller = controller;
+  for (PrimitiveFit* f : {&m.velocity, &m.position}) {
+    f->error = {0.02 + 0.02 * rng.Uniform01(), 0.5 + rng.Uniform01(), 0.01 * rng.Uniform01(),
+                0.05 * rng.Uniform01(),        0.1 * rng.Uniform01(),  0.05 * rng.Uniform01(),
+                0.005 * rng.Uniform01()};
+    f->angle = {3.0 + 2.0 * rng.Uniform01(), 0.5 * rng.Uniform01(), 0.8 + 0.4 * rng.Uniform01(),
+                0.5 * rng.Uniform01(), 2.0 * rng.Uniform01()};
+  }
+  m.position.error[5] = m.position.error[6] = 0.0;
+  m.position.angle[3] = m.position.angle[4] = 0.0;
+  return m;
+}
+
+std::vector<LegGeometry> Legs(const model::Polyline& reference,
+                              control::ControllerKind controller = control::ControllerKind::kComposite) {
+  return DescribeLegs(reference, controller, control::SingularityGuard{}, model::PlantParams{}, LegBounds{});
+}
+
+TEST(PredictionModel, LegGradientAndHessianMatchFiniteDifferences) {
+  model::Rng rng(11);
+  const auto legs = Legs(kPath1);
+  int checked = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const PredictionModel m = RandomModel(rng, control::ControllerKind::kComposite);
+    const LegGeometry& leg = legs[trial % legs.size()];
+    const double w = 0.001 + 0.1 * rng.Uniform01();
+    const LegChoice c{1.0 + (leg.max_segments - 1.0) * rng.Uniform01(), 0.15 + 0.4 * rng.Uniform01(),
+                      0.2 + 0.6 * rng.Uniform01(), rng.Uniform01()};
+    const LegObjective o = m.Leg(leg, c, w);
+    auto at = [&](int k, double h) {
+      LegChoice d = c;
+      double* v[] = {&d.segments, &d.speed_mps, &d.acceptance_radius_m, &d.velocity_share};
+      *v[k] += h;
+      return m.Leg(leg, d, w);
+    };
+    for (int k = 0; k < 4; ++k) {
+      const double h = 1e-6;
+      const double fd = (at(k, h).value - at(k, -h).value) / (2 * h);
+      EXPECT_NEAR(o.gradient[k], fd, 1e-6 * std::max(1.0, std::abs(fd))) << "gradient " << k << " trial " << trial;
+      for (int j = 0; j < 4; ++j) {
+        const double fh = (at(k, h).gradient[j] - at(k, -h).gradient[j]) / (2 * h);
+        EXPECT_NEAR(o.hessian[j][k], fh, 1e-5 * std::max(1.0, std::abs(fh))) << "hessian " << j << k;
+      }
+      ++checked;
+    }
+    EXPECT_TRUE(std::isfinite(o.value));
+  }
+  EXPECT_EQ(checked, 1200);
+}
+
+TEST(SpacingProblem, GradientAndHessianOfTheWholeProblemMatchFiniteDifferences) {
+  model::Rng rng(12);
+  const auto legs = Legs(kPath1);
+  const PredictionModel m = RandomModel(rng, control::ControllerKind::kComposite);
+  internal::SpacingProblem p;
+  p.model = &m;
+  p.legs = &legs;
+  p.speed_regularisation = 1e-3;  // large enough to be seen in the check
+  std::vector<double> lo, hi;
+  p.Bounds(lo, hi);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<double> x(lo.size());
+    for (std::size_t k = 0; k < x.size(); ++k) x[k] = lo[k] + (hi[k] - lo[k]) * rng.Uniform01();
+    std::vector<double> g(x.size()), hv(internal::SpacingProblem::HessianEntries(2));
+    p.Evaluate(x.data(), g.data(), hv.data());
+    std::vector<int> rows(hv.size()), cols(hv.size());
+    internal::SpacingProblem::HessianStructure(2, rows.data(), cols.data());
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const double h = 1e-6;
+      std::vector<double> a = x, b = x;
+      a[k] += h;
+      b[k] -= h;
+      std::vector<double> ga(x.size()), gb(x.size());
+      const double fa = p.Evaluate(a.data(), ga.data(), nullptr), fb = p.Evaluate(b.data(), gb.data(), nullptr);
+      EXPECT_NEAR(g[k], (fa - fb) / (2 * h), 1e-6);
+      for (std::size_t e = 0; e < hv.size(); ++e)
+        if (cols[e] == static_cast<int>(k)) {
+          EXPECT_NEAR(hv[e], (ga[rows[e]] - gb[rows[e]]) / (2 * h), 1e-5);
+        }
+    }
+  }
+}
+
+TEST(SpacingProblem, IpoptsDerivativeCheckerFindsNoError) {
+  model::Rng rng(13);
+  const auto legs = Legs(kPath1);
+  const PredictionModel m = RandomModel(rng, control::ControllerKind::kComposite);
+  internal::SpacingProblem p;
+  p.model = &m;
+  p.legs = &legs;
+  internal::IpoptSettings s;
+  const std::string report = ::testing::TempDir() + "/ipopt_derivative_check.txt";
+  s.derivative_test_file = report;
+  const internal::IpoptOutcome out =
+      internal::SolveWithIpopt(p, {LegChoice{3, 0.3, 0.4, 0.5}, LegChoice{3, 0.3, 0.4, 0.5}}, s);
+  EXPECT_TRUE(out.succeeded) << out.status;
+  std::ifstream in(report);
+  std::stringstream text;
+  text << in.rdbuf();
+  ASSERT_FALSE(text.str().empty()) << "Ipopt wrote no report to " << report;
+  EXPECT_NE(text.str().find("No errors detected by derivative checker"), std::string::npos) << text.str();
+  std::remove(report.c_str());
+}
+
+// Drake-style conformance: the same problems on Ipopt and on NLopt's global DIRECT-L.
+class IpoptAgainstNlopt : public ::testing::TestWithParam<int> {};
+
+TEST_P(IpoptAgainstNlopt, ReachTheSameOptimum) {
+  model::Rng rng(100 + GetParam());
+  const control::ControllerKind controller =
+      GetParam() % 3 == 0 ? control::ControllerKind::kVelocity : control::ControllerKind::kComposite;
+  const model::Polyline path = GetParam() % 2 == 0 ? kPath1
+                                                   : model::Polyline{{2, 1, 2}, {2, 1, -2}, {-2, 1.5, -2}};
+  const auto legs = Legs(path, controller);
+  const PredictionModel m = RandomModel(rng, controller);
+  internal::SpacingProblem p;
+  p.model = &m;
+  p.legs = &legs;
+  p.smoothness_weight_m_per_deg = 0.005 + 0.02 * rng.Uniform01();
+  std::vector<LegChoice> start(legs.size(), LegChoice{2, 0.3, 0.4, 1.0});
+  if (controller != control::ControllerKind::kVelocity)
+    for (auto& c : start) c.velocity_share = 0.5;
+  const internal::IpoptOutcome ipopt = internal::SolveWithIpopt(p, start, internal::IpoptSettings{});
+  const internal::GlobalOutcome global = internal::SolveGloballyWithNlopt(p, 20000);
+  ASSERT_TRUE(ipopt.succeeded) << ipopt.status;
+  ASSERT_TRUE(global.succeeded);
+  EXPECT_NEAR(ipopt.objective, global.objective, 1e-4) << "Ipopt " << ipopt.objective << ", NLopt " << global.objective;
+}
+INSTANTIATE_TEST_SUITE_P(Problems, IpoptAgainstNlopt, ::testing::Range(0, 6));
+
+TEST(ExactBow, EqualLengthLegArcsAndDenseWaypointsStraightenIt) {
+  // Path 1's first leg: both ends at L = 2.345 m and azimuths 90 deg apart.  Held at constant
+  // (L, theta) the UAV swings round a circle of radius 2.12 m, whose middle is
+  // 2.12 (1 - cos 45 deg) = 0.62 m off the chord (the arc of the paper's Fig. 6).
+  const Vec3 a{1.5, 1.0, -1.5}, b{1.5, 1.0, 1.5};
+  const double b1 = ExactBow(a, b, 1), b4 = ExactBow(a, b, 4), b8 = ExactBow(a, b, 8);
+  EXPECT_GT(b1, 0.3);
+  EXPECT_LT(b1, 0.62);  // a mean below the peak
+  EXPECT_NEAR(b4 / b8, 4.0, 0.5);  // sagitta: ~ h^2
+  // A radial leg is a straight line in tether coordinates too: no bow.
+  EXPECT_LT(ExactBow({1, 1, 1}, {3, 3, 3}, 1), 1e-9);
+  const auto legs = Legs(kPath1);
+  EXPECT_NEAR(legs[0].Bow(1.0), b1, 0.1 * b1);  // the smooth fit follows the exact values
+  EXPECT_NEAR(legs[0].Bow(4.0), b4, 0.1 * b4 + 1e-3);
+}
+
+TEST(FitPredictionModel, RecoversAModelFromItsOwnNoiseFreePredictions) {
+  model::Rng rng(21);
+  const model::Polyline square{{2, 1, 2}, {2, 1, -2}, {-2, 1, -2}, {-2, 1, 2}, {2, 1.5, 2}};
+  const auto legs = Legs(square);
+  PredictionModel truth = RandomModel(rng, control::ControllerKind::kComposite);
+  std::vector<LegObservation> obs;
+  for (int k = 0; k < 400; ++k) {
+    LegObservation o;
+    o.leg = k % static_cast<int>(legs.size());
+    const LegGeometry& leg = legs[o.leg];
+    o.choice = LegChoice{std::round(1.0 + (leg.max_segments - 1.0) * rng.Uniform01()), 0.15 + 0.45 * rng.Uniform01(),
+                         0.2 + 0.6 * rng.Uniform01(), rng.Uniform01() < 0.5 ? 0.0 : 1.0};
+    const LegObjective p = truth.Leg(leg, o.choice, 0.01);
+    o.error_m = p.error_m;
+    o.angle_deg = p.angle_deg;
+    obs.push_back(o);
+  }
+  const PredictionModel fit = FitPredictionModel(control::ControllerKind::kComposite, legs, obs);
+  EXPECT_GT(fit.velocity.observations, 150);
+  EXPECT_GT(fit.position.observations, 150);
+  EXPECT_LT(fit.velocity.error_rms_residual_m, 5e-3);
+  EXPECT_LT(fit.position.angle_rms_residual_deg, 0.05);
+  for (const auto& o : obs) {
+    const LegObjective p = fit.Leg(legs[o.leg], o.choice, 0.01);
+    EXPECT_NEAR(p.error_m, o.error_m, 0.01);
+    EXPECT_NEAR(p.angle_deg, o.angle_deg, 0.1);
+  }
+  for (double c : fit.velocity.error) EXPECT_GE(c, 0.0);
+  for (double c : fit.position.angle) EXPECT_GE(c, 0.0);
+}
+
+TEST(BuildWaypoints, KeepsEveryCornerAndCarriesEachLegsChoice) {
+  const auto legs = Legs(kPath1);
+  std::vector<int> first;
+  const auto w = BuildWaypoints(legs, {LegChoice{3, 0.5, 0.3, 1.0}, LegChoice{2, 0.2, 0.6, 0.0}},
+                                control::ControllerKind::kComposite, 0.4, &first);
+  ASSERT_EQ(w.size(), 6u);
+  EXPECT_EQ(first, (std::vector<int>{0, 3, 5}));
+  EXPECT_EQ(w[3].position, kPath1[1]);
+  EXPECT_EQ(w[5].position, kPath1[2]);
+  EXPECT_EQ(w[2].mode, control::Primitive::kVelocity);
+  EXPECT_DOUBLE_EQ(w[2].speed_mps, 0.5);
+  EXPECT_EQ(w[4].mode, control::Primitive::kPosition);
+  EXPECT_DOUBLE_EQ(w[4].acceptance_radius_m, 0.6);
+  EXPECT_DOUBLE_EQ(w[5].acceptance_radius_m, 0.4);  // the mission's end keeps its own radius
+}
+
+PlanRequest OptimizedRequest(const model::Polyline& path) {
+  PlanRequest r;
+  r.path = path;
+  r.planning = PlanningMode::kOff;
+  r.seed = 3;
+  return r;
+}
+
+TEST(MakePlan, OptimizedPlanIsVerifiedCompleteAndKeepsEveryCorner) {
+  const PlanResult result = MakePlan(OptimizedRequest(kPath1));
+  const Plan& plan = result.plan;
+  EXPECT_EQ(plan.spacing.kind, SpacingSpec::Kind::kOptimized);
+  EXPECT_EQ(plan.solver.status, "Solve_Succeeded");
+  EXPECT_GT(plan.solver.iterations, 0);
+  EXPECT_TRUE(plan.predicted.has_band);
+  EXPECT_TRUE(plan.predicted.has_model);
+  EXPECT_EQ(plan.predicted.band_plants, 8);
+  EXPECT_DOUBLE_EQ(plan.predicted.completion_rate, 1.0);
+  EXPECT_LE(plan.predicted.objective_min, plan.predicted.objective);
+  EXPECT_GE(plan.predicted.objective_max, plan.predicted.objective);
+  for (const auto& corner : kPath1) {
+    bool found = false;
+    for (const auto& w : plan.waypoints) found = found || w.position == corner;
+    EXPECT_TRUE(found) << "corner dropped";
+  }
+  for (const auto& w : plan.waypoints) {
+    EXPECT_GE(w.speed_mps, 0.15 - 1e-12);
+    EXPECT_LE(w.speed_mps, 0.6 + 1e-12);
+    EXPECT_GE(w.acceptance_radius_m, 0.2 - 1e-12);
+    EXPECT_LE(w.acceptance_radius_m, 0.8 + 1e-12);
+  }
+  // Verify, do not trust: the kept plan is the best measured of the finalists.
+  const OptimizerSummary& s = result.optimizer;
+  ASSERT_GE(s.chosen, 0);
+  const VerifiedCandidate& kept = s.candidates[s.chosen];
+  EXPECT_EQ(kept.name, plan.selected);
+  for (const auto& c : s.candidates) {
+    EXPECT_GE(kept.completion_rate, c.completion_rate);
+    if (c.trials == kept.trials && c.completion_rate == kept.completion_rate) {
+      EXPECT_LE(kept.objective, c.objective);
+    }
+  }
+  EXPECT_FALSE(s.BriefReport().empty());
+  // The plan file round-trips byte for byte.
+  const std::string json = PlanToJson(plan);
+  EXPECT_EQ(PlanToJson(ParsePlanJson(json, "p.json")), json);
+}
+
+TEST(MakePlan, OptimizedPlanIsDeterministic) {
+  const std::string a = PlanToJson(MakePlan(OptimizedRequest(kPath1)).plan);
+  const std::string b = PlanToJson(MakePlan(OptimizedRequest(kPath1)).plan);
+  EXPECT_EQ(a, b);
+  PlanRequest other = OptimizedRequest(kPath1);
+  other.seed = 4;
+  EXPECT_NE(PlanToJson(MakePlan(other).plan), a);
+}
+
+TEST(MakePlan, IpoptFailureFallsBackToTheBestVerifiedUniformPlan) {
+  PlanRequest r = OptimizedRequest(kPath1);
+  r.optimizer.max_iterations = 0;  // Ipopt stops at once: Maximum_Iterations_Exceeded
+  const PlanResult result = MakePlan(r);
+  EXPECT_EQ(result.plan.solver.status, "Maximum_Iterations_Exceeded");
+  EXPECT_TRUE(result.optimizer.fell_back);
+  EXPECT_EQ(result.plan.selected.rfind("uniform:", 0), 0u) << result.plan.selected;
+  EXPECT_NE(result.plan.solver.message.find("kept the best verified uniform plan"), std::string::npos);
+  ASSERT_FALSE(result.warnings.empty());
+  EXPECT_TRUE(result.plan.legs.empty());
+  EXPECT_TRUE(std::isfinite(result.plan.predicted.objective));
+  EXPECT_GE(result.plan.waypoints.size(), 3u);
+}
+
+TEST(MakePlan, SmoothnessWeightOutsideItsLimitsIsAUsageError) {
+  for (double w : {0.0, -0.01, std::nan(""), 1.0000001, 1e9}) {
+    PlanRequest r = OptimizedRequest(kPath1);
+    r.smoothness_weight_m_per_deg = w;
+    try {
+      MakePlan(r);
+      ADD_FAILURE() << "weight " << w << " accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+      EXPECT_NE(std::string(e.what()).find("must be within (0, 1]"), std::string::npos) << e.what();
+    }
+  }
+  for (double w : {1e-6, 1.0}) {  // just inside
+    PlanRequest r = OptimizedRequest(kPath1);
+    r.spacing = ParseSpacingSpec("uniform:1");
+    r.smoothness_weight_m_per_deg = w;
+    EXPECT_NO_THROW(MakePlan(r));
+  }
+}
+
+TEST(MakePlan, ParetoFrontTradesErrorForSmoothness) {
+  PlanRequest r = OptimizedRequest(kPath1);
+  r.pareto_weights = {0.001, 0.1};
+  const PlanResult result = MakePlan(r);
+  ASSERT_EQ(result.pareto.size(), 2u);
+  const ParetoPoint &low = result.pareto[0], &high = result.pareto[1];
+  // On the model the front is monotone: a heavier weight on the angle never buys a larger angle.
+  EXPECT_LE(high.model_angular_difference_deg, low.model_angular_difference_deg + 1e-9);
+  EXPECT_GE(high.model_cross_track_error_m, low.model_cross_track_error_m - 1e-9);
+  for (const auto& p : result.pareto) {
+    EXPECT_GT(p.waypoints, 2);
+    EXPECT_TRUE(std::isfinite(p.cross_track_error_m));
+  }
+}
+
+TEST(MakePlan, OptimizerOptionsValidateThemselves) {
+  EXPECT_EQ(OptimizerOptions{}.Validate(), "");
+  OptimizerOptions o;
+  o.bounds.max_speed_mps = 0.0;
+  EXPECT_NE(o.Validate().find("--max-speed"), std::string::npos);
+  o = OptimizerOptions{};
+  o.band.fraction = 0.95;
+  EXPECT_NE(o.Validate().find("fraction"), std::string::npos);
+  o = OptimizerOptions{};
+  o.verification_trials = 0;
+  EXPECT_NE(o.Validate().find("verification trials"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tetherplan::planner
