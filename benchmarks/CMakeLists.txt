@@ -1,6 +1,8 @@
 # Speed targets are measured here, not in the tests (docs/performance.md reports the figures).
 add_executable(tetherplan_benchmarks perf_benchmarks.cpp)
 target_link_libraries(tetherplan_benchmarks PRIVATE tetherplan_cli_core benchmark::benchmark)
+# The Ipopt solve is benchmarked through the planner's private adapter.
+target_include_directories(tetherplan_benchmarks PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
 tetherplan_warnings(tetherplan_benchmarks)
 
 add_executable(tetherplan_planner_benchmark planner_benchmark.cpp)
@@ -8,3 +10,8 @@ target_include_directories(tetherplan_planner_benchmark PRIVATE ${PROJECT_SOURCE
 target_compile_definitions(tetherplan_planner_benchmark PRIVATE TETHERPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tetherplan_planner_benchmark PRIVATE tetherplan::planner tetherplan_ompl)
 tetherplan_warnings(tetherplan_planner_benchmark)
+
+# The prediction model against flights it was not fitted on (docs/optimizer.md).
+add_executable(tetherplan_prediction_fit prediction_fit.cpp)
+target_link_libraries(tetherplan_prediction_fit PRIVATE tetherplan_cli_core)
+tetherplan_warnings(tetherplan_prediction_fit)

@@ -1,7 +1,9 @@
-// Performance benchmarks: the plant step, the control step, a 200-trial simulation of path 1 and
-// the whole paper suite.  Run: build/release/benchmarks/tetherplan_benchmarks
+// Performance benchmarks: the plant step, the control step, a 200-trial simulation of path 1, the
+// whole paper suite, the optimiser's Ipopt solve and `plan` with the optimiser end to end.
+// Run: build/release/benchmarks/tetherplan_benchmarks
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <filesystem>
 #include <thread>
 
@@ -12,6 +14,7 @@
 #include "tetherplan/control/flight.hpp"
 #include "tetherplan/model/plant.hpp"
 #include "tetherplan/model/random.hpp"
+#include "optimizer/spacing_problem.hpp"
 #include "tetherplan/planner/planner.hpp"
 
 namespace tp = tetherplan;
@@ -99,5 +102,49 @@ static void BM_PaperSuite(benchmark::State& state) {
   std::filesystem::remove_all(out);
 }
 BENCHMARK(BM_PaperSuite)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A 100-corner mission: a winding climb round the reel, legs of about 1.2 m, 3-9 m out.
+static tp::model::Polyline HundredCorners() {
+  tp::model::Polyline path;
+  for (int k = 0; k <= 100; ++k) {
+    const double a = 0.2 * k, r = 6.0 + 3.0 * std::sin(0.3 * k), h = 3.0 + 1.5 * std::sin(0.2 * k);
+    path.push_back({r * std::sin(a), h, r * std::cos(a)});
+  }
+  return path;
+}
+
+// The Ipopt solve alone on a 100-leg path, with the model calibrated once outside the timing.
+static void BM_IpoptSolve100Legs(benchmark::State& state) {
+  tp::planner::PlanRequest request;
+  request.path = HundredCorners();
+  request.planning = tp::planner::PlanningMode::kOff;
+  const tp::planner::Calibration cal = tp::planner::CalibratePrediction(request.path, request);
+  tp::planner::internal::SpacingProblem problem;
+  problem.model = &cal.model;
+  problem.legs = &cal.legs;
+  const std::vector<tp::planner::LegChoice> start(cal.legs.size(), tp::planner::LegChoice{3, 0.3, 0.4, 0.5});
+  int iterations = 0;
+  for (auto _ : state) {
+    const auto out = tp::planner::internal::SolveWithIpopt(problem, start, tp::planner::internal::IpoptSettings{});
+    if (!out.succeeded) state.SkipWithError(out.status.c_str());
+    iterations = out.iterations;
+  }
+  state.counters["legs"] = static_cast<double>(cal.legs.size());
+  state.counters["ipopt_iterations"] = iterations;
+}
+BENCHMARK(BM_IpoptSolve100Legs)->Unit(benchmark::kMillisecond);
+
+// `plan` with the optimiser (calibration, Ipopt, verification in flight), as MakePlan runs it.
+static void BM_PlanOptimized(benchmark::State& state) {
+  tp::planner::PlanRequest request;
+  const int which = static_cast<int>(state.range(0));
+  request.path = which < 2 ? tp::cli::PaperPaths()[which].corners : HundredCorners();
+  request.planning = tp::planner::PlanningMode::kOff;
+  std::size_t waypoints = 0;
+  for (auto _ : state) waypoints = tp::planner::MakePlan(request).plan.waypoints.size();
+  state.SetLabel(which == 0 ? "path1" : which == 1 ? "path2 over the reel" : "100 corners");
+  state.counters["waypoints"] = static_cast<double>(waypoints);
+}
+BENCHMARK(BM_PlanOptimized)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -39,6 +39,18 @@ struct SimulateArgs {
 };
 int RunSimulate(const SimulateArgs& args);
 
+struct TuneArgs {
+  std::string controller = "composite";
+  int evaluations = 150;        // NLopt's budget of objective evaluations
+  int trials = 8;               // training trials per path and evaluation
+  int evaluation_trials = 40;   // per path, on the held-apart seeds
+  std::uint64_t seed = 0;
+  std::string plant;
+  std::string output;  // empty: stdout
+  bool gains_only = false;
+};
+int RunTune(const TuneArgs& args);
+
 struct BenchArgs {
   std::string suite = "paper";
   int trials = 0;  // 0: the suite's default (paper 3, optimizer 40)

@@ -64,6 +64,19 @@ int main(int argc, char** argv) {
                    "paper (Eq. 10 exactly) | dls (damped least squares near the apex)")
       ->capture_default_str();
 
+  tetherplan::cli::TuneArgs tune;
+  CLI::App* tune_cmd = app.add_subcommand("tune", "tune the controllers' parameters on simulated flights (NLopt)");
+  tune_cmd->add_option("--controller", tune.controller, "composite|position|velocity")->capture_default_str();
+  tune_cmd->add_option("--evaluations", tune.evaluations, "NLopt's budget of objective evaluations")
+      ->capture_default_str();
+  tune_cmd->add_option("--trials", tune.trials, "training trials per path and evaluation")->capture_default_str();
+  tune_cmd->add_option("--evaluation-trials", tune.evaluation_trials, "trials per path on the held-apart seeds")
+      ->capture_default_str();
+  tune_cmd->add_option("--seed", tune.seed, "random seed")->capture_default_str();
+  tune_cmd->add_option("--plant", tune.plant, "plant parameters JSON");
+  tune_cmd->add_option("-o,--output", tune.output, "tuning record JSON (default: stdout)");
+  tune_cmd->add_flag("--gains-only", tune.gains_only, "tune the gains only (speed 0.3 m/s, radius 0.4 m kept)");
+
   BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand("bench", "run a benchmark suite (the paper's experiments)");
   bench_cmd->add_option("--suite", bench.suite, "paper | optimizer")->capture_default_str();
@@ -89,6 +102,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand(plan_cmd)) return tetherplan::cli::RunPlan(plan);
     if (app.got_subcommand(sim_cmd)) return tetherplan::cli::RunSimulate(sim);
     if (app.got_subcommand(bench_cmd)) return tetherplan::cli::RunBench(bench);
+    if (app.got_subcommand(tune_cmd)) return tetherplan::cli::RunTune(tune);
   } catch (const tetherplan::Error& e) {
     const std::string hint = e.kind() == tetherplan::ErrorKind::kUsage ? " (run 'tetherplan --help')" : "";
     return Fail(e.what() + hint, tetherplan::ExitCode(e.kind()));

@@ -14,7 +14,8 @@ tetherplan_add_module(planner SOURCES
   src/optimizer/spacing_problem.cpp
   src/optimizer/ipopt_solver.cpp
   src/optimizer/nlopt_global.cpp
-  src/optimizer/optimizer.cpp)
+  src/optimizer/optimizer.cpp
+  src/optimizer/tuning.cpp)
 target_link_libraries(tetherplan_planner
   PUBLIC tetherplan_control
   PRIVATE nlohmann_json::nlohmann_json tetherplan_ompl PkgConfig::IPOPT NLopt::nlopt_cxx)

@@ -25,5 +25,6 @@
 #include "tetherplan/planner/prediction_model.hpp"
 #include "tetherplan/planner/scene.hpp"
 #include "tetherplan/planner/spacing.hpp"
+#include "tetherplan/planner/tuning.hpp"
 
 #include "tetherplan/version.hpp"

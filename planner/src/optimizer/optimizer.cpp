@@ -238,66 +238,88 @@ std::string UniformName(double h) {
 
 }  // namespace
 
-OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequest& request) {
+}  // namespace internal
+
+Calibration CalibratePrediction(const model::Polyline& reference, const PlanRequest& request) {
   const OptimizerOptions& opt = request.optimizer;
   const std::string why = opt.Validate();
   if (!why.empty()) throw Error(ErrorKind::kUsage, "optimizer: " + why);
+  const control::ControllerKind controller = request.controller;
+  Calibration cal;
+  model::PlantBandOptions band_options = opt.band;
+  band_options.seed = request.seed;
+  cal.band = model::PlantBand(request.plant, band_options);
+  cal.flight = request.flight;
+  cal.flight.executor.controller = controller;
+  // The executor is configured for the plant it was told about; the band's plants differ from it
+  // as a real airframe does.
+  cal.flight.executor.limits = control::RateLimits::FromPlant(request.plant);
+  LegBounds bounds = opt.bounds;
+  if (cal.band.size() > 1) bounds.rate_limit_margin = std::max(bounds.rate_limit_margin, opt.band.fraction);
+  cal.legs = DescribeLegs(reference, controller, cal.flight.executor.guard, request.plant, bounds);
+  const int legs = static_cast<int>(cal.legs.size());
+
+  // Every flight draws a random choice per leg (a randomised design within each flight).
+  const int primitives = controller == control::ControllerKind::kComposite ? 2 : 1;
+  const int flights = std::clamp((primitives * opt.calibration_observations + legs - 1) / std::max(legs, 1),
+                                 opt.min_calibration_flights, opt.max_calibration_flights);
+  std::vector<std::vector<LegObservation>> per_flight(static_cast<std::size_t>(flights));
+  control::ParallelFor(flights, [&](int f) {
+    model::Rng rng(model::DeriveSeed(request.seed, internal::kCalibrationStream + f));
+    std::vector<LegChoice> choices;
+    for (const LegGeometry& leg : cal.legs) {
+      LegChoice c;
+      c.segments = std::round(std::exp(std::log(leg.max_segments) * rng.Uniform01()));
+      c.speed_mps = internal::Uniform(rng, leg.min_speed_mps, leg.max_speed_mps);
+      c.acceptance_radius_m = internal::Uniform(rng, leg.min_acceptance_radius_m, leg.max_acceptance_radius_m);
+      const std::vector<double> shares = internal::Shares(leg, controller);
+      c.velocity_share = shares[shares.size() == 1 ? 0 : (rng.Uniform01() < 0.5 ? 0 : 1)];
+      choices.push_back(c);
+    }
+    std::vector<int> first;
+    const control::WaypointList waypoints =
+        BuildWaypoints(cal.legs, choices, controller, request.acceptance_radius_m, &first);
+    const control::FlightRecord record = control::Fly(waypoints, cal.band[f % cal.band.size()], cal.flight,
+                                                      model::DeriveSeed(request.seed, internal::kCalibrationStream + f));
+    per_flight[f] = ObserveLegs(record, reference, cal.legs, choices, first);
+  });
+  std::vector<LegObservation> observations;
+  for (const auto& v : per_flight) observations.insert(observations.end(), v.begin(), v.end());
+  cal.flights = flights;
+  cal.observations = static_cast<int>(observations.size());
+  cal.model = FitPredictionModel(controller, cal.legs, observations);
+  cal.leg_observations = std::move(observations);
+  return cal;
+}
+
+namespace internal {
+
+OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequest& request) {
+  const OptimizerOptions& opt = request.optimizer;
   OptimizedPlan out;
   OptimizerSummary& summary = out.summary;
   const double w = request.smoothness_weight_m_per_deg;
   const control::ControllerKind controller = request.controller;
 
-  model::PlantBandOptions band_options = opt.band;
-  band_options.seed = request.seed;
-  const std::vector<model::PlantParams> band = model::PlantBand(request.plant, band_options);
-  control::FlightOptions flight = request.flight;
-  flight.executor.controller = controller;
-  // The executor is configured for the plant it was told about; the band's plants differ from it
-  // as a real airframe does.
-  flight.executor.limits = control::RateLimits::FromPlant(request.plant);
-
-  const std::vector<LegGeometry> legs =
-      DescribeLegs(reference, controller, flight.executor.guard, request.plant, opt.bounds);
+  // 1. Calibration.
+  auto t0 = Clock::now();
+  const Calibration cal = CalibratePrediction(reference, request);
+  const std::vector<LegGeometry>& legs = cal.legs;
+  const std::vector<model::PlantParams>& band = cal.band;
+  const control::FlightOptions& flight = cal.flight;
+  const model::PlantBandOptions band_options{static_cast<int>(band.size()), opt.band.fraction, request.seed};
   summary.legs = static_cast<int>(legs.size());
   double nominal_duration_s = 0.0;
   for (const auto& leg : legs) nominal_duration_s += leg.length_m / request.speed_mps;
-
-  // 1. Calibration: every flight draws a random choice per leg.
-  auto t0 = Clock::now();
-  const int primitives = controller == control::ControllerKind::kComposite ? 2 : 1;
-  const int flights = std::clamp(
-      (primitives * opt.calibration_observations + summary.legs - 1) / std::max(summary.legs, 1),
-      opt.min_calibration_flights, opt.max_calibration_flights);
-  std::vector<std::vector<LegObservation>> per_flight(static_cast<std::size_t>(flights));
-  control::ParallelFor(flights, [&](int f) {
-    model::Rng rng(model::DeriveSeed(request.seed, kCalibrationStream + f));
-    std::vector<LegChoice> choices;
-    for (const LegGeometry& leg : legs) {
-      LegChoice c;
-      c.segments = std::round(std::exp(std::log(leg.max_segments) * rng.Uniform01()));
-      c.speed_mps = Uniform(rng, leg.min_speed_mps, leg.max_speed_mps);
-      c.acceptance_radius_m = Uniform(rng, leg.min_acceptance_radius_m, leg.max_acceptance_radius_m);
-      const std::vector<double> shares = Shares(leg, controller);
-      c.velocity_share = shares[shares.size() == 1 ? 0 : (rng.Uniform01() < 0.5 ? 0 : 1)];
-      choices.push_back(c);
-    }
-    std::vector<int> first;
-    const control::WaypointList waypoints = BuildWaypoints(legs, choices, controller, request.acceptance_radius_m, &first);
-    const control::FlightRecord record =
-        control::Fly(waypoints, band[f % band.size()], flight, model::DeriveSeed(request.seed, kCalibrationStream + f));
-    per_flight[f] = ObserveLegs(record, reference, legs, choices, first);
-  });
-  std::vector<LegObservation> observations;
-  for (const auto& v : per_flight) observations.insert(observations.end(), v.begin(), v.end());
-  summary.calibration_flights = flights;
-  summary.calibration_observations = static_cast<int>(observations.size());
-  summary.model = FitPredictionModel(controller, legs, observations);
+  summary.calibration_flights = cal.flights;
+  summary.calibration_observations = cal.observations;
+  summary.model = cal.model;
   summary.calibration_time_s = Seconds(t0);
 
   // 2. The solve.
   t0 = Clock::now();
   Solved solved;
-  const bool calibrated = !observations.empty();
+  const bool calibrated = cal.observations > 0;
   if (calibrated) {
     solved = Solve(summary.model, legs, w, request);
   } else {

@@ -163,6 +163,8 @@ std::string LegBounds::Validate() const {
     os << "--max-speed " << max_speed_mps << " m/s must be within (0, 10]";
   else if (!(std::isfinite(min_speed_mps) && min_speed_mps > 0.0))
     os << "minimum speed " << min_speed_mps << " m/s must be > 0";
+  else if (!(std::isfinite(rate_limit_margin) && rate_limit_margin >= 0.0 && rate_limit_margin < 1.0))
+    os << "rate_limit_margin " << rate_limit_margin << " must be within [0, 1)";
   else if (!(min_acceptance_radius_m > 0.0 && min_acceptance_radius_m <= max_acceptance_radius_m &&
              max_acceptance_radius_m <= 10.0))
     os << "acceptance radius bounds [" << min_acceptance_radius_m << ", " << max_acceptance_radius_m
@@ -227,10 +229,11 @@ std::vector<LegGeometry> DescribeLegs(const model::Polyline& reference, control:
     }
     // The tangential speed the airframe can give is its angular rate limit times the radius
     // (floored at the guard's radius: closer in, position control takes over anyway); keep 20 %
-    // of every limit for the corrections.
+    // of every limit for the corrections, in the slowest plant the plan must also fly.
     const double capacity =
         std::min({plant.max_length_rate_mps, plant.max_elevation_rate_radps * std::max(min_length, 0.1),
-                  plant.max_azimuth_rate_radps * std::max(min_radius, guard.exit_radius_m)});
+                  plant.max_azimuth_rate_radps * std::max(min_radius, guard.exit_radius_m)}) *
+        (1.0 - bounds.rate_limit_margin);
     leg.max_speed_mps = std::min(bounds.max_speed_mps, 0.8 * capacity);
     leg.min_speed_mps = std::min(bounds.min_speed_mps, leg.max_speed_mps);
     leg.min_acceptance_radius_m = bounds.min_acceptance_radius_m;

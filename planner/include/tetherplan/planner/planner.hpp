@@ -66,6 +66,18 @@ PlanResult MakePlan(const PlanRequest& request);
 void AssignModes(control::ControllerKind controller, const control::SingularityGuard& guard,
                  control::WaypointList& waypoints);
 
+// The optimiser's calibration on its own (optimizer.hpp, step 1): the reference's legs, the band
+// of plants, the flight options it flies them with, and the fitted prediction model.
+struct Calibration {
+  std::vector<LegGeometry> legs;
+  std::vector<model::PlantParams> band;
+  control::FlightOptions flight;
+  PredictionModel model;
+  std::vector<LegObservation> leg_observations;  // what the model was fitted on
+  int flights = 0, observations = 0;
+};
+Calibration CalibratePrediction(const model::Polyline& reference, const PlanRequest& request);
+
 // Flies the plan `trials` times and averages the contract's metrics.
 Prediction Predict(const Plan& plan, const model::PlantParams& plant, const control::FlightOptions& flight, int trials,
                    std::uint64_t seed);

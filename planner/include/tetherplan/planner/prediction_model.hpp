@@ -68,6 +68,9 @@ struct LegBounds {
   double min_speed_mps = 0.15;
   double min_acceptance_radius_m = 0.2;
   double max_acceptance_radius_m = 0.8;
+  // The speed cap holds for plants whose rate limits are this fraction below the given plant's
+  // (the optimiser sets it to its band's fraction: a plan must be flyable by every plant of it).
+  double rate_limit_margin = 0.0;
 
   std::string Validate() const;
 };
