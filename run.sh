@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The main job on the embedded default data: plan the paper's paths, fly them in the simulated
-# plant at the paper's five densities with every primitive, and print the comparison.
+# The main job on the embedded default data: plan the paper's paths with the optimiser, fly them in
+# the simulated plant against the paper's five densities, and run the paper's benchmark.
 set -euo pipefail
 cd "$(dirname "$0")"
 scripts/deps.sh
@@ -11,15 +11,26 @@ bin=build/run/bin/tetherplan
 
 out=${TETHERPLAN_OUT:-out}
 mkdir -p "$out"
-# The paper's paths planned the way a user would (composite executor, 1 m density): path 1 as it
-# is; path 2 flown as the paper flew it (over the reel) and as the planner routes it (round the
-# singular cone).
-"$bin" plan data/paths/path1.csv --spacing uniform:1 -o "$out/path1_plan.json"
-"$bin" plan data/paths/path2.csv --spacing uniform:1 --planning off -o "$out/path2_over_the_reel.json"
-"$bin" plan data/paths/path2.csv --spacing uniform:1 -o "$out/path2_detour.json"
-"$bin" simulate "$out/path1_plan.json" --trials 3 --seed 1
-"$bin" simulate "$out/path2_over_the_reel.json" --trials 3 --seed 1
-"$bin" simulate "$out/path2_detour.json" --trials 3 --seed 1
-echo
+trials=40
+# The paper's paths as a user plans them (composite executor, --spacing optimized, the defaults):
+# path 1 as it is; path 2 flown as the paper flew it (over the reel) and as the planner routes it
+# (round the singular cone).  Each optimised plan is then flown beside the paper's five uniform
+# densities, on the same seeds.
+fly() {  # fly NAME PATH PLANNING
+  local name=$1 path=$2 planning=$3
+  echo "== $name (--planning $planning): the optimised plan against the paper's five densities, $trials trials each"
+  "$bin" plan "$path" --planning "$planning" --seed 1 --verbose -o "$out/${name}_optimized.json" 2>"$out/${name}_optimizer.txt"
+  grep -E "^optimizer: (Ipopt|\*)" "$out/${name}_optimizer.txt" | sed 's/^/  /'
+  local reference=$out/${name}_optimized.json
+  "$bin" simulate "$reference" --trials $trials --seed 9 | sed "s|^simulated|  optimized:   simulated|"
+  for h in 0.2 0.5 1 1.5 3; do
+    "$bin" plan "$path" --planning "$planning" --seed 1 --spacing "uniform:$h" -o "$out/${name}_uniform_$h.json" 2>/dev/null
+    "$bin" simulate "$out/${name}_uniform_$h.json" --trials $trials --seed 9 | sed "s|^simulated|  uniform:$h: simulated|"
+  done
+  echo
+}
+fly path1 data/paths/path1.csv auto
+fly path2_over_the_reel data/paths/path2.csv off
+fly path2_detour data/paths/path2.csv auto
 # The paper's experiments: every primitive at the five densities (figures in $out/bench/).
 "$bin" bench --suite paper --trials 3 --out "$out/bench"

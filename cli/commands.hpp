@@ -23,7 +23,7 @@ struct PlanArgs {
   double max_speed = 0.0;          // used when max_speed_given; else what the plant can follow
   bool max_speed_given = false;
   double plant_band = 0.3;         // fraction of the band of plants around --plant
-  int verification_trials = 16;    // per candidate plan
+  int verification_trials = 12;    // per candidate plan
   bool verbose = false;            // the optimiser's report and wall times on stderr
 };
 int RunPlan(const PlanArgs& args);

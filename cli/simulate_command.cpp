@@ -87,7 +87,8 @@ int RunSimulate(const SimulateArgs& args) {
   summary << "simulated " << args.trials << " trial(s) of " << args.plan << " (" << control::ToString(plan.controller)
           << ", " << plan.waypoints.size() << " waypoints): " << completed << " completed; cross-track error mean "
           << Fixed(agg.cross_track_error_mean_m, 3) << " m, max " << Fixed(agg.cross_track_error_max_m, 3)
-          << " m; angular difference " << Fixed(agg.angular_difference_mean_deg, 2) << " deg; time "
+          << " m; angular difference " << Fixed(agg.angular_difference_mean_deg, 2) << " deg; J "
+          << Fixed(agg.objective, 4) << "; time "
           << Fixed(agg.time_s, 2) << " s\n";
   for (const auto& m : metrics)
     if (!m.completed) summary << "  trial " << m.trial << ": " << m.status << " at " << Fixed(m.time_s, 2) << " s\n";

@@ -110,6 +110,10 @@ check "one plant, no band" python3 -c "import json; assert json.load(open('opt_s
 expect 65 "bad plant for plan" -- "$bin" plan p1.csv --plant bad_plant.json
 expect 64 "bad plant band" -- "$bin" plan p1.csv --plant-band 1.5
 expect 64 "bad max speed" -- "$bin" plan p1.csv --max-speed 0
+expect 0 "tune (a small budget)" -- "$bin" tune --evaluations 3 --trials 1 --evaluation-trials 2 -o tune.json
+check "tuning record" python3 -c "
+import json; d = json.load(open('tune.json')); assert d['format'] == 'tetherplan-tuning' and len(d['parameters']) == 7"
+expect 64 "tune with no budget" -- "$bin" tune --evaluations 0
 expect 64 "no subcommand" -- "$bin"
 expect 0 "help" -- "$bin" --help
 expect 0 "version" -- "$bin" --version

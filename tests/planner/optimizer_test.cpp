@@ -15,6 +15,7 @@
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/planner.hpp"
+#include "tetherplan/planner/spacing.hpp"
 
 namespace tetherplan::planner {
 namespace {
@@ -215,6 +216,34 @@ TEST(BuildWaypoints, KeepsEveryCornerAndCarriesEachLegsChoice) {
   EXPECT_EQ(w[4].mode, control::Primitive::kPosition);
   EXPECT_DOUBLE_EQ(w[4].acceptance_radius_m, 0.6);
   EXPECT_DOUBLE_EQ(w[5].acceptance_radius_m, 0.4);  // the mission's end keeps its own radius
+}
+
+// Regression: the verification's `uniform:H` candidates were not the plans `--spacing uniform:H`
+// writes on legs near the apex (the whole leg was flown by position control instead of AssignModes'
+// sub-leg rule), so "kept uniform:0.2" named a plan the user could not reproduce.
+TEST(BuildWaypoints, UniformChoicesAreExactlyTheUniformPlans) {
+  for (const model::Polyline& path : {kPath1, model::Polyline{{1.06, 1.5, 1.06}, {-1.06, 1.5, -1.06}}})
+    for (double h : {0.2, 0.5, 1.0, 1.5, 3.0}) {
+      PlanRequest r;
+      r.path = path;
+      r.planning = PlanningMode::kOff;
+      r.spacing = ParseSpacingSpec("uniform:" + std::to_string(h));
+      r.prediction_trials = 0;
+      const Plan uniform = MakePlan(r).plan;
+      const auto legs = Legs(path);
+      std::vector<LegChoice> choices;
+      for (const auto& leg : legs)
+        choices.push_back({static_cast<double>(UniformParts(leg.start, leg.end, h)), 0.3, 0.4,
+                           leg.velocity_allowed ? 1.0 : 0.0});
+      const auto w = BuildWaypoints(legs, choices, control::ControllerKind::kComposite, 0.4);
+      ASSERT_EQ(w.size(), uniform.waypoints.size()) << h;
+      for (std::size_t k = 0; k < w.size(); ++k) {
+        EXPECT_LT((w[k].position - uniform.waypoints[k].position).norm(), 1e-12) << h << " waypoint " << k;
+        EXPECT_EQ(w[k].mode, uniform.waypoints[k].mode) << h << " waypoint " << k;
+        EXPECT_EQ(w[k].speed_mps, uniform.waypoints[k].speed_mps);
+        EXPECT_EQ(w[k].acceptance_radius_m, uniform.waypoints[k].acceptance_radius_m);
+      }
+    }
 }
 
 PlanRequest OptimizedRequest(const model::Polyline& path) {

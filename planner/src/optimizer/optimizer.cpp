@@ -254,9 +254,7 @@ Calibration CalibratePrediction(const model::Polyline& reference, const PlanRequ
   // The executor is configured for the plant it was told about; the band's plants differ from it
   // as a real airframe does.
   cal.flight.executor.limits = control::RateLimits::FromPlant(request.plant);
-  LegBounds bounds = opt.bounds;
-  if (cal.band.size() > 1) bounds.rate_limit_margin = std::max(bounds.rate_limit_margin, opt.band.fraction);
-  cal.legs = DescribeLegs(reference, controller, cal.flight.executor.guard, request.plant, bounds);
+  cal.legs = DescribeLegs(reference, controller, cal.flight.executor.guard, request.plant, opt.bounds);
   const int legs = static_cast<int>(cal.legs.size());
 
   // Every flight draws a random choice per leg (a randomised design within each flight).
@@ -278,7 +276,7 @@ Calibration CalibratePrediction(const model::Polyline& reference, const PlanRequ
     }
     std::vector<int> first;
     const control::WaypointList waypoints =
-        BuildWaypoints(cal.legs, choices, controller, request.acceptance_radius_m, &first);
+        BuildWaypoints(cal.legs, choices, controller, request.acceptance_radius_m, &first, cal.flight.executor.guard);
     const control::FlightRecord record = control::Fly(waypoints, cal.band[f % cal.band.size()], cal.flight,
                                                       model::DeriveSeed(request.seed, internal::kCalibrationStream + f));
     per_flight[f] = ObserveLegs(record, reference, cal.legs, choices, first);
@@ -367,7 +365,8 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
   std::vector<control::WaypointList> waypoint_lists;
   std::vector<std::vector<control::TrialMetrics>> flown;
   for (const Candidate& c : candidates) {
-    waypoint_lists.push_back(BuildWaypoints(legs, c.choices, controller, request.acceptance_radius_m));
+    waypoint_lists.push_back(
+        BuildWaypoints(legs, c.choices, controller, request.acceptance_radius_m, nullptr, flight.executor.guard));
     flown.push_back(FlyOverBand(waypoint_lists.back(), reference, band, flight, trials, w, request.seed, 0));
     summary.candidates.push_back(Summarise(c.name, waypoint_lists.back(), c.model_objective, flown.back(), band.size()));
   }
@@ -469,7 +468,8 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
       ParetoPoint point;
       point.smoothness_weight_m_per_deg = pw;
       if (!s.ipopt.succeeded) continue;
-      const control::WaypointList wl = BuildWaypoints(legs, s.rounded, controller, request.acceptance_radius_m);
+      const control::WaypointList wl =
+          BuildWaypoints(legs, s.rounded, controller, request.acceptance_radius_m, nullptr, flight.executor.guard);
       const PredictionModel::Totals t = summary.model.Plan(legs, s.rounded, pw);
       const control::AggregateMetrics a =
           control::Aggregate(FlyOverBand(wl, reference, band, flight, trials, pw, request.seed, 0));

@@ -163,8 +163,6 @@ std::string LegBounds::Validate() const {
     os << "--max-speed " << max_speed_mps << " m/s must be within (0, 10]";
   else if (!(std::isfinite(min_speed_mps) && min_speed_mps > 0.0))
     os << "minimum speed " << min_speed_mps << " m/s must be > 0";
-  else if (!(std::isfinite(rate_limit_margin) && rate_limit_margin >= 0.0 && rate_limit_margin < 1.0))
-    os << "rate_limit_margin " << rate_limit_margin << " must be within [0, 1)";
   else if (!(min_acceptance_radius_m > 0.0 && min_acceptance_radius_m <= max_acceptance_radius_m &&
              max_acceptance_radius_m <= 10.0))
     os << "acceptance radius bounds [" << min_acceptance_radius_m << ", " << max_acceptance_radius_m
@@ -227,14 +225,14 @@ std::vector<LegGeometry> DescribeLegs(const model::Polyline& reference, control:
         leg.velocity_allowed = false;
         break;
     }
-    // The tangential speed the airframe can give is its angular rate limit times the radius
-    // (floored at the guard's radius: closer in, position control takes over anyway); keep 20 %
-    // of every limit for the corrections, in the slowest plant the plan must also fly.
+    // What the plant can follow: the reel's speed, and the tangential speed the airframe can give,
+    // its angular rate limits times the lever arm (the horizontal radius floored at the guard's:
+    // closer in, position control takes over anyway).  `tune` found the reel's full speed best
+    // and completing over the whole band (docs/optimizer.md), so no further reserve is kept.
     const double capacity =
         std::min({plant.max_length_rate_mps, plant.max_elevation_rate_radps * std::max(min_length, 0.1),
-                  plant.max_azimuth_rate_radps * std::max(min_radius, guard.exit_radius_m)}) *
-        (1.0 - bounds.rate_limit_margin);
-    leg.max_speed_mps = std::min(bounds.max_speed_mps, 0.8 * capacity);
+                  plant.max_azimuth_rate_radps * std::max(min_radius, guard.exit_radius_m)});
+    leg.max_speed_mps = std::min(bounds.max_speed_mps, capacity);
     leg.min_speed_mps = std::min(bounds.min_speed_mps, leg.max_speed_mps);
     leg.min_acceptance_radius_m = bounds.min_acceptance_radius_m;
     leg.max_acceptance_radius_m = bounds.max_acceptance_radius_m;
@@ -302,7 +300,7 @@ PredictionModel::Totals PredictionModel::Plan(const std::vector<LegGeometry>& le
 
 control::WaypointList BuildWaypoints(const std::vector<LegGeometry>& legs, const std::vector<LegChoice>& choices,
                                      control::ControllerKind controller, double final_acceptance_radius_m,
-                                     std::vector<int>* first_index) {
+                                     std::vector<int>* first_index, const control::SingularityGuard& guard) {
   control::WaypointList out;
   if (first_index) first_index->clear();
   if (legs.empty()) return out;
@@ -325,12 +323,16 @@ control::WaypointList BuildWaypoints(const std::vector<LegGeometry>& legs, const
       control::Waypoint w;
       w.position = k == n ? legs[i].end : Vec3(legs[i].start + (legs[i].end - legs[i].start) * (double(k) / n));
       w.mode = mode_of(i);
+      if (controller == control::ControllerKind::kComposite && !legs[i].velocity_allowed)
+        w.mode = control::LegNearApex(out.back().position, w.position, guard) ? control::Primitive::kPosition
+                                                                             : control::Primitive::kVelocity;
       w.speed_mps = choices[i].speed_mps;
       w.acceptance_radius_m = choices[i].acceptance_radius_m;
       out.push_back(w);
     }
   }
   out.back().acceptance_radius_m = final_acceptance_radius_m;
+  out.front().mode = out[1].mode;  // the start flies no leg: it takes the first leg's (AssignModes)
   if (first_index) first_index->push_back(static_cast<int>(out.size()) - 1);
   return out;
 }

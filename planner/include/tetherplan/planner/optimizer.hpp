@@ -30,7 +30,7 @@ struct OptimizerOptions {
   int max_calibration_flights = 48;
   // Verification: trials per candidate, fewer for long paths so that a candidate's flights stay
   // within verification_budget_s of simulated time (never fewer than min_verification_trials).
-  int verification_trials = 16;
+  int verification_trials = 12;
   int min_verification_trials = 4;
   double verification_budget_s = 720.0;
   // The uniform densities (of the paper's five), ranked by the model, verified beside it; for the

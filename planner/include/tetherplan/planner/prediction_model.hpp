@@ -68,9 +68,6 @@ struct LegBounds {
   double min_speed_mps = 0.15;
   double min_acceptance_radius_m = 0.2;
   double max_acceptance_radius_m = 0.8;
-  // The speed cap holds for plants whose rate limits are this fraction below the given plant's
-  // (the optimiser sets it to its band's fraction: a plan must be flyable by every plant of it).
-  double rate_limit_margin = 0.0;
 
   std::string Validate() const;
 };
@@ -128,9 +125,12 @@ struct LegObservation {
 // The waypoints of a plan whose leg i is split into round(choices[i].segments) parts, each
 // waypoint carrying its leg's speed, radius and primitive (share >= 0.5: velocity); the final
 // waypoint keeps `final_acceptance_radius_m`.  first_index[i] is the index of leg i's start corner.
+// A composite leg that comes near the apex (not velocity_allowed) gets planner::AssignModes' rule
+// sub-leg by sub-leg, so that a uniform choice is exactly the plan `--spacing uniform:H` writes.
 control::WaypointList BuildWaypoints(const std::vector<LegGeometry>& legs, const std::vector<LegChoice>& choices,
                                      control::ControllerKind controller, double final_acceptance_radius_m,
-                                     std::vector<int>* first_index = nullptr);
+                                     std::vector<int>* first_index = nullptr,
+                                     const control::SingularityGuard& guard = {});
 
 // Splits a flight's ground truth into its legs (by the waypoint being flown to) and measures each
 // leg it finished: the mean cross-track error to the whole reference and the mean angular
