@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "optimizer/spacing_problem.hpp"
 #include "tetherplan/model/error.hpp"
@@ -127,6 +128,30 @@ TEST(SpacingProblem, IpoptsDerivativeCheckerFindsNoError) {
   ASSERT_FALSE(text.str().empty()) << "Ipopt wrote no report to " << report;
   EXPECT_NE(text.str().find("No errors detected by derivative checker"), std::string::npos) << text.str();
   std::remove(report.c_str());
+}
+
+// Ipopt 3.11's MUMPS aborted with four threads solving at once (../shared/docs/dependencies.md):
+// the adapter serialises every solve, so concurrent callers all succeed, with the same answer.
+TEST(SpacingProblem, ConcurrentSolvesAreSerialisedAndAgree) {
+  model::Rng rng(14);
+  const auto legs = Legs(kPath1);
+  const PredictionModel m = RandomModel(rng, control::ControllerKind::kComposite);
+  internal::SpacingProblem p;
+  p.model = &m;
+  p.legs = &legs;
+  const std::vector<LegChoice> start(legs.size(), LegChoice{2, 0.3, 0.4, 0.5});
+  std::vector<internal::IpoptOutcome> out(8);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 8; ++t)
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < 5; ++k) out[t] = internal::SolveWithIpopt(p, start, internal::IpoptSettings{});
+    });
+  for (auto& t : threads) t.join();
+  for (const auto& o : out) {
+    EXPECT_TRUE(o.succeeded) << o.status;
+    EXPECT_EQ(o.objective, out[0].objective);
+    EXPECT_EQ(o.iterations, out[0].iterations);
+  }
 }
 
 // Drake-style conformance: the same problems on Ipopt and on NLopt's global DIRECT-L.
@@ -281,7 +306,8 @@ TEST(MakePlan, OptimizedPlanIsVerifiedCompleteAndKeepsEveryCorner) {
   const OptimizerSummary& s = result.optimizer;
   ASSERT_GE(s.chosen, 0);
   const VerifiedCandidate& kept = s.candidates[s.chosen];
-  EXPECT_EQ(kept.name, plan.selected);
+  // The refitted optimum is the optimiser's plan too.
+  EXPECT_EQ(kept.name.rfind("optimized", 0) == 0 ? std::string("optimized") : kept.name, plan.selected);
   for (const auto& c : s.candidates) {
     EXPECT_GE(kept.completion_rate, c.completion_rate);
     if (c.trials == kept.trials && c.completion_rate == kept.completion_rate) {

@@ -1,16 +1,20 @@
 #include <tetherplan/tetherplan.hpp>
 
+#include <cmath>
 #include <cstdio>
 
+// A mission planner's use of the installed package: one call, a request in, an optimised plan with
+// its prediction out (Ipopt and NLopt re-found by tetherplanConfig.cmake), then a flight of it.
 int main() {
   namespace tp = tetherplan;
   tp::planner::PlanRequest request;
   request.path = {{1.5, 1.0, -1.5}, {1.5, 1.0, 1.5}, {-1.5, 2.0, 1.5}};
-  request.spacing = tp::planner::ParseSpacingSpec("uniform:1");
-  request.planning = tp::planner::PlanningMode::kOff;
-  const tp::planner::Plan plan = tp::planner::MakePlan(request).plan;
+  request.planning = tp::planner::PlanningMode::kOff;  // --spacing optimized is the default
+  const tp::planner::PlanResult result = tp::planner::MakePlan(request);
+  const tp::planner::Plan& plan = result.plan;
   tp::control::FlightOptions options;
   const tp::control::FlightRecord r = tp::control::Fly(plan.waypoints, tp::model::PlantParams{}, options, 1);
-  std::printf("%zu waypoints, %s\n", plan.waypoints.size(), tp::control::ToString(r.status));
-  return r.completed() ? 0 : 1;
+  std::printf("%zu waypoints (%s, Ipopt %s), predicted J %.3f, %s\n", plan.waypoints.size(), plan.selected.c_str(),
+              plan.solver.status.c_str(), plan.predicted.objective, tp::control::ToString(r.status));
+  return r.completed() && plan.solver.status == "Solve_Succeeded" && std::isfinite(plan.predicted.objective) ? 0 : 1;
 }
