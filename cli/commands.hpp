@@ -35,6 +35,7 @@ struct SimulateArgs {
   std::string trajectory;
   std::string metrics;
   std::string plant;
+  std::string scene;  // judge the flights against this scene instead of the plan's own
   std::string velocity_form = "paper";  // paper | dls
 };
 int RunSimulate(const SimulateArgs& args);

@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--trajectory", sim.trajectory, "trajectory CSV to write");
   sim_cmd->add_option("--metrics", sim.metrics, "metrics JSON to write");
   sim_cmd->add_option("--plant", sim.plant, "plant parameters JSON");
+  sim_cmd->add_option("--scene", sim.scene, "judge the flights against this scene (default: the plan's own)");
   sim_cmd
       ->add_option("--velocity-form", sim.velocity_form,
                    "paper (Eq. 10 exactly) | dls (damped least squares near the apex)")

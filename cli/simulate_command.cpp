@@ -1,4 +1,6 @@
 // `tetherplan simulate PLAN.json`: fly a plan in the simulated plant, N seeded trials.
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -9,6 +11,7 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "trajectory_csv.hpp"
@@ -16,7 +19,24 @@
 namespace tetherplan::cli {
 
 namespace {
-nlohmann::ordered_json TrialJson(const control::TrialMetrics& m, const control::FlightRecord& r) {
+nlohmann::ordered_json Clearance(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);  // null: nothing to clear
+}
+
+nlohmann::ordered_json SafetyJson(const planner::FlightSafety& s) {
+  nlohmann::ordered_json j;
+  j["uav_clearance_m"] = Clearance(s.uav_clearance_m);
+  j["uav_obstacle"] = s.uav_obstacle;
+  j["tether_clearance_m"] = Clearance(s.tether_clearance_m);
+  j["tether_obstacle"] = s.tether_obstacle;
+  j["height_margin_m"] = Clearance(s.height_margin_m);
+  j["length_margin_m"] = Clearance(s.length_margin_m);
+  j["cone_samples"] = s.cone_samples;
+  return j;
+}
+
+nlohmann::ordered_json TrialJson(const control::TrialMetrics& m, const control::FlightRecord& r,
+                                 const planner::FlightSafety& s) {
   nlohmann::ordered_json j;
   j["trial"] = m.trial;
   j["completed"] = m.completed;
@@ -30,6 +50,9 @@ nlohmann::ordered_json TrialJson(const control::TrialMetrics& m, const control::
   j["mode_switches"] = r.switches.size();
   j["degraded_steps"] = r.degraded_steps;
   j["control_steps"] = r.control_steps;
+  j["clearance"] = SafetyJson(s);
+  if (s.collided)
+    j["collision"] = {{"time_s", s.collision_time_s}, {"obstacle", s.collision_obstacle}, {"by", s.collision_by}};
   return j;
 }
 }  // namespace
@@ -42,11 +65,14 @@ int RunSimulate(const SimulateArgs& args) {
     form = control::VelocityForm::kDampedLeastSquares;
   else if (args.velocity_form != "paper")
     throw Error(ErrorKind::kUsage, "--velocity-form: '" + args.velocity_form + "' is not paper or dls");
-  const std::vector<std::string> inputs{args.plan, args.plant};
+  const std::vector<std::string> inputs{args.plan, args.plant, args.scene};
   if (!args.trajectory.empty()) CheckWritable(args.trajectory, inputs);
   if (!args.metrics.empty()) CheckWritable(args.metrics, inputs);
 
   const planner::Plan plan = planner::ParsePlanJson(planner::ReadTextFile(args.plan), args.plan);
+  // The scene the flights are judged against: --scene, else the plan's own, else the defaults.
+  planner::Scene scene = plan.scene;
+  if (!args.scene.empty()) scene = planner::ParseSceneJson(planner::ReadTextFile(args.scene), args.scene);
   model::PlantParams plant;
   if (!args.plant.empty()) plant = model::ParsePlantParamsJson(planner::ReadTextFile(args.plant), args.plant);
   control::FlightOptions options;
@@ -56,14 +82,29 @@ int RunSimulate(const SimulateArgs& args) {
 
   std::vector<control::FlightRecord> records(static_cast<std::size_t>(args.trials));
   std::vector<control::TrialMetrics> metrics(records.size());
+  std::vector<planner::FlightSafety> safety(records.size());
   const bool keep_samples = !args.trajectory.empty();
   control::ParallelFor(args.trials, [&](int t) {
     control::FlightRecord r = control::Fly(plan.waypoints, plant, options, model::DeriveSeed(args.seed, t));
+    // Judged on the ground truth; a trial that touched an obstacle ends there, `collision`.
+    safety[t] = planner::AssessFlight(r, scene);
+    planner::EndAtCollision(r, safety[t]);
     metrics[t] = control::EvaluateTrial(t, r, plan.reference, plan.smoothness_weight_m_per_deg);
     if (!keep_samples) r.samples = {};
     records[t] = std::move(r);
   });
   const control::AggregateMetrics agg = control::Aggregate(metrics);
+  // Over all trials: the closest approach to each thing, the collisions, the samples in the cone.
+  planner::FlightSafety worst;
+  int collisions = 0;
+  for (const auto& s : safety) {
+    collisions += s.collided ? 1 : 0;
+    worst.uav_clearance_m = std::min(worst.uav_clearance_m, s.uav_clearance_m);
+    worst.tether_clearance_m = std::min(worst.tether_clearance_m, s.tether_clearance_m);
+    worst.height_margin_m = std::min(worst.height_margin_m, s.height_margin_m);
+    worst.length_margin_m = std::min(worst.length_margin_m, s.length_margin_m);
+    worst.cone_samples += s.cone_samples;
+  }
 
   if (!args.trajectory.empty()) WriteFileAtomically(args.trajectory, TrajectoryCsv(records), inputs);
   if (!args.metrics.empty()) {
@@ -71,14 +112,21 @@ int RunSimulate(const SimulateArgs& args) {
     doc["plan"] = args.plan;
     doc["seed"] = args.seed;
     doc["trials"] = nlohmann::ordered_json::array();
-    for (std::size_t t = 0; t < records.size(); ++t) doc["trials"].push_back(TrialJson(metrics[t], records[t]));
+    for (std::size_t t = 0; t < records.size(); ++t)
+      doc["trials"].push_back(TrialJson(metrics[t], records[t], safety[t]));
     doc["aggregate"] = {{"trials", agg.trials},
                         {"completed", agg.completion_rate},
                         {"time_s", agg.time_s},
                         {"cross_track_error_mean_m", agg.cross_track_error_mean_m},
                         {"cross_track_error_max_m", agg.cross_track_error_max_m},
                         {"angular_difference_mean_deg", agg.angular_difference_mean_deg},
-                        {"objective", agg.objective}};
+                        {"objective", agg.objective},
+                        {"collisions", collisions},
+                        {"uav_clearance_min_m", Clearance(worst.uav_clearance_m)},
+                        {"tether_clearance_min_m", Clearance(worst.tether_clearance_m)},
+                        {"height_margin_min_m", Clearance(worst.height_margin_m)},
+                        {"length_margin_min_m", Clearance(worst.length_margin_m)},
+                        {"cone_samples", worst.cone_samples}};
     WriteFileAtomically(args.metrics, doc.dump(2) + "\n", inputs);
   }
   std::ostringstream summary;
@@ -89,9 +137,15 @@ int RunSimulate(const SimulateArgs& args) {
           << Fixed(agg.cross_track_error_mean_m, 3) << " m, max " << Fixed(agg.cross_track_error_max_m, 3)
           << " m; angular difference " << Fixed(agg.angular_difference_mean_deg, 2) << " deg; J "
           << Fixed(agg.objective, 4) << "; time "
-          << Fixed(agg.time_s, 2) << " s\n";
-  for (const auto& m : metrics)
-    if (!m.completed) summary << "  trial " << m.trial << ": " << m.status << " at " << Fixed(m.time_s, 2) << " s\n";
+          << Fixed(agg.time_s, 2) << " s";
+  if (!scene.obstacles.empty())
+    summary << "; " << collisions << " collided; clearance min UAV " << Fixed(worst.uav_clearance_m, 3) << " m, tether "
+            << Fixed(worst.tether_clearance_m, 3) << " m";
+  summary << "\n";
+  for (std::size_t t = 0; t < metrics.size(); ++t)
+    if (!metrics[t].completed)
+      summary << "  trial " << metrics[t].trial << ": " << metrics[t].status << " at " << Fixed(metrics[t].time_s, 2)
+              << " s" << (safety[t].collided ? " (" + safety[t].Describe() + ")" : "") << "\n";
   if (args.trajectory.empty() && args.metrics.empty())
     WriteStdout(summary.str());
   else

@@ -10,6 +10,7 @@ tetherplan_add_module(planner SOURCES
   src/motion_validity.cpp
   src/ompl_tether_space.cpp
   src/detour.cpp
+  src/flight_safety.cpp
   src/optimizer/prediction_model.cpp
   src/optimizer/spacing_problem.cpp
   src/optimizer/ipopt_solver.cpp

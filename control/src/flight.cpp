@@ -18,6 +18,8 @@ const char* ToString(TrialStatus s) {
       return "stuck";
     case TrialStatus::kFault:
       return "fault";
+    case TrialStatus::kCollision:
+      return "collision";
   }
   return "completed";
 }

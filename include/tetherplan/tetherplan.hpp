@@ -19,6 +19,7 @@
 #include "tetherplan/control/waypoint.hpp"
 
 #include "tetherplan/planner/path_io.hpp"
+#include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/optimizer.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/planner.hpp"

@@ -107,6 +107,7 @@ std::string PlanToJson(const Plan& plan) {
                  {"time_s", plan.solver.time_s}};
   if (!plan.solver.message.empty()) solver["message"] = plan.solver.message;
   doc["solver"] = solver;
+  if (plan.has_scene) doc["scene"] = Json::parse(SceneToJson(plan.scene));
   return doc.dump(2) + "\n";
 }
 
@@ -254,6 +255,10 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
       if (m.contains("objective"))
         plan.predicted.model_objective = Finite(m["objective"], source, "predicted.model.objective");
     }
+  }
+  if (doc.contains("scene")) {
+    plan.scene = ParseSceneJson(doc["scene"].dump(), source + ": key \"scene\"");
+    plan.has_scene = true;
   }
   if (doc.contains("solver") && doc["solver"].is_object()) {
     const Json& s = doc["solver"];

@@ -143,6 +143,8 @@ PlanResult MakePlan(const PlanRequest& request) {
   }
 
   plan.controller = request.controller;
+  plan.has_scene = true;
+  plan.scene = request.scene;
   plan.reference = reference;
   plan.spacing = request.spacing;
   plan.smoothness_weight_m_per_deg = request.smoothness_weight_m_per_deg;

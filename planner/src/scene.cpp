@@ -135,6 +135,40 @@ void OnlyKeys(const Json& obj, std::initializer_list<const char*> keys, const st
 
 }  // namespace
 
+std::string SceneToJson(const Scene& scene) {
+  Json doc;
+  doc["tether"] = {{"min_length", scene.min_length_m}, {"max_length", scene.max_length_m}};
+  doc["singular_cone_half_angle_deg"] = scene.singular_cone_half_angle_deg;
+  doc["min_height"] = scene.min_height_m;
+  doc["uav_radius"] = scene.uav_radius_m;
+  Json list = Json::array();
+  for (const Obstacle& o : scene.obstacles) {
+    if (o.type == Obstacle::Type::kBox)
+      list.push_back({{"type", "box"}, {"min", {o.min.x(), o.min.y(), o.min.z()}}, {"max", {o.max.x(), o.max.y(), o.max.z()}}});
+    else
+      list.push_back({{"type", "cylinder"},
+                      {"base", {o.base.x(), o.base.y(), o.base.z()}},
+                      {"radius", o.radius},
+                      {"height", o.height}});
+  }
+  doc["obstacles"] = list;
+  return doc.dump();
+}
+
+double SegmentDistance(const Obstacle& obstacle, const Vec3& a, const Vec3& b) {
+  if (obstacle.IntersectsSegment(a, b)) return 0.0;
+  // The distance to a convex set is convex along the segment: ternary search to 1e-9 of its length.
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < 60 && hi - lo > 1e-9; ++k) {
+    const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
+    if (obstacle.Distance(a + (b - a) * m1) <= obstacle.Distance(a + (b - a) * m2))
+      hi = m2;
+    else
+      lo = m1;
+  }
+  return std::min({obstacle.Distance(a + (b - a) * (0.5 * (lo + hi))), obstacle.Distance(a), obstacle.Distance(b)});
+}
+
 Scene ParseSceneJson(const std::string& text, const std::string& source) {
   const Json doc = internal::ParseJsonDocument<Json>(text, source);
   if (!doc.is_object()) Bad(source, "a scene must be a JSON object");

@@ -180,6 +180,22 @@ printf 'x,y,z\n-5,2.2,4\n5,2.2,4\n' > behind.csv
 expect 0 "tether-only collision detoured" -- "$bin" plan behind.csv --spacing uniform:1 --scene "$src/data/scenes/tether_wall.json" -o behind.json
 check "tether reason recorded" grep -q "tether sweeps through" behind.json
 
+# Flights judged against the scene on the ground truth (issue 9's box across the path).
+printf '{"singular_cone_half_angle_deg": 12, "uav_radius": 0.2, "obstacles": [{"type": "box", "min": [-0.4, 0, 0.6], "max": [0.4, 1.8, 1.4]}]}' > box.json
+printf 'x,y,z\n-1.5,1,1\n1.5,1,1\n' > boxpath.csv
+expect 0 "plan round the box" -- "$bin" plan boxpath.csv --scene box.json --spacing uniform:0.5 --seed 1 -o boxplan.json
+check "the plan carries its scene" python3 -c "import json; assert len(json.load(open('boxplan.json'))['scene']['obstacles']) == 1"
+expect 0 "simulate against the plan's scene" -- "$bin" simulate boxplan.json --trials 20 --seed 5 --metrics mbox.json
+check "collisions reported" python3 -c "
+import json; d = json.load(open('mbox.json'))
+c = [t for t in d['trials'] if t['status'] == 'collision']
+assert d['aggregate']['collisions'] == len(c) > 0 and all('collision' in t and t['completed'] is False for t in c)
+assert all('clearance' in t for t in d['trials'])"
+check "summary names the collisions" grep -q "collided; clearance min UAV" err.txt
+printf '{}' > empty_scene.json
+expect 0 "simulate --scene overrides the plan's" -- "$bin" simulate boxplan.json --trials 3 --seed 5 --scene empty_scene.json --metrics mnone.json
+check "no obstacles, no collisions" python3 -c "import json; assert json.load(open('mnone.json'))['aggregate']['collisions'] == 0"
+
 # The benchmark suite writes its files; same seed, same results.
 expect 0 "bench" -- "$bin" bench --suite paper --trials 2 --out b1 --quiet
 "$bin" bench --suite paper --trials 2 --out b2 --quiet 2>/dev/null

@@ -11,7 +11,9 @@
 
 namespace tetherplan::control {
 
-enum class TrialStatus { kCompleted, kTimeout, kStuck, kFault };
+// kCollision is given by the planner's judgement of the flight against the scene
+// (planner::AssessFlight): the plant itself knows no obstacles.
+enum class TrialStatus { kCompleted, kTimeout, kStuck, kFault, kCollision };
 const char* ToString(TrialStatus s);
 
 struct FlightOptions {
@@ -45,7 +47,7 @@ struct FlightRecord {
   TrialStatus status = TrialStatus::kCompleted;
   double time_s = 0.0;
   double time_limit_s = 0.0;
-  std::string fault;  // for kFault: which fault
+  std::string fault;  // for kFault: which fault; for kCollision: what touched what
   std::vector<FlightSample> samples;
   std::vector<ModeSwitch> switches;
   int degraded_steps = 0;

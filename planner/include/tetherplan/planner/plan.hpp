@@ -7,6 +7,7 @@
 
 #include "tetherplan/control/waypoint.hpp"
 #include "tetherplan/model/polyline.hpp"
+#include "tetherplan/planner/scene.hpp"
 #include "tetherplan/planner/spacing.hpp"
 
 namespace tetherplan::planner {
@@ -68,6 +69,9 @@ struct Plan {
   std::string planning = "off";  // "auto" or "off"
   std::vector<DetourRecord> detours;
   std::uint64_t seed = 0;
+  // The scene the plan was made in (limits, cone, obstacles): `simulate` judges flights against it.
+  bool has_scene = false;
+  Scene scene;
 };
 
 // Byte-stable JSON (fixed key order, shortest round-trip numbers).

@@ -39,6 +39,12 @@ struct Scene {
 // Parses the scene JSON (every key optional; unknown keys, wrong types and impossible values
 // are errors naming the key).  Throws Error(kMalformedInput).
 Scene ParseSceneJson(const std::string& text, const std::string& source);
+// The scene as the contract's JSON, every key written (byte-stable; ParseSceneJson reads it back).
+std::string SceneToJson(const Scene& scene);
+
+// The distance from the closed segment [a, b] to the solid (0 if they touch): exact for these
+// convex solids, whose distance is convex along a line (a ternary search on the parameter).
+double SegmentDistance(const Obstacle& obstacle, const Vec3& a, const Vec3& b);
 
 // Which of a point's limits fail.  `check_cone` false skips the singular cone (the waypoints'
 // own limits, as `--planning off` checks them).

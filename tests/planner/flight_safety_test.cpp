@@ -1,0 +1,131 @@
+// Flights judged against their scene on the ground truth: clearances, the collision status.
+#include "tetherplan/planner/flight_safety.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tetherplan/model/random.hpp"
+
+namespace tetherplan::planner {
+namespace {
+
+Obstacle Box(const Vec3& lo, const Vec3& hi) {
+  Obstacle o;
+  o.type = Obstacle::Type::kBox;
+  o.min = lo;
+  o.max = hi;
+  return o;
+}
+
+// A straight flight from a to b at 1 m/s, logged every 10 ms.
+control::FlightRecord Line(const Vec3& a, const Vec3& b) {
+  control::FlightRecord r;
+  const double length = (b - a).norm();
+  const int n = static_cast<int>(length / 0.01);
+  for (int k = 0; k <= n; ++k) {
+    control::FlightSample s;
+    s.t_s = 0.01 * k;
+    s.position = a + (b - a) * (static_cast<double>(k) / n);
+    r.samples.push_back(s);
+  }
+  r.time_s = r.samples.back().t_s;
+  return r;
+}
+
+TEST(AssessFlight, UavThatGrazesABoxCollidesWhenItsSphereTouches) {
+  Scene scene;
+  scene.uav_radius_m = 0.2;
+  scene.obstacles = {Box({-0.4, 0.0, 0.6}, {0.4, 1.8, 1.4})};
+  // At x = 0 the line z = 0.45 passes 0.15 m from the box's face z = 0.6: the 0.2 m sphere overlaps.
+  control::FlightRecord r = Line({-1.5, 1.0, 0.45}, {1.5, 1.0, 0.45});
+  const FlightSafety s = AssessFlight(r, scene);
+  EXPECT_TRUE(s.collided);
+  EXPECT_EQ(s.collision_by, "uav");
+  EXPECT_EQ(s.collision_obstacle, 0);
+  EXPECT_NEAR(s.uav_clearance_m, -0.05, 1e-9);
+  // First contact where the sphere reaches the box's corner region: x = -0.4 - sqrt(0.2^2 - 0.15^2).
+  const double x_contact = -0.4 - std::sqrt(0.04 - 0.0225);
+  EXPECT_NEAR(s.collision_time_s, x_contact + 1.5, 0.011);
+  EndAtCollision(r, s);
+  EXPECT_EQ(r.status, control::TrialStatus::kCollision);
+  EXPECT_STREQ(control::ToString(r.status), "collision");
+  EXPECT_NE(r.fault.find("uav touched obstacles[0]"), std::string::npos);
+  EXPECT_DOUBLE_EQ(r.time_s, s.collision_time_s);
+  EXPECT_DOUBLE_EQ(r.samples.back().t_s, s.collision_time_s);
+  // Just outside: 0.21 m from the face, no contact, clearance 0.01 m.
+  const FlightSafety clear = AssessFlight(Line({-1.5, 1.0, 0.39}, {1.5, 1.0, 0.39}), scene);
+  EXPECT_FALSE(clear.collided);
+  EXPECT_NEAR(clear.uav_clearance_m, 0.01, 1e-9);
+}
+
+TEST(AssessFlight, TetherThroughALowBoxIsACollisionTheUavAloneWouldNotSee) {
+  Scene scene;
+  scene.uav_radius_m = 0.2;
+  scene.obstacles = {Box({-1.0, 0.0, 1.0}, {1.0, 0.5, 1.3})};  // low, between the reel and the path
+  const FlightSafety s = AssessFlight(Line({-1.5, 1.2, 2.5}, {1.5, 1.2, 2.5}), scene);
+  EXPECT_GT(s.uav_clearance_m, 0.3);
+  EXPECT_TRUE(s.collided);
+  EXPECT_EQ(s.collision_by, "tether");
+  EXPECT_DOUBLE_EQ(s.tether_clearance_m, 0.0);
+}
+
+TEST(AssessFlight, MarginsToTheGroundTheTetherLimitsAndTheCone) {
+  Scene scene;  // min_height 0.3, tether 0.5-45 m, cone 10 deg
+  const FlightSafety s = AssessFlight(Line({1.0, 0.5, 0.0}, {0.1, 2.0, 0.0}), scene);
+  EXPECT_NEAR(s.height_margin_m, 0.2, 1e-9);
+  // The line's closest approach to the reel: |a x d| / |d| with d = (-0.9, 1.5) in x-y.
+  EXPECT_NEAR(s.length_margin_m, (1.0 * 1.5 + 0.5 * 0.9) / std::hypot(0.9, 1.5) - 0.5, 1e-4);
+  EXPECT_GT(s.cone_samples, 0);  // the end, (0.1, 2, 0), is at 87 deg
+  EXPECT_FALSE(s.collided);
+  EXPECT_EQ(s.uav_obstacle, -1);
+  EXPECT_TRUE(std::isinf(s.uav_clearance_m));
+}
+
+TEST(SegmentDistance, MatchesBruteForceOverRandomSegments) {
+  model::Rng rng(31);
+  auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); };
+  for (int k = 0; k < 2000; ++k) {
+    Obstacle o;
+    if (k % 2 == 0) {
+      const Vec3 lo{u(-1, 1), u(0, 1), u(-1, 1)};
+      o = Box(lo, lo + Vec3{u(0.1, 1), u(0.1, 1), u(0.1, 1)});
+    } else {
+      o.type = Obstacle::Type::kCylinder;
+      o.base = {u(-1, 1), u(0, 1), u(-1, 1)};
+      o.radius = u(0.1, 0.6);
+      o.height = u(0.2, 2);
+    }
+    const Vec3 a{u(-3, 3), u(0, 3), u(-3, 3)}, b{u(-3, 3), u(0, 3), u(-3, 3)};
+    double brute = 1e300;
+    for (int i = 0; i <= 20000; ++i) brute = std::min(brute, o.Distance(a + (b - a) * (i / 20000.0)));
+    const double d = SegmentDistance(o, a, b);
+    EXPECT_LE(d, brute + 1e-9);
+    EXPECT_NEAR(d, brute, 1e-3 * (b - a).norm() + 1e-9) << k;
+  }
+}
+
+TEST(SceneToJson, RoundTripsEveryField) {
+  Scene s;
+  s.min_length_m = 0.7;
+  s.max_length_m = 30;
+  s.singular_cone_half_angle_deg = 12.5;
+  s.min_height_m = 0.1;
+  s.uav_radius_m = 0.3;
+  s.obstacles = {Box({-0.4, 0, 0.6}, {0.4, 1.8, 1.4})};
+  Obstacle c;
+  c.type = Obstacle::Type::kCylinder;
+  c.base = {1, 0, 2};
+  c.radius = 0.25;
+  c.height = 2.5;
+  s.obstacles.push_back(c);
+  const std::string json = SceneToJson(s);
+  const Scene back = ParseSceneJson(json, "scene");
+  EXPECT_EQ(SceneToJson(back), json);
+  EXPECT_EQ(back.obstacles.size(), 2u);
+  EXPECT_EQ(back.obstacles[1].radius, 0.25);
+  EXPECT_EQ(back.singular_cone_half_angle_deg, 12.5);
+}
+
+}  // namespace
+}  // namespace tetherplan::planner
