@@ -16,6 +16,7 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/plan.hpp"
 
 namespace tetherplan::cli {
@@ -106,7 +107,9 @@ int RunOptimizerBench(const BenchArgs& args) {
         // Common random numbers: trial t of a set has the same seed for every candidate.
         const std::uint64_t seed = model::DeriveSeed(set == 0 ? selection_seed : evaluation_seed,
                                                      static_cast<std::uint64_t>(m * 1000 + p * 100000 + t));
-        const control::FlightRecord record = control::Fly(plan.waypoints, plants[p].params, options, seed);
+        control::FlightRecord record = control::Fly(plan.waypoints, plants[p].params, options, seed);
+        // Judged against the mission's scene as `simulate` judges it: a contact ends the trial.
+        planner::EndAtCollision(record, planner::AssessFlight(record, missions[m].scene));
         metrics[job] = control::EvaluateTrial(t, record, plan.reference, plan.smoothness_weight_m_per_deg);
       },
       0, ProgressBar());

@@ -160,6 +160,14 @@ PlanResult MakePlan(const PlanRequest& request) {
     result.optimizer = std::move(optimized.summary);
     result.pareto = std::move(optimized.pareto);
     if (result.optimizer.fell_back) result.warnings.push_back(request.source + ": " + result.optimizer.message);
+    if (plan.predicted.completion_rate < 1.0) {
+      std::ostringstream os;
+      os.precision(3);
+      os << request.source << ": the plan completed only " << plan.predicted.completion_rate * 100.0 << " % of its "
+         << plan.predicted.trials << " verification flights (the rest ended stuck, timed out or in a collision; "
+         << "simulate --metrics names each)";
+      result.warnings.push_back(os.str());
+    }
     return result;
   }
   for (const auto& p : UniformSpacing(reference, request.spacing.interval_m)) {

@@ -14,6 +14,7 @@
 #include "optimizer/spacing_problem.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/detour.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/planner.hpp"
 #include "tetherplan/planner/spacing.hpp"
@@ -318,6 +319,30 @@ TEST(MakePlan, OptimizedPlanIsVerifiedCompleteAndKeepsEveryCorner) {
   // The plan file round-trips byte for byte.
   const std::string json = PlanToJson(plan);
   EXPECT_EQ(PlanToJson(ParsePlanJson(json, "p.json")), json);
+}
+
+// The verification judges its flights against the scene: in issue 9's box scene (a detour that
+// keeps only uav_radius from the box) the flights collide, the plan says so in predicted
+// completion, and plan warns.  (Planning clear of the tracking error is issue 9's.)
+TEST(MakePlan, VerificationCountsCollisionsAndWarns) {
+  PlanRequest r;
+  r.path = {{-1.5, 1, 1}, {1.5, 1, 1}};
+  r.scene.singular_cone_half_angle_deg = 12.0;
+  r.scene.uav_radius_m = 0.2;
+  Obstacle box;
+  box.type = Obstacle::Type::kBox;
+  box.min = {-0.4, 0.0, 0.6};
+  box.max = {0.4, 1.8, 1.4};
+  r.scene.obstacles = {box};
+  r.seed = 1;
+  ConfigureOmpl(1);
+  const PlanResult result = MakePlan(r);
+  EXPECT_LT(result.plan.predicted.completion_rate, 0.5);
+  bool warned = false;
+  for (const auto& w : result.warnings) warned = warned || w.find("verification flights") != std::string::npos;
+  EXPECT_TRUE(warned);
+  ASSERT_TRUE(result.plan.has_scene);
+  EXPECT_EQ(result.plan.scene.obstacles.size(), 1u);
 }
 
 TEST(MakePlan, OptimizedPlanIsDeterministic) {

@@ -11,6 +11,7 @@
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/spacing.hpp"
 
 namespace tetherplan::planner {
@@ -81,16 +82,18 @@ double Uniform(model::Rng& rng, double lo, double hi) { return lo + (hi - lo) * 
 
 // The flights of one candidate over the band, trial t in plant t mod |band| with seed t: the same
 // for every candidate (common random numbers), so their differences are not noise.
-// Trials first_trial ... first_trial + trials - 1.
+// Trials first_trial ... first_trial + trials - 1, each judged against the scene as `simulate`
+// judges it (a trial that touches an obstacle ends `collision`, and does not count as completed).
 std::vector<control::TrialMetrics> FlyOverBand(const control::WaypointList& waypoints, const model::Polyline& reference,
-                                               const std::vector<model::PlantParams>& band,
+                                               const Scene& scene, const std::vector<model::PlantParams>& band,
                                                const control::FlightOptions& flight, int trials, double weight,
                                                std::uint64_t seed, int first_trial) {
   std::vector<control::TrialMetrics> metrics(static_cast<std::size_t>(trials));
   control::ParallelFor(trials, [&](int k) {
     const int t = first_trial + k;
-    const control::FlightRecord r = control::Fly(waypoints, band[t % band.size()], flight,
-                                                 model::DeriveSeed(seed, kVerificationStream + t));
+    control::FlightRecord r = control::Fly(waypoints, band[t % band.size()], flight,
+                                           model::DeriveSeed(seed, kVerificationStream + t));
+    EndAtCollision(r, AssessFlight(r, scene));
     metrics[k] = control::EvaluateTrial(t, r, reference, weight);
   });
   return metrics;
@@ -367,7 +370,7 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
   for (const Candidate& c : candidates) {
     waypoint_lists.push_back(
         BuildWaypoints(legs, c.choices, controller, request.acceptance_radius_m, nullptr, flight.executor.guard));
-    flown.push_back(FlyOverBand(waypoint_lists.back(), reference, band, flight, trials, w, request.seed, 0));
+    flown.push_back(FlyOverBand(waypoint_lists.back(), reference, request.scene, band, flight, trials, w, request.seed, 0));
     summary.candidates.push_back(Summarise(c.name, waypoint_lists.back(), c.model_objective, flown.back(), band.size()));
   }
   // The better of two: more trials completed, then the lower mean J; the earlier on a tie (the
@@ -386,7 +389,7 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
     for (int f = 0; f < finalists; ++f) {
       const int k = order[f];
       const std::vector<control::TrialMetrics> more =
-          FlyOverBand(waypoint_lists[k], reference, band, flight, 2 * trials, w, request.seed, trials);
+          FlyOverBand(waypoint_lists[k], reference, request.scene, band, flight, 2 * trials, w, request.seed, trials);
       flown[k].insert(flown[k].end(), more.begin(), more.end());
       summary.candidates[k] =
           Summarise(candidates[k].name, waypoint_lists[k], candidates[k].model_objective, flown[k], band.size());
@@ -472,7 +475,7 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
           BuildWaypoints(legs, s.rounded, controller, request.acceptance_radius_m, nullptr, flight.executor.guard);
       const PredictionModel::Totals t = summary.model.Plan(legs, s.rounded, pw);
       const control::AggregateMetrics a =
-          control::Aggregate(FlyOverBand(wl, reference, band, flight, trials, pw, request.seed, 0));
+          control::Aggregate(FlyOverBand(wl, reference, request.scene, band, flight, trials, pw, request.seed, 0));
       point.waypoints = static_cast<int>(wl.size());
       point.model_cross_track_error_m = t.error_m;
       point.model_angular_difference_deg = t.angle_deg;
