@@ -14,6 +14,7 @@
 #include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/plan.hpp"
+#include "tetherplan/planner/planner.hpp"
 #include "trajectory_csv.hpp"
 
 namespace tetherplan::cli {
@@ -75,6 +76,8 @@ int RunSimulate(const SimulateArgs& args) {
   if (!args.scene.empty()) scene = planner::ParseSceneJson(planner::ReadTextFile(args.scene), args.scene);
   model::PlantParams plant;
   if (!args.plant.empty()) plant = model::ParsePlantParamsJson(planner::ReadTextFile(args.plant), args.plant);
+  // Before anything flies: the plan's waypoints within the scene's and the plant's limits (exit 3).
+  planner::CheckPlanWithinLimits(plan, scene, plant, args.plan);
   control::FlightOptions options;
   options.executor.controller = plan.controller;
   options.executor.limits = control::RateLimits::FromPlant(plant);

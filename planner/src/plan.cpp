@@ -1,10 +1,12 @@
 #include "tetherplan/planner/plan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "tetherplan/model/error.hpp"
 #include "text_util.hpp"
+#include "tetherplan/model/kinematics.hpp"
 
 namespace tetherplan::planner {
 
@@ -26,6 +28,45 @@ double Finite(const Json& v, const std::string& source, const std::string& key) 
   const double d = v.get<double>();
   if (!std::isfinite(d)) Bad(source, "key \"" + key + "\" must be finite");
   return d;
+}
+
+// A plan is input too: a typo such as "acceptance_radis" must not silently fall back to the
+// default, so every key of the plan and of its waypoints and legs must be one the format has.
+void OnlyKeys(const Json& obj, std::initializer_list<const char*> keys, const std::string& source,
+              const std::string& prefix) {
+  for (const auto& item : obj.items()) {
+    bool ok = false;
+    for (const char* k : keys) ok = ok || item.key() == k;
+    if (!ok) Bad(source, "unknown key \"" + prefix + item.key() + "\"");
+  }
+}
+
+std::string Num(double v) { return internal::FormatNumber(v); }
+
+// The redundant tether coordinates of a waypoint, when given, must be those of its x, y, z (Eq. 2).
+void CheckRedundant(const Json& w, const Vec3& p, const std::string& source, const std::string& where) {
+  const model::TetherConversion q = model::ToTether(p);
+  const double tolerance = 1e-6;
+  if (w.contains("length")) {
+    const double l = Finite(w["length"], source, where + "length");
+    if (std::abs(l - q.state.length) > tolerance * std::max(1.0, q.state.length))
+      Bad(source, "key \"" + where + "length\" = " + Num(l) + " disagrees with the length " + Num(q.state.length) +
+                      " m of its x, y, z");
+  }
+  if (w.contains("elevation")) {
+    const double e = Finite(w["elevation"], source, where + "elevation");
+    if (std::abs(e - q.state.elevation) > tolerance)
+      Bad(source, "key \"" + where + "elevation\" = " + Num(e) + " disagrees with the elevation " +
+                      Num(q.state.elevation) + " rad of its x, y, z");
+  }
+  if (w.contains("azimuth")) {
+    const double a = Finite(w["azimuth"], source, where + "azimuth");
+    // Above the reel the azimuth has no meaning: any value agrees.
+    if (q.azimuth_defined && std::hypot(p.x(), p.z()) > 1e-9 &&
+        std::abs(model::WrapAngle(a - q.state.azimuth)) > tolerance)
+      Bad(source, "key \"" + where + "azimuth\" = " + Num(a) + " disagrees with the azimuth " +
+                      Num(q.state.azimuth) + " rad of its x, y, z");
+  }
 }
 
 }  // namespace
@@ -120,6 +161,10 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
   const Json& version = Need(doc, "version", source, "");
   if (!version.is_number_integer() || version.get<int>() != 1)
     Bad(source, "key \"version\" = " + version.dump() + " is not supported (expected 1)");
+  OnlyKeys(doc,
+           {"format", "version", "controller", "planning", "seed", "detours", "reference", "waypoints", "spacing", "legs",
+            "objective", "predicted", "solver", "scene"},
+           source, "");
   Plan plan;
   if (doc.contains("controller")) {
     if (!doc["controller"].is_string() ||
@@ -147,10 +192,12 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
     const std::string where = "waypoints[" + std::to_string(i) + "].";
     const Json& w = wps[i];
     if (!w.is_object()) Bad(source, "key \"waypoints[" + std::to_string(i) + "]\" must be an object");
+    OnlyKeys(w, {"x", "y", "z", "length", "elevation", "azimuth", "mode", "acceptance_radius", "speed"}, source, where);
     control::Waypoint wp;
     wp.position = {Finite(Need(w, "x", source, where), source, where + "x"),
                    Finite(Need(w, "y", source, where), source, where + "y"),
                    Finite(Need(w, "z", source, where), source, where + "z")};
+    CheckRedundant(w, wp.position, source, where);
     if (w.contains("mode")) {
       if (!w["mode"].is_string() || !control::ParsePrimitive(w["mode"].get<std::string>().c_str(), &wp.mode))
         Bad(source, "key \"" + where + "mode\" must be position or velocity");
@@ -197,6 +244,10 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
       const std::string where = "legs[" + std::to_string(i) + "].";
       const Json& l = legs[i];
       if (!l.is_object()) Bad(source, "key \"legs[" + std::to_string(i) + "]\" must be an object");
+      OnlyKeys(l,
+               {"leg", "segments", "mode", "speed", "acceptance_radius", "predicted_cross_track_error_m",
+                "predicted_angular_difference_deg"},
+               source, where);
       LegRecord r;
       const Json& segments = Need(l, "segments", source, where);
       if (!segments.is_number_integer() || segments.get<long long>() < 1 || segments.get<long long>() > 1000000)

@@ -82,6 +82,23 @@ std::string Coordinates(const model::Vec3& p) {
 
 }  // namespace
 
+void CheckPlanWithinLimits(const Plan& plan, const Scene& scene, const model::PlantParams& plant,
+                           const std::string& source) {
+  for (std::size_t i = 0; i < plan.waypoints.size(); ++i) {
+    const model::Vec3& p = plan.waypoints[i].position;
+    const std::string where = source + ": waypoints[" + std::to_string(i) + "] " + Coordinates(p) + ": ";
+    if (auto v = CheckPoint(scene, p, false)) throw Error(ErrorKind::kInfeasible, where + v->message);
+    const double length = p.norm();
+    std::ostringstream os;
+    os.precision(4);
+    if (length > plant.max_length_m)
+      os << "waypoint needs tether length " << length << " m > the plant's max_length_m " << plant.max_length_m << " m";
+    else if (length < plant.min_length_m)
+      os << "waypoint needs tether length " << length << " m < the plant's min_length_m " << plant.min_length_m << " m";
+    if (os.tellp() != 0) throw Error(ErrorKind::kInfeasible, where + os.str());
+  }
+}
+
 PlanResult MakePlan(const PlanRequest& request) {
   const std::string why = request.Validate();
   if (!why.empty()) throw Error(ErrorKind::kUsage, why);

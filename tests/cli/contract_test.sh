@@ -180,6 +180,23 @@ printf 'x,y,z\n-5,2.2,4\n5,2.2,4\n' > behind.csv
 expect 0 "tether-only collision detoured" -- "$bin" plan behind.csv --spacing uniform:1 --scene "$src/data/scenes/tether_wall.json" -o behind.json
 check "tether reason recorded" grep -q "tether sweeps through" behind.json
 
+# A plan is input too: limits before flying (3), typos and disagreeing fields (65).
+python3 -c "
+import json; p = json.load(open('plan1.json')); w = p['waypoints'][-1]
+w.update({'x': 0.0, 'y': 1.0, 'z': 100.0}); w.pop('length'); w.pop('elevation'); w.pop('azimuth')
+json.dump(p, open('far_plan.json', 'w'))
+p = json.load(open('plan1.json')); p['waypoints'][1]['acceptance_radis'] = p['waypoints'][1].pop('acceptance_radius')
+json.dump(p, open('typo_plan.json', 'w'))
+p = json.load(open('plan1.json')); p['waypoints'][1]['length'] += 0.5
+json.dump(p, open('disagree_plan.json', 'w'))"
+expect 3 "plan waypoint beyond the tether" -- "$bin" simulate far_plan.json --metrics mfar.json
+check "names waypoint, value and limit" grep -q "waypoints\[.*\] (0, 1, 100): waypoint needs tether length 100 m > max_length 45 m" err.txt
+check "nothing flown, nothing written" test ! -e mfar.json
+expect 65 "typo in a plan key" -- "$bin" simulate typo_plan.json
+check "typo named" grep -q 'unknown key "waypoints\[1\].acceptance_radis"' err.txt
+expect 65 "redundant fields disagree" -- "$bin" simulate disagree_plan.json
+check "disagreement named" grep -q "disagrees with the length" err.txt
+
 # Flights judged against the scene on the ground truth (issue 9's box across the path).
 printf '{"singular_cone_half_angle_deg": 12, "uav_radius": 0.2, "obstacles": [{"type": "box", "min": [-0.4, 0, 0.6], "max": [0.4, 1.8, 1.4]}]}' > box.json
 printf 'x,y,z\n-1.5,1,1\n1.5,1,1\n' > boxpath.csv

@@ -78,6 +78,13 @@ struct Calibration {
 };
 Calibration CalibratePrediction(const model::Polyline& reference, const PlanRequest& request);
 
+// A plan read from a file is input too: every waypoint must be within the scene's limits (tether
+// length, min_height, obstacles, the straight tether to it; not the cone, which `--planning off`
+// flies through) and within the plant's tether length.  Throws Error(kInfeasible) naming the
+// waypoint, the value and the limit: `simulate` exits 3 instead of flying into a stop until stuck.
+void CheckPlanWithinLimits(const Plan& plan, const Scene& scene, const model::PlantParams& plant,
+                           const std::string& source);
+
 // Flies the plan `trials` times and averages the contract's metrics.
 Prediction Predict(const Plan& plan, const model::PlantParams& plant, const control::FlightOptions& flight, int trials,
                    std::uint64_t seed);
