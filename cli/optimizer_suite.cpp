@@ -54,32 +54,26 @@ const std::vector<SuitePlant>& OptimizerPlants() {
     std::vector<SuitePlant> p;
     const model::PlantParams d;
     p.push_back({"default", "the model's plant (docs/model.md)", d});
-    model::PlantParams s = d;
-    s.reel_time_constant_s *= 1.3;
-    s.airframe_time_constant_s *= 1.3;
-    s.max_length_rate_mps *= 0.75;
-    s.max_elevation_rate_radps *= 0.75;
-    s.max_azimuth_rate_radps *= 0.75;
-    s.max_length_accel_mps2 *= 0.75;
-    s.max_angular_accel_radps2 *= 0.75;
-    s.gust_std_mps *= 1.3;
-    s.localisation_drift_std_m *= 1.3;
-    s.direction_noise_std_deg *= 1.3;
-    s.length_noise_std_m *= 1.3;
-    p.push_back({"sluggish", "lags +30 %, rate and acceleration limits -25 %, gusts, drift and noise +30 %", s});
-    model::PlantParams n = d;
-    n.reel_time_constant_s *= 0.7;
-    n.airframe_time_constant_s *= 0.7;
-    n.max_length_rate_mps *= 1.3;
-    n.max_elevation_rate_radps *= 1.3;
-    n.max_azimuth_rate_radps *= 1.3;
-    n.max_length_accel_mps2 *= 1.3;
-    n.max_angular_accel_radps2 *= 1.3;
-    n.gust_std_mps *= 0.7;
-    n.localisation_drift_std_m *= 0.7;
-    n.direction_noise_std_deg *= 0.7;
-    n.length_noise_std_m *= 0.7;
-    p.push_back({"nimble", "lags -30 %, rate and acceleration limits +30 %, gusts, drift and noise -30 %", n});
+    // Every lag, every rate and acceleration limit, and every disturbance scaled by one factor each.
+    auto scaled = [&](double lags, double limits, double disturbances) {
+      model::PlantParams q = d;
+      q.reel_time_constant_s *= lags;
+      q.airframe_time_constant_s *= lags;
+      for (double model::PlantParams::*f :
+           {&model::PlantParams::max_length_rate_mps, &model::PlantParams::max_elevation_rate_radps,
+            &model::PlantParams::max_azimuth_rate_radps, &model::PlantParams::max_length_accel_mps2,
+            &model::PlantParams::max_angular_accel_radps2})
+        q.*f *= limits;
+      for (double model::PlantParams::*f :
+           {&model::PlantParams::gust_std_mps, &model::PlantParams::localisation_drift_std_m,
+            &model::PlantParams::direction_noise_std_deg, &model::PlantParams::length_noise_std_m})
+        q.*f *= disturbances;
+      return q;
+    };
+    p.push_back({"sluggish", "lags +30 %, rate and acceleration limits -25 %, gusts, drift and noise +30 %",
+                 scaled(1.3, 0.75, 1.3)});
+    p.push_back({"nimble", "lags -30 %, rate and acceleration limits +30 %, gusts, drift and noise -30 %",
+                 scaled(0.7, 1.3, 0.7)});
     model::PlantParams g = d;
     g.gust_std_mps *= 1.3;
     g.gust_time_constant_s *= 0.7;

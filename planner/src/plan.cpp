@@ -32,14 +32,7 @@ double Finite(const Json& v, const std::string& source, const std::string& key) 
 
 // A plan is input too: a typo such as "acceptance_radis" must not silently fall back to the
 // default, so every key of the plan and of its waypoints and legs must be one the format has.
-void OnlyKeys(const Json& obj, std::initializer_list<const char*> keys, const std::string& source,
-              const std::string& prefix) {
-  for (const auto& item : obj.items()) {
-    bool ok = false;
-    for (const char* k : keys) ok = ok || item.key() == k;
-    if (!ok) Bad(source, "unknown key \"" + prefix + item.key() + "\"");
-  }
-}
+using internal::OnlyKeys;
 
 std::string Num(double v) { return internal::FormatNumber(v); }
 

@@ -124,14 +124,7 @@ Vec3 Point(const Json& v, const std::string& source, const std::string& key) {
   return {Number(v[0], source, key + "[0]"), Number(v[1], source, key + "[1]"), Number(v[2], source, key + "[2]")};
 }
 
-void OnlyKeys(const Json& obj, std::initializer_list<const char*> keys, const std::string& source,
-              const std::string& prefix) {
-  for (const auto& [key, unused] : obj.items()) {
-    bool ok = false;
-    for (const char* k : keys) ok = ok || key == k;
-    if (!ok) Bad(source, "unknown key \"" + prefix + key + "\"");
-  }
-}
+using internal::OnlyKeys;
 
 }  // namespace
 
