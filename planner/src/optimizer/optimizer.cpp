@@ -414,22 +414,19 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
   out.waypoints = waypoint_lists[chosen];
   out.selected = best.name;
   if (best.name == "optimized") {
+    std::size_t first = 1;  // the leg's first waypoint after its start corner
     for (std::size_t i = 0; i < legs.size(); ++i) {
       const LegObjective o = summary.model.Leg(legs[i], best.choices[i], w);
       LegRecord r;
       r.segments = static_cast<int>(best.choices[i].segments);
       r.speed_mps = best.choices[i].speed_mps;
       r.acceptance_radius_m = best.choices[i].acceptance_radius_m;
-      r.mode = out.waypoints[std::min<std::size_t>(out.waypoints.size() - 1, 1)].mode;
+      // The primitive as flown (BuildWaypoints' rule; near the apex, that of the leg's first sub-leg).
+      r.mode = out.waypoints[first].mode;
       r.predicted_cross_track_error_m = o.error_m;
       r.predicted_angular_difference_deg = o.angle_deg;
       out.legs.push_back(r);
-    }
-    // Each leg's primitive from the waypoints themselves (BuildWaypoints' rule).
-    std::size_t k = 1;
-    for (std::size_t i = 0; i < legs.size(); ++i) {
-      out.legs[i].mode = out.waypoints[k].mode;
-      k += static_cast<std::size_t>(out.legs[i].segments);
+      first += static_cast<std::size_t>(r.segments);
     }
   }
   Prediction& p = out.predicted;
