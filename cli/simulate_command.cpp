@@ -148,7 +148,7 @@ int RunSimulate(const SimulateArgs& args) {
   for (std::size_t t = 0; t < metrics.size(); ++t)
     if (!metrics[t].completed)
       summary << "  trial " << metrics[t].trial << ": " << metrics[t].status << " at " << Fixed(metrics[t].time_s, 2)
-              << " s" << (safety[t].collided ? " (" + safety[t].Describe() + ")" : "") << "\n";
+              << " s" << (records[t].fault.empty() ? "" : " (" + records[t].fault + ")") << "\n";
   if (args.trajectory.empty() && args.metrics.empty())
     WriteStdout(summary.str());
   else

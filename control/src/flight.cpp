@@ -104,9 +104,22 @@ FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_
     case ExecutorState::kCompleted:
       record.status = TrialStatus::kCompleted;
       break;
-    case ExecutorState::kStuck:
+    case ExecutorState::kStuck: {
       record.status = TrialStatus::kStuck;
+      // Which waypoint, how close the UAV believed it got, and where it was held (an elevation at
+      // the plant's stop says the apex; elsewhere, the waypoint is out of the primitive's reach).
+      const int k = executor.waypoint();
+      const Vec3& w = waypoints[static_cast<std::size_t>(k)].position;
+      const double stop_deg = plant_params.max_elevation_deg;
+      const double elevation_deg = plant.state().elevation * model::kRadToDeg;
+      std::ostringstream os;
+      os.precision(3);
+      os << "waypoint " << k << " (" << w.x() << ", " << w.y() << ", " << w.z() << "): no closer than "
+         << executor.closest_distance_m() << " m for " << options.executor.stuck_time_s << " s, held at elevation "
+         << elevation_deg << " deg" << (elevation_deg >= stop_deg - 0.5 ? " (the plant's elevation stop)" : "");
+      record.fault = os.str();
       break;
+    }
     case ExecutorState::kFault:
       record.status = TrialStatus::kFault;
       record.fault = executor.fault_reason();

@@ -193,6 +193,9 @@ TEST(Flight, UnreachableWaypointEndsStuckNotForever) {
   const FlightRecord r = Fly(Waypoints(apex), model::PlantParams{}, o, 1);
   EXPECT_EQ(r.status, TrialStatus::kStuck);
   EXPECT_LE(r.time_s, r.time_limit_s + 0.05);
+  // The status says which waypoint and why (issue 9: "its message says which waypoint and why").
+  EXPECT_NE(r.fault.find("waypoint 1 (0, 10, 0): no closer than"), std::string::npos) << r.fault;
+  EXPECT_NE(r.fault.find("(the plant's elevation stop)"), std::string::npos) << r.fault;
 }
 
 TEST(Flight, MonteCarloThousandFlightsNoLimitViolationNoNaN) {

@@ -96,6 +96,10 @@ class Executor {
   const char* fault_reason() const { return fault_reason_; }
   const ExecutorOptions& options() const { return options_; }
   int switches() const { return switches_; }
+  // The waypoint being flown to, and the closest the sensed position has come to it since the
+  // last progress (what a `stuck` trial reports).
+  int waypoint() const { return current_; }
+  double closest_distance_m() const { return best_distance_; }
 
  private:
   Primitive ChooseMode(const TetherState& sensed, const Vec3& p_sensed, int waypoint);

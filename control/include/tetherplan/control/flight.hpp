@@ -47,7 +47,8 @@ struct FlightRecord {
   TrialStatus status = TrialStatus::kCompleted;
   double time_s = 0.0;
   double time_limit_s = 0.0;
-  std::string fault;  // for kFault: which fault; for kCollision: what touched what
+  // kFault: which fault; kStuck: which waypoint and why; kCollision: what touched what.
+  std::string fault;
   std::vector<FlightSample> samples;
   std::vector<ModeSwitch> switches;
   int degraded_steps = 0;
