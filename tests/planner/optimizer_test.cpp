@@ -45,6 +45,20 @@ std::vector<LegGeometry> Legs(const model::Polyline& reference,
   return DescribeLegs(reference, controller, control::SingularityGuard{}, model::PlantParams{}, LegBounds{});
 }
 
+// Path 1's legs, a random composite model (seeded) and the spacing problem over them.
+struct Path1Problem {
+  explicit Path1Problem(std::uint64_t seed) : rng(seed), legs(Legs(kPath1)),
+      model(RandomModel(rng, control::ControllerKind::kComposite)) {
+    problem.model = &model;
+    problem.legs = &legs;
+  }
+  Path1Problem(const Path1Problem&) = delete;  // the problem points into its own members
+  model::Rng rng;
+  std::vector<LegGeometry> legs;
+  PredictionModel model;
+  internal::SpacingProblem problem;
+};
+
 TEST(PredictionModel, LegGradientAndHessianMatchFiniteDifferences) {
   model::Rng rng(11);
   const auto legs = Legs(kPath1);
@@ -78,12 +92,9 @@ TEST(PredictionModel, LegGradientAndHessianMatchFiniteDifferences) {
 }
 
 TEST(SpacingProblem, GradientAndHessianOfTheWholeProblemMatchFiniteDifferences) {
-  model::Rng rng(12);
-  const auto legs = Legs(kPath1);
-  const PredictionModel m = RandomModel(rng, control::ControllerKind::kComposite);
-  internal::SpacingProblem p;
-  p.model = &m;
-  p.legs = &legs;
+  Path1Problem fixture(12);
+  model::Rng& rng = fixture.rng;
+  internal::SpacingProblem& p = fixture.problem;
   p.speed_regularisation = 1e-3;  // large enough to be seen in the check
   std::vector<double> lo, hi;
   p.Bounds(lo, hi);
@@ -111,12 +122,8 @@ TEST(SpacingProblem, GradientAndHessianOfTheWholeProblemMatchFiniteDifferences) 
 }
 
 TEST(SpacingProblem, IpoptsDerivativeCheckerFindsNoError) {
-  model::Rng rng(13);
-  const auto legs = Legs(kPath1);
-  const PredictionModel m = RandomModel(rng, control::ControllerKind::kComposite);
-  internal::SpacingProblem p;
-  p.model = &m;
-  p.legs = &legs;
+  Path1Problem fixture(13);
+  internal::SpacingProblem& p = fixture.problem;
   internal::IpoptSettings s;
   const std::string report = ::testing::TempDir() + "/ipopt_derivative_check.txt";
   s.derivative_test_file = report;
@@ -134,12 +141,9 @@ TEST(SpacingProblem, IpoptsDerivativeCheckerFindsNoError) {
 // Ipopt 3.11's MUMPS aborted with four threads solving at once (../shared/docs/dependencies.md):
 // the adapter serialises every solve, so concurrent callers all succeed, with the same answer.
 TEST(SpacingProblem, ConcurrentSolvesAreSerialisedAndAgree) {
-  model::Rng rng(14);
-  const auto legs = Legs(kPath1);
-  const PredictionModel m = RandomModel(rng, control::ControllerKind::kComposite);
-  internal::SpacingProblem p;
-  p.model = &m;
-  p.legs = &legs;
+  Path1Problem fixture(14);
+  const auto& legs = fixture.legs;
+  internal::SpacingProblem& p = fixture.problem;
   const std::vector<LegChoice> start(legs.size(), LegChoice{2, 0.3, 0.4, 0.5});
   std::vector<internal::IpoptOutcome> out(8);
   std::vector<std::thread> threads;

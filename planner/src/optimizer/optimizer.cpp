@@ -147,6 +147,21 @@ std::vector<double> Shares(const LegGeometry& leg, control::ControllerKind contr
   return {0.0, 1.0};
 }
 
+// The model's best of the choices offered for one leg; the first offered wins a tie.
+struct BestChoice {
+  const SpacingProblem& problem;
+  const LegGeometry& leg;
+  LegChoice best;
+  double value = 1e300;
+  void Offer(const LegChoice& c) {
+    const double v = problem.model->Leg(leg, c, problem.smoothness_weight_m_per_deg).value;
+    if (v < value) {
+      value = v;
+      best = c;
+    }
+  }
+};
+
 // The best point of a coarse grid, leg by leg (J is a sum over the legs): Ipopt's start.
 std::vector<LegChoice> GridStart(const SpacingProblem& problem) {
   std::vector<double> lower, upper;
@@ -156,24 +171,17 @@ std::vector<LegChoice> GridStart(const SpacingProblem& problem) {
     const LegGeometry& leg = (*problem.legs)[i];
     const double* lo = &lower[kVariablesPerLeg * i];
     const double* hi = &upper[kVariablesPerLeg * i];
-    LegChoice best;
-    double best_value = 1e300;
+    BestChoice grid{problem, leg, LegChoice{}};
     constexpr int kCounts = 10, kSpeeds = 5, kRadii = 5;
     for (int a = 0; a < kCounts; ++a) {
       const double x = std::round(std::exp(std::log(hi[0]) * a / (kCounts - 1)));
       for (int b = 0; b < kSpeeds; ++b)
         for (int c = 0; c < kRadii; ++c)
-          for (double share : Shares(leg, problem.model->controller)) {
-            const LegChoice choice{std::clamp(x, lo[0], hi[0]), lo[1] + (hi[1] - lo[1]) * b / (kSpeeds - 1),
-                                   lo[2] + (hi[2] - lo[2]) * c / (kRadii - 1), share};
-            const double v = problem.model->Leg(leg, choice, problem.smoothness_weight_m_per_deg).value;
-            if (v < best_value) {
-              best_value = v;
-              best = choice;
-            }
-          }
+          for (double share : Shares(leg, problem.model->controller))
+            grid.Offer({std::clamp(x, lo[0], hi[0]), lo[1] + (hi[1] - lo[1]) * b / (kSpeeds - 1),
+                        lo[2] + (hi[2] - lo[2]) * c / (kRadii - 1), share});
     }
-    out.push_back(best);
+    out.push_back(grid.best);
   }
   return out;
 }
@@ -188,8 +196,7 @@ std::vector<LegChoice> Round(const SpacingProblem& problem, const std::vector<Le
     base.speed_mps = std::clamp(std::round(base.speed_mps * 1000.0) / 1000.0, leg.min_speed_mps, leg.max_speed_mps);
     base.acceptance_radius_m = std::clamp(std::round(base.acceptance_radius_m * 1000.0) / 1000.0,
                                           leg.min_acceptance_radius_m, leg.max_acceptance_radius_m);
-    LegChoice best = base;
-    double best_value = 1e300;
+    BestChoice rounded{problem, leg, base};
     const double lo = std::clamp(std::floor(relaxed[i].segments), 1.0, leg.max_segments);
     const double hi = std::clamp(std::ceil(relaxed[i].segments), 1.0, leg.max_segments);
     for (double x : {lo, hi})
@@ -197,13 +204,9 @@ std::vector<LegChoice> Round(const SpacingProblem& problem, const std::vector<Le
         LegChoice c = base;
         c.segments = x;
         c.velocity_share = share;
-        const double v = problem.model->Leg(leg, c, problem.smoothness_weight_m_per_deg).value;
-        if (v < best_value) {
-          best_value = v;
-          best = c;
-        }
+        rounded.Offer(c);
       }
-    out.push_back(best);
+    out.push_back(rounded.best);
   }
   return out;
 }
@@ -308,7 +311,6 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
   const std::vector<LegGeometry>& legs = cal.legs;
   const std::vector<model::PlantParams>& band = cal.band;
   const control::FlightOptions& flight = cal.flight;
-  const model::PlantBandOptions band_options{static_cast<int>(band.size()), opt.band.fraction, request.seed};
   summary.legs = static_cast<int>(legs.size());
   double nominal_duration_s = 0.0;
   for (const auto& leg : legs) nominal_duration_s += leg.length_m / request.speed_mps;
@@ -437,7 +439,7 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
   p.completion_rate = verified.completion_rate;
   p.has_band = true;
   p.band_plants = static_cast<int>(band.size());
-  p.band_fraction = band_options.fraction;
+  p.band_fraction = opt.band.fraction;
   p.objective_min = verified.objective_min;
   p.objective_max = verified.objective_max;
   p.completion_min = verified.completion_min;
