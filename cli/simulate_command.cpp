@@ -51,6 +51,7 @@ nlohmann::ordered_json TrialJson(const control::TrialMetrics& m, const control::
   j["mode_switches"] = r.switches.size();
   j["degraded_steps"] = r.degraded_steps;
   j["control_steps"] = r.control_steps;
+  j["apex_recoveries"] = r.recoveries;
   j["clearance"] = SafetyJson(s);
   if (s.collided)
     j["collision"] = {{"time_s", s.collision_time_s}, {"obstacle", s.collision_obstacle}, {"by", s.collision_by}};

@@ -49,6 +49,12 @@ std::string ExecutorOptions::Validate() const {
   positive("stuck_time_s", stuck_time_s);
   positive("stuck_progress_m", stuck_progress_m);
   positive("frozen_time_s", frozen_time_s);
+  positive("recovery.after_s", recovery.after_s);
+  if (os.tellp() == 0 && !(std::isfinite(recovery.escape_elevation_deg) && recovery.escape_elevation_deg > 0.0 &&
+                           recovery.escape_elevation_deg < 90.0))
+    os << "recovery.escape_elevation_deg = " << recovery.escape_elevation_deg << " must be within (0, 90)";
+  if (os.tellp() == 0 && !(recovery.max_attempts >= 0 && recovery.max_attempts <= 100))
+    os << "recovery.max_attempts = " << recovery.max_attempts << " must be within [0, 100]";
   positive("guard.enter_radius_m", guard.enter_radius_m);
   if (os.tellp() == 0 && !(std::isfinite(guard.lookahead_m) && guard.lookahead_m >= 0.0))
     os << "guard.lookahead_m = " << guard.lookahead_m << " must be finite and >= 0";
@@ -100,9 +106,22 @@ void Executor::Reset(const WaypointList& waypoints) {
   waypoint_tether_.reserve(waypoints.size());
   for (const Waypoint& w : waypoints_) waypoint_tether_.push_back(model::ToTether(w.position).state);
   leg_near_apex_.assign(waypoints_.size(), 0);
-  if (options_.controller == ControllerKind::kComposite)
-    for (std::size_t k = 1; k < waypoints_.size(); ++k)
+  escape_.assign(waypoints_.size(), TetherState{});
+  const double escape_rad = options_.recovery.escape_elevation_deg * model::kDegToRad;
+  for (std::size_t k = 0; k < waypoints_.size(); ++k) {
+    if (k > 0)
       leg_near_apex_[k] = LegNearApex(waypoints_[k - 1].position, waypoints_[k].position, options_.guard) ? 1 : 0;
+    // The escape point: the waypoint's side of the reel.  A waypoint (nearly) over the reel has
+    // no azimuth of its own; its leg's horizontal direction, continued beyond it, gives one.
+    TetherState e = waypoint_tether_[k];
+    const Vec3& w = waypoints_[k].position;
+    if (std::hypot(w.x(), w.z()) < 0.05 && k > 0) {
+      const Vec3 d = w - waypoints_[k - 1].position;
+      if (std::hypot(d.x(), d.z()) > 1e-9) e.azimuth = model::ToTether(Vec3(d.x(), 0.0, d.z())).state.azimuth;
+    }
+    e.elevation = std::min(e.elevation, escape_rad);
+    escape_[k] = e;
+  }
   position_.Reset();
   current_ = 0;
   guard_active_ = false;
@@ -110,6 +129,10 @@ void Executor::Reset(const WaypointList& waypoints) {
   state_ = waypoints_.empty() ? ExecutorState::kCompleted : ExecutorState::kRunning;
   fault_reason_ = "";
   switches_ = 0;
+  recovering_ = false;
+  attempts_ = 0;
+  recoveries_ = 0;
+  best_escape_distance_ = 0.0;
   best_distance_ = std::numeric_limits<double>::infinity();
   last_progress_time_s_ = 0.0;
   has_reading_ = false;
@@ -126,9 +149,25 @@ ExecutorState Executor::Hold(ExecutorOutput& out, ExecutorState state) {
   return state_;
 }
 
+double Executor::DistanceToWaypoint(const Vec3& p, int k) const {
+  const Vec3& w = waypoints_[k].position;
+  const double direct = (p - w).norm();
+  const TetherState& q = waypoint_tether_[k];
+  const double stop = options_.limits.max_elevation_deg * model::kDegToRad;
+  if (!(q.elevation > stop)) return direct;
+  // Above the elevation stop: its nearest reachable point is at the stop, on the UAV's side (the
+  // circle of reachable points nearest to it), at this distance from the waypoint.
+  const double gap = 2.0 * q.length * std::sin(0.5 * (q.elevation - stop));
+  if (!(gap < waypoints_[k].acceptance_radius_m)) return direct;
+  const double h = std::hypot(p.x(), p.z());
+  const double azimuth = h > 1e-9 ? std::atan2(p.x(), p.z()) : q.azimuth;  // Eq. 2
+  const Vec3 reachable = model::ToCartesian(TetherState{q.length, stop, azimuth});
+  return std::min(direct, (p - reachable).norm());
+}
+
 bool Executor::Reached(const Vec3& p, int k) const {
   const Waypoint& w = waypoints_[k];
-  const double d = (p - w.position).norm();
+  const double d = DistanceToWaypoint(p, k);
   if (d <= w.acceptance_radius_m) return true;
   // The last waypoint needs acceptance; the others also count as reached once the UAV, near
   // enough, has crossed the plane through the waypoint normal to the leg ending there.
@@ -136,6 +175,18 @@ bool Executor::Reached(const Vec3& p, int k) const {
   const Vec3 leg = w.position - leg_start_;
   if (leg.squaredNorm() <= 0.0) return false;
   return d <= options_.pass_radius_factor * w.acceptance_radius_m && (p - w.position).dot(leg) > 0.0;
+}
+
+bool Executor::NearApex(const TetherState& sensed) const {
+  return guard_active_ || leg_near_apex_[current_] ||
+         sensed.elevation * model::kRadToDeg >= options_.guard.exit_elevation_deg;
+}
+
+void Executor::StartWaypoint(const Vec3& p, double now) {
+  best_distance_ = DistanceToWaypoint(p, current_);
+  last_progress_time_s_ = now;
+  recovering_ = false;
+  attempts_ = 0;
 }
 
 TetherState Executor::PositionSetpoint(const Vec3& p) const {
@@ -209,21 +260,48 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
     if (current_ == last) return Hold(out, ExecutorState::kCompleted);
     leg_start_ = waypoints_[current_].position;
     ++current_;
-    best_distance_ = (p_s - waypoints_[current_].position).norm();
-    last_progress_time_s_ = now;
+    StartWaypoint(p_s, now);
   }
   out.waypoint = current_;
 
-  // Stuck: no progress towards the current waypoint for too long.
-  const double distance = (p_s - waypoints_[current_].position).norm();
+  // Progress towards the current waypoint; without it, the apex recovery (where it applies),
+  // then stuck.
+  const double distance = DistanceToWaypoint(p_s, current_);
+  const ApexRecovery& rec = options_.recovery;
   if (distance < best_distance_ - options_.stuck_progress_m) {
     best_distance_ = distance;
     last_progress_time_s_ = now;
-  } else if (now - last_progress_time_s_ >= options_.stuck_time_s) {
+    recovering_ = false;
+  } else if (recovering_) {
+    // The escape point reached, or progress towards it: the recovery goes on, or has done its work.
+    const double to_escape = (p_s - model::ToCartesian(escape_[current_])).norm();
+    if (to_escape <= waypoints_[current_].acceptance_radius_m) {
+      recovering_ = false;
+      last_progress_time_s_ = now;
+      best_distance_ = distance;
+    } else if (to_escape < best_escape_distance_ - options_.stuck_progress_m) {
+      best_escape_distance_ = to_escape;
+      last_progress_time_s_ = now;
+    }
+  }
+  // Each recovery attempt has stuck_time_s to make progress; the first starts after after_s.
+  const double stalled_s = now - last_progress_time_s_;
+  const bool may_recover = rec.enabled && options_.controller != ControllerKind::kVelocity &&
+                           attempts_ < rec.max_attempts && NearApex(sensed);
+  if (may_recover && stalled_s >= (recovering_ ? options_.stuck_time_s : rec.after_s)) {
+    recovering_ = true;
+    ++attempts_;
+    ++recoveries_;
+    best_escape_distance_ = (p_s - model::ToCartesian(escape_[current_])).norm();
+    last_progress_time_s_ = now;
+    position_.Reset();
+  } else if (stalled_s >= options_.stuck_time_s) {
     return Hold(out, ExecutorState::kStuck);
   }
 
-  const Primitive mode = ChooseMode(sensed, p_s, current_);
+  // The guard's hysteresis follows the sensing even while a recovery overrides the primitive.
+  const Primitive chosen = ChooseMode(sensed, p_s, current_);
+  const Primitive mode = recovering_ ? Primitive::kPosition : chosen;
   if (has_mode_ && mode != mode_) {
     out.switched = true;
     ++switches_;
@@ -237,7 +315,8 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
   StepStatus status = StepStatus::kOk;
   if (mode == Primitive::kPosition) {
     // Independent loops saturate independently.
-    out.rates = options_.limits.ClampEachAxis(position_.Step(PositionSetpoint(p_s), sensed, dt_s_));
+    const TetherState setpoint = recovering_ ? escape_[current_] : PositionSetpoint(p_s);
+    out.rates = options_.limits.ClampEachAxis(position_.Step(setpoint, sensed, dt_s_));
   } else {
     const VelocityCommand v = ComputeVelocityCommand(sensed, basis, waypoints_[current_].position,
                                                      waypoints_[current_].speed_mps, options_.velocity);

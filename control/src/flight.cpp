@@ -100,6 +100,7 @@ FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_
     }
   }
   record.time_s = plant.time_s();
+  record.recoveries = executor.recoveries();
   switch (state) {
     case ExecutorState::kCompleted:
       record.status = TrialStatus::kCompleted;
@@ -117,6 +118,7 @@ FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_
       os << "waypoint " << k << " (" << w.x() << ", " << w.y() << ", " << w.z() << "): no closer than "
          << executor.closest_distance_m() << " m for " << options.executor.stuck_time_s << " s, held at elevation "
          << elevation_deg << " deg" << (elevation_deg >= stop_deg - 0.5 ? " (the plant's elevation stop)" : "");
+      if (record.recoveries > 0) os << ", after " << record.recoveries << " apex recovery attempt(s)";
       record.fault = os.str();
       break;
     }

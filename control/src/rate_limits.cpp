@@ -7,7 +7,8 @@
 namespace tetherplan::control {
 
 RateLimits RateLimits::FromPlant(const model::PlantParams& plant) {
-  return {plant.max_length_rate_mps, plant.max_elevation_rate_radps, plant.max_azimuth_rate_radps};
+  return {plant.max_length_rate_mps, plant.max_elevation_rate_radps, plant.max_azimuth_rate_radps,
+          plant.max_elevation_deg};
 }
 
 std::string RateLimits::Validate() const {
@@ -20,6 +21,11 @@ std::string RateLimits::Validate() const {
       os << "rate limit " << name << " = " << v << " must be finite and > 0";
       return os.str();
     }
+  }
+  if (!(std::isfinite(max_elevation_deg) && max_elevation_deg > -90.0 && max_elevation_deg <= 90.0)) {
+    std::ostringstream os;
+    os << "max_elevation_deg = " << max_elevation_deg << " must be within (-90, 90]";
+    return os.str();
   }
   return {};
 }

@@ -100,8 +100,9 @@ TEST(Executor, FrozenReadingWhileCommandingFaults) {
 }
 
 TEST(Executor, NoProgressEndsStuck) {
-  // Readings that jitter (so not frozen) but never approach the waypoint.
+  // Readings that jitter (so not frozen) but never approach the waypoint; no apex recovery.
   ExecutorOptions o;
+  o.recovery.enabled = false;
   Executor ex(o);
   ex.Reset(Line({1.0, 1.0, 1.0}, {-1.0, 1.0, -1.0}));
   model::Rng rng(3);
@@ -118,8 +119,10 @@ TEST(Executor, NoProgressEndsStuck) {
 
 TEST(Executor, CompositeSwitchesWithHysteresisAndDoesNotChatter) {
   // Elevation readings oscillating between the exit and enter thresholds: one switch in, none out.
+  // (No progress either, which would start the apex recovery: off, to see the guard alone.)
   ExecutorOptions o;
   o.controller = ControllerKind::kComposite;
+  o.recovery.enabled = false;
   Executor ex(o);
   ex.Reset(Line({2.0, 1.0, 0.0}, {-2.0, 1.0, 0.0}));
   ExecutorOutput out;
@@ -138,6 +141,86 @@ TEST(Executor, CompositeSwitchesWithHysteresisAndDoesNotChatter) {
   ex.Step(Reading(4.02, {3.0, (o.guard.exit_elevation_deg - 1.0) * kDegToRad, 1.3}), out);
   EXPECT_TRUE(out.switched);
   EXPECT_EQ(out.mode, Primitive::kVelocity);
+}
+
+// Issue 9: held near the apex without progress, position control aims at the escape point (the
+// waypoint's azimuth, at most escape_elevation_deg) for max_attempts attempts before `stuck`.
+TEST(Executor, ApexRecoveryAimsAtTheEscapePointBeforeStuck) {
+  for (ControllerKind kind : {ControllerKind::kComposite, ControllerKind::kPosition, ControllerKind::kVelocity}) {
+    ExecutorOptions o;
+    o.controller = kind;
+    Executor ex(o);
+    // The waypoint beyond the apex at azimuth -135 deg; the readings sit on the far side, at 80 deg.
+    ex.Reset(Line({0.0, 1.5, 0.0}, {-0.6, 1.5, -0.6}, Primitive::kPosition));
+    model::Rng rng(5);
+    ExecutorOutput out;
+    ExecutorState s = ExecutorState::kRunning;
+    double t = 0.0, first_recovery = -1.0;
+    for (int k = 0; k < 5000 && s == ExecutorState::kRunning; ++k) {
+      t = 0.02 * k;
+      const int before = ex.recoveries();
+      s = ex.Step(Reading(t, {1.6 + 0.001 * rng.StandardNormal(), 80.0 * kDegToRad, 0.25 * kPi}), out);
+      if (ex.recoveries() > before && first_recovery < 0.0) first_recovery = t;
+      if (ex.recoveries() > 0 && s == ExecutorState::kRunning) {
+        // Recovering: position control, the elevation driven down (off the stop), the azimuth
+        // turned towards -135 deg.
+        ASSERT_EQ(out.mode, Primitive::kPosition) << t;
+      }
+    }
+    EXPECT_EQ(s, ExecutorState::kStuck) << ToString(kind);
+    if (kind == ControllerKind::kVelocity) {
+      // The paper's velocity primitive keeps its trap: stuck after stuck_time_s, no recovery.
+      EXPECT_EQ(ex.recoveries(), 0);
+      EXPECT_NEAR(t, o.stuck_time_s, 0.05);
+      continue;
+    }
+    EXPECT_EQ(ex.recoveries(), o.recovery.max_attempts) << ToString(kind);
+    EXPECT_NEAR(first_recovery, o.recovery.after_s, 0.05) << ToString(kind);
+    EXPECT_NEAR(t, o.recovery.after_s + o.recovery.max_attempts * o.stuck_time_s, 0.1) << ToString(kind);
+  }
+}
+
+TEST(Executor, ApexRecoveryCommandsTowardsTheWaypointsSide) {
+  ExecutorOptions o;
+  o.controller = ControllerKind::kComposite;
+  Executor ex(o);
+  ex.Reset(Line({0.0, 1.5, 0.0}, {-0.6, 1.5, -0.6}, Primitive::kPosition));
+  ExecutorOutput out;
+  for (int k = 0; k * 0.02 <= o.recovery.after_s + 0.5; ++k)
+    ex.Step(Reading(0.02 * k, {1.6 + 1e-4 * (k % 2), 80.0 * kDegToRad, 0.25 * kPi}), out);
+  ASSERT_EQ(ex.recoveries(), 1);
+  EXPECT_LT(out.rates.elevation, 0.0);  // off the stop, down towards 60 deg
+  EXPECT_NE(out.rates.azimuth, 0.0);
+}
+
+// A waypoint above the plant's elevation stop by less than its acceptance radius is reached at its
+// nearest reachable point: here 0.31 m from the waypoint over the reel, 0.05 m from the point at
+// the stop on the UAV's side.
+TEST(Executor, WaypointAboveTheElevationStopIsReachedAtTheStop) {
+  Waypoint a, b;
+  a.position = {2.0, 1.0, 0.0};
+  b.position = {0.0, 3.0, 0.0};
+  b.acceptance_radius_m = 0.3;
+  for (double stop_deg : {85.0, 89.9}) {
+    ExecutorOptions o;
+    o.limits.max_elevation_deg = stop_deg;
+    Executor ex(o);
+    ex.Reset({a, b});
+    ExecutorOutput out;
+    ex.Step(Reading(0.0, model::ToTether(a.position).state), out);
+    const ExecutorState s = ex.Step(Reading(0.02, {3.0, 84.0 * kDegToRad, 0.0}), out);
+    // With the stop at 85 deg the waypoint counts as reached; with it at 89.9 deg it is reachable
+    // and 0.31 m > 0.3 m is not enough.
+    EXPECT_EQ(s, stop_deg == 85.0 ? ExecutorState::kCompleted : ExecutorState::kRunning) << stop_deg;
+  }
+  // Above the stop by more than its acceptance radius: only the waypoint itself counts.
+  ExecutorOptions o;
+  o.limits.max_elevation_deg = 70.0;
+  Executor ex(o);
+  ex.Reset({a, b});
+  ExecutorOutput out;
+  ex.Step(Reading(0.0, model::ToTether(a.position).state), out);
+  EXPECT_EQ(ex.Step(Reading(0.02, {3.0, 70.0 * kDegToRad, 0.0}), out), ExecutorState::kRunning);
 }
 
 TEST(Executor, PassingThePlaneAdvancesWithoutCirclingBack) {

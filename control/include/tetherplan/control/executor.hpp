@@ -36,6 +36,23 @@ struct SingularityGuard {
   double lookahead_m = 0.5;
 };
 
+// Near the apex, go on where going on is possible.  Localisation drift (0.1-0.2 m, the order of
+// the acceptance radius) can leave the sensed position on the far side of the apex while the
+// airframe is held at the elevation stop: the PD loops then push the elevation into the stop and
+// the azimuth error sits at +-180 deg, and nothing moves.  After `after_s` without progress near
+// the apex (the guard engaged, a leg that comes near it, or a sensed elevation at or above the
+// guard's exit elevation), position control aims at an escape point instead: the waypoint's
+// azimuth and length, at an elevation no higher than escape_elevation_deg, which pulls the UAV off
+// the stop on the waypoint's side.  The recovery ends at the first progress towards the waypoint
+// (or on reaching the escape point); `stuck` is declared only when max_attempts recoveries have
+// not helped.  Not for ControllerKind::kVelocity: the paper's velocity primitive keeps its trap.
+struct ApexRecovery {
+  bool enabled = true;
+  double after_s = 3.0;
+  double escape_elevation_deg = 60.0;
+  int max_attempts = 2;
+};
+
 // Whether the straight leg a -> b comes within the guard's exit thresholds (elevation at or above
 // exit_elevation_deg, or horizontal radius at or below exit_radius_m), sampled every 1 cm: the
 // legs the composite flies by position control (planner::AssignModes) and with its look-ahead.
@@ -47,12 +64,13 @@ struct ExecutorOptions {
   VelocityOptions velocity;
   RateLimits limits;
   SingularityGuard guard;
+  ApexRecovery recovery;
   double control_rate_hz = 50.0;
   // Passing the plane through a waypoint normal to its leg counts as reaching it when within
   // this multiple of its acceptance radius (a gust or overshoot never makes the UAV circle back).
   double pass_radius_factor = 2.5;
   // Stuck: the distance to the current waypoint has not improved by stuck_progress_m within
-  // stuck_time_s.
+  // stuck_time_s (and the apex recovery, where it applies, has not helped).
   double stuck_time_s = 8.0;
   double stuck_progress_m = 0.05;
   // Frozen sensing: bit-identical readings for this long while commanding motion.
@@ -96,6 +114,8 @@ class Executor {
   const char* fault_reason() const { return fault_reason_; }
   const ExecutorOptions& options() const { return options_; }
   int switches() const { return switches_; }
+  // Apex recoveries begun in this trial.
+  int recoveries() const { return recoveries_; }
   // The waypoint being flown to, and the closest the sensed position has come to it since the
   // last progress (what a `stuck` trial reports).
   int waypoint() const { return current_; }
@@ -104,7 +124,12 @@ class Executor {
  private:
   Primitive ChooseMode(const TetherState& sensed, const Vec3& p_sensed, int waypoint);
   bool Reached(const Vec3& p_sensed, int k) const;
+  // The distance from p to waypoint k, or to its nearest reachable point when it is above the
+  // elevation stop by less than its acceptance radius.
+  double DistanceToWaypoint(const Vec3& p_sensed, int k) const;
+  bool NearApex(const TetherState& sensed) const;
   TetherState PositionSetpoint(const Vec3& p_sensed) const;
+  void StartWaypoint(const Vec3& p_sensed, double now);
   ExecutorState Hold(ExecutorOutput& out, ExecutorState state);
 
   ExecutorOptions options_;
@@ -113,6 +138,7 @@ class Executor {
   WaypointList waypoints_;
   std::vector<TetherState> waypoint_tether_;
   std::vector<char> leg_near_apex_;  // per waypoint: the leg ending there is LegNearApex
+  std::vector<TetherState> escape_;  // per waypoint: the apex recovery's escape point
   Vec3 leg_start_ = Vec3::Zero();
   int current_ = 0;
   bool guard_active_ = false;
@@ -121,6 +147,12 @@ class Executor {
   ExecutorState state_ = ExecutorState::kRunning;
   const char* fault_reason_ = "";
   int switches_ = 0;
+  // Apex recovery: active, attempts on the current waypoint, attempts in the trial, and the
+  // distance to the escape point at its last progress.
+  bool recovering_ = false;
+  int attempts_ = 0;
+  int recoveries_ = 0;
+  double best_escape_distance_ = 0.0;
   // Progress (stuck) bookkeeping.
   double best_distance_ = 0.0;
   double last_progress_time_s_ = 0.0;

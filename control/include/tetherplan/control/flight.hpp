@@ -53,6 +53,7 @@ struct FlightRecord {
   std::vector<ModeSwitch> switches;
   int degraded_steps = 0;
   int control_steps = 0;
+  int recoveries = 0;  // apex recoveries the executor began (ApexRecovery)
   bool completed() const { return status == TrialStatus::kCompleted; }
 };
 

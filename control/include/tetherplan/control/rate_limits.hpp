@@ -1,4 +1,4 @@
-// The command envelope: rates the executor may send to the plant.
+// The command envelope: rates the executor may send to the plant, and the elevation it can reach.
 #pragma once
 
 #include <string>
@@ -15,6 +15,9 @@ struct RateLimits {
   double max_length_rate_mps = model::PlantParams{}.max_length_rate_mps;
   double max_elevation_rate_radps = model::PlantParams{}.max_elevation_rate_radps;
   double max_azimuth_rate_radps = model::PlantParams{}.max_azimuth_rate_radps;
+  // The plant's elevation stop (the stabiliser needs a horizontal tension component): a waypoint
+  // above it, such as one exactly over the reel, is reached at its nearest reachable point.
+  double max_elevation_deg = model::PlantParams{}.max_elevation_deg;
 
   static RateLimits FromPlant(const model::PlantParams& plant);
   std::string Validate() const;

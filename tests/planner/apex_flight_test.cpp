@@ -1,0 +1,74 @@
+// Issue 9, "near the apex, go on where going on is possible": the paper's path 2 flown over the
+// reel as it is (`--planning off`) in a plant 30 % more sluggish and noisier than the model, where
+// localisation drift leaves the sensed position on the far side of the apex while the airframe is
+// held at its elevation stop.  Before the apex recovery, 3-4 % of these flights ended `stuck`.
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "tetherplan/control/flight.hpp"
+#include "tetherplan/control/parallel.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/planner.hpp"
+
+namespace tetherplan::planner {
+namespace {
+
+model::PlantParams Sluggish() {
+  model::PlantParams p;
+  const double slow = 1.3, fast = 0.7;
+  p.reel_time_constant_s *= slow;
+  p.airframe_time_constant_s *= slow;
+  p.max_length_rate_mps *= fast;
+  p.max_elevation_rate_radps *= fast;
+  p.max_azimuth_rate_radps *= fast;
+  p.max_length_accel_mps2 *= fast;
+  p.max_angular_accel_radps2 *= fast;
+  p.gust_std_mps *= slow;
+  p.localisation_drift_std_m *= slow;
+  p.length_noise_std_m *= slow;
+  p.direction_noise_std_deg *= slow;
+  return p;
+}
+
+// Flies `trials` seeded flights and counts those that end stuck.
+int StuckFlights(control::ControllerKind controller, const std::string& spacing, bool recovery, int trials) {
+  PlanRequest r;
+  r.path = {{1.06, 1.5, 1.06}, {-1.06, 1.5, -1.06}};
+  r.controller = controller;
+  r.spacing = ParseSpacingSpec(spacing);
+  r.planning = PlanningMode::kOff;
+  r.prediction_trials = 0;
+  const Plan plan = MakePlan(r).plan;
+  const model::PlantParams plant = Sluggish();
+  control::FlightOptions options;
+  options.executor.controller = controller;
+  options.executor.limits = control::RateLimits::FromPlant(plant);
+  options.executor.recovery.enabled = recovery;
+  std::atomic<int> stuck{0};
+  control::ParallelFor(trials, [&](int t) {
+    const control::FlightRecord record = control::Fly(plan.waypoints, plant, options, model::DeriveSeed(7, t));
+    if (record.status == control::TrialStatus::kStuck) ++stuck;
+  });
+  return stuck;
+}
+
+TEST(ApexFlight, CompositeOverTheReelInASluggishPlantGoesOn) {
+  // Without the recovery the test scene reproduces the trap (so this test fails on the old
+  // executor); with it, no flight ends stuck.
+  EXPECT_GE(StuckFlights(control::ControllerKind::kComposite, "uniform:0.5", false, 400), 6);
+  EXPECT_EQ(StuckFlights(control::ControllerKind::kComposite, "uniform:0.5", true, 400), 0);
+}
+
+TEST(ApexFlight, PositionControlAtDenseSpacingGoesOn) {
+  EXPECT_GE(StuckFlights(control::ControllerKind::kPosition, "uniform:0.2", false, 400), 6);
+  EXPECT_EQ(StuckFlights(control::ControllerKind::kPosition, "uniform:0.2", true, 400), 0);
+}
+
+TEST(ApexFlight, VelocityControlKeepsThePapersTrap) {
+  // The recovery is not for the paper's velocity primitive: it is still trapped at the apex.
+  EXPECT_GE(StuckFlights(control::ControllerKind::kVelocity, "uniform:0.5", true, 200), 20);
+}
+
+}  // namespace
+}  // namespace tetherplan::planner
