@@ -24,6 +24,7 @@ struct PlanArgs {
   bool max_speed_given = false;
   double plant_band = 0.3;         // fraction of the band of plants around --plant
   int verification_trials = 12;    // per candidate plan
+  int safety_trials = 200;         // flights of the finished plan (planner::SafetyOptions)
   bool verbose = false;            // the optimiser's report and wall times on stderr
 };
 int RunPlan(const PlanArgs& args);

@@ -49,6 +49,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   plan_cmd->add_option("--verify-trials", plan.verification_trials, "simulated trials per verified candidate")
       ->capture_default_str();
+  plan_cmd->add_option("--safety-trials", plan.safety_trials,
+                       "flights of the finished plan over the plant band before it is written (0: none)")
+      ->capture_default_str();
   plan_cmd->add_flag("--verbose", plan.verbose, "the optimiser's report and wall times on stderr");
 
   SimulateArgs sim;

@@ -48,6 +48,33 @@ std::string ParetoSvg(const std::vector<planner::ParetoPoint>& front) {
                       "angular difference, mean (deg)", "cross-track error, mean (m)", {model, flown});
 }
 
+// "; 200 safety flights, 0 collisions, least clearance UAV 0.21 m, tether 0.35 m"
+std::string SafetySummary(const planner::SafetyRecord& s) {
+  if (!s.has || s.trials == 0) return "; not verified in flight";
+  std::string out = "; " + std::to_string(s.trials) + " safety flights, " + std::to_string(s.collisions) + " collisions";
+  if (std::isfinite(s.uav.min))
+    out += ", least clearance UAV " + Fixed(s.uav.min, 3) + " m, tether " + Fixed(s.tether.min, 3) + " m";
+  return out;
+}
+
+// plan --verbose: the safety verification leg by leg.
+std::string SafetyReport(const planner::SafetyRecord& s) {
+  std::ostringstream os;
+  if (!s.has || s.trials == 0) return "safety: not verified (--safety-trials 0)\n";
+  os << "safety: " << s.trials << " flights over " << s.plants << " plants (band " << Fixed(s.band_fraction, 2)
+     << "), plan " << s.rounds << ", " << s.collisions << " collisions, completed " << Fixed(100.0 * s.completion_rate, 1)
+     << " %\n";
+  for (const planner::LegSafety& l : s.legs) {
+    os << "  leg " << l.leg << ": margin " << Fixed(l.margin_m, 3) << " m, deviation at " << Fixed(s.deviation_sigmas, 0)
+       << " sd " << Fixed(l.deviation_m, 3) << " m (largest " << Fixed(l.deviation_max_m, 3) << " m)";
+    if (std::isfinite(l.uav_clearance_min_m))
+      os << ", least clearance UAV " << Fixed(l.uav_clearance_min_m, 3) << " m, tether "
+         << Fixed(l.tether_clearance_min_m, 3) << " m, extrapolated " << Fixed(l.clearance_low_m, 3) << " m";
+    os << "\n";
+  }
+  return os.str();
+}
+
 }  // namespace
 
 int RunPlan(const PlanArgs& args) {
@@ -73,6 +100,7 @@ int RunPlan(const PlanArgs& args) {
   request.optimizer.band.fraction = args.plant_band;
   if (args.plant_band == 0.0) request.optimizer.band.plants = 1;
   request.optimizer.verification_trials = args.verification_trials;
+  request.safety.trials = args.safety_trials;
   request.optimizer.min_verification_trials = std::min(request.optimizer.min_verification_trials,
                                                        std::max(1, args.verification_trials));
   if (!args.pareto.empty()) {
@@ -100,7 +128,9 @@ int RunPlan(const PlanArgs& args) {
     if (!args.max_speed_given) request.optimizer.bounds.max_speed_mps = request.plant.max_length_rate_mps;
   }
 
+  if (args.verbose) request.log = [](const std::string& line) { std::cerr << line << "\n"; };
   const planner::PlanResult result = planner::MakePlan(request);
+  if (args.verbose) std::cerr << SafetyReport(result.plan.safety);
   for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
   if (args.verbose && request.spacing.kind == planner::SpacingSpec::Kind::kOptimized)
     std::cerr << result.optimizer.BriefReport();
@@ -115,7 +145,7 @@ int RunPlan(const PlanArgs& args) {
     WriteFileAtomically(args.output, json, {args.input, args.scene});
     std::cerr << "tetherplan: wrote " << args.output << " (" << result.plan.waypoints.size()
               << " waypoints, predicted cross-track error " << Fixed(result.plan.predicted.cross_track_error_m, 3)
-              << " m, J " << Fixed(result.plan.predicted.objective, 4) << ")\n";
+              << " m, J " << Fixed(result.plan.predicted.objective, 4) << SafetySummary(result.plan.safety) << ")\n";
   }
   return 0;
 }

@@ -14,10 +14,28 @@ std::string FlightSafety::Describe() const {
   return os.str();
 }
 
+SampleClearance ClearanceAt(const Scene& scene, const Vec3& p) {
+  SampleClearance c;
+  const Vec3 reel = Vec3::Zero();
+  for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const Obstacle& o = scene.obstacles[i];
+    const double uav = o.Distance(p) - scene.uav_radius_m;
+    if (uav < c.uav_m) {
+      c.uav_m = uav;
+      c.uav_obstacle = static_cast<int>(i);
+    }
+    const double tether = SegmentDistance(o, reel, p);
+    if (tether < c.tether_m) {
+      c.tether_m = tether;
+      c.tether_obstacle = static_cast<int>(i);
+    }
+  }
+  return c;
+}
+
 FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scene) {
   FlightSafety s;
   const model::SingularCone cone = scene.cone();
-  const Vec3 reel = Vec3::Zero();
   for (const control::FlightSample& sample : record.samples) {
     const Vec3& p = sample.position;
     ++s.samples;
@@ -25,24 +43,22 @@ FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scen
     const double length = p.norm();
     s.length_margin_m = std::min(s.length_margin_m, std::min(length - scene.min_length_m, scene.max_length_m - length));
     if (cone.Contains(p)) ++s.cone_samples;
-    for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
-      const Obstacle& o = scene.obstacles[i];
-      const double uav = o.Distance(p) - scene.uav_radius_m;
-      if (uav < s.uav_clearance_m) {
-        s.uav_clearance_m = uav;
-        s.uav_obstacle = static_cast<int>(i);
-      }
-      const double tether = SegmentDistance(o, reel, p);
-      if (tether < s.tether_clearance_m) {
-        s.tether_clearance_m = tether;
-        s.tether_obstacle = static_cast<int>(i);
-      }
-      if (!s.collided && (uav <= 0.0 || tether <= 0.0)) {
-        s.collided = true;
-        s.collision_time_s = sample.t_s;
-        s.collision_obstacle = static_cast<int>(i);
-        s.collision_by = uav <= 0.0 ? "uav" : "tether";
-      }
+    if (scene.obstacles.empty()) continue;
+    const SampleClearance c = ClearanceAt(scene, p);
+    if (c.uav_m < s.uav_clearance_m) {
+      s.uav_clearance_m = c.uav_m;
+      s.uav_obstacle = c.uav_obstacle;
+    }
+    if (c.tether_m < s.tether_clearance_m) {
+      s.tether_clearance_m = c.tether_m;
+      s.tether_obstacle = c.tether_obstacle;
+    }
+    if (!s.collided && c.contact()) {
+      s.collided = true;
+      s.collision_time_s = sample.t_s;
+      const bool uav = c.uav_m <= 0.0;
+      s.collision_obstacle = uav ? c.uav_obstacle : c.tether_obstacle;
+      s.collision_by = uav ? "uav" : "tether";
     }
   }
   return s;

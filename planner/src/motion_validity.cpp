@@ -11,20 +11,6 @@ namespace {
 
 std::string Num(double v) { return internal::FormatNumber(v); }
 
-// The obstacle grown by `margin` in every direction: a superset of its Minkowski sum with a ball.
-Obstacle Grown(const Obstacle& o, double margin) {
-  Obstacle g = o;
-  if (o.type == Obstacle::Type::kBox) {
-    g.min -= Vec3::Constant(margin);
-    g.max += Vec3::Constant(margin);
-  } else {
-    g.radius += margin;
-    g.base.y() -= margin;
-    g.height += 2.0 * margin;
-  }
-  return g;
-}
-
 }  // namespace
 
 bool SegmentEntersCone(const Scene& scene, const Vec3& a, const Vec3& b) {
@@ -83,31 +69,53 @@ std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Ve
     return Violation{Violation::Kind::kSingularCone, "the motion passes through the singular cone (elevation > " +
                                                          Num(90.0 - scene.singular_cone_half_angle_deg) + " deg)"};
   const double length = std::sqrt(len2);
+  const TrackingMargin& tracking = scene.tracking;
+  const double step_scale = tracking.active() ? 1.0 / (1.0 + std::max(0.0, tracking.slope)) : 1.0;
+  if (tracking.active() && length > 0.0) {
+    // The cone's tracking margin: sphere tracing on the exact distance to the cone, less the margin.
+    for (double s = 0.0;;) {
+      const Vec3 p = a + d * (s / length);
+      const double gap = scene.cone().SignedDistance(p) - tracking.At(p);
+      if (gap < kContactToleranceM)
+        return Violation{Violation::Kind::kSingularCone, "the motion comes within " +
+                                                             Num(std::max(0.0, gap + tracking.At(p))) +
+                                                             " m of the singular cone < tracking margin " +
+                                                             Num(tracking.At(p)) + " m"};
+      if (s >= length) break;
+      s = std::min(length, s + step_scale * gap);
+    }
+  }
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
     const Obstacle& o = scene.obstacles[i];
     const std::string name = "obstacles[" + std::to_string(i) + "]";
-    // The UAV's sphere: sphere tracing on the exact (1-Lipschitz) distance to the obstacle.
+    // The UAV's sphere: sphere tracing on the exact (1-Lipschitz) distance to the obstacle, less
+    // the tracking margin (Lipschitz with its slope: the step is scaled down when it is active).
     if (length > 0.0) {
       double s = 0.0;
       while (true) {
         const Vec3 p = a + d * (s / length);
-        const double clearance = o.Distance(p) - scene.uav_radius_m;
+        const double margin = tracking.active() ? tracking.At(p) : 0.0;
+        const double clearance = o.Distance(p) - scene.uav_radius_m - margin;
         if (clearance < kContactToleranceM)
           return Violation{Violation::Kind::kObstacle,
-                           "the motion brings the UAV within " + Num(std::max(0.0, clearance + scene.uav_radius_m)) +
-                               " m of " + name + " < uav_radius " + Num(scene.uav_radius_m) + " m"};
+                           "the motion brings the UAV within " +
+                               Num(std::max(0.0, clearance + scene.uav_radius_m + margin)) + " m of " + name +
+                               " < uav_radius " + Num(scene.uav_radius_m) + " m" +
+                               (margin > 0.0 ? " + tracking margin " + Num(margin) + " m" : std::string())};
         if (s >= length) break;
-        s = std::min(length, s + clearance);
+        s = std::min(length, s + step_scale * clearance);
       }
     }
     // The tether's sweep: a fan of tethers, tips at most kTetherSweepResolutionM apart, against
-    // the obstacle grown by half that (every point of the triangle is that close to a fan line).
-    const Obstacle grown = Grown(o, 0.5 * kTetherSweepResolutionM);
+    // the obstacle grown by half that (every point of the triangle is that close to a fan line),
+    // and by the tracking margin at the tip.
+    const Obstacle grown = o.Grown(0.5 * kTetherSweepResolutionM);
     const int fans = 1 + static_cast<int>(std::ceil(length / kTetherSweepResolutionM));
     for (int k = 0; k <= fans; ++k) {
       const Vec3 tip = a + d * (static_cast<double>(k) / fans);
-      if (grown.IntersectsSegment(Vec3::Zero(), tip))
-        return Violation{Violation::Kind::kTether, "the tether sweeps through " + name + " during the motion"};
+      if (TetherTouches(grown, tip, tracking.active() ? tracking.At(tip) : 0.0))
+        return Violation{Violation::Kind::kTether, "the tether sweeps through " + name + " during the motion" +
+                                                       (tracking.active() ? " (with the tracking margin)" : "")};
     }
   }
   return std::nullopt;

@@ -36,6 +36,107 @@ using internal::OnlyKeys;
 
 std::string Num(double v) { return internal::FormatNumber(v); }
 
+// A clearance: null where there was nothing to clear.
+Json Clear(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+double ReadClear(const Json& v, const std::string& source, const std::string& key) {
+  if (v.is_null()) return ClearanceQuantiles::kNone;
+  return Finite(v, source, key);
+}
+int Integer(const Json& v, const std::string& source, const std::string& key, long long lo, long long hi) {
+  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi)
+    Bad(source, "key \"" + key + "\" must be an integer within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<int>(v.get<long long>());
+}
+
+Json QuantilesJson(const ClearanceQuantiles& q) {
+  return {{"min", Clear(q.min)}, {"q01", Clear(q.q01)}, {"q05", Clear(q.q05)}, {"q50", Clear(q.q50)}};
+}
+ClearanceQuantiles ReadQuantiles(const Json& j, const std::string& source, const std::string& where) {
+  if (!j.is_object()) Bad(source, "key \"" + where + "\" must be an object");
+  OnlyKeys(j, {"min", "q01", "q05", "q50"}, source, where + ".");
+  ClearanceQuantiles q;
+  if (j.contains("min")) q.min = ReadClear(j["min"], source, where + ".min");
+  if (j.contains("q01")) q.q01 = ReadClear(j["q01"], source, where + ".q01");
+  if (j.contains("q05")) q.q05 = ReadClear(j["q05"], source, where + ".q05");
+  if (j.contains("q50")) q.q50 = ReadClear(j["q50"], source, where + ".q50");
+  return q;
+}
+
+Json SafetyJson(const SafetyRecord& s) {
+  Json legs = Json::array();
+  for (const LegSafety& l : s.legs)
+    legs.push_back({{"leg", l.leg},
+                    {"margin_m", l.margin_m},
+                    {"deviation_m", l.deviation_m},
+                    {"deviation_max_m", l.deviation_max_m},
+                    {"uav_clearance_min_m", Clear(l.uav_clearance_min_m)},
+                    {"tether_clearance_min_m", Clear(l.tether_clearance_min_m)},
+                    {"clearance_low_m", Clear(l.clearance_low_m)},
+                    {"collisions", l.collisions}});
+  return {{"trials", s.trials},
+          {"plants", s.plants},
+          {"band_fraction", s.band_fraction},
+          {"deviation_sigmas", s.deviation_sigmas},
+          {"rounds", s.rounds},
+          {"collisions", s.collisions},
+          {"completion_rate", s.completion_rate},
+          {"legs", legs},
+          {"clearance", {{"uav_m", QuantilesJson(s.uav)}, {"tether_m", QuantilesJson(s.tether)},
+                         {"height_m", QuantilesJson(s.height)}}}};
+}
+
+SafetyRecord ReadSafety(const Json& j, const std::string& source) {
+  if (!j.is_object()) Bad(source, "key \"safety\" must be an object");
+  OnlyKeys(j,
+           {"trials", "plants", "band_fraction", "deviation_sigmas", "rounds", "collisions", "completion_rate", "legs",
+            "clearance"},
+           source, "safety.");
+  SafetyRecord s;
+  s.has = true;
+  if (j.contains("trials")) s.trials = Integer(j["trials"], source, "safety.trials", 0, 100000000);
+  if (j.contains("plants")) s.plants = Integer(j["plants"], source, "safety.plants", 0, 100000);
+  if (j.contains("band_fraction")) s.band_fraction = Finite(j["band_fraction"], source, "safety.band_fraction");
+  if (j.contains("deviation_sigmas")) s.deviation_sigmas = Finite(j["deviation_sigmas"], source, "safety.deviation_sigmas");
+  if (j.contains("rounds")) s.rounds = Integer(j["rounds"], source, "safety.rounds", 0, 1000);
+  if (j.contains("collisions")) s.collisions = Integer(j["collisions"], source, "safety.collisions", 0, 100000000);
+  if (j.contains("completion_rate")) s.completion_rate = Finite(j["completion_rate"], source, "safety.completion_rate");
+  if (j.contains("legs")) {
+    const Json& legs = j["legs"];
+    if (!legs.is_array()) Bad(source, "key \"safety.legs\" must be an array");
+    for (std::size_t i = 0; i < legs.size(); ++i) {
+      const std::string where = "safety.legs[" + std::to_string(i) + "]";
+      const Json& l = legs[i];
+      if (!l.is_object()) Bad(source, "key \"" + where + "\" must be an object");
+      OnlyKeys(l, {"leg", "margin_m", "deviation_m", "deviation_max_m", "uav_clearance_min_m", "tether_clearance_min_m", "clearance_low_m",
+                   "collisions"},
+               source, where + ".");
+      LegSafety r;
+      r.leg = Integer(Need(l, "leg", source, where + "."), source, where + ".leg", 1, 100000000);
+      if (l.contains("margin_m")) r.margin_m = Finite(l["margin_m"], source, where + ".margin_m");
+      if (l.contains("deviation_m")) r.deviation_m = Finite(l["deviation_m"], source, where + ".deviation_m");
+      if (l.contains("deviation_max_m"))
+        r.deviation_max_m = Finite(l["deviation_max_m"], source, where + ".deviation_max_m");
+      if (l.contains("uav_clearance_min_m"))
+        r.uav_clearance_min_m = ReadClear(l["uav_clearance_min_m"], source, where + ".uav_clearance_min_m");
+      if (l.contains("tether_clearance_min_m"))
+        r.tether_clearance_min_m = ReadClear(l["tether_clearance_min_m"], source, where + ".tether_clearance_min_m");
+      if (l.contains("clearance_low_m"))
+        r.clearance_low_m = ReadClear(l["clearance_low_m"], source, where + ".clearance_low_m");
+      if (l.contains("collisions")) r.collisions = Integer(l["collisions"], source, where + ".collisions", 0, 100000000);
+      s.legs.push_back(r);
+    }
+  }
+  if (j.contains("clearance")) {
+    const Json& c = j["clearance"];
+    if (!c.is_object()) Bad(source, "key \"safety.clearance\" must be an object");
+    OnlyKeys(c, {"uav_m", "tether_m", "height_m"}, source, "safety.clearance.");
+    if (c.contains("uav_m")) s.uav = ReadQuantiles(c["uav_m"], source, "safety.clearance.uav_m");
+    if (c.contains("tether_m")) s.tether = ReadQuantiles(c["tether_m"], source, "safety.clearance.tether_m");
+    if (c.contains("height_m")) s.height = ReadQuantiles(c["height_m"], source, "safety.clearance.height_m");
+  }
+  return s;
+}
+
 // The redundant tether coordinates of a waypoint, when given, must be those of its x, y, z (Eq. 2).
 void CheckRedundant(const Json& w, const Vec3& p, const std::string& source, const std::string& where) {
   const model::TetherConversion q = model::ToTether(p);
@@ -141,6 +242,7 @@ std::string PlanToJson(const Plan& plan) {
                  {"time_s", plan.solver.time_s}};
   if (!plan.solver.message.empty()) solver["message"] = plan.solver.message;
   doc["solver"] = solver;
+  if (plan.safety.has) doc["safety"] = SafetyJson(plan.safety);
   if (plan.has_scene) doc["scene"] = Json::parse(SceneToJson(plan.scene));
   return doc.dump(2) + "\n";
 }
@@ -156,7 +258,7 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
     Bad(source, "key \"version\" = " + version.dump() + " is not supported (expected 1)");
   OnlyKeys(doc,
            {"format", "version", "controller", "planning", "seed", "detours", "reference", "waypoints", "spacing", "legs",
-            "objective", "predicted", "solver", "scene"},
+            "objective", "predicted", "solver", "safety", "scene"},
            source, "");
   Plan plan;
   if (doc.contains("controller")) {
@@ -300,6 +402,7 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
         plan.predicted.model_objective = Finite(m["objective"], source, "predicted.model.objective");
     }
   }
+  if (doc.contains("safety")) plan.safety = ReadSafety(doc["safety"], source);
   if (doc.contains("scene")) {
     plan.scene = ParseSceneJson(doc["scene"].dump(), source + ": key \"scene\"");
     plan.has_scene = true;

@@ -1,6 +1,8 @@
 #include "tetherplan/planner/planner.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "tetherplan/control/metrics.hpp"
@@ -8,6 +10,7 @@
 #include "tetherplan/model/random.hpp"
 #include "optimizer/optimize.hpp"
 #include "tetherplan/planner/motion_validity.hpp"
+#include "tetherplan/planner/safety.hpp"
 
 namespace tetherplan::planner {
 
@@ -31,6 +34,8 @@ std::string PlanRequest::Validate() const {
   if (os.tellp() != 0) return os.str();
   std::string why = detour.Validate();
   if (why.empty() && spacing.kind == SpacingSpec::Kind::kOptimized) why = optimizer.Validate();
+  if (why.empty()) why = safety.Validate();
+  if (why.empty()) why = optimizer.band.Validate();
   if (why.empty()) why = plant.Validate();
   return why;
 }
@@ -99,76 +104,91 @@ void CheckPlanWithinLimits(const Plan& plan, const Scene& scene, const model::Pl
   }
 }
 
-PlanResult MakePlan(const PlanRequest& request) {
-  const std::string why = request.Validate();
-  if (!why.empty()) throw Error(ErrorKind::kUsage, why);
-  const std::string scene_why = request.scene.Validate();
-  if (!scene_why.empty()) throw Error(ErrorKind::kMalformedInput, "scene: " + scene_why);
+namespace {
 
-  PlanResult result;
-  model::Polyline corners = request.path;
-  const std::vector<int> dropped = MergeNearDuplicates(corners);
-  for (int i : dropped)
-    result.warnings.push_back(request.source + ": waypoint " + std::to_string(i + 1) +
-                              " duplicates its neighbour; merged");
-  if (corners.size() < 2)
-    throw Error(ErrorKind::kMalformedInput,
-                request.source + ": need at least 2 distinct waypoints after merging duplicates");
+// The reference for one set of per-leg margins: each straight leg of the input kept if it is valid
+// in the scene grown by its margin, else replaced by an OMPL detour planned in that grown scene.
+struct Reference {
+  model::Polyline points;
+  std::vector<int> leg_of_segment;  // the input leg (0-based) of each segment of `points`
+  std::vector<DetourRecord> detours;
+  std::vector<std::string> warnings;
+};
 
-  // Each corner's own limits.  The cone is a limit of the motion, not of a waypoint, when the
-  // input is flown as it is (the paper's path 2 crosses the apex).
+Reference BuildReference(const PlanRequest& request, const model::Polyline& corners, const std::vector<double>& margins) {
   const bool planning = request.planning == PlanningMode::kAuto;
-  for (std::size_t i = 0; i < corners.size(); ++i) {
-    if (auto v = CheckPoint(request.scene, corners[i], planning)) {
-      throw Error(ErrorKind::kInfeasible, request.source + ": waypoint " + std::to_string(i + 1) + " " +
-                                              Coordinates(corners[i]) + ": " + v->message);
-    }
-  }
-  // Keep each valid straight leg; replace each invalid one by an OMPL detour between its ends.
-  Plan& plan = result.plan;
-  model::Polyline reference{corners.front()};
+  Reference ref;
+  ref.points.push_back(corners.front());
   for (std::size_t i = 1; i < corners.size(); ++i) {
-    const std::optional<Violation> broken =
-        planning ? CheckMotion(request.scene, corners[i - 1], corners[i]) : std::nullopt;
+    const double margin = planning ? margins[i - 1] : 0.0;
+    const Scene scene = margin > 0.0 ? InflateScene(request.scene, margin, corners[i - 1], corners[i]) : request.scene;
+    std::optional<Violation> broken = planning ? CheckMotion(scene, corners[i - 1], corners[i]) : std::nullopt;
     if (!broken) {
-      reference.push_back(corners[i]);
+      ref.points.push_back(corners[i]);
+      ref.leg_of_segment.push_back(static_cast<int>(i - 1));
       continue;
     }
-    const DetourResult detour = PlanDetour(request.scene, corners[i - 1], corners[i], request.detour);
+    std::ostringstream reason;
+    reason.precision(3);
+    if (margin > 0.0 && !CheckMotion(request.scene, corners[i - 1], corners[i]))
+      reason << "it comes within the tracking margin " << margin << " m of an obstacle: " << broken->message;
+    else
+      reason << broken->message;
     const std::string leg = "the leg from waypoint " + std::to_string(i) + " to " + std::to_string(i + 1);
-    if (detour.status != DetourStatus::kFound)
-      throw Error(ErrorKind::kNoPlan,
-                  request.source + ": " + leg + " is not valid (" + broken->message + ") and " + detour.message);
-    reference.insert(reference.end(), detour.path.begin() + 1, detour.path.end());
-    plan.detours.push_back({static_cast<int>(i), broken->message, ToString(request.detour.planner),
-                            static_cast<int>(detour.path.size()), detour.time_s});
+    const DetourResult detour = PlanDetour(scene, corners[i - 1], corners[i], request.detour);
+    if (detour.status != DetourStatus::kFound) {
+      std::ostringstream os;
+      os.precision(3);
+      os << request.source << ": " << leg << " is not valid (" << reason.str() << ") and " << detour.message;
+      if (margin > 0.0) os << " (with obstacles grown by its tracking margin of " << margin << " m)";
+      throw Error(ErrorKind::kNoPlan, os.str());
+    }
+    // The detour, re-checked every 1 cm in the grown scene it was planned in.
+    if (auto failure = DenseRecheck(scene, detour.path, request.detour.recheck_step_m)) {
+      std::ostringstream os;
+      os << request.source << ": the detour of " << leg << " fails the dense re-check at " << failure->arc_length_m
+         << " m along it: " << failure->violation.message;
+      throw Error(ErrorKind::kNoPlan, os.str());
+    }
+    ref.points.insert(ref.points.end(), detour.path.begin() + 1, detour.path.end());
+    ref.leg_of_segment.insert(ref.leg_of_segment.end(), detour.path.size() - 1, static_cast<int>(i - 1));
+    ref.detours.push_back({static_cast<int>(i), reason.str(), ToString(request.detour.planner),
+                           static_cast<int>(detour.path.size()), detour.time_s});
     std::ostringstream os;
     os.precision(3);
-    os << request.source << ": " << leg << " is not valid (" << broken->message << "); replaced by a "
+    os << request.source << ": " << leg << " is not valid (" << reason.str() << "); replaced by a "
        << detour.path.size() << "-point " << ToString(request.detour.planner) << " detour in " << detour.time_s * 1e3
        << " ms";
-    result.warnings.push_back(os.str());
+    ref.warnings.push_back(os.str());
   }
-  // The reference that will be written, re-checked every 1 cm: a plan that fails is never written.
+  // The reference that will be written, re-checked every 1 cm in the real scene: a plan that fails
+  // is never written.
   if (planning) {
-    if (auto failure = DenseRecheck(request.scene, reference, request.detour.recheck_step_m)) {
+    if (auto failure = DenseRecheck(request.scene, ref.points, request.detour.recheck_step_m)) {
       std::ostringstream os;
       os << request.source << ": the planned reference fails the dense re-check at " << failure->arc_length_m
          << " m along it: " << failure->violation.message;
       throw Error(ErrorKind::kNoPlan, os.str());
     }
   }
+  return ref;
+}
 
+// The waypoints on a reference: the optimiser's choice, or uniform spacing and the paper's modes.
+PlanResult SpacePlan(const PlanRequest& request, const Reference& ref) {
+  PlanResult result;
+  Plan& plan = result.plan;
+  plan.detours = ref.detours;
   plan.controller = request.controller;
   plan.has_scene = true;
   plan.scene = request.scene;
-  plan.reference = reference;
+  plan.reference = ref.points;
   plan.spacing = request.spacing;
   plan.smoothness_weight_m_per_deg = request.smoothness_weight_m_per_deg;
   plan.planning = ToString(request.planning);
   plan.seed = request.seed;
   if (request.spacing.kind == SpacingSpec::Kind::kOptimized) {
-    internal::OptimizedPlan optimized = internal::OptimizeReference(reference, request);
+    internal::OptimizedPlan optimized = internal::OptimizeReference(ref.points, request);
     plan.waypoints = std::move(optimized.waypoints);
     plan.selected = optimized.selected;
     plan.legs = std::move(optimized.legs);
@@ -177,17 +197,9 @@ PlanResult MakePlan(const PlanRequest& request) {
     result.optimizer = std::move(optimized.summary);
     result.pareto = std::move(optimized.pareto);
     if (result.optimizer.fell_back) result.warnings.push_back(request.source + ": " + result.optimizer.message);
-    if (plan.predicted.completion_rate < 1.0) {
-      std::ostringstream os;
-      os.precision(3);
-      os << request.source << ": the plan completed only " << plan.predicted.completion_rate * 100.0 << " % of its "
-         << plan.predicted.trials << " verification flights (the rest ended stuck, timed out or in a collision; "
-         << "simulate --metrics names each)";
-      result.warnings.push_back(os.str());
-    }
     return result;
   }
-  for (const auto& p : UniformSpacing(reference, request.spacing.interval_m)) {
+  for (const auto& p : UniformSpacing(ref.points, request.spacing.interval_m)) {
     control::Waypoint w;
     w.position = p;
     w.acceptance_radius_m = request.acceptance_radius_m;
@@ -201,6 +213,240 @@ PlanResult MakePlan(const PlanRequest& request) {
   flight.executor.limits = control::RateLimits::FromPlant(request.plant);
   plan.predicted = Predict(plan, request.plant, flight, request.prediction_trials, request.seed);
   return result;
+}
+
+std::string Fixed3(double v) {
+  std::ostringstream os;
+  os.precision(3);
+  os << std::fixed << v;
+  return os.str();
+}
+
+// What the verification of a plan that collided says about it (for exit 4).
+double LowestExtrapolated(const SafetyFlights& f) {
+  double low = ClearanceQuantiles::kNone;
+  for (double c : f.leg_clearance_low_m) low = std::min(low, c);
+  return low;
+}
+
+// What the verification of the best plan that failed says about it (for exit 4).
+std::string DescribeFailure(const SafetyFlights& f, const std::vector<double>& margins, double sigmas) {
+  std::ostringstream os;
+  if (f.collisions > 0)
+    os << "the best collided in " << f.collisions << " of " << f.trials << " flights (first: " << f.first_collision
+       << ")";
+  else
+    os << "none of the best's " << f.trials << " flights collided, but its least clearance extrapolates to "
+       << Fixed3(LowestExtrapolated(f)) << " m (" << sigmas << " standard deviations into its tail)";
+  os << "; closest: obstacles[" << f.closest_obstacle << "] by the " << f.closest_by << ", least clearance UAV "
+     << Fixed3(f.uav.min) << " m, tether " << Fixed3(f.tether.min) << " m";
+  const double largest = margins.empty() ? 0.0 : *std::max_element(margins.begin(), margins.end());
+  os << ", with margins up to " << Fixed3(largest) << " m";
+  return os.str();
+}
+
+SafetyRecord Record(const SafetyFlights& f, const std::vector<double>& margins, const SafetyOptions& options,
+                    std::size_t plants, double fraction, int rounds) {
+  SafetyRecord r;
+  r.has = true;
+  r.trials = f.trials;
+  r.plants = static_cast<int>(plants);
+  r.band_fraction = fraction;
+  r.deviation_sigmas = options.deviation_sigmas;
+  r.rounds = rounds;
+  r.collisions = f.collisions;
+  r.completion_rate = f.trials > 0 ? static_cast<double>(f.completed) / f.trials : 1.0;
+  for (std::size_t l = 0; l < margins.size(); ++l) {
+    LegSafety leg;
+    leg.leg = static_cast<int>(l + 1);
+    leg.margin_m = margins[l];
+    if (l < f.leg_deviation_m.size()) {
+      leg.deviation_m = f.leg_deviation_m[l];
+      leg.deviation_max_m = f.leg_deviation_max_m[l];
+      leg.uav_clearance_min_m = f.leg_uav_clearance_m[l];
+      leg.tether_clearance_min_m = f.leg_tether_clearance_m[l];
+      leg.collisions = f.leg_collisions[l];
+      leg.clearance_low_m = f.leg_clearance_low_m[l];
+    }
+    r.legs.push_back(leg);
+  }
+  r.uav = f.uav;
+  r.tether = f.tether;
+  r.height = f.height;
+  return r;
+}
+
+// Fewer collisions, then the larger least clearance.
+bool SaferThan(const SafetyFlights& a, const SafetyFlights& b) {
+  if (a.collisions != b.collisions) return a.collisions < b.collisions;
+  return LowestExtrapolated(a) > LowestExtrapolated(b);
+}
+
+}  // namespace
+
+PlanResult MakePlan(const PlanRequest& request) {
+  const std::string why = request.Validate();
+  if (!why.empty()) throw Error(ErrorKind::kUsage, why);
+  const std::string scene_why = request.scene.Validate();
+  if (!scene_why.empty()) throw Error(ErrorKind::kMalformedInput, "scene: " + scene_why);
+
+  std::vector<std::string> warnings;
+  model::Polyline corners = request.path;
+  const std::vector<int> dropped = MergeNearDuplicates(corners);
+  for (int i : dropped)
+    warnings.push_back(request.source + ": waypoint " + std::to_string(i + 1) + " duplicates its neighbour; merged");
+  if (corners.size() < 2)
+    throw Error(ErrorKind::kMalformedInput,
+                request.source + ": need at least 2 distinct waypoints after merging duplicates");
+
+  // Each corner's own limits.  The cone is a limit of the motion, not of a waypoint, when the
+  // input is flown as it is (the paper's path 2 crosses the apex).
+  const bool planning = request.planning == PlanningMode::kAuto;
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    if (auto v = CheckPoint(request.scene, corners[i], planning)) {
+      throw Error(ErrorKind::kInfeasible, request.source + ": waypoint " + std::to_string(i + 1) + " " +
+                                              Coordinates(corners[i]) + ": " + v->message);
+    }
+  }
+  const SafetyOptions& safety = request.safety;
+  const std::size_t legs = corners.size() - 1;
+  std::vector<double> margins(legs, 0.0);
+  Reference ref = BuildReference(request, corners, margins);
+  PlanResult result = SpacePlan(request, ref);
+  int rounds = 1;
+  auto finish = [&](PlanResult& r, const Reference& used) {
+    std::vector<std::string> all = warnings;
+    all.insert(all.end(), used.warnings.begin(), used.warnings.end());
+    all.insert(all.end(), r.warnings.begin(), r.warnings.end());
+    r.warnings = std::move(all);
+  };
+  if (safety.trials == 0) {
+    result.plan.safety.has = true;
+    result.plan.safety.trials = 0;
+    result.plan.safety.rounds = rounds;
+    for (std::size_t l = 0; l < legs; ++l) result.plan.safety.legs.push_back(LegSafety{static_cast<int>(l + 1)});
+    finish(result, ref);
+    result.warnings.push_back(request.source +
+                              ": the plan was not verified in flight (--safety-trials 0): nothing says it does not "
+                              "collide");
+    if (request.spacing.kind == SpacingSpec::Kind::kOptimized && result.plan.predicted.completion_rate < 1.0) {
+      std::ostringstream os;
+      os.precision(3);
+      os << request.source << ": the plan completed only " << result.plan.predicted.completion_rate * 100.0
+         << " % of the optimiser's " << result.plan.predicted.trials
+         << " verification flights (the rest ended stuck, timed out or in a collision; simulate --metrics names each)";
+      result.warnings.push_back(os.str());
+    }
+    return result;
+  }
+
+  // The safety flights: over the optimiser's band of plants, with the executor told the nominal one.
+  model::PlantBandOptions band_options = request.optimizer.band;
+  band_options.seed = request.seed;
+  const std::vector<model::PlantParams> band = model::PlantBand(request.plant, band_options);
+  control::FlightOptions flight = request.flight;
+  flight.executor.controller = request.controller;
+  flight.executor.limits = control::RateLimits::FromPlant(request.plant);
+  const int legs_n = static_cast<int>(legs);
+  auto fly = [&](const PlanResult& r, const Reference& used, int trials, std::uint64_t seed) {
+    return FlySafety(r.plan.waypoints, used.points, used.leg_of_segment, legs_n, request.scene, band, flight, trials,
+                     safety.deviation_sigmas, seed);
+  };
+  const bool can_replan = planning && !request.scene.obstacles.empty();
+
+  // 1. The probe: each leg's first margin from the no-margin plan's flights.
+  if (can_replan) {
+    const SafetyFlights probe = fly(result, ref, safety.probe_trials, model::DeriveSeed(request.seed, 1));
+    for (std::size_t l = 0; l < legs; ++l) margins[l] = std::min(probe.leg_deviation_m[l], safety.max_margin_m);
+    Reference grown = BuildReference(request, corners, margins);
+    if (grown.points != ref.points) {
+      ref = std::move(grown);
+      result = SpacePlan(request, ref);
+      ++rounds;
+    } else {
+      ref = std::move(grown);
+    }
+  }
+  // 2-3. Verify; re-plan with larger margins where flights touched, until one passes.
+  SafetyFlights best;
+  bool has_best = false;
+  std::vector<double> best_margins;
+  for (;;) {
+    const SafetyFlights verified = fly(result, ref, safety.trials, request.seed);
+    // A leg fails on a collision, or on a least clearance whose extrapolated tail is below zero.
+    std::vector<char> failing(legs, 0);
+    int failing_legs = 0;
+    for (std::size_t l = 0; l < legs; ++l) {
+      failing[l] = verified.leg_collisions[l] > 0 || verified.leg_clearance_low_m[l] < 0.0;
+      failing_legs += failing[l];
+    }
+    if (request.log) {
+      std::ostringstream os;
+      os << "safety: plan " << rounds << " (" << result.plan.waypoints.size() << " waypoints, "
+         << result.plan.reference.size() << "-point reference, margins";
+      for (double m : margins) os << " " << Fixed3(m);
+      os << " m): " << verified.collisions << " of " << verified.trials << " flights collided"
+         << (verified.first_collision.empty() ? "" : " (first: " + verified.first_collision + ")")
+         << "; least clearance UAV " << Fixed3(verified.uav.min) << " m, tether " << Fixed3(verified.tether.min)
+         << " m; deviation";
+      for (double d : verified.leg_deviation_m) os << " " << Fixed3(d);
+      os << " m; extrapolated least clearance";
+      for (double c : verified.leg_clearance_low_m) os << " " << (std::isfinite(c) ? Fixed3(c) : std::string("-"));
+      os << " m";
+      request.log(os.str());
+    }
+    if (failing_legs == 0) {
+      result.plan.safety = Record(verified, margins, safety, band.size(), band_options.fraction, rounds);
+      finish(result, ref);
+      if (verified.completed < verified.trials) {
+        std::ostringstream os;
+        os.precision(3);
+        os << request.source << ": the plan completed only " << 100.0 * verified.completed / verified.trials
+           << " % of its " << verified.trials
+           << " safety flights (none collided; the rest ended stuck or timed out: simulate --metrics names each)";
+        result.warnings.push_back(os.str());
+      }
+      return result;
+    }
+    if (!has_best || SaferThan(verified, best)) {
+      best = verified;
+      best_margins = margins;
+      has_best = true;
+    }
+    const std::string head = request.source + ": no plan passed its safety verification in " + std::to_string(rounds) +
+                             " plan(s): ";
+    if (!can_replan)
+      throw Error(ErrorKind::kNoPlan,
+                  head + DescribeFailure(best, best_margins, safety.deviation_sigmas) +
+                      (planning ? "" : "; --planning off flies the input as it is, so it cannot be re-planned"));
+    if (rounds >= safety.max_rounds) throw Error(ErrorKind::kNoPlan, head + DescribeFailure(best, best_margins, safety.deviation_sigmas));
+    // Larger margins where the flights touched: by growth_m at least, to their deviation at least.
+    bool grew = false;
+    for (std::size_t l = 0; l < legs; ++l) {
+      if (!failing[l]) continue;
+      const double next =
+          std::min(safety.max_margin_m, std::max(margins[l] + safety.growth_m, verified.leg_deviation_m[l]));
+      if (next > margins[l]) {
+        margins[l] = next;
+        grew = true;
+      }
+    }
+    if (!grew) throw Error(ErrorKind::kNoPlan, head + DescribeFailure(best, best_margins, safety.deviation_sigmas) + " (the largest allowed)");
+    Reference grown;
+    try {
+      grown = BuildReference(request, corners, margins);
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::kNoPlan) throw;
+      throw Error(ErrorKind::kNoPlan, head + DescribeFailure(best, best_margins, safety.deviation_sigmas) + "; with larger margins: " + e.what());
+    }
+    if (grown.points == ref.points)
+      throw Error(ErrorKind::kNoPlan, head + DescribeFailure(best, best_margins, safety.deviation_sigmas) +
+                                          "; larger margins leave the plan as it is (the collisions are where the "
+                                          "leg's own ends leave no room)");
+    ref = std::move(grown);
+    result = SpacePlan(request, ref);
+    ++rounds;
+  }
 }
 
 }  // namespace tetherplan::planner

@@ -47,6 +47,37 @@ double Obstacle::Distance(const Vec3& p) const {
   return std::hypot(std::max(radial, 0.0), axial);
 }
 
+Obstacle Obstacle::Grown(double margin) const {
+  Obstacle g = *this;
+  if (type == Type::kBox) {
+    g.min -= Vec3::Constant(margin);
+    g.max += Vec3::Constant(margin);
+  } else {
+    g.radius += margin;
+    g.base.y() -= margin;
+    g.height += 2.0 * margin;
+  }
+  return g;
+}
+
+double TrackingMargin::At(const Vec3& p) const {
+  double m = margin_m;
+  for (const Relief& r : reliefs) m = std::min(m, r.margin_m + slope * (p - r.at).norm());
+  return std::max(0.0, m);
+}
+
+bool TetherTouches(const Obstacle& o, const Vec3& p, double margin_m) {
+  if (!(margin_m > 0.0)) return o.IntersectsSegment(Vec3::Zero(), p);
+  for (int k = 0; k < kTetherPieces; ++k) {
+    const double s0 = static_cast<double>(k) / kTetherPieces, s1 = static_cast<double>(k + 1) / kTetherPieces;
+    // The grown solid's segment test is cheap and conservative (a box grows at its corners by up to
+    // sqrt(3) times the margin); where it says "touches", the exact distance decides.
+    if (o.Grown(margin_m * s1).IntersectsSegment(p * s0, p * s1) && SegmentDistance(o, p * s0, p * s1) < margin_m * s1)
+      return true;
+  }
+  return false;
+}
+
 bool Obstacle::IntersectsSegment(const Vec3& a, const Vec3& b) const {
   if (type == Type::kBox) return SegmentHitsBox(a, b, min, max);
   // Cylinder: the segment's parameter interval inside the infinite cylinder (a quadratic in the
@@ -231,16 +262,28 @@ std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool chec
                                                          " deg is inside the singular cone (> " +
                                                          Num(90.0 - scene.singular_cone_half_angle_deg) + " deg)"};
   }
+  const double margin = scene.tracking.active() ? scene.tracking.At(p) : 0.0;
+  // Near the cone the position primitive's polar loops swing the UAV round the reel: the tracking
+  // margin keeps a planned point that far outside the cone too.
+  if (check_cone && margin > 0.0) {
+    const double outside = scene.cone().SignedDistance(p);
+    if (outside < margin)
+      return Violation{Violation::Kind::kSingularCone, "waypoint is " + Num(outside) +
+                                                           " m from the singular cone < tracking margin " +
+                                                           Num(margin) + " m"};
+  }
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
     const Obstacle& o = scene.obstacles[i];
     const double clearance = o.Distance(p);
-    if (clearance < scene.uav_radius_m)
-      return Violation{Violation::Kind::kObstacle, "waypoint is " + Num(clearance) + " m from obstacles[" +
-                                                       std::to_string(i) + "] < uav_radius " + Num(scene.uav_radius_m) +
-                                                       " m"};
-    if (o.IntersectsSegment(Vec3::Zero(), p))
+    if (clearance < scene.uav_radius_m + margin)
+      return Violation{Violation::Kind::kObstacle,
+                       "waypoint is " + Num(clearance) + " m from obstacles[" + std::to_string(i) + "] < uav_radius " +
+                           Num(scene.uav_radius_m) + " m" +
+                           (margin > 0.0 ? " + tracking margin " + Num(margin) + " m" : std::string())};
+    if (TetherTouches(o, p, margin))
       return Violation{Violation::Kind::kTether,
-                       "the tether to the waypoint passes through obstacles[" + std::to_string(i) + "]"};
+                       "the tether to the waypoint passes through obstacles[" + std::to_string(i) + "]" +
+                           (margin > 0.0 ? " grown by its tracking margin " + Num(margin) + " m" : std::string())};
   }
   return std::nullopt;
 }

@@ -200,7 +200,10 @@ check "disagreement named" grep -q "disagrees with the length" err.txt
 # Flights judged against the scene on the ground truth (issue 9's box across the path).
 printf '{"singular_cone_half_angle_deg": 12, "uav_radius": 0.2, "obstacles": [{"type": "box", "min": [-0.4, 0, 0.6], "max": [0.4, 1.8, 1.4]}]}' > box.json
 printf 'x,y,z\n-1.5,1,1\n1.5,1,1\n' > boxpath.csv
-expect 0 "plan round the box" -- "$bin" plan boxpath.csv --scene box.json --spacing uniform:0.5 --seed 1 -o boxplan.json
+# Unverified (--safety-trials 0), the RRTConnect detour keeps uav_radius from the box and no more:
+# its flights hit it (issue 9's figures).
+expect 0 "unverified plan round the box" -- "$bin" plan boxpath.csv --scene box.json --spacing uniform:0.5 --seed 1 --safety-trials 0 -o boxplan.json
+check "unverified plan warns" grep -q "not verified in flight" err.txt
 check "the plan carries its scene" python3 -c "import json; assert len(json.load(open('boxplan.json'))['scene']['obstacles']) == 1"
 expect 0 "simulate against the plan's scene" -- "$bin" simulate boxplan.json --trials 20 --seed 5 --metrics mbox.json
 check "collisions reported" python3 -c "
@@ -209,6 +212,16 @@ c = [t for t in d['trials'] if t['status'] == 'collision']
 assert d['aggregate']['collisions'] == len(c) > 0 and all('collision' in t and t['completed'] is False for t in c)
 assert all('clearance' in t for t in d['trials'])"
 check "summary names the collisions" grep -q "collided; clearance min UAV" err.txt
+# Verified (the default): tracking margins, 200 flights, a safety block; its flights do not collide.
+expect 0 "verified plan round the box" -- "$bin" plan boxpath.csv --scene box.json --spacing uniform:0.5 --seed 1 -o safeplan.json
+check "safety block: 200 flights, 0 collisions, a margin" python3 -c "
+import json; s = json.load(open('safeplan.json'))['safety']
+assert s['trials'] == 200 and s['collisions'] == 0 and s['legs'][0]['margin_m'] > 0.2, s"
+check "the summary line says it was verified" grep -q "200 safety flights, 0 collisions" err.txt
+expect 0 "simulate the verified plan" -- "$bin" simulate safeplan.json --trials 200 --seed 5 --metrics msafe.json
+check "no collisions in 200 flights" python3 -c "import json; assert json.load(open('msafe.json'))['aggregate']['collisions'] == 0"
+expect 64 "--safety-trials out of range" -- "$bin" plan boxpath.csv --scene box.json --safety-trials -1 -o neg.json
+check "safety-trials limit named" grep -q "safety-trials -1 must be within \[0, 100000\]" err.txt
 printf '{}' > empty_scene.json
 expect 0 "simulate --scene overrides the plan's" -- "$bin" simulate boxplan.json --trials 3 --seed 5 --scene empty_scene.json --metrics mnone.json
 check "no obstacles, no collisions" python3 -c "import json; assert json.load(open('mnone.json'))['aggregate']['collisions'] == 0"

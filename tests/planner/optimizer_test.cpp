@@ -328,7 +328,9 @@ TEST(MakePlan, OptimizedPlanIsVerifiedCompleteAndKeepsEveryCorner) {
 // The verification judges its flights against the scene: in issue 9's box scene (a detour that
 // keeps only uav_radius from the box) the flights collide, the plan says so in predicted
 // completion, and plan warns.  (Planning clear of the tracking error is issue 9's.)
-TEST(MakePlan, VerificationCountsCollisionsAndWarns) {
+// Without the safety verification (--safety-trials 0) the optimiser's own verification still
+// judges its flights against the scene: the box across the path collides, and the plan says so.
+TEST(MakePlan, UnverifiedPlanCountsCollisionsAndWarns) {
   PlanRequest r;
   r.path = {{-1.5, 1, 1}, {1.5, 1, 1}};
   r.scene.singular_cone_half_angle_deg = 12.0;
@@ -339,12 +341,19 @@ TEST(MakePlan, VerificationCountsCollisionsAndWarns) {
   box.max = {0.4, 1.8, 1.4};
   r.scene.obstacles = {box};
   r.seed = 1;
+  r.safety.trials = 0;
   ConfigureOmpl(1);
   const PlanResult result = MakePlan(r);
   EXPECT_LT(result.plan.predicted.completion_rate, 0.5);
-  bool warned = false;
-  for (const auto& w : result.warnings) warned = warned || w.find("verification flights") != std::string::npos;
+  bool warned = false, unverified = false;
+  for (const auto& w : result.warnings) {
+    warned = warned || w.find("verification flights") != std::string::npos;
+    unverified = unverified || w.find("not verified in flight") != std::string::npos;
+  }
   EXPECT_TRUE(warned);
+  EXPECT_TRUE(unverified);
+  EXPECT_TRUE(result.plan.safety.has);
+  EXPECT_EQ(result.plan.safety.trials, 0);
   ASSERT_TRUE(result.plan.has_scene);
   EXPECT_EQ(result.plan.scene.obstacles.size(), 1u);
 }

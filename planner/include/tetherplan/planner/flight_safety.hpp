@@ -37,6 +37,17 @@ struct FlightSafety {
   std::string Describe() const;
 };
 
+// One ground-truth position against the scene: the UAV sphere's clearance and the straight
+// tether's distance to the nearest obstacle (kNone without obstacles).  A value <= 0 is contact.
+struct SampleClearance {
+  double uav_m = FlightSafety::kNone;
+  int uav_obstacle = -1;
+  double tether_m = FlightSafety::kNone;
+  int tether_obstacle = -1;
+  bool contact() const { return uav_m <= 0.0 || tether_m <= 0.0; }
+};
+SampleClearance ClearanceAt(const Scene& scene, const Vec3& p);
+
 // Judges every sample of the record (up to its end) against the scene.
 FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scene);
 

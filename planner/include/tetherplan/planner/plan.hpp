@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,40 @@ struct DetourRecord {
   double time_s = 0.0;  // wall time; reported on stderr, never written (plans are byte-stable)
 };
 
+// What the safety verification (safety.hpp) flew before the plan was written.  Clearances are
+// +infinity where there is nothing to clear (no obstacles), written as null.
+struct ClearanceQuantiles {
+  static constexpr double kNone = std::numeric_limits<double>::infinity();
+  // Over the verification flights, of each flight's least clearance: the least, and the 1 %, 5 %
+  // and 50 % quantiles.
+  double min = kNone, q01 = kNone, q05 = kNone, q50 = kNone;
+};
+// Per leg of the input (corner to corner; a detour belongs to the leg it replaced).
+struct LegSafety {
+  int leg = 0;             // 1-based, as in `detours`
+  double margin_m = 0.0;   // what the obstacles were grown by when this leg was planned
+  // The flights' greatest lateral deviation from the reference on this leg: extrapolated
+  // deviation_sigmas standard deviations into its upper tail (the margin they call for), and the
+  // largest seen.
+  double deviation_m = 0.0, deviation_max_m = 0.0;
+  double uav_clearance_min_m = ClearanceQuantiles::kNone, tether_clearance_min_m = ClearanceQuantiles::kNone;
+  int collisions = 0;  // flights whose first contact was on this leg
+  // The flights' least clearance (UAV or tether) on this leg, extrapolated into its lower tail.
+  double clearance_low_m = ClearanceQuantiles::kNone;
+};
+struct SafetyRecord {
+  bool has = false;
+  int trials = 0;  // flights simulated (0: not verified, --safety-trials 0)
+  int plants = 0;  // the band of plants they were spread over
+  double band_fraction = 0.0;
+  double deviation_sigmas = 0.0;  // k of deviation_m
+  int rounds = 0;                   // plans made and verified before this one passed
+  int collisions = 0;               // in this plan's verification: 0 for every plan written
+  double completion_rate = 1.0;
+  std::vector<LegSafety> legs;
+  ClearanceQuantiles uav, tether, height;  // height: y - min_height
+};
+
 struct Plan {
   control::ControllerKind controller = control::ControllerKind::kComposite;
   model::Polyline reference;  // what the flight is measured against
@@ -72,6 +107,7 @@ struct Plan {
   // The scene the plan was made in (limits, cone, obstacles): `simulate` judges flights against it.
   bool has_scene = false;
   Scene scene;
+  SafetyRecord safety;
 };
 
 // Byte-stable JSON (fixed key order, shortest round-trip numbers).

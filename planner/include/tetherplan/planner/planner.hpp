@@ -3,6 +3,7 @@
 // predict the flight by simulating it.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "tetherplan/planner/detour.hpp"
 #include "tetherplan/planner/optimizer.hpp"
 #include "tetherplan/planner/plan.hpp"
+#include "tetherplan/planner/safety.hpp"
 #include "tetherplan/planner/scene.hpp"
 
 namespace tetherplan::planner {
@@ -42,6 +44,11 @@ struct PlanRequest {
   OptimizerOptions optimizer;
   // Optimized spacing: also solve and fly the plan at each of these weights (`--pareto`).
   std::vector<double> pareto_weights;
+  // Every plan is flown before it is written (safety.hpp): tracking margins, verification flights
+  // over optimizer.band, re-planning.
+  SafetyOptions safety;
+  // If set, told one line per safety round (plan --verbose prints them on stderr).
+  std::function<void(const std::string&)> log;
 
   std::string Validate() const;
 };
@@ -58,7 +65,8 @@ struct PlanResult {
 inline constexpr double kMaxSmoothnessWeightMPerDeg = 1.0;
 
 // Throws tetherplan::Error: kUsage for options that cannot be honoured, kInfeasible for a waypoint
-// that breaks a limit, kNoPlan when a needed detour cannot be found.
+// that breaks a limit, kNoPlan when a needed detour cannot be found or no plan passes its safety
+// verification (a flight touched an obstacle) within safety.max_rounds plans.
 PlanResult MakePlan(const PlanRequest& request);
 
 // The primitive of each leg for a controller: for the composite, position control for legs

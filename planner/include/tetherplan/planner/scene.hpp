@@ -20,8 +20,29 @@ struct Obstacle {
 
   // Distance from p to the solid (0 inside).
   double Distance(const Vec3& p) const;
+  // The solid grown by `margin` in every direction (a box on every side, a cylinder in radius and
+  // at both ends): a superset of its Minkowski sum with a ball of that radius.
+  Obstacle Grown(double margin) const;
   // True if the closed segment [a, b] touches the solid.
   bool IntersectsSegment(const Vec3& a, const Vec3& b) const;
+};
+
+// Planning only, never read from or written to a scene file: the tracking margin by which the
+// planner keeps the UAV and its tether further from every obstacle than uav_radius (safety.hpp).
+// At a point p it is margin_m, reduced near each relief point r to r.margin_m + slope * |p - r.at|
+// (a leg's own ends, which must stay valid).  The tether to p is kept At(p) * s from an obstacle at the
+// fraction s of its length from the reel, as a deviation of the UAV moves a straight tether.
+struct TrackingMargin {
+  struct Relief {
+    Vec3 at = Vec3::Zero();
+    double margin_m = 0.0;
+  };
+  double margin_m = 0.0;
+  std::vector<Relief> reliefs;
+  double slope = 0.5;  // per metre from a relief point: gentle enough for a tether to follow
+
+  bool active() const { return margin_m > 0.0; }
+  double At(const Vec3& p) const;
 };
 
 struct Scene {
@@ -31,6 +52,7 @@ struct Scene {
   double min_height_m = 0.3;
   double uav_radius_m = 0.25;
   std::vector<Obstacle> obstacles;
+  TrackingMargin tracking;  // planning only (above)
 
   std::string Validate() const;
   model::SingularCone cone() const { return model::SingularCone{singular_cone_half_angle_deg * model::kDegToRad}; }
@@ -53,5 +75,11 @@ struct Violation {
   std::string message;  // e.g. "waypoint needs tether length 52.3 m > max_length 45 m"
 };
 std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool check_cone = true);
+
+// Whether the straight tether from the reel to p touches `obstacle` grown by margin_m * s at the
+// fraction s of its length (checked on kTetherPieces pieces, each against its outer end's growth:
+// conservative).  margin_m = 0: the plain segment test.
+inline constexpr int kTetherPieces = 4;
+bool TetherTouches(const Obstacle& obstacle, const Vec3& p, double margin_m);
 
 }  // namespace tetherplan::planner

@@ -1,0 +1,91 @@
+// Safe flights, not only safe plans.  A plan whose waypoints and legs keep uav_radius from every
+// obstacle still hits things in flight: the primitives' tracking error is 0.1-0.5 m (the paper's
+// Fig. 8 and 11) and the localisation error is of the order of the 0.4 m acceptance radius.  So
+// `plan` (MakePlan) plans each leg of the input against obstacles grown by a tracking margin taken
+// from simulated flights of this controller, density and plant band, and flies every finished plan
+// before writing it:
+//
+//   1. probe: the plan made with no margin is flown `probe_trials` times over the band; each leg's
+//      margin is the flights' greatest lateral deviation from the reference on that leg,
+//      extrapolated `deviation_sigmas` standard normal deviations into its upper tail
+//      (TailExtrapolation) — the deviation about one flight in 3*10^4 exceeds, not the largest of a
+//      few dozen flights (only when the scene has obstacles: elsewhere a margin has nothing to
+//      keep off);
+//   2. plan with those margins (InflateScene per leg: detours around the grown obstacles, straight
+//      legs that come within the margin detoured too) and verify: `trials` flights over the band,
+//      judged on the ground truth against the real scene (AssessFlight);
+//   3. any collision, or a leg whose flights' least clearance, extrapolated the same way into its
+//      lower tail, is below zero (a collision waiting for more flights): those legs get a larger margin (by growth_m at least, to
+//      the new flights' deviation at least), and the plan is made again, up to max_rounds plans;
+//      if none passes, Error(kNoPlan), exit 4, naming the obstacle and the best clearance reached.
+//
+// docs/safety.md has the design and the measurements.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tetherplan/control/flight.hpp"
+#include "tetherplan/model/plant_params.hpp"
+#include "tetherplan/planner/plan.hpp"
+#include "tetherplan/planner/scene.hpp"
+
+namespace tetherplan::planner {
+
+struct SafetyOptions {
+  int trials = 200;        // `plan --safety-trials N`; 0 writes an unverified plan, with a warning
+  int probe_trials = 48;   // flights of the no-margin plan that give the first margins
+  double deviation_sigmas = 4.0;  // how far into the tails the margins and clearances are read
+  double growth_m = 0.1;   // a leg whose flights touched an obstacle: its margin grows by at least this
+  double max_margin_m = 2.0;
+  int max_rounds = 4;      // plans made and verified (the probe's plan is the first)
+
+  // Empty when valid, else the field, its value and its limit.
+  std::string Validate() const;
+};
+
+// `scene` with the tracking margin `margin_m` for the leg a -> b (scene.hpp, TrackingMargin): the
+// UAV kept uav_radius + margin from every obstacle and its tether the margin, scaled along it.
+// Near the leg's own ends the margin is relieved to what keeps each end valid (with 5 cm to spare)
+// plus the distance from it: the user's corners stay plannable, and the flights judge what that
+// costs.
+Scene InflateScene(const Scene& scene, double margin_m, const Vec3& a, const Vec3& b);
+
+// What a batch of flights of one plan measured, per leg of the input and over all flights.
+struct SafetyFlights {
+  int trials = 0, completed = 0, collisions = 0;
+  // Per leg of the input, of the per-flight greatest lateral deviation (distance of the ground
+  // truth from the reference, a sample belonging to the leg of its nearest reference segment):
+  // its upper tail at deviation_sigmas (the margin the flights call for) and the largest; the
+  // least clearances, and the flights whose first contact was on it.
+  std::vector<double> leg_deviation_m, leg_deviation_max_m, leg_uav_clearance_m, leg_tether_clearance_m;
+  // Per leg, of the per-flight least clearance (UAV or tether, whichever is less): its lower tail
+  // at deviation_sigmas, the clearance about one flight in 3*10^4 falls below.
+  // A leg with this below zero fails the verification as a collision does (+inf: no obstacles).
+  std::vector<double> leg_clearance_low_m;
+  std::vector<int> leg_collisions;
+  ClearanceQuantiles uav, tether, height;
+  // The first collision (lowest trial) and the obstacle the flights came closest to.
+  std::string first_collision;  // "trial 17 (plant 1): uav touched obstacles[0] at 9.908 s"
+  int closest_obstacle = -1;
+  std::string closest_by;  // "uav" or "tether"
+};
+
+// Flies `waypoints` `trials` times, flight t in band[t % band.size()] with a seed derived from
+// `seed` and t, and judges each on the ground truth against `scene`.  `leg_of_segment[k]` is the
+// 0-based input leg of reference segment k; `legs` the number of input legs.  Deterministic.
+SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Polyline& reference,
+                        const std::vector<int>& leg_of_segment, int legs, const Scene& scene,
+                        const std::vector<model::PlantParams>& band, const control::FlightOptions& flight, int trials,
+                        double deviation_sigmas, std::uint64_t seed);
+
+// The value `sigmas` standard normal deviations into the lower tail of `values` (upper: the upper
+// tail), extrapolated along a normal-probability plot of the outer tenth of the sample, and never
+// less extreme than the sample's own extreme.  +inf if empty.
+double TailExtrapolation(std::vector<double> values, double sigmas, bool upper);
+
+// The q-quantile (linear interpolation between order statistics) of `values`; +inf if empty.
+double Quantile(std::vector<double> values, double q);
+
+}  // namespace tetherplan::planner

@@ -1,0 +1,262 @@
+#include "tetherplan/planner/safety.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "tetherplan/control/parallel.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/flight_safety.hpp"
+
+namespace tetherplan::planner {
+
+namespace {
+
+// Seeds of the safety flights: a stream of their own, apart from the optimiser's calibration and
+// verification and from `simulate`'s trials.
+constexpr std::uint64_t kSafetyStream = 0x73616600;  // "saf"
+
+// Room left between a leg's end and the grown obstacles: more than the motion checks' conservative
+// tether sweep (kTetherSweepResolutionM) and contact tolerance, so that motions can leave the end.
+constexpr double kEndSlackM = 0.05;
+
+// The largest margin (to 1/2^20 of `margin_m`) at which `end` keeps every obstacle limit.
+double EndMargin(const Scene& scene, const Vec3& end, double margin_m) {
+  auto valid = [&](double m) {
+    Scene s = scene;
+    s.tracking = TrackingMargin{m + kEndSlackM, {}};
+    return !CheckPoint(s, end, true);
+  };
+  if (valid(margin_m)) return margin_m;
+  double lo = 0.0, hi = margin_m;
+  for (int k = 0; k < 20; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (valid(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+// The distance from p to the segment [a, b].
+double SegmentPointDistance(const Vec3& a, const Vec3& b, const Vec3& p) {
+  const Vec3 d = b - a;
+  const double dd = d.squaredNorm();
+  const double t = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
+  return (a + t * d - p).norm();
+}
+
+struct TrialSafety {
+  bool completed = false, collided = false;
+  int contact_leg = -1;
+  std::string collision;
+  std::vector<double> deviation, uav, tether;  // per input leg
+  double uav_min = FlightSafety::kNone, tether_min = FlightSafety::kNone, height_min = FlightSafety::kNone;
+  int uav_obstacle = -1, tether_obstacle = -1;
+};
+
+// The standard normal quantile: Phi^-1(p), by bisection on Phi(z) = erfc(-z / sqrt 2) / 2.
+double NormalQuantile(double p) {
+  double lo = -12.0, hi = 12.0;
+  for (int k = 0; k < 80; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+double TailExtrapolation(std::vector<double> values, double sigmas, bool upper) {
+  if (values.empty()) return std::numeric_limits<double>::infinity();
+  if (upper)
+    for (double& v : values) v = -v;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  // A normal-probability plot of the lowest tenth (at least 5 points): value against the normal
+  // quantile of its plotting position (i - 1/2) / n, a least-squares line, read at -sigmas.  A
+  // tail heavier than the normal's makes the line steeper, and the answer more cautious.
+  const std::size_t m = std::min(n, std::max<std::size_t>(5, n / 10));
+  double out = values.front();
+  if (m >= 2) {
+    double sz = 0.0, sv = 0.0, szz = 0.0, szv = 0.0;
+    for (std::size_t i = 0; i < m; ++i) {
+      const double z = NormalQuantile((static_cast<double>(i) + 0.5) / static_cast<double>(n));
+      sz += z;
+      sv += values[i];
+      szz += z * z;
+      szv += z * values[i];
+    }
+    const double md = static_cast<double>(m);
+    const double denominator = md * szz - sz * sz;
+    if (denominator > 0.0) {
+      const double slope = std::max(0.0, (md * szv - sz * sv) / denominator);
+      const double intercept = (sv - slope * sz) / md;
+      out = std::min(values.front(), intercept - slope * sigmas);
+    }
+  }
+  return upper ? -out : out;
+}
+
+namespace {
+
+ClearanceQuantiles Quantiles(const std::vector<double>& v) {
+  ClearanceQuantiles q;
+  q.min = Quantile(v, 0.0);
+  q.q01 = Quantile(v, 0.01);
+  q.q05 = Quantile(v, 0.05);
+  q.q50 = Quantile(v, 0.5);
+  return q;
+}
+
+}  // namespace
+
+std::string SafetyOptions::Validate() const {
+  std::ostringstream os;
+  if (!(trials >= 0 && trials <= 100000))
+    os << "--safety-trials " << trials << " must be within [0, 100000]";
+  else if (!(probe_trials >= 1 && probe_trials <= 100000))
+    os << "safety probe_trials " << probe_trials << " must be within [1, 100000]";
+  else if (!(std::isfinite(deviation_sigmas) && deviation_sigmas >= 0.0 && deviation_sigmas <= 10.0))
+    os << "safety deviation_sigmas " << deviation_sigmas << " must be within [0, 10]";
+  else if (!(std::isfinite(growth_m) && growth_m > 0.0 && growth_m <= 10.0))
+    os << "safety growth_m " << growth_m << " must be within (0, 10]";
+  else if (!(std::isfinite(max_margin_m) && max_margin_m >= 0.0 && max_margin_m <= 50.0))
+    os << "safety max_margin_m " << max_margin_m << " must be within [0, 50]";
+  else if (!(max_rounds >= 1 && max_rounds <= 50))
+    os << "safety max_rounds " << max_rounds << " must be within [1, 50]";
+  return os.str();
+}
+
+double Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return std::numeric_limits<double>::infinity();
+  std::sort(values.begin(), values.end());
+  const double at = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(at));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  if (!std::isfinite(values[lo]) || !std::isfinite(values[hi])) return values[lo];
+  return values[lo] + (at - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+Scene InflateScene(const Scene& scene, double margin_m, const Vec3& a, const Vec3& b) {
+  Scene out = scene;
+  out.tracking = TrackingMargin{};
+  if (!(margin_m > 0.0) || scene.obstacles.empty()) return out;
+  out.tracking.margin_m = margin_m;
+  out.tracking.reliefs = {{a, EndMargin(scene, a, margin_m)}, {b, EndMargin(scene, b, margin_m)}};
+  return out;
+}
+
+SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Polyline& reference,
+                        const std::vector<int>& leg_of_segment, int legs, const Scene& scene,
+                        const std::vector<model::PlantParams>& band, const control::FlightOptions& flight, int trials,
+                        double deviation_sigmas, std::uint64_t seed) {
+  SafetyFlights out;
+  out.trials = trials;
+  out.leg_deviation_m.assign(static_cast<std::size_t>(legs), 0.0);
+  out.leg_deviation_max_m.assign(static_cast<std::size_t>(legs), 0.0);
+  out.leg_uav_clearance_m.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+  out.leg_tether_clearance_m.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+  out.leg_collisions.assign(static_cast<std::size_t>(legs), 0);
+  out.leg_clearance_low_m.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+  if (trials <= 0 || band.empty() || reference.size() < 2) return out;
+
+  std::vector<TrialSafety> results(static_cast<std::size_t>(trials));
+  control::ParallelFor(trials, [&](int t) {
+    const std::size_t plant = static_cast<std::size_t>(t) % band.size();
+    const control::FlightRecord record =
+        control::Fly(waypoints, band[plant], flight, model::DeriveSeed(seed, kSafetyStream + t));
+    TrialSafety& r = results[static_cast<std::size_t>(t)];
+    r.deviation.assign(static_cast<std::size_t>(legs), 0.0);
+    r.uav.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+    r.tether.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+    for (const control::FlightSample& sample : record.samples) {
+      const Vec3& p = sample.position;
+      // The sample's leg: that of the nearest reference segment.
+      double best = std::numeric_limits<double>::infinity();
+      std::size_t segment = 0;
+      for (std::size_t k = 0; k + 1 < reference.size(); ++k) {
+        const double d = SegmentPointDistance(reference[k], reference[k + 1], p);
+        if (d < best) {
+          best = d;
+          segment = k;
+        }
+      }
+      const int leg = std::clamp(segment < leg_of_segment.size() ? leg_of_segment[segment] : 0, 0, legs - 1);
+      r.deviation[leg] = std::max(r.deviation[leg], best);
+      r.height_min = std::min(r.height_min, p.y() - scene.min_height_m);
+      if (scene.obstacles.empty()) continue;
+      const SampleClearance c = ClearanceAt(scene, p);
+      r.uav[leg] = std::min(r.uav[leg], c.uav_m);
+      r.tether[leg] = std::min(r.tether[leg], c.tether_m);
+      if (c.uav_m < r.uav_min) {
+        r.uav_min = c.uav_m;
+        r.uav_obstacle = c.uav_obstacle;
+      }
+      if (c.tether_m < r.tether_min) {
+        r.tether_min = c.tether_m;
+        r.tether_obstacle = c.tether_obstacle;
+      }
+      if (c.contact()) {
+        // The flight ends at its first contact (EndAtCollision): nothing after it counts.
+        const bool by_uav = c.uav_m <= 0.0;
+        std::ostringstream os;
+        os.precision(3);
+        os << std::fixed << "trial " << t << " (plant " << plant << "): " << (by_uav ? "uav" : "tether")
+           << " touched obstacles[" << (by_uav ? c.uav_obstacle : c.tether_obstacle) << "] at " << sample.t_s
+           << " s, on leg " << leg + 1;
+        r.collided = true;
+        r.contact_leg = leg;
+        r.collision = os.str();
+        break;
+      }
+    }
+    r.completed = record.completed() && !r.collided;
+  });
+
+  std::vector<double> uav, tether, height;
+  std::vector<std::vector<double>> deviation(static_cast<std::size_t>(legs)), clearance(static_cast<std::size_t>(legs));
+  double uav_min = FlightSafety::kNone, tether_min = FlightSafety::kNone;
+  int uav_obstacle = -1, tether_obstacle = -1;
+  for (const TrialSafety& r : results) {
+    out.completed += r.completed ? 1 : 0;
+    if (r.collided) {
+      ++out.collisions;
+      ++out.leg_collisions[static_cast<std::size_t>(r.contact_leg)];
+      if (out.first_collision.empty()) out.first_collision = r.collision;
+    }
+    for (int l = 0; l < legs; ++l) {
+      deviation[l].push_back(r.deviation[l]);
+      const double least = std::min(r.uav[l], r.tether[l]);
+      if (std::isfinite(least)) clearance[l].push_back(least);
+      out.leg_uav_clearance_m[l] = std::min(out.leg_uav_clearance_m[l], r.uav[l]);
+      out.leg_tether_clearance_m[l] = std::min(out.leg_tether_clearance_m[l], r.tether[l]);
+    }
+    uav.push_back(r.uav_min);
+    tether.push_back(r.tether_min);
+    height.push_back(r.height_min);
+    if (r.uav_min < uav_min) {
+      uav_min = r.uav_min;
+      uav_obstacle = r.uav_obstacle;
+    }
+    if (r.tether_min < tether_min) {
+      tether_min = r.tether_min;
+      tether_obstacle = r.tether_obstacle;
+    }
+  }
+  for (int l = 0; l < legs; ++l) {
+    out.leg_deviation_m[l] = TailExtrapolation(deviation[l], deviation_sigmas, true);
+    out.leg_deviation_max_m[l] = deviation[l].empty() ? 0.0 : *std::max_element(deviation[l].begin(), deviation[l].end());
+    if (!clearance[l].empty()) out.leg_clearance_low_m[l] = TailExtrapolation(clearance[l], deviation_sigmas, false);
+  }
+  if (!scene.obstacles.empty()) {
+    out.uav = Quantiles(uav);
+    out.tether = Quantiles(tether);
+    const bool by_uav = uav_min <= tether_min;
+    out.closest_obstacle = by_uav ? uav_obstacle : tether_obstacle;
+    out.closest_by = by_uav ? "uav" : "tether";
+  }
+  out.height = Quantiles(height);
+  return out;
+}
+
+}  // namespace tetherplan::planner
