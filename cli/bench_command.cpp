@@ -222,13 +222,14 @@ std::function<void(int, int)> ProgressBar() {
 
 int RunBench(const BenchArgs& given) {
   BenchArgs args = given;
-  if (args.suite != "paper" && args.suite != "optimizer")
-    throw Error(ErrorKind::kUsage, "--suite: '" + args.suite + "' is not a suite (paper, optimizer)");
+  if (args.suite != "paper" && args.suite != "optimizer" && args.suite != "safety")
+    throw Error(ErrorKind::kUsage, "--suite: '" + args.suite + "' is not a suite (paper, optimizer, safety)");
   // 0: the suite's own default (the paper ran 3 trials; the optimiser's comparison needs more).
-  if (args.trials == 0) args.trials = args.suite == "paper" ? 3 : 40;
+  if (args.trials == 0) args.trials = args.suite == "paper" ? 3 : args.suite == "safety" ? 250 : 40;
   if (args.trials < 1 || args.trials > 1000)
     throw Error(ErrorKind::kUsage, "--trials " + std::to_string(args.trials) + " must be within [1, 1000]");
   if (args.suite == "optimizer") return RunOptimizerBench(args);
+  if (args.suite == "safety") return RunSafetyBench(args);
   PrepareOutputDirectory(args.out);
 
   std::vector<Run> runs;

@@ -16,5 +16,7 @@ std::function<void(int, int)> ProgressBar();
 // Runs `bench --suite optimizer` (optimizer_bench.cpp).
 struct BenchArgs;
 int RunOptimizerBench(const BenchArgs& args);
+// Runs `bench --suite safety` (safety_bench.cpp).
+int RunSafetyBench(const BenchArgs& args);
 
 }  // namespace tetherplan::cli

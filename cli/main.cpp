@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
 
   BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand("bench", "run a benchmark suite (the paper's experiments)");
-  bench_cmd->add_option("--suite", bench.suite, "paper | optimizer")->capture_default_str();
+  bench_cmd->add_option("--suite", bench.suite, "paper | optimizer | safety")->capture_default_str();
   bench_cmd->add_option("--trials", bench.trials, "trials per configuration (default: paper 3, optimizer 40)");
   bench_cmd->add_option("--out", bench.out, "output directory")->capture_default_str();
   bench_cmd->add_option("--seed", bench.seed, "random seed")->capture_default_str();
