@@ -77,6 +77,7 @@ static void BM_Simulate200TrialsPath1(benchmark::State& state) {
   request.spacing = tp::planner::ParseSpacingSpec("uniform:0.5");
   request.planning = tp::planner::PlanningMode::kOff;
   request.prediction_trials = 0;
+  request.safety.trials = 0;
   const tp::planner::Plan plan = tp::planner::MakePlan(request).plan;
   tp::control::FlightOptions options;
   double simulated = 0.0;
@@ -134,17 +135,32 @@ static void BM_IpoptSolve100Legs(benchmark::State& state) {
 }
 BENCHMARK(BM_IpoptSolve100Legs)->Unit(benchmark::kMillisecond);
 
-// `plan` with the optimiser (calibration, Ipopt, verification in flight), as MakePlan runs it.
+// `plan` with the optimiser (calibration, Ipopt, verification in flight) and its safety
+// verification (200 flights over the band), as MakePlan runs it; range(1) = 0 skips the safety
+// flights (--safety-trials 0), to show what they cost.
 static void BM_PlanOptimized(benchmark::State& state) {
   tp::planner::PlanRequest request;
   const int which = static_cast<int>(state.range(0));
-  request.path = which < 2 ? tp::cli::PaperPaths()[which].corners : HundredCorners();
-  request.planning = tp::planner::PlanningMode::kOff;
+  request.safety.trials = static_cast<int>(state.range(1));
+  // 0 path 1, 1 path 2 over the reel (--planning off), 2 a 100-corner path, 3 path 2 as `plan`
+  // makes it by default (--planning auto: a detour round the cone).
+  request.path = which == 2 ? HundredCorners() : tp::cli::PaperPaths()[which == 3 ? 1 : which].corners;
+  request.planning = which == 3 ? tp::planner::PlanningMode::kAuto : tp::planner::PlanningMode::kOff;
   std::size_t waypoints = 0;
   for (auto _ : state) waypoints = tp::planner::MakePlan(request).plan.waypoints.size();
-  state.SetLabel(which == 0 ? "path1" : which == 1 ? "path2 over the reel" : "100 corners");
+  state.SetLabel(std::string(which == 0 ? "path1" : which == 1 ? "path2 over the reel" : which == 2 ? "100 corners"
+                                                                                                  : "path2 auto") +
+                 (request.safety.trials > 0 ? ", safety verified" : ", --safety-trials 0"));
   state.counters["waypoints"] = static_cast<double>(waypoints);
 }
-BENCHMARK(BM_PlanOptimized)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PlanOptimized)
+    ->Args({0, 200})
+    ->Args({1, 200})
+    ->Args({2, 200})
+    ->Args({3, 200})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

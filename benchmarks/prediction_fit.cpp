@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
     r.spacing.kind = tp::planner::SpacingSpec::Kind::kUniform;
     r.spacing.interval_m = 1.0;
     r.prediction_trials = 0;
+    r.safety.trials = 0;
     references.push_back(tp::planner::MakePlan(r).plan.reference);
     r.spacing.kind = tp::planner::SpacingSpec::Kind::kOptimized;
     requests.push_back(r);

@@ -41,6 +41,7 @@ planner::Plan BuildPlan(const Experiment& e) {
   request.spacing.interval_m = e.interval_m;
   request.planning = planner::PlanningMode::kOff;  // the paper flew its paths as they are
   request.prediction_trials = 0;
+  request.safety.trials = 0;  // no obstacles; the suite flies its own trials
   return planner::MakePlan(request).plan;
 }
 

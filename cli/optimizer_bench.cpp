@@ -65,6 +65,9 @@ int RunOptimizerBench(const BenchArgs& args) {
       base.path = planner::MakePlan(r).plan.reference;
       base.planning = planner::PlanningMode::kOff;  // the reference is already valid in the scene
     }
+    // The reference was planned with its tracking margins and verified in flight (safety.hpp); the
+    // sixteen plans on it are compared on the judging flights, not re-verified one by one.
+    base.safety.trials = 0;
     for (control::ControllerKind c :
          {control::ControllerKind::kPosition, control::ControllerKind::kVelocity, control::ControllerKind::kComposite})
       for (double h : PaperIntervals()) {

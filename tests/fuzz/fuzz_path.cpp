@@ -15,6 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     request.spacing = tetherplan::planner::ParseSpacingSpec("uniform:0.5");
     request.planning = tetherplan::planner::PlanningMode::kOff;
     request.prediction_trials = 0;
+    request.safety.trials = 0;  // the parsers and the planner's checks are fuzzed, not the flights
     (void)tetherplan::planner::PlanToJson(tetherplan::planner::MakePlan(request).plan);
   } catch (const tetherplan::Error&) {
   }

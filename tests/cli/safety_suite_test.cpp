@@ -1,0 +1,63 @@
+// Issue 9's acceptance: in every obstacle scene of `bench --suite safety`, the plan `plan` makes
+// flies 200 flights over the judging plants (the default and eleven off it by up to 30 %, on seeds
+// the planner never saw) without the UAV or its tether touching anything, while the plan made
+// without the verification (--safety-trials 0, what main made before) hits the obstacle.
+#include <gtest/gtest.h>
+
+#include <atomic>
+
+#include "safety_suite.hpp"
+#include "tetherplan/control/parallel.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/detour.hpp"
+#include "tetherplan/planner/flight_safety.hpp"
+
+namespace tetherplan::cli {
+namespace {
+
+int Collisions(const planner::Plan& plan, int flights) {
+  const std::vector<SuitePlant> plants = SafetyPlants();
+  control::FlightOptions options;
+  options.executor.controller = plan.controller;
+  std::atomic<int> collided{0};
+  control::ParallelFor(flights, [&](int t) {
+    const control::FlightRecord r =
+        control::Fly(plan.waypoints, plants[t % plants.size()].params, options, model::DeriveSeed(99, t));
+    if (planner::AssessFlight(r, plan.scene).collided) ++collided;
+  });
+  return collided;
+}
+
+planner::PlanRequest Request(const SuiteMission& m, int safety_trials) {
+  planner::PlanRequest r;
+  r.path = m.corners;
+  r.source = m.name;
+  r.scene = m.scene;
+  r.planning = m.planning;
+  r.spacing = planner::ParseSpacingSpec("uniform:0.5");
+  r.prediction_trials = 0;
+  r.seed = 1;
+  r.safety.trials = safety_trials;
+  return r;
+}
+
+class SafetyScenes : public ::testing::TestWithParam<int> {};
+
+TEST_P(SafetyScenes, VerifiedPlanFlies200FlightsWithoutTouchingAnything) {
+  planner::ConfigureOmpl(1);
+  const SuiteMission& m = SafetyMissions()[static_cast<std::size_t>(GetParam())];
+  const planner::Plan unverified = planner::MakePlan(Request(m, 0)).plan;
+  EXPECT_GT(Collisions(unverified, 200), 0) << m.name << ": the scene must be one that unverified plans hit";
+  const planner::PlanResult verified = planner::MakePlan(Request(m, 200));
+  EXPECT_EQ(verified.plan.safety.collisions, 0);
+  EXPECT_EQ(Collisions(verified.plan, 200), 0) << m.name;
+}
+
+std::string SceneName(const ::testing::TestParamInfo<int>& scene) {
+  return SafetyMissions()[static_cast<std::size_t>(scene.param)].name;
+}
+INSTANTIATE_TEST_SUITE_P(All, SafetyScenes, ::testing::Range(0, static_cast<int>(SafetyMissions().size())),
+                         SceneName);
+
+}  // namespace
+}  // namespace tetherplan::cli

@@ -1,0 +1,265 @@
+// Safe flights (issue 9): the tracking margin in the validity checks, its relief at a leg's ends,
+// the tail extrapolation behind the margins, and MakePlan's verification and its exit 4.
+#include "tetherplan/planner/safety.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/detour.hpp"
+#include "tetherplan/planner/motion_validity.hpp"
+#include "tetherplan/planner/planner.hpp"
+
+namespace tetherplan::planner {
+namespace {
+
+Obstacle Box(const Vec3& lo, const Vec3& hi) {
+  Obstacle o;
+  o.type = Obstacle::Type::kBox;
+  o.min = lo;
+  o.max = hi;
+  return o;
+}
+
+Obstacle RandomObstacle(model::Rng& rng) {
+  Obstacle o;
+  if (rng.Uniform01() < 0.5) {
+    const Vec3 c(-2.0 + 4.0 * rng.Uniform01(), 0.5 + 2.0 * rng.Uniform01(), -2.0 + 4.0 * rng.Uniform01());
+    const Vec3 h(0.1 + 0.5 * rng.Uniform01(), 0.1 + 0.5 * rng.Uniform01(), 0.1 + 0.5 * rng.Uniform01());
+    o = Box(c - h, c + h);
+  } else {
+    o.type = Obstacle::Type::kCylinder;
+    o.base = {-2.0 + 4.0 * rng.Uniform01(), 0.0, -2.0 + 4.0 * rng.Uniform01()};
+    o.radius = 0.1 + 0.4 * rng.Uniform01();
+    o.height = 0.5 + 2.5 * rng.Uniform01();
+  }
+  return o;
+}
+
+Vec3 RandomPoint(model::Rng& rng) {
+  return {-3.0 + 6.0 * rng.Uniform01(), 0.3 + 2.7 * rng.Uniform01(), -3.0 + 6.0 * rng.Uniform01()};
+}
+
+TEST(TrackingMargin, ReliefGrowsWithTheSlopeFromEachEnd) {
+  TrackingMargin m;
+  m.margin_m = 0.6;
+  m.reliefs = {{Vec3(1, 1, 1), 0.1}, {Vec3(-1, 1, 1), 0.0}};
+  m.slope = 0.5;
+  EXPECT_DOUBLE_EQ(m.At({1, 1, 1}), 0.1);
+  EXPECT_DOUBLE_EQ(m.At({1, 1, 1.4}), 0.1 + 0.5 * 0.4);
+  EXPECT_DOUBLE_EQ(m.At({-1, 1, 1}), 0.0);
+  EXPECT_DOUBLE_EQ(m.At({0, 5, 5}), 0.6);  // far from both: the full margin
+  EXPECT_FALSE(TrackingMargin{}.active());
+}
+
+// Never passes a tether that comes closer than margin * s at the fraction s of its length.
+TEST(TetherTouches, IsConservativeAgainstTheScaledMargin) {
+  model::Rng rng(17);
+  int touching = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Obstacle o = RandomObstacle(rng);
+    const Vec3 p = RandomPoint(rng);
+    const double m = 0.8 * rng.Uniform01();
+    if (TetherTouches(o, p, m)) {
+      ++touching;
+      continue;
+    }
+    for (int i = 0; i <= 400; ++i) {
+      const double s = i / 400.0;
+      ASSERT_GE(o.Distance(p * s), m * s - 1e-9) << k << " s " << s;
+    }
+  }
+  EXPECT_GT(touching, 100);  // the draw exercises both answers
+  // Zero margin is the plain segment test.
+  const Obstacle box = Box({-0.4, 0.0, 0.6}, {0.4, 1.8, 1.4});
+  EXPECT_TRUE(TetherTouches(box, {0.0, 1.0, 2.0}, 0.0));
+  EXPECT_FALSE(TetherTouches(box, {2.0, 1.0, 0.0}, 0.0));
+}
+
+// A motion judged valid with a margin keeps the UAV uav_radius + margin from every obstacle and the
+// margin outside the cone, at every point (dense samples), and its ends' tethers clear.
+TEST(CheckMotion, WithATrackingMarginKeepsTheMarginEverywhere) {
+  model::Rng rng(23);
+  int valid = 0;
+  for (int k = 0; k < 1500; ++k) {
+    Scene scene;
+    scene.uav_radius_m = 0.2;
+    scene.obstacles = {RandomObstacle(rng)};
+    scene.tracking.margin_m = 0.6 * rng.Uniform01();
+    const Vec3 a = RandomPoint(rng), b = RandomPoint(rng);
+    scene.tracking.reliefs = {{a, 0.5 * scene.tracking.margin_m}};
+    if (CheckMotion(scene, a, b)) continue;
+    ++valid;
+    for (int i = 0; i <= 300; ++i) {
+      const Vec3 p = a + (b - a) * (i / 300.0);
+      const double m = scene.tracking.At(p);
+      ASSERT_GE(scene.obstacles[0].Distance(p), scene.uav_radius_m + m - 2e-3) << k;
+      ASSERT_GE(scene.cone().SignedDistance(p), m - 2e-3) << k;
+    }
+  }
+  EXPECT_GT(valid, 200);
+}
+
+TEST(InflateScene, KeepsTheLegsOwnEndsValid) {
+  // Issue 9's box: the tether to each end passes 0.28 m from the box's edge, so the ends allow a
+  // smaller margin than the leg's, and the relief gives them exactly that (with 5 cm to spare).
+  Scene scene;
+  scene.singular_cone_half_angle_deg = 12.0;
+  scene.uav_radius_m = 0.2;
+  scene.obstacles = {Box({-0.4, 0.0, 0.6}, {0.4, 1.8, 1.4})};
+  const Vec3 a(-1.5, 1, 1), b(1.5, 1, 1);
+  for (double margin : {0.1, 0.3, 0.6, 1.0}) {
+    const Scene g = InflateScene(scene, margin, a, b);
+    EXPECT_DOUBLE_EQ(g.tracking.margin_m, margin);
+    ASSERT_EQ(g.tracking.reliefs.size(), 2u);
+    EXPECT_FALSE(CheckPoint(g, a)) << margin;
+    EXPECT_FALSE(CheckPoint(g, b)) << margin;
+    EXPECT_LE(g.tracking.reliefs[0].margin_m, margin);
+    // The relief is the largest that keeps the end valid with the slack: a little more breaks it.
+    if (g.tracking.reliefs[0].margin_m < margin) {
+      Scene more = scene;
+      more.tracking.margin_m = g.tracking.reliefs[0].margin_m + 0.06;
+      EXPECT_TRUE(CheckPoint(more, a)) << margin;
+    }
+  }
+  // A point 0.45 m beside the box (its tether clear of it) is valid without a margin and invalid
+  // with 0.4 m (at least 0.3 m there, 0.6 m from the relieved end b).
+  const Scene g = InflateScene(scene, 0.4, a, b);
+  EXPECT_FALSE(CheckPoint(scene, {0.85, 1.0, 1.0}));
+  EXPECT_TRUE(CheckPoint(g, {0.85, 1.0, 1.0}));
+  // Without obstacles there is nothing to grow.
+  EXPECT_FALSE(InflateScene(Scene{}, 0.5, a, b).tracking.active());
+}
+
+TEST(TailExtrapolation, ReadsANormalTailAndIsCautiousWithAHeavyOne) {
+  model::Rng rng(5);
+  double error = 0.0;
+  for (int rep = 0; rep < 20; ++rep) {
+    std::vector<double> normal;
+    for (int i = 0; i < 200; ++i) normal.push_back(1.0 + 0.1 * rng.StandardNormal());
+    const double low = TailExtrapolation(normal, 4.0, false);
+    EXPECT_LE(low, *std::min_element(normal.begin(), normal.end()));
+    error += std::abs(low - 0.6) / 20.0;
+    const double high = TailExtrapolation(normal, 4.0, true);
+    EXPECT_GE(high, *std::max_element(normal.begin(), normal.end()));
+  }
+  EXPECT_LT(error, 0.06);  // within 0.6 sd of mean - 4 sd on average
+  // A Laplace sample of the same sd: its tail is heavier, the extrapolation lower.
+  std::vector<double> laplace;
+  for (int i = 0; i < 200; ++i) {
+    const double u = rng.Uniform01() - 0.5;
+    laplace.push_back(1.0 - 0.1 / std::sqrt(2.0) * (u < 0 ? -1.0 : 1.0) * std::log(1.0 - 2.0 * std::abs(u)));
+  }
+  EXPECT_LT(TailExtrapolation(laplace, 4.0, false), 0.6);
+  EXPECT_TRUE(std::isinf(TailExtrapolation({}, 4.0, false)));
+  EXPECT_DOUBLE_EQ(TailExtrapolation({0.3}, 4.0, false), 0.3);
+}
+
+TEST(SafetyOptions, LimitsJustInsideAndJustOutside) {
+  SafetyOptions o;
+  EXPECT_EQ(o.Validate(), "");
+  o.trials = 0;
+  EXPECT_EQ(o.Validate(), "");
+  o.trials = -1;
+  EXPECT_NE(o.Validate().find("--safety-trials -1 must be within [0, 100000]"), std::string::npos);
+  o.trials = 100000;
+  EXPECT_EQ(o.Validate(), "");
+  o.trials = 100001;
+  EXPECT_NE(o.Validate(), "");
+  o = SafetyOptions{};
+  o.deviation_sigmas = -0.1;
+  EXPECT_NE(o.Validate(), "");
+  o.deviation_sigmas = 10.0;
+  EXPECT_EQ(o.Validate(), "");
+  o = SafetyOptions{};
+  o.max_rounds = 0;
+  EXPECT_NE(o.Validate(), "");
+}
+
+PlanRequest BoxRequest() {
+  PlanRequest r;
+  r.path = {{-1.5, 1, 1}, {1.5, 1, 1}};
+  r.scene.singular_cone_half_angle_deg = 12.0;
+  r.scene.uav_radius_m = 0.2;
+  r.scene.obstacles = {Box({-0.4, 0.0, 0.6}, {0.4, 1.8, 1.4})};
+  r.spacing = ParseSpacingSpec("uniform:0.5");
+  r.prediction_trials = 0;
+  return r;
+}
+
+TEST(MakePlan, PlanningOffThroughAnObstacleIsNoPlanNamingIt) {
+  // Flown as it is, the path goes through the box: the verification's flights collide, and with
+  // --planning off there is nothing to re-plan.  Exit 4, the obstacle and the clearance named.
+  PlanRequest r = BoxRequest();
+  r.planning = PlanningMode::kOff;
+  r.safety.trials = 40;
+  try {
+    MakePlan(r);
+    FAIL() << "expected kNoPlan";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kNoPlan);
+    const std::string m = e.what();
+    EXPECT_NE(m.find("no plan passed its safety verification"), std::string::npos) << m;
+    EXPECT_NE(m.find("collided in 40 of 40 flights"), std::string::npos) << m;
+    EXPECT_NE(m.find("obstacles[0]"), std::string::npos) << m;
+    EXPECT_NE(m.find("least clearance UAV"), std::string::npos) << m;
+    EXPECT_NE(m.find("--planning off"), std::string::npos) << m;
+  }
+}
+
+TEST(MakePlan, SafetyBlockRecordsTheMarginsAndTheFlights) {
+  ConfigureOmpl(3);
+  PlanRequest r = BoxRequest();
+  r.seed = 3;
+  const PlanResult result = MakePlan(r);
+  const SafetyRecord& s = result.plan.safety;
+  ASSERT_TRUE(s.has);
+  EXPECT_EQ(s.trials, 200);
+  EXPECT_EQ(s.plants, 8);
+  EXPECT_EQ(s.collisions, 0);
+  EXPECT_GE(s.rounds, 2);  // the probe's plan, then the plan with margins
+  ASSERT_EQ(s.legs.size(), 1u);
+  EXPECT_GT(s.legs[0].margin_m, 0.3);
+  EXPECT_GT(s.legs[0].clearance_low_m, 0.0);
+  EXPECT_GT(s.uav.min, 0.0);
+  EXPECT_GT(s.tether.min, 0.0);
+  EXPECT_LE(s.uav.min, s.uav.q05);
+  EXPECT_LE(s.uav.q05, s.uav.q50);
+  // Written and read back byte for byte; a typo in the block is an error.
+  const std::string json = PlanToJson(result.plan);
+  EXPECT_EQ(PlanToJson(ParsePlanJson(json, "p.json")), json);
+  std::string typo = json;
+  typo.replace(typo.find("\"deviation_max_m\""), 17, "\"deviation_maxx_m\"");
+  try {
+    ParsePlanJson(typo, "p.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kMalformedInput);
+    EXPECT_NE(std::string(e.what()).find("safety.legs[0].deviation_maxx_m"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MakePlan, ObstacleFreePlansAreVerifiedWithoutMargins) {
+  PlanRequest r;
+  r.path = {{1.5, 1, -1.5}, {1.5, 1, 1.5}, {-1.5, 2, 1.5}};
+  r.spacing = ParseSpacingSpec("uniform:0.5");
+  r.prediction_trials = 0;
+  r.safety.trials = 50;
+  const PlanResult result = MakePlan(r);
+  const SafetyRecord& s = result.plan.safety;
+  EXPECT_EQ(s.trials, 50);
+  EXPECT_EQ(s.rounds, 1);
+  ASSERT_EQ(s.legs.size(), 2u);
+  for (const LegSafety& l : s.legs) {
+    EXPECT_EQ(l.margin_m, 0.0);
+    EXPECT_GT(l.deviation_m, 0.0);
+    EXPECT_TRUE(std::isinf(l.uav_clearance_min_m));
+  }
+  EXPECT_TRUE(std::isinf(s.uav.min));
+  EXPECT_EQ(s.completion_rate, 1.0);
+}
+
+}  // namespace
+}  // namespace tetherplan::planner
