@@ -44,14 +44,15 @@ std::string ParetoSvg(const std::vector<planner::ParetoPoint>& front) {
     flown.x.push_back(p.angular_difference_deg);
     flown.y.push_back(p.cross_track_error_m);
   }
-  return LineChartSvg("Pareto front over the smoothness weight (0.001 to 0.1 m/deg)",
-                      "angular difference, mean (deg)", "cross-track error, mean (m)", {model, flown});
+  return LineChartSvg("Pareto front over the smoothness weight (0.001 to 0.1 m/deg)", "angular difference, mean (deg)",
+                      "cross-track error, mean (m)", {model, flown});
 }
 
 // "; 200 safety flights, 0 collisions, least clearance UAV 0.21 m, tether 0.35 m"
 std::string SafetySummary(const planner::SafetyRecord& s) {
   if (!s.has || s.trials == 0) return "; not verified in flight";
-  std::string out = "; " + std::to_string(s.trials) + " safety flights, " + std::to_string(s.collisions) + " collisions";
+  std::string out =
+      "; " + std::to_string(s.trials) + " safety flights, " + std::to_string(s.collisions) + " collisions";
   if (std::isfinite(s.uav.min))
     out += ", least clearance UAV " + Fixed(s.uav.min, 3) + " m, tether " + Fixed(s.tether.min, 3) + " m";
   return out;
@@ -62,11 +63,12 @@ std::string SafetyReport(const planner::SafetyRecord& s) {
   std::ostringstream os;
   if (!s.has || s.trials == 0) return "safety: not verified (--safety-trials 0)\n";
   os << "safety: " << s.trials << " flights over " << s.plants << " plants (band " << Fixed(s.band_fraction, 2)
-     << "), plan " << s.rounds << ", " << s.collisions << " collisions, completed " << Fixed(100.0 * s.completion_rate, 1)
-     << " %\n";
+     << "), plan " << s.rounds << ", " << s.collisions << " collisions, completed "
+     << Fixed(100.0 * s.completion_rate, 1) << " %\n";
   for (const planner::LegSafety& l : s.legs) {
-    os << "  leg " << l.leg << ": margin " << Fixed(l.margin_m, 3) << " m, deviation at " << Fixed(s.deviation_sigmas, 0)
-       << " sd " << Fixed(l.deviation_m, 3) << " m (largest " << Fixed(l.deviation_max_m, 3) << " m)";
+    os << "  leg " << l.leg << ": margin " << Fixed(l.margin_m, 3) << " m, deviation at "
+       << Fixed(s.deviation_sigmas, 0) << " sd " << Fixed(l.deviation_m, 3) << " m (largest "
+       << Fixed(l.deviation_max_m, 3) << " m)";
     if (std::isfinite(l.uav_clearance_min_m))
       os << ", least clearance UAV " << Fixed(l.uav_clearance_min_m, 3) << " m, tether "
          << Fixed(l.tether_clearance_min_m, 3) << " m, extrapolated " << Fixed(l.clearance_low_m, 3) << " m";
@@ -101,8 +103,8 @@ int RunPlan(const PlanArgs& args) {
   if (args.plant_band == 0.0) request.optimizer.band.plants = 1;
   request.optimizer.verification_trials = args.verification_trials;
   request.safety.trials = args.safety_trials;
-  request.optimizer.min_verification_trials = std::min(request.optimizer.min_verification_trials,
-                                                       std::max(1, args.verification_trials));
+  request.optimizer.min_verification_trials =
+      std::min(request.optimizer.min_verification_trials, std::max(1, args.verification_trials));
   if (!args.pareto.empty()) {
     if (request.spacing.kind != planner::SpacingSpec::Kind::kOptimized)
       throw Error(ErrorKind::kUsage, "--pareto needs --spacing optimized (the front is the optimiser's)");

@@ -62,11 +62,21 @@ Tally Fly(const Case& c, const model::PlantParams& plant, int trials, std::uint6
   for (int t = 0; t < trials; ++t) {
     ++tally.flights;
     switch (status[t]) {
-      case control::TrialStatus::kCompleted: ++tally.completed; break;
-      case control::TrialStatus::kCollision: ++tally.collisions; break;
-      case control::TrialStatus::kStuck: ++tally.stuck; break;
-      case control::TrialStatus::kTimeout: ++tally.timeout; break;
-      case control::TrialStatus::kFault: ++tally.fault; break;
+      case control::TrialStatus::kCompleted:
+        ++tally.completed;
+        break;
+      case control::TrialStatus::kCollision:
+        ++tally.collisions;
+        break;
+      case control::TrialStatus::kStuck:
+        ++tally.stuck;
+        break;
+      case control::TrialStatus::kTimeout:
+        ++tally.timeout;
+        break;
+      case control::TrialStatus::kFault:
+        ++tally.fault;
+        break;
     }
     if (safety[t].collided && tally.first_collision.empty())
       tally.first_collision = "flight " + std::to_string(t) + ": " + safety[t].Describe();
@@ -192,12 +202,13 @@ int RunSafetyBench(const BenchArgs& args) {
     refused += c.planned ? 0 : 1;
     std::string margins;
     if (c.planned)
-      for (const planner::LegSafety& l : c.plan.safety.legs) margins += (margins.empty() ? "" : " ") + Fixed(l.margin_m, 2);
+      for (const planner::LegSafety& l : c.plan.safety.legs)
+        margins += (margins.empty() ? "" : " ") + Fixed(l.margin_m, 2);
     const double uav = std::min(def.uav_min, off.uav_min), tether = std::min(def.tether_min, off.tether_min);
     md << "| " << c.mission << " | " << c.spacing << " | "
-       << (c.planned ? std::to_string(c.plan.waypoints.size()) + " waypoints, plan " +
-                           std::to_string(c.plan.safety.rounds)
-                     : std::string("refused (exit 4)"))
+       << (c.planned
+               ? std::to_string(c.plan.waypoints.size()) + " waypoints, plan " + std::to_string(c.plan.safety.rounds)
+               : std::string("refused (exit 4)"))
        << " | " << margins << " | " << Percent(def.completed, def.flights) << " % / " << def.collisions << " | "
        << Percent(off.completed, off.flights) << " % / " << off.collisions << " | "
        << (std::isfinite(uav) ? Fixed(uav, 3) + " / " + Fixed(tether, 3) : std::string("-")) << " |\n";
@@ -214,10 +225,16 @@ int RunSafetyBench(const BenchArgs& args) {
       for (const planner::LegSafety& l : c.plan.safety.legs) m.push_back(l.margin_m);
       r["margins_m"] = m;
     }
-    r["default"] = {{"flights", def.flights}, {"completed", def.completed}, {"collisions", def.collisions},
-                    {"stuck", def.stuck}, {"timeout", def.timeout}};
-    r["off_plants"] = {{"flights", off.flights}, {"completed", off.completed}, {"collisions", off.collisions},
-                       {"stuck", off.stuck}, {"timeout", off.timeout}};
+    r["default"] = {{"flights", def.flights},
+                    {"completed", def.completed},
+                    {"collisions", def.collisions},
+                    {"stuck", def.stuck},
+                    {"timeout", def.timeout}};
+    r["off_plants"] = {{"flights", off.flights},
+                       {"completed", off.completed},
+                       {"collisions", off.collisions},
+                       {"stuck", off.stuck},
+                       {"timeout", off.timeout}};
     r["uav_clearance_min_m"] = Clear(uav);
     r["tether_clearance_min_m"] = Clear(tether);
     if (!def.first_collision.empty() || !off.first_collision.empty())
@@ -236,8 +253,11 @@ int RunSafetyBench(const BenchArgs& args) {
   line("obstacle-free missions, plants off by up to 30 %", paths_off);
   md << "- plans refused (exit 4: none passed its verification): " << refused << " of " << cases.size() << "\n";
   auto summary = [](const Tally& t) {
-    return Json{{"flights", t.flights}, {"completed", t.completed}, {"collisions", t.collisions},
-                {"stuck", t.stuck},     {"timeout", t.timeout}};
+    return Json{{"flights", t.flights},
+                {"completed", t.completed},
+                {"collisions", t.collisions},
+                {"stuck", t.stuck},
+                {"timeout", t.timeout}};
   };
   doc["summary"] = {{"obstacle_default", summary(obstacle_default)},
                     {"obstacle_off_plants", summary(obstacle_off)},

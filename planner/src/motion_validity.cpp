@@ -77,16 +77,30 @@ std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Ve
       const Vec3 p = a + d * (s / length);
       const double gap = scene.cone().SignedDistance(p) - tracking.At(p);
       if (gap < kContactToleranceM)
-        return Violation{Violation::Kind::kSingularCone, "the motion comes within " +
-                                                             Num(std::max(0.0, gap + tracking.At(p))) +
-                                                             " m of the singular cone < tracking margin " +
-                                                             Num(tracking.At(p)) + " m"};
+        return Violation{Violation::Kind::kSingularCone,
+                         "the motion comes within " + Num(std::max(0.0, gap + tracking.At(p))) +
+                             " m of the singular cone < tracking margin " + Num(tracking.At(p)) + " m"};
       if (s >= length) break;
       s = std::min(length, s + step_scale * gap);
     }
   }
+  // A quick reject per obstacle: the triangle (reel, a, b) holds the UAV's segment and every
+  // tether of the motion; if its bounding box stays farther from the obstacle's than anything the
+  // checks below can ask for, the obstacle cannot fail them.
+  const Vec3 lo = Vec3::Zero().cwiseMin(a).cwiseMin(b), hi = Vec3::Zero().cwiseMax(a).cwiseMax(b);
+  const double reach =
+      scene.uav_radius_m + (tracking.active() ? tracking.margin_m : 0.0) + kTetherSweepResolutionM + kContactToleranceM;
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
     const Obstacle& o = scene.obstacles[i];
+    Vec3 o_lo, o_hi;
+    if (o.type == Obstacle::Type::kBox) {
+      o_lo = o.min;
+      o_hi = o.max;
+    } else {
+      o_lo = o.base - Vec3(o.radius, 0.0, o.radius);
+      o_hi = o.base + Vec3(o.radius, o.height, o.radius);
+    }
+    if (((lo.array() - o_hi.array() > reach) || (o_lo.array() - hi.array() > reach)).any()) continue;
     const std::string name = "obstacles[" + std::to_string(i) + "]";
     // The UAV's sphere: sphere tracing on the exact (1-Lipschitz) distance to the obstacle, less
     // the tracking margin (Lipschitz with its slope: the step is scaled down when it is active).

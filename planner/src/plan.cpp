@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include "tetherplan/model/error.hpp"
-#include "text_util.hpp"
 #include "tetherplan/model/kinematics.hpp"
+#include "text_util.hpp"
 
 namespace tetherplan::planner {
 
@@ -44,7 +44,8 @@ double ReadClear(const Json& v, const std::string& source, const std::string& ke
 }
 int Integer(const Json& v, const std::string& source, const std::string& key, long long lo, long long hi) {
   if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi)
-    Bad(source, "key \"" + key + "\" must be an integer within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    Bad(source,
+        "key \"" + key + "\" must be an integer within [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return static_cast<int>(v.get<long long>());
 }
 
@@ -81,8 +82,10 @@ Json SafetyJson(const SafetyRecord& s) {
           {"collisions", s.collisions},
           {"completion_rate", s.completion_rate},
           {"legs", legs},
-          {"clearance", {{"uav_m", QuantilesJson(s.uav)}, {"tether_m", QuantilesJson(s.tether)},
-                         {"height_m", QuantilesJson(s.height)}}}};
+          {"clearance",
+           {{"uav_m", QuantilesJson(s.uav)},
+            {"tether_m", QuantilesJson(s.tether)},
+            {"height_m", QuantilesJson(s.height)}}}};
 }
 
 SafetyRecord ReadSafety(const Json& j, const std::string& source) {
@@ -96,7 +99,8 @@ SafetyRecord ReadSafety(const Json& j, const std::string& source) {
   if (j.contains("trials")) s.trials = Integer(j["trials"], source, "safety.trials", 0, 100000000);
   if (j.contains("plants")) s.plants = Integer(j["plants"], source, "safety.plants", 0, 100000);
   if (j.contains("band_fraction")) s.band_fraction = Finite(j["band_fraction"], source, "safety.band_fraction");
-  if (j.contains("deviation_sigmas")) s.deviation_sigmas = Finite(j["deviation_sigmas"], source, "safety.deviation_sigmas");
+  if (j.contains("deviation_sigmas"))
+    s.deviation_sigmas = Finite(j["deviation_sigmas"], source, "safety.deviation_sigmas");
   if (j.contains("rounds")) s.rounds = Integer(j["rounds"], source, "safety.rounds", 0, 1000);
   if (j.contains("collisions")) s.collisions = Integer(j["collisions"], source, "safety.collisions", 0, 100000000);
   if (j.contains("completion_rate")) s.completion_rate = Finite(j["completion_rate"], source, "safety.completion_rate");
@@ -107,8 +111,9 @@ SafetyRecord ReadSafety(const Json& j, const std::string& source) {
       const std::string where = "safety.legs[" + std::to_string(i) + "]";
       const Json& l = legs[i];
       if (!l.is_object()) Bad(source, "key \"" + where + "\" must be an object");
-      OnlyKeys(l, {"leg", "margin_m", "deviation_m", "deviation_max_m", "uav_clearance_min_m", "tether_clearance_min_m", "clearance_low_m",
-                   "collisions"},
+      OnlyKeys(l,
+               {"leg", "margin_m", "deviation_m", "deviation_max_m", "uav_clearance_min_m", "tether_clearance_min_m",
+                "clearance_low_m", "collisions"},
                source, where + ".");
       LegSafety r;
       r.leg = Integer(Need(l, "leg", source, where + "."), source, where + ".leg", 1, 100000000);
@@ -122,7 +127,8 @@ SafetyRecord ReadSafety(const Json& j, const std::string& source) {
         r.tether_clearance_min_m = ReadClear(l["tether_clearance_min_m"], source, where + ".tether_clearance_min_m");
       if (l.contains("clearance_low_m"))
         r.clearance_low_m = ReadClear(l["clearance_low_m"], source, where + ".clearance_low_m");
-      if (l.contains("collisions")) r.collisions = Integer(l["collisions"], source, where + ".collisions", 0, 100000000);
+      if (l.contains("collisions"))
+        r.collisions = Integer(l["collisions"], source, where + ".collisions", 0, 100000000);
       s.legs.push_back(r);
     }
   }
@@ -158,8 +164,8 @@ void CheckRedundant(const Json& w, const Vec3& p, const std::string& source, con
     // Above the reel the azimuth has no meaning: any value agrees.
     if (q.azimuth_defined && std::hypot(p.x(), p.z()) > 1e-9 &&
         std::abs(model::WrapAngle(a - q.state.azimuth)) > tolerance)
-      Bad(source, "key \"" + where + "azimuth\" = " + Num(a) + " disagrees with the azimuth " +
-                      Num(q.state.azimuth) + " rad of its x, y, z");
+      Bad(source, "key \"" + where + "azimuth\" = " + Num(a) + " disagrees with the azimuth " + Num(q.state.azimuth) +
+                      " rad of its x, y, z");
   }
 }
 
@@ -228,8 +234,10 @@ std::string PlanToJson(const Plan& plan) {
                     {"trials", pr.trials},
                     {"completion_rate", pr.completion_rate}};
   if (pr.has_band)
-    predicted["band"] = {{"plants", pr.band_plants},       {"fraction", pr.band_fraction},
-                         {"objective_min", pr.objective_min}, {"objective_max", pr.objective_max},
+    predicted["band"] = {{"plants", pr.band_plants},
+                         {"fraction", pr.band_fraction},
+                         {"objective_min", pr.objective_min},
+                         {"objective_max", pr.objective_max},
                          {"completion_min", pr.completion_min}};
   if (pr.has_model)
     predicted["model"] = {{"cross_track_error_m", pr.model_cross_track_error_m},
@@ -257,8 +265,8 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
   if (!version.is_number_integer() || version.get<int>() != 1)
     Bad(source, "key \"version\" = " + version.dump() + " is not supported (expected 1)");
   OnlyKeys(doc,
-           {"format", "version", "controller", "planning", "seed", "detours", "reference", "waypoints", "spacing", "legs",
-            "objective", "predicted", "solver", "safety", "scene"},
+           {"format", "version", "controller", "planning", "seed", "detours", "reference", "waypoints", "spacing",
+            "legs", "objective", "predicted", "solver", "safety", "scene"},
            source, "");
   Plan plan;
   if (doc.contains("controller")) {
@@ -381,7 +389,8 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
       const Json& b = p["band"];
       plan.predicted.has_band = true;
       if (b.contains("plants") && b["plants"].is_number_integer()) plan.predicted.band_plants = b["plants"].get<int>();
-      if (b.contains("fraction")) plan.predicted.band_fraction = Finite(b["fraction"], source, "predicted.band.fraction");
+      if (b.contains("fraction"))
+        plan.predicted.band_fraction = Finite(b["fraction"], source, "predicted.band.fraction");
       if (b.contains("objective_min"))
         plan.predicted.objective_min = Finite(b["objective_min"], source, "predicted.band.objective_min");
       if (b.contains("objective_max"))

@@ -5,10 +5,10 @@
 #include <optional>
 #include <sstream>
 
+#include "optimizer/optimize.hpp"
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
-#include "optimizer/optimize.hpp"
 #include "tetherplan/planner/motion_validity.hpp"
 #include "tetherplan/planner/safety.hpp"
 
@@ -111,36 +111,58 @@ namespace {
 struct Reference {
   model::Polyline points;
   std::vector<int> leg_of_segment;  // the input leg (0-based) of each segment of `points`
+  std::vector<double> margins;      // per input leg: the margin it was planned with
   std::vector<DetourRecord> detours;
   std::vector<std::string> warnings;
 };
 
-Reference BuildReference(const PlanRequest& request, const model::Polyline& corners, const std::vector<double>& margins) {
+Reference BuildReference(const PlanRequest& request, const model::Polyline& corners,
+                         const std::vector<double>& margins) {
   const bool planning = request.planning == PlanningMode::kAuto;
   Reference ref;
   ref.points.push_back(corners.front());
+  ref.margins.assign(corners.size() - 1, 0.0);
   for (std::size_t i = 1; i < corners.size(); ++i) {
-    const double margin = planning ? margins[i - 1] : 0.0;
-    const Scene scene = margin > 0.0 ? InflateScene(request.scene, margin, corners[i - 1], corners[i]) : request.scene;
-    std::optional<Violation> broken = planning ? CheckMotion(scene, corners[i - 1], corners[i]) : std::nullopt;
+    const Vec3 &a = corners[i - 1], &b = corners[i];
+    double margin = planning ? margins[i - 1] : 0.0;
+    Scene scene = margin > 0.0 ? InflateScene(request.scene, margin, a, b) : request.scene;
+    const std::optional<Violation> broken = planning ? CheckMotion(scene, a, b) : std::nullopt;
+    ref.margins[i - 1] = margin;
     if (!broken) {
-      ref.points.push_back(corners[i]);
+      ref.points.push_back(b);
       ref.leg_of_segment.push_back(static_cast<int>(i - 1));
       continue;
     }
+    // The reason in the real scene if the leg breaks it; else the margin's.
+    const std::optional<Violation> real = margin > 0.0 ? CheckMotion(request.scene, a, b) : broken;
     std::ostringstream reason;
     reason.precision(3);
-    if (margin > 0.0 && !CheckMotion(request.scene, corners[i - 1], corners[i]))
-      reason << "it comes within the tracking margin " << margin << " m of an obstacle: " << broken->message;
+    if (real)
+      reason << real->message;
     else
-      reason << broken->message;
+      reason << "it comes within the tracking margin " << margin << " m of an obstacle: " << broken->message;
     const std::string leg = "the leg from waypoint " + std::to_string(i) + " to " + std::to_string(i + 1);
-    const DetourResult detour = PlanDetour(scene, corners[i - 1], corners[i], request.detour);
+    DetourResult detour = PlanDetour(scene, a, b, request.detour);
+    // A margin that leaves no detour within the time limit is halved, twice, then dropped: the
+    // verification flights judge what the smaller margin costs.
+    for (int retry = 0; detour.status != DetourStatus::kFound && margin > 0.0 && retry < 3; ++retry) {
+      margin = retry < 2 ? 0.5 * margin : 0.0;
+      if (margin == 0.0 && !real) break;  // without the margin the straight leg is valid
+      scene = margin > 0.0 ? InflateScene(request.scene, margin, a, b) : request.scene;
+      ref.margins[i - 1] = margin;
+      if (!CheckMotion(scene, a, b)) break;
+      detour = PlanDetour(scene, a, b, request.detour);
+    }
+    if (detour.status != DetourStatus::kFound && !CheckMotion(scene, a, b)) {
+      ref.points.push_back(b);  // a smaller margin keeps the straight leg
+      ref.leg_of_segment.push_back(static_cast<int>(i - 1));
+      continue;
+    }
     if (detour.status != DetourStatus::kFound) {
       std::ostringstream os;
       os.precision(3);
       os << request.source << ": " << leg << " is not valid (" << reason.str() << ") and " << detour.message;
-      if (margin > 0.0) os << " (with obstacles grown by its tracking margin of " << margin << " m)";
+      if (margins[i - 1] > 0.0) os << " (even with its tracking margin of " << margins[i - 1] << " m reduced)";
       throw Error(ErrorKind::kNoPlan, os.str());
     }
     // The detour, re-checked every 1 cm in the grown scene it was planned in.
@@ -282,6 +304,46 @@ bool SaferThan(const SafetyFlights& a, const SafetyFlights& b) {
   return LowestExtrapolated(a) > LowestExtrapolated(b);
 }
 
+// One line per safety round, for plan --verbose.
+std::string RoundReport(int round, const Plan& plan, const std::vector<double>& margins, const SafetyFlights& f) {
+  std::ostringstream os;
+  os << "safety: plan " << round << " (" << plan.waypoints.size() << " waypoints, " << plan.reference.size()
+     << "-point reference, margins";
+  for (double m : margins) os << " " << Fixed3(m);
+  os << " m): " << f.collisions << " of " << f.trials << " flights collided"
+     << (f.first_collision.empty() ? "" : " (first: " + f.first_collision + ")") << "; least clearance UAV "
+     << Fixed3(f.uav.min) << " m, tether " << Fixed3(f.tether.min) << " m; deviation";
+  for (double d : f.leg_deviation_m) os << " " << Fixed3(d);
+  os << " m; extrapolated least clearance";
+  for (double c : f.leg_clearance_low_m) os << " " << (std::isfinite(c) ? Fixed3(c) : std::string("-"));
+  os << " m";
+  return os.str();
+}
+
+// A leg fails on a collision, or on a least clearance whose extrapolated tail is below zero.
+std::vector<char> FailingLegs(const SafetyFlights& f) {
+  std::vector<char> failing(f.leg_collisions.size(), 0);
+  for (std::size_t l = 0; l < failing.size(); ++l)
+    failing[l] = f.leg_collisions[l] > 0 || f.leg_clearance_low_m[l] < 0.0;
+  return failing;
+}
+
+// Larger margins on the failing legs: by growth_m at least, to the flights' deviation at least.
+// False when none could grow (all at max_margin_m).
+bool GrowMargins(const SafetyFlights& f, const std::vector<char>& failing, const SafetyOptions& options,
+                 std::vector<double>& margins) {
+  bool grew = false;
+  for (std::size_t l = 0; l < margins.size(); ++l) {
+    if (!failing[l]) continue;
+    const double next = std::min(options.max_margin_m, std::max(margins[l] + options.growth_m, f.leg_deviation_m[l]));
+    if (next > margins[l]) {
+      margins[l] = next;
+      grew = true;
+    }
+  }
+  return grew;
+}
+
 }  // namespace
 
 PlanResult MakePlan(const PlanRequest& request) {
@@ -314,6 +376,7 @@ PlanResult MakePlan(const PlanRequest& request) {
   Reference ref = BuildReference(request, corners, margins);
   PlanResult result = SpacePlan(request, ref);
   int rounds = 1;
+  // The warnings in order: merging, the reference's detours, then the spacing's.
   auto finish = [&](PlanResult& r, const Reference& used) {
     std::vector<std::string> all = warnings;
     all.insert(all.end(), used.warnings.begin(), used.warnings.end());
@@ -359,44 +422,21 @@ PlanResult MakePlan(const PlanRequest& request) {
     const SafetyFlights probe = fly(result, ref, safety.probe_trials, model::DeriveSeed(request.seed, 1));
     for (std::size_t l = 0; l < legs; ++l) margins[l] = std::min(probe.leg_deviation_m[l], safety.max_margin_m);
     Reference grown = BuildReference(request, corners, margins);
-    if (grown.points != ref.points) {
+    if (grown.points != ref.points) {  // else the margins change nothing: the probe's plan stands
       ref = std::move(grown);
       result = SpacePlan(request, ref);
       ++rounds;
-    } else {
-      ref = std::move(grown);
     }
   }
-  // 2-3. Verify; re-plan with larger margins where flights touched, until one passes.
+  // 2-3. Verify; re-plan with larger margins where flights came close, until one passes.
   SafetyFlights best;
-  bool has_best = false;
   std::vector<double> best_margins;
   for (;;) {
     const SafetyFlights verified = fly(result, ref, safety.trials, request.seed);
-    // A leg fails on a collision, or on a least clearance whose extrapolated tail is below zero.
-    std::vector<char> failing(legs, 0);
-    int failing_legs = 0;
-    for (std::size_t l = 0; l < legs; ++l) {
-      failing[l] = verified.leg_collisions[l] > 0 || verified.leg_clearance_low_m[l] < 0.0;
-      failing_legs += failing[l];
-    }
-    if (request.log) {
-      std::ostringstream os;
-      os << "safety: plan " << rounds << " (" << result.plan.waypoints.size() << " waypoints, "
-         << result.plan.reference.size() << "-point reference, margins";
-      for (double m : margins) os << " " << Fixed3(m);
-      os << " m): " << verified.collisions << " of " << verified.trials << " flights collided"
-         << (verified.first_collision.empty() ? "" : " (first: " + verified.first_collision + ")")
-         << "; least clearance UAV " << Fixed3(verified.uav.min) << " m, tether " << Fixed3(verified.tether.min)
-         << " m; deviation";
-      for (double d : verified.leg_deviation_m) os << " " << Fixed3(d);
-      os << " m; extrapolated least clearance";
-      for (double c : verified.leg_clearance_low_m) os << " " << (std::isfinite(c) ? Fixed3(c) : std::string("-"));
-      os << " m";
-      request.log(os.str());
-    }
-    if (failing_legs == 0) {
-      result.plan.safety = Record(verified, margins, safety, band.size(), band_options.fraction, rounds);
+    const std::vector<char> failing = FailingLegs(verified);
+    if (request.log) request.log(RoundReport(rounds, result.plan, ref.margins, verified));
+    if (std::none_of(failing.begin(), failing.end(), [](char f) { return f != 0; })) {
+      result.plan.safety = Record(verified, ref.margins, safety, band.size(), band_options.fraction, rounds);
       finish(result, ref);
       if (verified.completed < verified.trials) {
         std::ostringstream os;
@@ -408,41 +448,31 @@ PlanResult MakePlan(const PlanRequest& request) {
       }
       return result;
     }
-    if (!has_best || SaferThan(verified, best)) {
+    if (best_margins.empty() || SaferThan(verified, best)) {
       best = verified;
-      best_margins = margins;
-      has_best = true;
+      best_margins = ref.margins;
     }
-    const std::string head = request.source + ": no plan passed its safety verification in " + std::to_string(rounds) +
-                             " plan(s): ";
+    const std::string failure = request.source + ": no plan passed its safety verification in " +
+                                std::to_string(rounds) +
+                                " plan(s): " + DescribeFailure(best, best_margins, safety.deviation_sigmas);
     if (!can_replan)
       throw Error(ErrorKind::kNoPlan,
-                  head + DescribeFailure(best, best_margins, safety.deviation_sigmas) +
-                      (planning ? "" : "; --planning off flies the input as it is, so it cannot be re-planned"));
-    if (rounds >= safety.max_rounds) throw Error(ErrorKind::kNoPlan, head + DescribeFailure(best, best_margins, safety.deviation_sigmas));
-    // Larger margins where the flights touched: by growth_m at least, to their deviation at least.
-    bool grew = false;
-    for (std::size_t l = 0; l < legs; ++l) {
-      if (!failing[l]) continue;
-      const double next =
-          std::min(safety.max_margin_m, std::max(margins[l] + safety.growth_m, verified.leg_deviation_m[l]));
-      if (next > margins[l]) {
-        margins[l] = next;
-        grew = true;
-      }
-    }
-    if (!grew) throw Error(ErrorKind::kNoPlan, head + DescribeFailure(best, best_margins, safety.deviation_sigmas) + " (the largest allowed)");
+                  failure + (planning ? "" : "; --planning off flies the input as it is, so it cannot be re-planned"));
+    if (rounds >= safety.max_rounds) throw Error(ErrorKind::kNoPlan, failure);
+    margins = ref.margins;  // as planned: a margin that left no detour was reduced
+    if (!GrowMargins(verified, failing, safety, margins))
+      throw Error(ErrorKind::kNoPlan, failure + " (the largest allowed)");
     Reference grown;
     try {
       grown = BuildReference(request, corners, margins);
     } catch (const Error& e) {
       if (e.kind() != ErrorKind::kNoPlan) throw;
-      throw Error(ErrorKind::kNoPlan, head + DescribeFailure(best, best_margins, safety.deviation_sigmas) + "; with larger margins: " + e.what());
+      throw Error(ErrorKind::kNoPlan, failure + "; with larger margins: " + e.what());
     }
     if (grown.points == ref.points)
-      throw Error(ErrorKind::kNoPlan, head + DescribeFailure(best, best_margins, safety.deviation_sigmas) +
-                                          "; larger margins leave the plan as it is (the collisions are where the "
-                                          "leg's own ends leave no room)");
+      throw Error(ErrorKind::kNoPlan, failure +
+                                          "; larger margins leave the plan as it is (the flights come close where "
+                                          "the leg's own ends leave no room)");
     ref = std::move(grown);
     result = SpacePlan(request, ref);
     ++rounds;

@@ -160,6 +160,24 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
   out.leg_clearance_low_m.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
   if (trials <= 0 || band.empty() || reference.size() < 2) return out;
 
+  // Each waypoint's reference segment: a sample flying to waypoint k lies along the reference
+  // between waypoints k - 1 and k, so only those segments (and one either side) are searched for
+  // its nearest point — linear in the samples, not in samples x segments, and never nearer than
+  // the true nearest point (a deviation can only come out larger).
+  const std::size_t segments = reference.size() - 1;
+  std::vector<std::size_t> segment_of(waypoints.size(), 0);
+  // Waypoints come in order along the reference: each is searched from its predecessor's segment
+  // on (a closed path's last corner is its first one, and belongs to the last segment).
+  for (std::size_t k = 0; k < waypoints.size(); ++k) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = k > 0 ? segment_of[k - 1] : 0; j < segments; ++j) {
+      const double d = SegmentPointDistance(reference[j], reference[j + 1], waypoints[k].position);
+      if (d < best - 1e-9) {
+        best = d;
+        segment_of[k] = j;
+      }
+    }
+  }
   std::vector<TrialSafety> results(static_cast<std::size_t>(trials));
   control::ParallelFor(trials, [&](int t) {
     const std::size_t plant = static_cast<std::size_t>(t) % band.size();
@@ -171,10 +189,15 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
     r.tether.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
     for (const control::FlightSample& sample : record.samples) {
       const Vec3& p = sample.position;
-      // The sample's leg: that of the nearest reference segment.
+      // The sample's leg: that of the nearest reference segment near its waypoint.
       double best = std::numeric_limits<double>::infinity();
       std::size_t segment = 0;
-      for (std::size_t k = 0; k + 1 < reference.size(); ++k) {
+      const std::size_t to = std::min<std::size_t>(static_cast<std::size_t>(std::max(sample.waypoint, 0)),
+                                                   waypoints.empty() ? 0 : waypoints.size() - 1);
+      const std::size_t lo_wp = to > 0 ? to - 1 : 0;
+      const std::size_t first = waypoints.empty() ? 0 : segment_of[lo_wp] > 0 ? segment_of[lo_wp] - 1 : 0;
+      const std::size_t last = waypoints.empty() ? segments - 1 : std::min(segments - 1, segment_of[to] + 1);
+      for (std::size_t k = std::min(first, last); k <= last; ++k) {
         const double d = SegmentPointDistance(reference[k], reference[k + 1], p);
         if (d < best) {
           best = d;
@@ -245,7 +268,8 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
   }
   for (int l = 0; l < legs; ++l) {
     out.leg_deviation_m[l] = TailExtrapolation(deviation[l], deviation_sigmas, true);
-    out.leg_deviation_max_m[l] = deviation[l].empty() ? 0.0 : *std::max_element(deviation[l].begin(), deviation[l].end());
+    out.leg_deviation_max_m[l] =
+        deviation[l].empty() ? 0.0 : *std::max_element(deviation[l].begin(), deviation[l].end());
     if (!clearance[l].empty()) out.leg_clearance_low_m[l] = TailExtrapolation(clearance[l], deviation_sigmas, false);
   }
   if (!scene.obstacles.empty()) {

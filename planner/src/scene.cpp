@@ -168,7 +168,8 @@ std::string SceneToJson(const Scene& scene) {
   Json list = Json::array();
   for (const Obstacle& o : scene.obstacles) {
     if (o.type == Obstacle::Type::kBox)
-      list.push_back({{"type", "box"}, {"min", {o.min.x(), o.min.y(), o.min.z()}}, {"max", {o.max.x(), o.max.y(), o.max.z()}}});
+      list.push_back(
+          {{"type", "box"}, {"min", {o.min.x(), o.min.y(), o.min.z()}}, {"max", {o.max.x(), o.max.y(), o.max.z()}}});
     else
       list.push_back({{"type", "cylinder"},
                       {"base", {o.base.x(), o.base.y(), o.base.z()}},
@@ -268,9 +269,9 @@ std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool chec
   if (check_cone && margin > 0.0) {
     const double outside = scene.cone().SignedDistance(p);
     if (outside < margin)
-      return Violation{Violation::Kind::kSingularCone, "waypoint is " + Num(outside) +
-                                                           " m from the singular cone < tracking margin " +
-                                                           Num(margin) + " m"};
+      return Violation{
+          Violation::Kind::kSingularCone,
+          "waypoint is " + Num(outside) + " m from the singular cone < tracking margin " + Num(margin) + " m"};
   }
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
     const Obstacle& o = scene.obstacles[i];

@@ -56,8 +56,7 @@ TEST_P(SafetyScenes, VerifiedPlanFlies200FlightsWithoutTouchingAnything) {
 std::string SceneName(const ::testing::TestParamInfo<int>& scene) {
   return SafetyMissions()[static_cast<std::size_t>(scene.param)].name;
 }
-INSTANTIATE_TEST_SUITE_P(All, SafetyScenes, ::testing::Range(0, static_cast<int>(SafetyMissions().size())),
-                         SceneName);
+INSTANTIATE_TEST_SUITE_P(All, SafetyScenes, ::testing::Range(0, static_cast<int>(SafetyMissions().size())), SceneName);
 
 }  // namespace
 }  // namespace tetherplan::cli

@@ -15,9 +15,9 @@
 //      legs that come within the margin detoured too) and verify: `trials` flights over the band,
 //      judged on the ground truth against the real scene (AssessFlight);
 //   3. any collision, or a leg whose flights' least clearance, extrapolated the same way into its
-//      lower tail, is below zero (a collision waiting for more flights): those legs get a larger margin (by growth_m at least, to
-//      the new flights' deviation at least), and the plan is made again, up to max_rounds plans;
-//      if none passes, Error(kNoPlan), exit 4, naming the obstacle and the best clearance reached.
+//      lower tail, is below zero (a collision waiting for more flights): those legs get a larger margin (by growth_m at
+//      least, to the new flights' deviation at least), and the plan is made again, up to max_rounds plans; if none
+//      passes, Error(kNoPlan), exit 4, naming the obstacle and the best clearance reached.
 //
 // docs/safety.md has the design and the measurements.
 #pragma once
@@ -34,12 +34,12 @@
 namespace tetherplan::planner {
 
 struct SafetyOptions {
-  int trials = 200;        // `plan --safety-trials N`; 0 writes an unverified plan, with a warning
-  int probe_trials = 48;   // flights of the no-margin plan that give the first margins
+  int trials = 200;               // `plan --safety-trials N`; 0 writes an unverified plan, with a warning
+  int probe_trials = 48;          // flights of the no-margin plan that give the first margins
   double deviation_sigmas = 4.0;  // how far into the tails the margins and clearances are read
-  double growth_m = 0.1;   // a leg whose flights touched an obstacle: its margin grows by at least this
+  double growth_m = 0.1;          // a leg whose flights touched an obstacle: its margin grows by at least this
   double max_margin_m = 2.0;
-  int max_rounds = 4;      // plans made and verified (the probe's plan is the first)
+  int max_rounds = 4;  // plans made and verified (the probe's plan is the first)
 
   // Empty when valid, else the field, its value and its limit.
   std::string Validate() const;
