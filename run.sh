@@ -20,7 +20,7 @@ fly() {  # fly NAME PATH PLANNING
   local name=$1 path=$2 planning=$3
   echo "== $name (--planning $planning): the optimised plan against the paper's five densities, $trials trials each"
   "$bin" plan "$path" --planning "$planning" --seed 1 --verbose -o "$out/${name}_optimized.json" 2>"$out/${name}_optimizer.txt"
-  grep -E "^optimizer: (Ipopt|\*)" "$out/${name}_optimizer.txt" | sed 's/^/  /'
+  grep -E "^optimizer: (Ipopt|\*)|^safety: [0-9]+ flights" "$out/${name}_optimizer.txt" | sed 's/^/  /'
   local reference=$out/${name}_optimized.json
   "$bin" simulate "$reference" --trials $trials --seed 9 | sed "s|^simulated|  optimized:   simulated|"
   for h in 0.2 0.5 1 1.5 3; do
@@ -32,5 +32,19 @@ fly() {  # fly NAME PATH PLANNING
 fly path1 data/paths/path1.csv auto
 fly path2_over_the_reel data/paths/path2.csv off
 fly path2_detour data/paths/path2.csv auto
+
+# Safe flights (docs/safety.md): issue 9's box straight across a path, planned without the
+# verification (the detour keeps uav_radius and no more) and as `plan` makes it by default.
+echo "== a box across the path: unverified (--safety-trials 0) against verified, $((trials * 5)) flights each"
+printf '{"singular_cone_half_angle_deg": 12, "uav_radius": 0.2, "obstacles": [{"type": "box", "min": [-0.4, 0, 0.6], "max": [0.4, 1.8, 1.4]}]}\n' >"$out/box_scene.json"
+printf 'x,y,z\n-1.5,1,1\n1.5,1,1\n' >"$out/box_path.csv"
+"$bin" plan "$out/box_path.csv" --scene "$out/box_scene.json" --spacing uniform:0.5 --seed 1 --safety-trials 0 \
+  -o "$out/box_unverified.json" 2>/dev/null
+"$bin" simulate "$out/box_unverified.json" --trials $((trials * 5)) --seed 9 | sed -n "1s|^simulated|  unverified: simulated|p"
+"$bin" plan "$out/box_path.csv" --scene "$out/box_scene.json" --spacing uniform:0.5 --seed 1 --verbose \
+  -o "$out/box_verified.json" 2>"$out/box_safety.txt"
+grep -E "^safety: [0-9]+ flights|^  leg" "$out/box_safety.txt" | sed 's/^/  /'
+"$bin" simulate "$out/box_verified.json" --trials $((trials * 5)) --seed 9 | sed -n "1s|^simulated|  verified:   simulated|p"
+echo
 # The paper's experiments: every primitive at the five densities (figures in $out/bench/).
 "$bin" bench --suite paper --trials 3 --out "$out/bench"
