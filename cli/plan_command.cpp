@@ -66,9 +66,9 @@ std::string SafetyReport(const planner::SafetyRecord& s) {
      << "), plan " << s.rounds << ", " << s.collisions << " collisions, completed "
      << Fixed(100.0 * s.completion_rate, 1) << " %\n";
   for (const planner::LegSafety& l : s.legs) {
-    os << "  leg " << l.leg << ": margin " << Fixed(l.margin_m, 3) << " m, deviation at "
-       << Fixed(s.deviation_sigmas, 0) << " sd " << Fixed(l.deviation_m, 3) << " m (largest "
-       << Fixed(l.deviation_max_m, 3) << " m)";
+    os << "  leg " << l.leg << ": margin " << Fixed(l.margin_m, 3) << " m, deviation " << Fixed(l.deviation_m, 3)
+       << " m at one flight in " << std::lround(1.0 / s.tail_probability) << " (largest " << Fixed(l.deviation_max_m, 3)
+       << " m)";
     if (std::isfinite(l.uav_clearance_min_m))
       os << ", least clearance UAV " << Fixed(l.uav_clearance_min_m, 3) << " m, tether "
          << Fixed(l.tether_clearance_min_m, 3) << " m, extrapolated " << Fixed(l.clearance_low_m, 3) << " m";

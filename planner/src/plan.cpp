@@ -77,7 +77,7 @@ Json SafetyJson(const SafetyRecord& s) {
   return {{"trials", s.trials},
           {"plants", s.plants},
           {"band_fraction", s.band_fraction},
-          {"deviation_sigmas", s.deviation_sigmas},
+          {"tail_probability", s.tail_probability},
           {"rounds", s.rounds},
           {"collisions", s.collisions},
           {"completion_rate", s.completion_rate},
@@ -91,7 +91,7 @@ Json SafetyJson(const SafetyRecord& s) {
 SafetyRecord ReadSafety(const Json& j, const std::string& source) {
   if (!j.is_object()) Bad(source, "key \"safety\" must be an object");
   OnlyKeys(j,
-           {"trials", "plants", "band_fraction", "deviation_sigmas", "rounds", "collisions", "completion_rate", "legs",
+           {"trials", "plants", "band_fraction", "tail_probability", "rounds", "collisions", "completion_rate", "legs",
             "clearance"},
            source, "safety.");
   SafetyRecord s;
@@ -99,8 +99,8 @@ SafetyRecord ReadSafety(const Json& j, const std::string& source) {
   if (j.contains("trials")) s.trials = Integer(j["trials"], source, "safety.trials", 0, 100000000);
   if (j.contains("plants")) s.plants = Integer(j["plants"], source, "safety.plants", 0, 100000);
   if (j.contains("band_fraction")) s.band_fraction = Finite(j["band_fraction"], source, "safety.band_fraction");
-  if (j.contains("deviation_sigmas"))
-    s.deviation_sigmas = Finite(j["deviation_sigmas"], source, "safety.deviation_sigmas");
+  if (j.contains("tail_probability"))
+    s.tail_probability = Finite(j["tail_probability"], source, "safety.tail_probability");
   if (j.contains("rounds")) s.rounds = Integer(j["rounds"], source, "safety.rounds", 0, 1000);
   if (j.contains("collisions")) s.collisions = Integer(j["collisions"], source, "safety.collisions", 0, 100000000);
   if (j.contains("completion_rate")) s.completion_rate = Finite(j["completion_rate"], source, "safety.completion_rate");

@@ -252,14 +252,15 @@ double LowestExtrapolated(const SafetyFlights& f) {
 }
 
 // What the verification of the best plan that failed says about it (for exit 4).
-std::string DescribeFailure(const SafetyFlights& f, const std::vector<double>& margins, double sigmas) {
+std::string DescribeFailure(const SafetyFlights& f, const std::vector<double>& margins, double probability) {
   std::ostringstream os;
   if (f.collisions > 0)
     os << "the best collided in " << f.collisions << " of " << f.trials << " flights (first: " << f.first_collision
        << ")";
   else
     os << "none of the best's " << f.trials << " flights collided, but its least clearance extrapolates to "
-       << Fixed3(LowestExtrapolated(f)) << " m (" << sigmas << " standard deviations into its tail)";
+       << Fixed3(LowestExtrapolated(f)) << " m (its tail read at one flight in " << std::lround(1.0 / probability)
+       << ")";
   os << "; closest: obstacles[" << f.closest_obstacle << "] by the " << f.closest_by << ", least clearance UAV "
      << Fixed3(f.uav.min) << " m, tether " << Fixed3(f.tether.min) << " m";
   const double largest = margins.empty() ? 0.0 : *std::max_element(margins.begin(), margins.end());
@@ -274,7 +275,7 @@ SafetyRecord Record(const SafetyFlights& f, const std::vector<double>& margins, 
   r.trials = f.trials;
   r.plants = static_cast<int>(plants);
   r.band_fraction = fraction;
-  r.deviation_sigmas = options.deviation_sigmas;
+  r.tail_probability = options.tail_probability;
   r.rounds = rounds;
   r.collisions = f.collisions;
   r.completion_rate = f.trials > 0 ? static_cast<double>(f.completed) / f.trials : 1.0;
@@ -413,7 +414,7 @@ PlanResult MakePlan(const PlanRequest& request) {
   const int legs_n = static_cast<int>(legs);
   auto fly = [&](const PlanResult& r, const Reference& used, int trials, std::uint64_t seed) {
     return FlySafety(r.plan.waypoints, used.points, used.leg_of_segment, legs_n, request.scene, band, flight, trials,
-                     safety.deviation_sigmas, seed);
+                     safety.tail_probability, seed);
   };
   const bool can_replan = planning && !request.scene.obstacles.empty();
 
@@ -454,7 +455,7 @@ PlanResult MakePlan(const PlanRequest& request) {
     }
     const std::string failure = request.source + ": no plan passed its safety verification in " +
                                 std::to_string(rounds) +
-                                " plan(s): " + DescribeFailure(best, best_margins, safety.deviation_sigmas);
+                                " plan(s): " + DescribeFailure(best, best_margins, safety.tail_probability);
     if (!can_replan)
       throw Error(ErrorKind::kNoPlan,
                   failure + (planning ? "" : "; --planning off flies the input as it is, so it cannot be re-planned"));

@@ -54,44 +54,36 @@ struct TrialSafety {
   int uav_obstacle = -1, tether_obstacle = -1;
 };
 
-// The standard normal quantile: Phi^-1(p), by bisection on Phi(z) = erfc(-z / sqrt 2) / 2.
-double NormalQuantile(double p) {
-  double lo = -12.0, hi = 12.0;
-  for (int k = 0; k < 80; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
 }  // namespace
 
-double TailExtrapolation(std::vector<double> values, double sigmas, bool upper) {
+double TailExtrapolation(std::vector<double> values, double probability, bool upper) {
   if (values.empty()) return std::numeric_limits<double>::infinity();
   if (upper)
     for (double& v : values) v = -v;
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
-  // A normal-probability plot of the lowest tenth (at least 5 points): value against the normal
-  // quantile of its plotting position (i - 1/2) / n, a least-squares line, read at -sigmas.  A
-  // tail heavier than the normal's makes the line steeper, and the answer more cautious.
+  // The outer tenth of the sample (at least 5 points) against the logarithm of its plotting
+  // position (i - 1/2) / n, a least-squares line, read at ln(probability): an exponential tail.
+  // A flight's least clearance is the extreme of a drifting process, and its tail is heavier than
+  // a normal's: on issue 9's box a normal-plot line through the lowest 20 of 200 flights read
+  // +0.25 m at 4 sd where flights in the judging plants reached -0.07 m about once in 1000.
   const std::size_t m = std::min(n, std::max<std::size_t>(5, n / 10));
   double out = values.front();
   if (m >= 2) {
-    double sz = 0.0, sv = 0.0, szz = 0.0, szv = 0.0;
+    double sx = 0.0, sv = 0.0, sxx = 0.0, sxv = 0.0;
     for (std::size_t i = 0; i < m; ++i) {
-      const double z = NormalQuantile((static_cast<double>(i) + 0.5) / static_cast<double>(n));
-      sz += z;
+      const double x = std::log((static_cast<double>(i) + 0.5) / static_cast<double>(n));
+      sx += x;
       sv += values[i];
-      szz += z * z;
-      szv += z * values[i];
+      sxx += x * x;
+      sxv += x * values[i];
     }
     const double md = static_cast<double>(m);
-    const double denominator = md * szz - sz * sz;
+    const double denominator = md * sxx - sx * sx;
     if (denominator > 0.0) {
-      const double slope = std::max(0.0, (md * szv - sz * sv) / denominator);
-      const double intercept = (sv - slope * sz) / md;
-      out = std::min(values.front(), intercept - slope * sigmas);
+      const double slope = std::max(0.0, (md * sxv - sx * sv) / denominator);
+      const double intercept = (sv - slope * sx) / md;
+      out = std::min(values.front(), intercept + slope * std::log(probability));
     }
   }
   return upper ? -out : out;
@@ -116,8 +108,8 @@ std::string SafetyOptions::Validate() const {
     os << "--safety-trials " << trials << " must be within [0, 100000]";
   else if (!(probe_trials >= 1 && probe_trials <= 100000))
     os << "safety probe_trials " << probe_trials << " must be within [1, 100000]";
-  else if (!(std::isfinite(deviation_sigmas) && deviation_sigmas >= 0.0 && deviation_sigmas <= 10.0))
-    os << "safety deviation_sigmas " << deviation_sigmas << " must be within [0, 10]";
+  else if (!(std::isfinite(tail_probability) && tail_probability >= 1e-9 && tail_probability <= 0.5))
+    os << "safety tail_probability " << tail_probability << " must be within [1e-9, 0.5]";
   else if (!(std::isfinite(growth_m) && growth_m > 0.0 && growth_m <= 10.0))
     os << "safety growth_m " << growth_m << " must be within (0, 10]";
   else if (!(std::isfinite(max_margin_m) && max_margin_m >= 0.0 && max_margin_m <= 50.0))
@@ -149,7 +141,7 @@ Scene InflateScene(const Scene& scene, double margin_m, const Vec3& a, const Vec
 SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Polyline& reference,
                         const std::vector<int>& leg_of_segment, int legs, const Scene& scene,
                         const std::vector<model::PlantParams>& band, const control::FlightOptions& flight, int trials,
-                        double deviation_sigmas, std::uint64_t seed) {
+                        double tail_probability, std::uint64_t seed) {
   SafetyFlights out;
   out.trials = trials;
   out.leg_deviation_m.assign(static_cast<std::size_t>(legs), 0.0);
@@ -267,10 +259,10 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
     }
   }
   for (int l = 0; l < legs; ++l) {
-    out.leg_deviation_m[l] = TailExtrapolation(deviation[l], deviation_sigmas, true);
+    out.leg_deviation_m[l] = TailExtrapolation(deviation[l], tail_probability, true);
     out.leg_deviation_max_m[l] =
         deviation[l].empty() ? 0.0 : *std::max_element(deviation[l].begin(), deviation[l].end());
-    if (!clearance[l].empty()) out.leg_clearance_low_m[l] = TailExtrapolation(clearance[l], deviation_sigmas, false);
+    if (!clearance[l].empty()) out.leg_clearance_low_m[l] = TailExtrapolation(clearance[l], tail_probability, false);
   }
   if (!scene.obstacles.empty()) {
     out.uav = Quantiles(uav);

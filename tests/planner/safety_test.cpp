@@ -133,28 +133,32 @@ TEST(InflateScene, KeepsTheLegsOwnEndsValid) {
   EXPECT_FALSE(InflateScene(Scene{}, 0.5, a, b).tracking.active());
 }
 
-TEST(TailExtrapolation, ReadsANormalTailAndIsCautiousWithAHeavyOne) {
+TEST(TailExtrapolation, ReadsAnExponentialTailAndIsNeverInsideTheSample) {
   model::Rng rng(5);
-  double error = 0.0;
+  // An exponential lower tail: v = 1 + 0.1 ln(u), u uniform; the 1e-4 quantile is 1 + 0.1 ln(1e-4).
+  const double truth = 1.0 + 0.1 * std::log(1e-4);
+  double error = 0.0, bias = 0.0;
   for (int rep = 0; rep < 20; ++rep) {
-    std::vector<double> normal;
-    for (int i = 0; i < 200; ++i) normal.push_back(1.0 + 0.1 * rng.StandardNormal());
-    const double low = TailExtrapolation(normal, 4.0, false);
-    EXPECT_LE(low, *std::min_element(normal.begin(), normal.end()));
-    error += std::abs(low - 0.6) / 20.0;
-    const double high = TailExtrapolation(normal, 4.0, true);
-    EXPECT_GE(high, *std::max_element(normal.begin(), normal.end()));
+    std::vector<double> v;
+    for (int i = 0; i < 200; ++i) v.push_back(1.0 + 0.1 * std::log(1.0 - rng.Uniform01()));
+    const double low = TailExtrapolation(v, 1e-4, false);
+    EXPECT_LE(low, *std::min_element(v.begin(), v.end()));
+    error += std::abs(low - truth) / 20.0;
+    bias += (low - truth) / 20.0;
+    std::vector<double> negated;
+    for (double x : v) negated.push_back(-x);
+    EXPECT_DOUBLE_EQ(TailExtrapolation(negated, 1e-4, true), -low);  // the upper tail, mirrored
   }
-  EXPECT_LT(error, 0.06);  // within 0.6 sd of mean - 4 sd on average
-  // A Laplace sample of the same sd: its tail is heavier, the extrapolation lower.
-  std::vector<double> laplace;
-  for (int i = 0; i < 200; ++i) {
-    const double u = rng.Uniform01() - 0.5;
-    laplace.push_back(1.0 - 0.1 / std::sqrt(2.0) * (u < 0 ? -1.0 : 1.0) * std::log(1.0 - 2.0 * std::abs(u)));
-  }
-  EXPECT_LT(TailExtrapolation(laplace, 4.0, false), 0.6);
-  EXPECT_TRUE(std::isinf(TailExtrapolation({}, 4.0, false)));
-  EXPECT_DOUBLE_EQ(TailExtrapolation({0.3}, 4.0, false), 0.3);
+  // The truth is 0.92 below the distribution's top and 0.3 beyond the sample's least value: read
+  // within 0.2 of it, and not on the optimistic side by more than 0.05 on average.
+  EXPECT_LT(error, 0.2);
+  EXPECT_LT(bias, 0.05);
+  // A normal sample: the exponential reading is the cautious side of its true quantile.
+  std::vector<double> normal;
+  for (int i = 0; i < 200; ++i) normal.push_back(1.0 + 0.1 * rng.StandardNormal());
+  EXPECT_LT(TailExtrapolation(normal, 3e-5, false), 1.0 - 0.1 * 4.0);
+  EXPECT_TRUE(std::isinf(TailExtrapolation({}, 1e-4, false)));
+  EXPECT_DOUBLE_EQ(TailExtrapolation({0.3}, 1e-4, false), 0.3);
 }
 
 TEST(SafetyOptions, LimitsJustInsideAndJustOutside) {
@@ -169,10 +173,12 @@ TEST(SafetyOptions, LimitsJustInsideAndJustOutside) {
   o.trials = 100001;
   EXPECT_NE(o.Validate(), "");
   o = SafetyOptions{};
-  o.deviation_sigmas = -0.1;
+  o.tail_probability = 0.0;
   EXPECT_NE(o.Validate(), "");
-  o.deviation_sigmas = 10.0;
+  o.tail_probability = 1e-9;
   EXPECT_EQ(o.Validate(), "");
+  o.tail_probability = 0.51;
+  EXPECT_NE(o.Validate(), "");
   o = SafetyOptions{};
   o.max_rounds = 0;
   EXPECT_NE(o.Validate(), "");

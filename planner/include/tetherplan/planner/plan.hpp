@@ -69,7 +69,7 @@ struct LegSafety {
   int leg = 0;             // 1-based, as in `detours`
   double margin_m = 0.0;   // what the obstacles were grown by when this leg was planned
   // The flights' greatest lateral deviation from the reference on this leg: extrapolated
-  // deviation_sigmas standard deviations into its upper tail (the margin they call for), and the
+  // into its upper tail to tail_probability (the margin they call for), and the
   // largest seen.
   double deviation_m = 0.0, deviation_max_m = 0.0;
   double uav_clearance_min_m = ClearanceQuantiles::kNone, tether_clearance_min_m = ClearanceQuantiles::kNone;
@@ -82,7 +82,7 @@ struct SafetyRecord {
   int trials = 0;  // flights simulated (0: not verified, --safety-trials 0)
   int plants = 0;  // the band of plants they were spread over
   double band_fraction = 0.0;
-  double deviation_sigmas = 0.0;  // k of deviation_m
+  double tail_probability = 0.0;  // how far into their tails deviation_m and clearance_low_m are read
   int rounds = 0;                   // plans made and verified before this one passed
   int collisions = 0;               // in this plan's verification: 0 for every plan written
   double completion_rate = 1.0;

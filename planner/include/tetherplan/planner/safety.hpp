@@ -7,9 +7,9 @@
 //
 //   1. probe: the plan made with no margin is flown `probe_trials` times over the band; each leg's
 //      margin is the flights' greatest lateral deviation from the reference on that leg,
-//      extrapolated `deviation_sigmas` standard normal deviations into its upper tail
-//      (TailExtrapolation) — the deviation about one flight in 3*10^4 exceeds, not the largest of a
-//      few dozen flights (only when the scene has obstacles: elsewhere a margin has nothing to
+//      extrapolated into its upper tail to `tail_probability` (TailExtrapolation, an exponential
+//      tail) — the deviation about one flight in 3*10^4 exceeds, not the largest of a few dozen
+//      flights (only when the scene has obstacles: elsewhere a margin has nothing to
 //      keep off);
 //   2. plan with those margins (InflateScene per leg: detours around the grown obstacles, straight
 //      legs that come within the margin detoured too) and verify: `trials` flights over the band,
@@ -36,10 +36,11 @@ namespace tetherplan::planner {
 struct SafetyOptions {
   int trials = 200;               // `plan --safety-trials N`; 0 writes an unverified plan, with a warning
   int probe_trials = 48;          // flights of the no-margin plan that give the first margins
-  double deviation_sigmas = 4.0;  // how far into the tails the margins and clearances are read
+  // How far into their tails the margins and clearances are read: the per-flight probability.
+  double tail_probability = 3e-5;
   double growth_m = 0.1;          // a leg whose flights touched an obstacle: its margin grows by at least this
   double max_margin_m = 2.0;
-  int max_rounds = 4;  // plans made and verified (the probe's plan is the first)
+  int max_rounds = 6;  // plans made and verified (the probe's plan is the first)
 
   // Empty when valid, else the field, its value and its limit.
   std::string Validate() const;
@@ -57,11 +58,11 @@ struct SafetyFlights {
   int trials = 0, completed = 0, collisions = 0;
   // Per leg of the input, of the per-flight greatest lateral deviation (distance of the ground
   // truth from the reference, a sample belonging to the leg of its nearest reference segment):
-  // its upper tail at deviation_sigmas (the margin the flights call for) and the largest; the
+  // its upper tail at tail_probability (the margin the flights call for) and the largest; the
   // least clearances, and the flights whose first contact was on it.
   std::vector<double> leg_deviation_m, leg_deviation_max_m, leg_uav_clearance_m, leg_tether_clearance_m;
   // Per leg, of the per-flight least clearance (UAV or tether, whichever is less): its lower tail
-  // at deviation_sigmas, the clearance about one flight in 3*10^4 falls below.
+  // at tail_probability, the clearance about one flight in 3*10^4 falls below.
   // A leg with this below zero fails the verification as a collision does (+inf: no obstacles).
   std::vector<double> leg_clearance_low_m;
   std::vector<int> leg_collisions;
@@ -78,12 +79,12 @@ struct SafetyFlights {
 SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Polyline& reference,
                         const std::vector<int>& leg_of_segment, int legs, const Scene& scene,
                         const std::vector<model::PlantParams>& band, const control::FlightOptions& flight, int trials,
-                        double deviation_sigmas, std::uint64_t seed);
+                        double tail_probability, std::uint64_t seed);
 
-// The value `sigmas` standard normal deviations into the lower tail of `values` (upper: the upper
-// tail), extrapolated along a normal-probability plot of the outer tenth of the sample, and never
-// less extreme than the sample's own extreme.  +inf if empty.
-double TailExtrapolation(std::vector<double> values, double sigmas, bool upper);
+// The value that a fraction `probability` of draws falls below (upper: exceeds), extrapolated from
+// the sample's outer tenth as an exponential tail (the value linear in the log of the plotting
+// position), and never less extreme than the sample's own extreme.  +inf if empty.
+double TailExtrapolation(std::vector<double> values, double probability, bool upper);
 
 // The q-quantile (linear interpolation between order statistics) of `values`; +inf if empty.
 double Quantile(std::vector<double> values, double q);
