@@ -439,6 +439,22 @@ PlanResult MakePlan(const PlanRequest& request) {
     if (std::none_of(failing.begin(), failing.end(), [](char f) { return f != 0; })) {
       result.plan.safety = Record(verified, ref.margins, safety, band.size(), band_options.fraction, rounds);
       finish(result, ref);
+      // The corners are the user's and keep only the margin they have: say where that is less
+      // than the flights deviate on the legs that meet there.
+      if (!request.scene.obstacles.empty())
+        for (std::size_t c = 0; c < corners.size(); ++c) {
+          double deviation = 0.0;
+          if (c > 0) deviation = std::max(deviation, verified.leg_deviation_m[c - 1]);
+          if (c < legs) deviation = std::max(deviation, verified.leg_deviation_m[c]);
+          const double room = CornerMargin(request.scene, corners[c], deviation);
+          if (room >= deviation) continue;
+          std::ostringstream os;
+          os << request.source << ": waypoint " << c + 1 << " " << Coordinates(corners[c]) << " keeps only "
+             << Fixed3(room) << " m of tracking margin from the obstacles (UAV and tether), less than the "
+             << Fixed3(deviation) << " m its flights deviate: the plan cannot move it, and flights near it carry "
+             << "the rest of the risk";
+          result.warnings.push_back(os.str());
+        }
       if (verified.completed < verified.trials) {
         std::ostringstream os;
         os.precision(3);

@@ -21,22 +21,6 @@ constexpr std::uint64_t kSafetyStream = 0x73616600;  // "saf"
 // tether sweep (kTetherSweepResolutionM) and contact tolerance, so that motions can leave the end.
 constexpr double kEndSlackM = 0.05;
 
-// The largest margin (to 1/2^20 of `margin_m`) at which `end` keeps every obstacle limit.
-double EndMargin(const Scene& scene, const Vec3& end, double margin_m) {
-  auto valid = [&](double m) {
-    Scene s = scene;
-    s.tracking = TrackingMargin{m + kEndSlackM, {}};
-    return !CheckPoint(s, end, true);
-  };
-  if (valid(margin_m)) return margin_m;
-  double lo = 0.0, hi = margin_m;
-  for (int k = 0; k < 20; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (valid(mid) ? lo : hi) = mid;
-  }
-  return lo;
-}
-
 // The distance from p to the segment [a, b].
 double SegmentPointDistance(const Vec3& a, const Vec3& b, const Vec3& p) {
   const Vec3 d = b - a;
@@ -129,12 +113,27 @@ double Quantile(std::vector<double> values, double q) {
   return values[lo] + (at - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
+double CornerMargin(const Scene& scene, const Vec3& end, double margin_m) {
+  auto valid = [&](double m) {
+    Scene s = scene;
+    s.tracking = TrackingMargin{m + kEndSlackM, {}};
+    return !CheckPoint(s, end, true);
+  };
+  if (valid(margin_m)) return margin_m;
+  double lo = 0.0, hi = margin_m;
+  for (int k = 0; k < 20; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (valid(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 Scene InflateScene(const Scene& scene, double margin_m, const Vec3& a, const Vec3& b) {
   Scene out = scene;
   out.tracking = TrackingMargin{};
   if (!(margin_m > 0.0) || scene.obstacles.empty()) return out;
   out.tracking.margin_m = margin_m;
-  out.tracking.reliefs = {{a, EndMargin(scene, a, margin_m)}, {b, EndMargin(scene, b, margin_m)}};
+  out.tracking.reliefs = {{a, CornerMargin(scene, a, margin_m)}, {b, CornerMargin(scene, b, margin_m)}};
   return out;
 }
 

@@ -233,6 +233,12 @@ TEST(MakePlan, SafetyBlockRecordsTheMarginsAndTheFlights) {
   EXPECT_GT(s.tether.min, 0.0);
   EXPECT_LE(s.uav.min, s.uav.q05);
   EXPECT_LE(s.uav.q05, s.uav.q50);
+  // The corners' tethers pass 0.28 m from the box's edge: less room than the flights deviate, and
+  // the plan says so (it cannot move the user's corners).
+  bool warned = false;
+  for (const std::string& w : result.warnings)
+    warned = warned || w.find("waypoint 1 (-1.5, 1, 1) keeps only") != std::string::npos;
+  EXPECT_TRUE(warned);
   // Written and read back byte for byte; a typo in the block is an error.
   const std::string json = PlanToJson(result.plan);
   EXPECT_EQ(PlanToJson(ParsePlanJson(json, "p.json")), json);

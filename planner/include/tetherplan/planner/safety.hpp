@@ -53,6 +53,10 @@ struct SafetyOptions {
 // costs.
 Scene InflateScene(const Scene& scene, double margin_m, const Vec3& a, const Vec3& b);
 
+// The largest tracking margin, up to `up_to_m`, that a point (a corner of the input) keeps every
+// limit of `scene` with, 5 cm to spare (bisection to 1/2^20 of up_to_m).
+double CornerMargin(const Scene& scene, const Vec3& corner, double up_to_m);
+
 // What a batch of flights of one plan measured, per leg of the input and over all flights.
 struct SafetyFlights {
   int trials = 0, completed = 0, collisions = 0;
