@@ -211,6 +211,15 @@ std::string PrepareOutputDirectory(const std::string& dir) {
   return dir;
 }
 
+void WriteSuiteResults(const std::string& dir, const std::string& csv, const std::string& json,
+                       const std::string& markdown, bool quiet, const std::string& also) {
+  WriteFileAtomically(dir + "/results.csv", csv);
+  WriteFileAtomically(dir + "/results.json", json);
+  WriteFileAtomically(dir + "/results.md", markdown);
+  if (!quiet) WriteStdout(markdown);
+  std::cerr << "tetherplan: wrote " << dir << "/results.{csv,json,md}" << also << "\n";
+}
+
 std::function<void(int, int)> ProgressBar() {
   if (isatty(STDERR_FILENO) == 0) return {};
   return [](int done, int total) {
@@ -260,13 +269,9 @@ int RunBench(const BenchArgs& given) {
       0, progress);
   for (Run& r : runs) r.aggregate = control::Aggregate(r.metrics);
 
-  const std::string markdown = ResultsMarkdown(runs, args);
-  WriteFileAtomically(args.out + "/results.csv", ResultsCsv(runs));
-  WriteFileAtomically(args.out + "/results.json", ResultsJson(runs, args));
-  WriteFileAtomically(args.out + "/results.md", markdown);
   WriteFigures(runs, args.out);
-  if (!args.quiet) WriteStdout(markdown);
-  std::cerr << "tetherplan: wrote " << args.out << "/results.{csv,json,md} and the SVG figures\n";
+  WriteSuiteResults(args.out, ResultsCsv(runs), ResultsJson(runs, args), ResultsMarkdown(runs, args), args.quiet,
+                    " and the SVG figures");
   return 0;
 }
 

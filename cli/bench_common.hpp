@@ -10,6 +10,11 @@ namespace tetherplan::cli {
 // Throws Error(kCannotWrite).
 std::string PrepareOutputDirectory(const std::string& dir);
 
+// Writes a suite's DIR/results.{csv,json,md}, the Markdown also on stdout unless `quiet`, and
+// says so on stderr (`also`: what else was written, e.g. " and the SVG figures").
+void WriteSuiteResults(const std::string& dir, const std::string& csv, const std::string& json,
+                       const std::string& markdown, bool quiet, const std::string& also = "");
+
 // A progress bar on stderr, drawn only when stderr is a terminal (the contract).
 std::function<void(int, int)> ProgressBar();
 

@@ -228,11 +228,7 @@ int RunOptimizerBench(const BenchArgs& args) {
                     {"no_worse_than_median", under_median},
                     {"completed_every_trial", complete},
                     {"mean_ratio", ratio_sum / cells}};
-  WriteFileAtomically(out + "/results.csv", csv);
-  WriteFileAtomically(out + "/results.json", doc.dump(2) + "\n");
-  WriteFileAtomically(out + "/results.md", md.str());
-  if (!args.quiet) WriteStdout(md.str());
-  std::cerr << "tetherplan: wrote " << out << "/results.{csv,json,md}\n";
+  WriteSuiteResults(out, csv, doc.dump(2) + "\n", md.str(), args.quiet);
   return 0;
 }
 

@@ -2,6 +2,8 @@
 // all, never over an input; numbers are formatted without the locale.
 #pragma once
 
+#include <cmath>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,11 @@ void CheckWritable(const std::string& path, const std::vector<std::string>& inpu
 
 // Writes everything to stdout at once; throws Error(kCannotWrite) if stdout fails.
 void WriteStdout(const std::string& content);
+
+// A finite number, or null: a clearance where there was nothing to clear.
+inline nlohmann::ordered_json NumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
 
 // Fixed-point with `decimals` digits, locale-independent, "-0" printed as "0".
 std::string Fixed(double value, int decimals);

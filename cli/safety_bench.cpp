@@ -86,7 +86,6 @@ Tally Fly(const Case& c, const model::PlantParams& plant, int trials, std::uint6
   return tally;
 }
 
-Json Clear(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 std::string Percent(int part, int whole) { return whole > 0 ? Fixed(100.0 * part / whole, 2) : std::string("-"); }
 
 }  // namespace
@@ -235,8 +234,8 @@ int RunSafetyBench(const BenchArgs& args) {
                        {"collisions", off.collisions},
                        {"stuck", off.stuck},
                        {"timeout", off.timeout}};
-    r["uav_clearance_min_m"] = Clear(uav);
-    r["tether_clearance_min_m"] = Clear(tether);
+    r["uav_clearance_min_m"] = NumberOrNull(uav);
+    r["tether_clearance_min_m"] = NumberOrNull(tether);
     if (!def.first_collision.empty() || !off.first_collision.empty())
       r["first_collision"] = def.first_collision.empty() ? off.first_collision : "default " + def.first_collision;
     doc["results"].push_back(r);
@@ -264,11 +263,7 @@ int RunSafetyBench(const BenchArgs& args) {
                     {"paths_default", summary(paths_default)},
                     {"paths_off_plants", summary(paths_off)},
                     {"refused", refused}};
-  WriteFileAtomically(out + "/results.csv", csv);
-  WriteFileAtomically(out + "/results.json", doc.dump(2) + "\n");
-  WriteFileAtomically(out + "/results.md", md.str());
-  if (!args.quiet) WriteStdout(md.str());
-  std::cerr << "tetherplan: wrote " << out << "/results.{csv,json,md}\n";
+  WriteSuiteResults(out, csv, doc.dump(2) + "\n", md.str(), args.quiet);
   return 0;
 }
 

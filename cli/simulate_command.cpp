@@ -20,18 +20,15 @@
 namespace tetherplan::cli {
 
 namespace {
-nlohmann::ordered_json Clearance(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);  // null: nothing to clear
-}
 
 nlohmann::ordered_json SafetyJson(const planner::FlightSafety& s) {
   nlohmann::ordered_json j;
-  j["uav_clearance_m"] = Clearance(s.uav_clearance_m);
+  j["uav_clearance_m"] = NumberOrNull(s.uav_clearance_m);
   j["uav_obstacle"] = s.uav_obstacle;
-  j["tether_clearance_m"] = Clearance(s.tether_clearance_m);
+  j["tether_clearance_m"] = NumberOrNull(s.tether_clearance_m);
   j["tether_obstacle"] = s.tether_obstacle;
-  j["height_margin_m"] = Clearance(s.height_margin_m);
-  j["length_margin_m"] = Clearance(s.length_margin_m);
+  j["height_margin_m"] = NumberOrNull(s.height_margin_m);
+  j["length_margin_m"] = NumberOrNull(s.length_margin_m);
   j["cone_samples"] = s.cone_samples;
   return j;
 }
@@ -126,10 +123,10 @@ int RunSimulate(const SimulateArgs& args) {
                         {"angular_difference_mean_deg", agg.angular_difference_mean_deg},
                         {"objective", agg.objective},
                         {"collisions", collisions},
-                        {"uav_clearance_min_m", Clearance(worst.uav_clearance_m)},
-                        {"tether_clearance_min_m", Clearance(worst.tether_clearance_m)},
-                        {"height_margin_min_m", Clearance(worst.height_margin_m)},
-                        {"length_margin_min_m", Clearance(worst.length_margin_m)},
+                        {"uav_clearance_min_m", NumberOrNull(worst.uav_clearance_m)},
+                        {"tether_clearance_min_m", NumberOrNull(worst.tether_clearance_m)},
+                        {"height_margin_min_m", NumberOrNull(worst.height_margin_m)},
+                        {"length_margin_min_m", NumberOrNull(worst.length_margin_m)},
                         {"cone_samples", worst.cone_samples}};
     WriteFileAtomically(args.metrics, doc.dump(2) + "\n", inputs);
   }

@@ -10,31 +10,24 @@ std::string FlightSafety::Describe() const {
   if (!collided) return {};
   std::ostringstream os;
   os.precision(3);
-  os << std::fixed << collision_by << " touched obstacles[" << collision_obstacle << "] at " << collision_time_s << " s";
+  os << std::fixed << collision_by << " touched obstacles[" << collision_obstacle << "] at " << collision_time_s
+     << " s";
   return os.str();
 }
 
 SampleClearance ClearanceAt(const Scene& scene, const Vec3& p) {
   SampleClearance c;
-  const Vec3 reel = Vec3::Zero();
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
     const Obstacle& o = scene.obstacles[i];
-    const double uav = o.Distance(p) - scene.uav_radius_m;
-    if (uav < c.uav_m) {
-      c.uav_m = uav;
-      c.uav_obstacle = static_cast<int>(i);
-    }
-    const double tether = SegmentDistance(o, reel, p);
-    if (tether < c.tether_m) {
-      c.tether_m = tether;
-      c.tether_obstacle = static_cast<int>(i);
-    }
+    c.KeepLeast({o.Distance(p) - scene.uav_radius_m, static_cast<int>(i), SegmentDistance(o, Vec3::Zero(), p),
+                 static_cast<int>(i)});
   }
   return c;
 }
 
 FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scene) {
   FlightSafety s;
+  SampleClearance least;
   const model::SingularCone cone = scene.cone();
   for (const control::FlightSample& sample : record.samples) {
     const Vec3& p = sample.position;
@@ -45,14 +38,7 @@ FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scen
     if (cone.Contains(p)) ++s.cone_samples;
     if (scene.obstacles.empty()) continue;
     const SampleClearance c = ClearanceAt(scene, p);
-    if (c.uav_m < s.uav_clearance_m) {
-      s.uav_clearance_m = c.uav_m;
-      s.uav_obstacle = c.uav_obstacle;
-    }
-    if (c.tether_m < s.tether_clearance_m) {
-      s.tether_clearance_m = c.tether_m;
-      s.tether_obstacle = c.tether_obstacle;
-    }
+    least.KeepLeast(c);
     if (!s.collided && c.contact()) {
       s.collided = true;
       s.collision_time_s = sample.t_s;
@@ -61,6 +47,10 @@ FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scen
       s.collision_by = uav ? "uav" : "tether";
     }
   }
+  s.uav_clearance_m = least.uav_m;
+  s.uav_obstacle = least.uav_obstacle;
+  s.tether_clearance_m = least.tether_m;
+  s.tether_obstacle = least.tether_obstacle;
   return s;
 }
 

@@ -144,17 +144,18 @@ Reference BuildReference(const PlanRequest& request, const model::Polyline& corn
     const std::string leg = "the leg from waypoint " + std::to_string(i) + " to " + std::to_string(i + 1);
     DetourResult detour = PlanDetour(scene, a, b, request.detour);
     // A margin that leaves no detour within the time limit is halved, twice, then dropped: the
-    // verification flights judge what the smaller margin costs.
-    for (int retry = 0; detour.status != DetourStatus::kFound && margin > 0.0 && retry < 3; ++retry) {
-      margin = retry < 2 ? 0.5 * margin : 0.0;
-      if (margin == 0.0 && !real) break;  // without the margin the straight leg is valid
+    // verification flights judge what the smaller margin costs.  If the smaller margin makes the
+    // straight leg valid, it is kept.
+    bool straight = false;
+    for (int halvings = 0; detour.status != DetourStatus::kFound && margin > 0.0 && !straight; ++halvings) {
+      margin = halvings < 2 ? 0.5 * margin : 0.0;
       scene = margin > 0.0 ? InflateScene(request.scene, margin, a, b) : request.scene;
-      ref.margins[i - 1] = margin;
-      if (!CheckMotion(scene, a, b)) break;
-      detour = PlanDetour(scene, a, b, request.detour);
+      straight = !CheckMotion(scene, a, b);
+      if (!straight) detour = PlanDetour(scene, a, b, request.detour);
     }
-    if (detour.status != DetourStatus::kFound && !CheckMotion(scene, a, b)) {
-      ref.points.push_back(b);  // a smaller margin keeps the straight leg
+    ref.margins[i - 1] = margin;
+    if (straight) {
+      ref.points.push_back(b);
       ref.leg_of_segment.push_back(static_cast<int>(i - 1));
       continue;
     }

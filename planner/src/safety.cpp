@@ -34,8 +34,8 @@ struct TrialSafety {
   int contact_leg = -1;
   std::string collision;
   std::vector<double> deviation, uav, tether;  // per input leg
-  double uav_min = FlightSafety::kNone, tether_min = FlightSafety::kNone, height_min = FlightSafety::kNone;
-  int uav_obstacle = -1, tether_obstacle = -1;
+  SampleClearance least;                       // over the flight
+  double height_min = FlightSafety::kNone;
 };
 
 }  // namespace
@@ -202,14 +202,7 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
       const SampleClearance c = ClearanceAt(scene, p);
       r.uav[leg] = std::min(r.uav[leg], c.uav_m);
       r.tether[leg] = std::min(r.tether[leg], c.tether_m);
-      if (c.uav_m < r.uav_min) {
-        r.uav_min = c.uav_m;
-        r.uav_obstacle = c.uav_obstacle;
-      }
-      if (c.tether_m < r.tether_min) {
-        r.tether_min = c.tether_m;
-        r.tether_obstacle = c.tether_obstacle;
-      }
+      r.least.KeepLeast(c);
       if (c.contact()) {
         // The flight ends at its first contact (EndAtCollision): nothing after it counts.
         const bool by_uav = c.uav_m <= 0.0;
@@ -229,8 +222,7 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
 
   std::vector<double> uav, tether, height;
   std::vector<std::vector<double>> deviation(static_cast<std::size_t>(legs)), clearance(static_cast<std::size_t>(legs));
-  double uav_min = FlightSafety::kNone, tether_min = FlightSafety::kNone;
-  int uav_obstacle = -1, tether_obstacle = -1;
+  SampleClearance least;  // over all flights
   for (const TrialSafety& r : results) {
     out.completed += r.completed ? 1 : 0;
     if (r.collided) {
@@ -240,22 +232,15 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
     }
     for (int l = 0; l < legs; ++l) {
       deviation[l].push_back(r.deviation[l]);
-      const double least = std::min(r.uav[l], r.tether[l]);
-      if (std::isfinite(least)) clearance[l].push_back(least);
+      const double nearest = std::min(r.uav[l], r.tether[l]);
+      if (std::isfinite(nearest)) clearance[l].push_back(nearest);
       out.leg_uav_clearance_m[l] = std::min(out.leg_uav_clearance_m[l], r.uav[l]);
       out.leg_tether_clearance_m[l] = std::min(out.leg_tether_clearance_m[l], r.tether[l]);
     }
-    uav.push_back(r.uav_min);
-    tether.push_back(r.tether_min);
+    uav.push_back(r.least.uav_m);
+    tether.push_back(r.least.tether_m);
     height.push_back(r.height_min);
-    if (r.uav_min < uav_min) {
-      uav_min = r.uav_min;
-      uav_obstacle = r.uav_obstacle;
-    }
-    if (r.tether_min < tether_min) {
-      tether_min = r.tether_min;
-      tether_obstacle = r.tether_obstacle;
-    }
+    least.KeepLeast(r.least);
   }
   for (int l = 0; l < legs; ++l) {
     out.leg_deviation_m[l] = TailExtrapolation(deviation[l], tail_probability, true);
@@ -266,8 +251,8 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
   if (!scene.obstacles.empty()) {
     out.uav = Quantiles(uav);
     out.tether = Quantiles(tether);
-    const bool by_uav = uav_min <= tether_min;
-    out.closest_obstacle = by_uav ? uav_obstacle : tether_obstacle;
+    const bool by_uav = least.uav_m <= least.tether_m;
+    out.closest_obstacle = by_uav ? least.uav_obstacle : least.tether_obstacle;
     out.closest_by = by_uav ? "uav" : "tether";
   }
   out.height = Quantiles(height);

@@ -5,18 +5,13 @@
 
 #include <cmath>
 
+#include "test_obstacles.hpp"
 #include "tetherplan/model/random.hpp"
 
 namespace tetherplan::planner {
 namespace {
 
-Obstacle Box(const Vec3& lo, const Vec3& hi) {
-  Obstacle o;
-  o.type = Obstacle::Type::kBox;
-  o.min = lo;
-  o.max = hi;
-  return o;
-}
+using test_scenes::Box;
 
 // A straight flight from a to b at 1 m/s, logged every 10 ms.
 control::FlightRecord Line(const Vec3& a, const Vec3& b) {

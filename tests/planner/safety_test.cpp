@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "test_obstacles.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/detour.hpp"
@@ -15,13 +16,7 @@
 namespace tetherplan::planner {
 namespace {
 
-Obstacle Box(const Vec3& lo, const Vec3& hi) {
-  Obstacle o;
-  o.type = Obstacle::Type::kBox;
-  o.min = lo;
-  o.max = hi;
-  return o;
-}
+using test_scenes::Box;
 
 Obstacle RandomObstacle(model::Rng& rng) {
   Obstacle o;
@@ -271,6 +266,33 @@ TEST(MakePlan, ObstacleFreePlansAreVerifiedWithoutMargins) {
   }
   EXPECT_TRUE(std::isinf(s.uav.min));
   EXPECT_EQ(s.completion_rate, 1.0);
+}
+
+// Regression: a leg valid in the real scene but not with its margin, whose detours all time out,
+// is kept straight at a reduced (here no) margin for the flights to judge — it used to end in
+// "no detour found" although the straight leg needs none.
+TEST(MakePlan, LegValidWithoutItsMarginIsKeptWhenNoDetourIsFound) {
+  PlanRequest r;
+  r.path = {{-2.0, 1.3, 2.2}, {2.0, 1.3, 2.2}};
+  r.scene.uav_radius_m = 0.2;
+  r.scene.obstacles = {Box({-1.0, 0.0, 2.6}, {1.0, 3.0, 3.0})};  // 0.4 m behind the leg
+  r.spacing = ParseSpacingSpec("uniform:0.5");
+  r.prediction_trials = 0;
+  r.detour.time_limit_s = 1e-9;  // every detour times out
+  r.safety.trials = 40;
+  ASSERT_FALSE(CheckMotion(r.scene, r.path[0], r.path[1]));
+  // Flown straight, 0.2 m of clearance is too little for its flights: exit 4 from the
+  // verification, not from the detour.
+  try {
+    MakePlan(r);
+    FAIL() << "expected kNoPlan";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kNoPlan);
+    const std::string m = e.what();
+    EXPECT_EQ(m.find("no detour found"), std::string::npos) << m;
+    EXPECT_NE(m.find("no plan passed its safety verification"), std::string::npos) << m;
+    EXPECT_NE(m.find("with margins up to 0.000 m"), std::string::npos) << m;
+  }
 }
 
 }  // namespace

@@ -104,7 +104,8 @@ class Executor {
   // Throws tetherplan::Error(kMalformedInput) if the options are invalid.
   explicit Executor(const ExecutorOptions& options);
 
-  // Starts a trial on `waypoints` (copied; the only allocation).  An empty list completes at once.
+  // Starts a trial on `waypoints` (copied, with per-waypoint tables: the only allocations).  An
+  // empty list completes at once.
   void Reset(const WaypointList& waypoints);
 
   // One control period: reading in, command out.

@@ -45,6 +45,17 @@ struct SampleClearance {
   double tether_m = FlightSafety::kNone;
   int tether_obstacle = -1;
   bool contact() const { return uav_m <= 0.0 || tether_m <= 0.0; }
+  // Keeps the lesser of each clearance, with its obstacle.
+  void KeepLeast(const SampleClearance& other) {
+    if (other.uav_m < uav_m) {
+      uav_m = other.uav_m;
+      uav_obstacle = other.uav_obstacle;
+    }
+    if (other.tether_m < tether_m) {
+      tether_m = other.tether_m;
+      tether_obstacle = other.tether_obstacle;
+    }
+  }
 };
 SampleClearance ClearanceAt(const Scene& scene, const Vec3& p);
 
