@@ -190,24 +190,30 @@ PlanRequest BoxRequest() {
   return r;
 }
 
+// Runs MakePlan on a request that must end in kNoPlan (exit 4); its message.
+std::string NoPlanMessage(const PlanRequest& r) {
+  try {
+    MakePlan(r);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kNoPlan);
+    return e.what();
+  }
+  ADD_FAILURE() << "expected kNoPlan";
+  return {};
+}
+
 TEST(MakePlan, PlanningOffThroughAnObstacleIsNoPlanNamingIt) {
   // Flown as it is, the path goes through the box: the verification's flights collide, and with
   // --planning off there is nothing to re-plan.  Exit 4, the obstacle and the clearance named.
   PlanRequest r = BoxRequest();
   r.planning = PlanningMode::kOff;
   r.safety.trials = 40;
-  try {
-    MakePlan(r);
-    FAIL() << "expected kNoPlan";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kNoPlan);
-    const std::string m = e.what();
-    EXPECT_NE(m.find("no plan passed its safety verification"), std::string::npos) << m;
-    EXPECT_NE(m.find("collided in 40 of 40 flights"), std::string::npos) << m;
-    EXPECT_NE(m.find("obstacles[0]"), std::string::npos) << m;
-    EXPECT_NE(m.find("least clearance UAV"), std::string::npos) << m;
-    EXPECT_NE(m.find("--planning off"), std::string::npos) << m;
-  }
+  const std::string m = NoPlanMessage(r);
+  EXPECT_NE(m.find("no plan passed its safety verification"), std::string::npos) << m;
+  EXPECT_NE(m.find("collided in 40 of 40 flights"), std::string::npos) << m;
+  EXPECT_NE(m.find("obstacles[0]"), std::string::npos) << m;
+  EXPECT_NE(m.find("least clearance UAV"), std::string::npos) << m;
+  EXPECT_NE(m.find("--planning off"), std::string::npos) << m;
 }
 
 TEST(MakePlan, SafetyBlockRecordsTheMarginsAndTheFlights) {
@@ -283,16 +289,10 @@ TEST(MakePlan, LegValidWithoutItsMarginIsKeptWhenNoDetourIsFound) {
   ASSERT_FALSE(CheckMotion(r.scene, r.path[0], r.path[1]));
   // Flown straight, 0.2 m of clearance is too little for its flights: exit 4 from the
   // verification, not from the detour.
-  try {
-    MakePlan(r);
-    FAIL() << "expected kNoPlan";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kNoPlan);
-    const std::string m = e.what();
-    EXPECT_EQ(m.find("no detour found"), std::string::npos) << m;
-    EXPECT_NE(m.find("no plan passed its safety verification"), std::string::npos) << m;
-    EXPECT_NE(m.find("with margins up to 0.000 m"), std::string::npos) << m;
-  }
+  const std::string m = NoPlanMessage(r);
+  EXPECT_EQ(m.find("no detour found"), std::string::npos) << m;
+  EXPECT_NE(m.find("no plan passed its safety verification"), std::string::npos) << m;
+  EXPECT_NE(m.find("with margins up to 0.000 m"), std::string::npos) << m;
 }
 
 }  // namespace
