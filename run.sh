@@ -43,7 +43,7 @@ printf 'x,y,z\n-1.5,1,1\n1.5,1,1\n' >"$out/box_path.csv"
 "$bin" simulate "$out/box_unverified.json" --trials $((trials * 5)) --seed 9 | sed -n "1s|^simulated|  unverified: simulated|p"
 "$bin" plan "$out/box_path.csv" --scene "$out/box_scene.json" --spacing uniform:0.5 --seed 1 --verbose \
   -o "$out/box_verified.json" 2>"$out/box_safety.txt"
-grep -E "^safety: [0-9]+ flights|^  leg" "$out/box_safety.txt" | sed 's/^/  /'
+grep -E "^safety: [0-9]+ flights|^  leg|^  waypoint" "$out/box_safety.txt" | sed 's/^/  /'
 "$bin" simulate "$out/box_verified.json" --trials $((trials * 5)) --seed 9 | sed -n "1s|^simulated|  verified:   simulated|p"
 echo
 # The paper's experiments: every primitive at the five densities (figures in $out/bench/).

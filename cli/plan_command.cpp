@@ -74,6 +74,10 @@ std::string SafetyReport(const planner::SafetyRecord& s) {
          << Fixed(l.tether_clearance_min_m, 3) << " m, extrapolated " << Fixed(l.clearance_low_m, 3) << " m";
     os << "\n";
   }
+  for (const planner::CornerSafety& c : s.corners)
+    if (std::isfinite(c.clearance_min_m))
+      os << "  waypoint " << c.corner << " (input corner): least clearance within 1 m " << Fixed(c.clearance_min_m, 3)
+         << " m, extrapolated " << Fixed(c.clearance_low_m, 3) << " m\n";
   return os.str();
 }
 

@@ -68,6 +68,8 @@ std::string DetourOptions::Validate() const {
     os << "length_region_factor = " << length_region_factor << " must be finite and >= 1";
   else if (optimizing_iterations == 0)
     os << "optimizing_iterations must be > 0";
+  else if (attempts < 1 || attempts > 100)
+    os << "attempts = " << attempts << " must be within [1, 100]";
   return os.str();
 }
 
@@ -98,24 +100,17 @@ bool ConfigureOmpl(std::uint64_t seed) {
   return ompl::RNG::getSeed() == seed32;
 }
 
-DetourResult PlanDetour(const Scene& scene, const Vec3& start, const Vec3& goal, const DetourOptions& options) {
-  RouteOmplLog();
+namespace {
+
+// One query of the planner with its own seed, within `time_limit_s`.
+DetourResult Attempt(const Scene& scene, const Vec3& start, const Vec3& goal, const DetourOptions& options,
+                     double time_limit_s) {
   DetourResult result;
-  if (auto v = CheckPoint(scene, start)) {
-    result.status = DetourStatus::kInvalidStart;
-    result.message = v->message;
-    return result;
-  }
-  if (auto v = CheckPoint(scene, goal)) {
-    result.status = DetourStatus::kInvalidGoal;
-    result.message = v->message;
-    return result;
-  }
   const auto begin = std::chrono::steady_clock::now();
   auto setup = internal::MakeQuerySetup(scene, start, goal, options);
 
   namespace ob = ompl::base;
-  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(options.time_limit_s);
+  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(time_limit_s);
   // Optimizing planners refine until told to stop: stop them by iteration count (deterministic)
   // or the time limit, whichever comes first.  (The counter must outlive the condition.)
   ob::IterationTerminationCondition iterations(options.optimizing_iterations);
@@ -134,13 +129,16 @@ DetourResult PlanDetour(const Scene& scene, const Vec3& start, const Vec3& goal,
     result.status =
         status == ob::PlannerStatus::APPROXIMATE_SOLUTION ? DetourStatus::kApproximate : DetourStatus::kTimeout;
     std::ostringstream os;
-    os << "no detour found by " << ToString(options.planner) << " within " << options.time_limit_s << " s ("
+    os << "no detour found by " << ToString(options.planner) << " within " << time_limit_s << " s ("
        << status.asString() << ")";
     result.message = os.str();
     result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     return result;
   }
-  if (options.simplify) setup->simplifySolution();
+  if (options.simplify) {
+    internal::SeedSimplifier(*setup, options.seed);  // solve() made an unseeded one
+    setup->simplifySolution();
+  }
   const auto& path = setup->getSolutionPath();
   for (unsigned i = 0; i < static_cast<unsigned>(path.getStateCount()); ++i)
     result.path.push_back(internal::TetherStateSpace::Position(path.getState(i)));
@@ -158,6 +156,48 @@ DetourResult PlanDetour(const Scene& scene, const Vec3& start, const Vec3& goal,
     return result;
   }
   result.status = DetourStatus::kFound;
+  return result;
+}
+
+}  // namespace
+
+DetourResult PlanDetour(const Scene& scene, const Vec3& start, const Vec3& goal, const DetourOptions& options) {
+  RouteOmplLog();
+  DetourResult result;
+  if (auto v = CheckPoint(scene, start)) {
+    result.status = DetourStatus::kInvalidStart;
+    result.message = v->message;
+    return result;
+  }
+  if (auto v = CheckPoint(scene, goal)) {
+    result.status = DetourStatus::kInvalidGoal;
+    result.message = v->message;
+    return result;
+  }
+  // RRTConnect's first solution is a random one, and its length varies several-fold between seeds
+  // (round the box or round the back of the reel); a longer detour is a longer flight, with more
+  // localisation drift where it ends.  So it is planned `attempts` times on seeds of its own and
+  // the shortest kept.  The optimizing planners refine one tree instead.  All attempts share the
+  // time limit: an attempt that finds nothing in the time left ends the search.
+  const auto begin = std::chrono::steady_clock::now();
+  const int attempts = options.planner == PlannerKind::kRRTConnect ? options.attempts : 1;
+  bool found = false;
+  for (int k = 0; k < attempts; ++k) {
+    const double used = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    const double left = options.time_limit_s - used;
+    if (k > 0 && !(left > 0.0)) break;
+    DetourOptions attempt = options;
+    attempt.seed = k == 0 ? options.seed : model::DeriveSeed(options.seed, 0x617474 + static_cast<std::uint64_t>(k));
+    DetourResult r = Attempt(scene, start, goal, attempt, k == 0 ? options.time_limit_s : left);
+    if (r.status == DetourStatus::kFound) {
+      if (!found || model::ArcLength(r.path) < model::ArcLength(result.path)) result = std::move(r);
+      found = true;
+    } else if (!found) {
+      result = std::move(r);  // the first attempt found nothing in the whole time limit
+      break;
+    }
+  }
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return result;
 }
 

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/motion_validity.hpp"
 
 namespace tetherplan::planner::internal {
@@ -100,6 +101,74 @@ bool TetherMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
 }
 
 namespace {
+
+// OMPL's seeds are 32-bit and 0 is not a usable one.
+std::uint_fast32_t Seed32(std::uint64_t seed) {
+  return static_cast<std::uint_fast32_t>(seed % 0xFFFFFFFBu + 1u);
+}
+
+// The space's sampler with a generator of its own, seeded: uniform in (L, theta) within the bounds
+// and in phi, as OMPL's compound of RealVector and SO2 samplers draws them.
+class SeededTetherSampler : public ob::StateSampler {
+ public:
+  SeededTetherSampler(const ob::StateSpace* space, std::uint64_t seed) : ob::StateSampler(space) {
+    rng_.setLocalSeed(Seed32(seed));
+    bounds_ = space->as<ob::CompoundStateSpace>()->getSubspace(0)->as<ob::RealVectorStateSpace>()->getBounds();
+  }
+  void sampleUniform(ob::State* state) override {
+    double* le = Values(state);
+    for (int i = 0; i < 2; ++i) le[i] = rng_.uniformReal(bounds_.low[i], bounds_.high[i]);
+    Azimuth(state) = rng_.uniformReal(-M_PI, M_PI);
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    double* le = Values(state);
+    const double* from = Values(near);
+    for (int i = 0; i < 2; ++i)
+      le[i] = rng_.uniformReal(std::max(bounds_.low[i], from[i] - distance), std::min(bounds_.high[i], from[i] + distance));
+    Azimuth(state) = Azimuth(near) + rng_.uniformReal(-distance, distance);
+    space_->as<ob::CompoundStateSpace>()->getSubspace(1)->enforceBounds(
+        state->as<ob::CompoundState>()->as<ob::SO2StateSpace::StateType>(1));
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double std_dev) override {
+    double* le = Values(state);
+    const double* from = Values(mean);
+    for (int i = 0; i < 2; ++i)
+      le[i] = std::clamp(rng_.gaussian(from[i], std_dev), bounds_.low[i], bounds_.high[i]);
+    Azimuth(state) = rng_.gaussian(Azimuth(mean), std_dev);
+    space_->as<ob::CompoundStateSpace>()->getSubspace(1)->enforceBounds(
+        state->as<ob::CompoundState>()->as<ob::SO2StateSpace::StateType>(1));
+  }
+
+ private:
+  static double* Values(ob::State* s) {
+    return s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(0)->values;
+  }
+  static const double* Values(const ob::State* s) {
+    return s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(0)->values;
+  }
+  static double& Azimuth(ob::State* s) { return s->as<ob::CompoundState>()->as<ob::SO2StateSpace::StateType>(1)->value; }
+  static double Azimuth(const ob::State* s) {
+    return s->as<ob::CompoundState>()->as<ob::SO2StateSpace::StateType>(1)->value;
+  }
+  ob::RealVectorBounds bounds_{2};
+};
+
+// A planner whose own generator (goal bias, roadmap expansion) is seeded.
+template <class Planner>
+class Seeded : public Planner {
+ public:
+  Seeded(const ob::SpaceInformationPtr& si, std::uint64_t seed) : Planner(si) { this->rng_.setLocalSeed(Seed32(seed)); }
+};
+
+class SeededSimplifier : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const ob::SpaceInformationPtr& si, const ob::GoalPtr& goal, const ob::OptimizationObjectivePtr& obj,
+                   std::uint64_t seed)
+      : og::PathSimplifier(si, goal, obj) {
+    rng_.setLocalSeed(Seed32(seed));
+  }
+};
+
 // Path length in metres (the space's distance).  OMPL's default informed sampler for path length
 // supports only RealVector, SE2 and SE3 spaces; rejection sampling against the same admissible
 // heuristic works in any space, this one included (BIT* always samples informed).
@@ -113,8 +182,14 @@ class TetherPathLength : public ob::PathLengthOptimizationObjective {
 };
 }  // namespace
 
-std::unique_ptr<og::SimpleSetup> MakeSetup(const Scene& scene, PlannerKind planner) {
+std::unique_ptr<og::SimpleSetup> MakeSetup(const Scene& scene, PlannerKind planner, std::uint64_t seed) {
   auto space = std::make_shared<TetherStateSpace>(scene);
+  // Every sampler the planner allocates (RRTConnect one, PRM* two, informed sampling its base
+  // sampler) gets the next seed of this query's own sequence: the allocation order is fixed.
+  auto allocated = std::make_shared<std::uint64_t>(0);
+  space->setStateSamplerAllocator([seed, allocated](const ob::StateSpace* s) -> ob::StateSamplerPtr {
+    return std::make_shared<SeededTetherSampler>(s, model::DeriveSeed(seed, 0x73616d00 + (*allocated)++));
+  });
   auto setup = std::make_unique<og::SimpleSetup>(space);
   const ob::SpaceInformationPtr& si = setup->getSpaceInformation();
   setup->setStateValidityChecker(std::make_shared<TetherValidityChecker>(si, scene));
@@ -122,19 +197,28 @@ std::unique_ptr<og::SimpleSetup> MakeSetup(const Scene& scene, PlannerKind plann
   setup->setOptimizationObjective(std::make_shared<TetherPathLength>(si));
   switch (planner) {
     case PlannerKind::kRRTConnect:
-      setup->setPlanner(std::make_shared<og::RRTConnect>(si));
+      setup->setPlanner(std::make_shared<Seeded<og::RRTConnect>>(si, model::DeriveSeed(seed, 0x706c6e)));
       break;
     case PlannerKind::kRRTstar:
-      setup->setPlanner(std::make_shared<og::RRTstar>(si));
+      setup->setPlanner(std::make_shared<Seeded<og::RRTstar>>(si, model::DeriveSeed(seed, 0x706c6e)));
       break;
     case PlannerKind::kBITstar:
+      // BIT*'s implicit graph keeps a generator of its own that OMPL gives no way to seed: it
+      // draws from the process-wide sequence (ConfigureOmpl).
       setup->setPlanner(std::make_shared<og::BITstar>(si));
       break;
     case PlannerKind::kPRMstar:
-      setup->setPlanner(std::make_shared<og::PRMstar>(si));
+      setup->setPlanner(std::make_shared<Seeded<og::PRMstar>>(si, model::DeriveSeed(seed, 0x706c6e)));
       break;
   }
   return setup;
+}
+
+void SeedSimplifier(og::SimpleSetup& setup, std::uint64_t seed) {
+  const ob::ProblemDefinitionPtr& problem = setup.getProblemDefinition();
+  setup.getPathSimplifier() = std::make_shared<SeededSimplifier>(
+      setup.getSpaceInformation(), problem->getGoal(), problem->getOptimizationObjective(),
+      model::DeriveSeed(seed, 0x73696d));
 }
 
 }  // namespace tetherplan::planner::internal
@@ -146,7 +230,7 @@ std::unique_ptr<og::SimpleSetup> MakeQuerySetup(const Scene& scene, const Vec3& 
   Scene region = scene;
   region.max_length_m =
       std::min(scene.max_length_m, std::max(start.norm(), goal.norm()) * options.length_region_factor + 0.5);
-  auto setup = MakeSetup(region, options.planner);
+  auto setup = MakeSetup(region, options.planner, options.seed);
   const auto* space = setup->getStateSpace()->as<TetherStateSpace>();
   ob::ScopedState<> s(setup->getStateSpace()), g(setup->getStateSpace());
   space->Set(s.get(), model::ToTether(start).state);

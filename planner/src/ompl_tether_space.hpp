@@ -14,6 +14,7 @@
 #include <ompl/base/spaces/SO2StateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
 
+#include <cstdint>
 #include <memory>
 
 #include "tetherplan/planner/detour.hpp"
@@ -65,8 +66,13 @@ class TetherMotionValidator : public ob::MotionValidator {
   Scene scene_;
 };
 
-// A SimpleSetup with the space, the checkers and the chosen planner.
-std::unique_ptr<og::SimpleSetup> MakeSetup(const Scene& scene, PlannerKind planner);
+// A SimpleSetup with the space, the checkers and the chosen planner, every random generator of
+// the sampler and the planner seeded from `seed` (OMPL would otherwise draw each generator's seed
+// from one process-wide sequence, so a detour would depend on what was planned before it).
+std::unique_ptr<og::SimpleSetup> MakeSetup(const Scene& scene, PlannerKind planner, std::uint64_t seed);
+
+// Replaces the setup's path simplifier (made by its solve()) with one whose generator is seeded.
+void SeedSimplifier(og::SimpleSetup& setup, std::uint64_t seed);
 
 // The setup of one detour query as PlanDetour plans it (and the benchmark measures it): the
 // sampling region bounded near the leg (DetourOptions::length_region_factor), start and goal set.

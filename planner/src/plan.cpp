@@ -74,6 +74,11 @@ Json SafetyJson(const SafetyRecord& s) {
                     {"tether_clearance_min_m", Clear(l.tether_clearance_min_m)},
                     {"clearance_low_m", Clear(l.clearance_low_m)},
                     {"collisions", l.collisions}});
+  Json corners = Json::array();
+  for (const CornerSafety& c : s.corners)
+    corners.push_back({{"corner", c.corner},
+                       {"clearance_min_m", Clear(c.clearance_min_m)},
+                       {"clearance_low_m", Clear(c.clearance_low_m)}});
   return {{"trials", s.trials},
           {"plants", s.plants},
           {"band_fraction", s.band_fraction},
@@ -82,6 +87,7 @@ Json SafetyJson(const SafetyRecord& s) {
           {"collisions", s.collisions},
           {"completion_rate", s.completion_rate},
           {"legs", legs},
+          {"corners", corners},
           {"clearance",
            {{"uav_m", QuantilesJson(s.uav)},
             {"tether_m", QuantilesJson(s.tether)},
@@ -92,7 +98,7 @@ SafetyRecord ReadSafety(const Json& j, const std::string& source) {
   if (!j.is_object()) Bad(source, "key \"safety\" must be an object");
   OnlyKeys(j,
            {"trials", "plants", "band_fraction", "tail_probability", "rounds", "collisions", "completion_rate", "legs",
-            "clearance"},
+            "corners", "clearance"},
            source, "safety.");
   SafetyRecord s;
   s.has = true;
@@ -130,6 +136,23 @@ SafetyRecord ReadSafety(const Json& j, const std::string& source) {
       if (l.contains("collisions"))
         r.collisions = Integer(l["collisions"], source, where + ".collisions", 0, 100000000);
       s.legs.push_back(r);
+    }
+  }
+  if (j.contains("corners")) {
+    const Json& corners = j["corners"];
+    if (!corners.is_array()) Bad(source, "key \"safety.corners\" must be an array");
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+      const std::string where = "safety.corners[" + std::to_string(i) + "]";
+      const Json& c = corners[i];
+      if (!c.is_object()) Bad(source, "key \"" + where + "\" must be an object");
+      OnlyKeys(c, {"corner", "clearance_min_m", "clearance_low_m"}, source, where + ".");
+      CornerSafety r;
+      r.corner = Integer(Need(c, "corner", source, where + "."), source, where + ".corner", 1, 100000000);
+      if (c.contains("clearance_min_m"))
+        r.clearance_min_m = ReadClear(c["clearance_min_m"], source, where + ".clearance_min_m");
+      if (c.contains("clearance_low_m"))
+        r.clearance_low_m = ReadClear(c["clearance_low_m"], source, where + ".clearance_low_m");
+      s.corners.push_back(r);
     }
   }
   if (j.contains("clearance")) {

@@ -106,6 +106,8 @@ void CheckPlanWithinLimits(const Plan& plan, const Scene& scene, const model::Pl
 
 namespace {
 
+constexpr std::uint64_t kDetourStream = 0x64657400;  // "det"
+
 // The reference for one set of per-leg margins: each straight leg of the input kept if it is valid
 // in the scene grown by its margin, else replaced by an OMPL detour planned in that grown scene.
 struct Reference {
@@ -142,7 +144,11 @@ Reference BuildReference(const PlanRequest& request, const model::Polyline& corn
     else
       reason << "it comes within the tracking margin " << margin << " m of an obstacle: " << broken->message;
     const std::string leg = "the leg from waypoint " + std::to_string(i) + " to " + std::to_string(i + 1);
-    DetourResult detour = PlanDetour(scene, a, b, request.detour);
+    // Each attempt's detour seeded from the request's seed, its leg and the attempt: the same
+    // request plans the same detours whatever was planned before it in the process.
+    DetourOptions detour_options = request.detour;
+    detour_options.seed = model::DeriveSeed(request.seed, kDetourStream + 8 * (i - 1));
+    DetourResult detour = PlanDetour(scene, a, b, detour_options);
     // A margin that leaves no detour within the time limit is halved, twice, then dropped: the
     // verification flights judge what the smaller margin costs.  If the smaller margin makes the
     // straight leg valid, it is kept.
@@ -151,7 +157,8 @@ Reference BuildReference(const PlanRequest& request, const model::Polyline& corn
       margin = halvings < 2 ? 0.5 * margin : 0.0;
       scene = margin > 0.0 ? InflateScene(request.scene, margin, a, b) : request.scene;
       straight = !CheckMotion(scene, a, b);
-      if (!straight) detour = PlanDetour(scene, a, b, request.detour);
+      detour_options.seed = model::DeriveSeed(request.seed, kDetourStream + 8 * (i - 1) + halvings + 1);
+      if (!straight) detour = PlanDetour(scene, a, b, detour_options);
     }
     ref.margins[i - 1] = margin;
     if (straight) {
@@ -245,10 +252,22 @@ std::string Fixed3(double v) {
   return os.str();
 }
 
-// What the verification of a plan that collided says about it (for exit 4).
-double LowestExtrapolated(const SafetyFlights& f) {
+// The lowest extrapolated clearance, on a leg or at a corner, and where.
+double LowestExtrapolated(const SafetyFlights& f, std::string* where = nullptr) {
   double low = ClearanceQuantiles::kNone;
-  for (double c : f.leg_clearance_low_m) low = std::min(low, c);
+  for (std::size_t l = 0; l < f.leg_clearance_low_m.size(); ++l)
+    if (f.leg_clearance_low_m[l] < low) {
+      low = f.leg_clearance_low_m[l];
+      if (where) *where = "on leg " + std::to_string(l + 1);
+    }
+  for (std::size_t c = 0; c < f.corner_clearance_low_m.size(); ++c)
+    if (f.corner_clearance_low_m[c] < low) {
+      low = f.corner_clearance_low_m[c];
+      if (where)
+        *where = "within 1 m of waypoint " + std::to_string(c + 1) +
+                 (c < f.corners.size() ? " " + Coordinates(f.corners[c]) : std::string()) +
+                 ", a corner of the input that the plan cannot move";
+    }
   return low;
 }
 
@@ -258,10 +277,13 @@ std::string DescribeFailure(const SafetyFlights& f, const std::vector<double>& m
   if (f.collisions > 0)
     os << "the best collided in " << f.collisions << " of " << f.trials << " flights (first: " << f.first_collision
        << ")";
-  else
-    os << "none of the best's " << f.trials << " flights collided, but its least clearance extrapolates to "
-       << Fixed3(LowestExtrapolated(f)) << " m (its tail read at one flight in " << std::lround(1.0 / probability)
+  else {
+    std::string where;
+    const double low = LowestExtrapolated(f, &where);
+    os << "none of the best's " << f.trials << " flights collided, but its least clearance " << where
+       << " extrapolates to " << Fixed3(low) << " m (its tail read at one flight in " << std::lround(1.0 / probability)
        << ")";
+  }
   os << "; closest: obstacles[" << f.closest_obstacle << "] by the " << f.closest_by << ", least clearance UAV "
      << Fixed3(f.uav.min) << " m, tether " << Fixed3(f.tether.min) << " m";
   const double largest = margins.empty() ? 0.0 : *std::max_element(margins.begin(), margins.end());
@@ -294,6 +316,8 @@ SafetyRecord Record(const SafetyFlights& f, const std::vector<double>& margins, 
     }
     r.legs.push_back(leg);
   }
+  for (std::size_t c = 0; c < f.corner_clearance_low_m.size(); ++c)
+    r.corners.push_back({static_cast<int>(c + 1), f.corner_clearance_min_m[c], f.corner_clearance_low_m[c]});
   r.uav = f.uav;
   r.tether = f.tether;
   r.height = f.height;
@@ -318,6 +342,8 @@ std::string RoundReport(int round, const Plan& plan, const std::vector<double>& 
   for (double d : f.leg_deviation_m) os << " " << Fixed3(d);
   os << " m; extrapolated least clearance";
   for (double c : f.leg_clearance_low_m) os << " " << (std::isfinite(c) ? Fixed3(c) : std::string("-"));
+  os << " m, at the corners";
+  for (double c : f.corner_clearance_low_m) os << " " << (std::isfinite(c) ? Fixed3(c) : std::string("-"));
   os << " m";
   return os.str();
 }
@@ -327,6 +353,12 @@ std::vector<char> FailingLegs(const SafetyFlights& f) {
   std::vector<char> failing(f.leg_collisions.size(), 0);
   for (std::size_t l = 0; l < failing.size(); ++l)
     failing[l] = f.leg_collisions[l] > 0 || f.leg_clearance_low_m[l] < 0.0;
+  // A corner that fails: the legs that meet there (the way the plan arrives and leaves).
+  for (std::size_t c = 0; c < f.corner_clearance_low_m.size(); ++c) {
+    if (!(f.corner_clearance_low_m[c] < 0.0)) continue;
+    if (c > 0 && c - 1 < failing.size()) failing[c - 1] = 1;
+    if (c < failing.size()) failing[c] = 1;
+  }
   return failing;
 }
 
@@ -440,22 +472,6 @@ PlanResult MakePlan(const PlanRequest& request) {
     if (std::none_of(failing.begin(), failing.end(), [](char f) { return f != 0; })) {
       result.plan.safety = Record(verified, ref.margins, safety, band.size(), band_options.fraction, rounds);
       finish(result, ref);
-      // The corners are the user's and keep only the margin they have: say where that is less
-      // than the flights deviate on the legs that meet there.
-      if (!request.scene.obstacles.empty())
-        for (std::size_t c = 0; c < corners.size(); ++c) {
-          double deviation = 0.0;
-          if (c > 0) deviation = std::max(deviation, verified.leg_deviation_m[c - 1]);
-          if (c < legs) deviation = std::max(deviation, verified.leg_deviation_m[c]);
-          const double room = CornerMargin(request.scene, corners[c], deviation);
-          if (room >= deviation) continue;
-          std::ostringstream os;
-          os << request.source << ": waypoint " << c + 1 << " " << Coordinates(corners[c]) << " keeps only "
-             << Fixed3(room) << " m of tracking margin from the obstacles (UAV and tether), less than the "
-             << Fixed3(deviation) << " m its flights deviate: the plan cannot move it, and flights near it carry "
-             << "the rest of the risk";
-          result.warnings.push_back(os.str());
-        }
       if (verified.completed < verified.trials) {
         std::ostringstream os;
         os.precision(3);

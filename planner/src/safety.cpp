@@ -29,11 +29,17 @@ double SegmentPointDistance(const Vec3& a, const Vec3& b, const Vec3& p) {
   return (a + t * d - p).norm();
 }
 
+// A user corner's neighbourhood: where flights arrive at it (the acceptance radius, 0.4 m, plus
+// the localisation drift, up to about 0.6 m after a long detour) and leave it.
+constexpr double kCornerRegionM = 1.0;
+
 struct TrialSafety {
   bool completed = false, collided = false;
   int contact_leg = -1;
   std::string collision;
-  std::vector<double> deviation, uav, tether;  // per input leg
+  std::vector<double> deviation, uav, tether;  // per input leg, every sample
+  std::vector<double> body;                    // per input leg, least clearance away from its corners
+  std::vector<double> corner;                  // per corner, least clearance near it
   SampleClearance least;                       // over the flight
   double height_min = FlightSafety::kNone;
 };
@@ -149,7 +155,15 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
   out.leg_tether_clearance_m.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
   out.leg_collisions.assign(static_cast<std::size_t>(legs), 0);
   out.leg_clearance_low_m.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+  out.corner_clearance_min_m.assign(static_cast<std::size_t>(legs) + 1, FlightSafety::kNone);
+  out.corner_clearance_low_m.assign(static_cast<std::size_t>(legs) + 1, FlightSafety::kNone);
   if (trials <= 0 || band.empty() || reference.size() < 2) return out;
+  // The corners: the reference's first point and the end of each leg's last segment.
+  out.corners.assign(static_cast<std::size_t>(legs) + 1, reference.front());
+  for (std::size_t k = 0; k < leg_of_segment.size() && k + 1 < reference.size(); ++k) {
+    const int l = std::clamp(leg_of_segment[k], 0, legs - 1);
+    out.corners[static_cast<std::size_t>(l) + 1] = reference[k + 1];
+  }
 
   // Each waypoint's reference segment: a sample flying to waypoint k lies along the reference
   // between waypoints k - 1 and k, so only those segments (and one either side) are searched for
@@ -178,6 +192,8 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
     r.deviation.assign(static_cast<std::size_t>(legs), 0.0);
     r.uav.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
     r.tether.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+    r.body.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+    r.corner.assign(static_cast<std::size_t>(legs) + 1, FlightSafety::kNone);
     for (const control::FlightSample& sample : record.samples) {
       const Vec3& p = sample.position;
       // The sample's leg: that of the nearest reference segment near its waypoint.
@@ -203,6 +219,19 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
       r.uav[leg] = std::min(r.uav[leg], c.uav_m);
       r.tether[leg] = std::min(r.tether[leg], c.tether_m);
       r.least.KeepLeast(c);
+      // Near one of its leg's corners the sample counts for the corner, else for the leg's body:
+      // the flight starts at the first corner, so every flight's least clearance there is that
+      // corner's own, and pooled with the leg it would hide the tail of the other end (on a
+      // tether-only box, arrivals 0.7 m off the end corner after a long detour).
+      const double nearest = std::min(c.uav_m, c.tether_m);
+      const double to_start = (p - out.corners[static_cast<std::size_t>(leg)]).norm();
+      const double to_end = (p - out.corners[static_cast<std::size_t>(leg) + 1]).norm();
+      if (std::min(to_start, to_end) < kCornerRegionM) {
+        double& corner = r.corner[static_cast<std::size_t>(leg) + (to_end < to_start ? 1 : 0)];
+        corner = std::min(corner, nearest);
+      } else {
+        r.body[leg] = std::min(r.body[leg], nearest);
+      }
       if (c.contact()) {
         // The flight ends at its first contact (EndAtCollision): nothing after it counts.
         const bool by_uav = c.uav_m <= 0.0;
@@ -221,7 +250,8 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
   });
 
   std::vector<double> uav, tether, height;
-  std::vector<std::vector<double>> deviation(static_cast<std::size_t>(legs)), clearance(static_cast<std::size_t>(legs));
+  std::vector<std::vector<double>> deviation(static_cast<std::size_t>(legs)), clearance(static_cast<std::size_t>(legs)),
+      corner(static_cast<std::size_t>(legs) + 1);
   SampleClearance least;  // over all flights
   for (const TrialSafety& r : results) {
     out.completed += r.completed ? 1 : 0;
@@ -230,10 +260,13 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
       ++out.leg_collisions[static_cast<std::size_t>(r.contact_leg)];
       if (out.first_collision.empty()) out.first_collision = r.collision;
     }
+    for (std::size_t c = 0; c < corner.size(); ++c) {
+      if (std::isfinite(r.corner[c])) corner[c].push_back(r.corner[c]);
+      out.corner_clearance_min_m[c] = std::min(out.corner_clearance_min_m[c], r.corner[c]);
+    }
     for (int l = 0; l < legs; ++l) {
       deviation[l].push_back(r.deviation[l]);
-      const double nearest = std::min(r.uav[l], r.tether[l]);
-      if (std::isfinite(nearest)) clearance[l].push_back(nearest);
+      if (std::isfinite(r.body[l])) clearance[l].push_back(r.body[l]);
       out.leg_uav_clearance_m[l] = std::min(out.leg_uav_clearance_m[l], r.uav[l]);
       out.leg_tether_clearance_m[l] = std::min(out.leg_tether_clearance_m[l], r.tether[l]);
     }
@@ -248,6 +281,8 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
         deviation[l].empty() ? 0.0 : *std::max_element(deviation[l].begin(), deviation[l].end());
     if (!clearance[l].empty()) out.leg_clearance_low_m[l] = TailExtrapolation(clearance[l], tail_probability, false);
   }
+  for (std::size_t c = 0; c < corner.size(); ++c)
+    if (!corner[c].empty()) out.corner_clearance_low_m[c] = TailExtrapolation(corner[c], tail_probability, false);
   if (!scene.obstacles.empty()) {
     out.uav = Quantiles(uav);
     out.tether = Quantiles(tether);

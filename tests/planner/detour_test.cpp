@@ -110,6 +110,68 @@ TEST(Detour, PapersPath2GoesAroundTheCone) {
   }
 }
 
+// Regression: OMPL seeds every generator it makes from one process-wide sequence, so a detour
+// depended on how many had been planned before it in the process (bench --suite safety planned
+// path 2 with 18 waypoints or 3 depending on the obstacle scenes planned first).
+TEST(Detour, SameSeedSameDetourWhateverWasPlannedBefore) {
+  const Scene scene;
+  const Vec3 a{1.06, 1.5, 1.06}, b{-1.06, 1.5, -1.06};
+  for (PlannerKind k : {PlannerKind::kRRTConnect, PlannerKind::kRRTstar, PlannerKind::kPRMstar}) {
+    DetourOptions options;
+    options.planner = k;
+    options.seed = 41;
+    const DetourResult first = PlanDetour(scene, a, b, options);
+    ASSERT_EQ(first.status, DetourStatus::kFound) << ToString(k);
+    DetourOptions other = options;
+    other.seed = 42;
+    const DetourResult different = PlanDetour(scene, a, b, other);  // and it moves OMPL's sequence on
+    ASSERT_EQ(different.status, DetourStatus::kFound) << ToString(k);
+    EXPECT_NE(different.path, first.path) << ToString(k) << ": the seed takes effect";
+    const DetourResult again = PlanDetour(scene, a, b, options);
+    EXPECT_EQ(again.path, first.path) << ToString(k);
+  }
+}
+
+// RRTConnect's first solutions vary several-fold in length between seeds; the detour is the
+// shortest of `attempts`, the first of which is the single attempt's, so it is never longer.
+TEST(Detour, ShortestOfItsAttemptsIsKept) {
+  const Scene scene = LoadScene("studio_pillar.json");
+  model::Rng rng(5);
+  int shorter = 0;
+  for (int q = 0; q < 20; ++q) {
+    const Vec3 a = RandomValidPoint(scene, rng), b = RandomValidPoint(scene, rng);
+    DetourOptions one;
+    one.attempts = 1;
+    one.seed = static_cast<std::uint64_t>(q);
+    DetourOptions five = one;
+    five.attempts = 5;
+    const DetourResult r1 = PlanDetour(scene, a, b, one), r5 = PlanDetour(scene, a, b, five);
+    ASSERT_EQ(r1.status, r5.status) << q;
+    if (r1.status != DetourStatus::kFound) continue;
+    EXPECT_LE(model::ArcLength(r5.path), model::ArcLength(r1.path) + 1e-12) << q;
+    shorter += model::ArcLength(r5.path) < model::ArcLength(r1.path) - 1e-9 ? 1 : 0;
+  }
+  EXPECT_GT(shorter, 0) << "the other attempts never found a shorter detour";
+  DetourOptions bad;
+  bad.attempts = 0;
+  EXPECT_NE(bad.Validate().find("attempts"), std::string::npos);
+}
+
+TEST(MakePlan, SameRequestSamePlanTwiceInOneProcess) {
+  PlanRequest request;
+  request.path = {{1.06, 1.5, 1.06}, {-1.06, 1.5, -1.06}};
+  request.spacing = ParseSpacingSpec("uniform:0.5");
+  request.prediction_trials = 0;
+  request.safety.trials = 0;
+  request.seed = 3;
+  const std::string first = PlanToJson(MakePlan(request).plan);
+  PlanRequest other = request;
+  other.seed = 4;
+  const std::string different = PlanToJson(MakePlan(other).plan);
+  EXPECT_NE(different, first);
+  EXPECT_EQ(PlanToJson(MakePlan(request).plan), first);
+}
+
 TEST(MakePlan, AutoReplacesOnlyTheInvalidLegAndKeepsTheRest) {
   ConfigureOmpl(2);
   PlanRequest request;

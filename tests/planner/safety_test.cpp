@@ -234,12 +234,16 @@ TEST(MakePlan, SafetyBlockRecordsTheMarginsAndTheFlights) {
   EXPECT_GT(s.tether.min, 0.0);
   EXPECT_LE(s.uav.min, s.uav.q05);
   EXPECT_LE(s.uav.q05, s.uav.q50);
-  // The corners' tethers pass 0.28 m from the box's edge: less room than the flights deviate, and
-  // the plan says so (it cannot move the user's corners).
-  bool warned = false;
-  for (const std::string& w : result.warnings)
-    warned = warned || w.find("waypoint 1 (-1.5, 1, 1) keeps only") != std::string::npos;
-  EXPECT_TRUE(warned);
+  // The corners' tethers pass 0.28 m from the box's edge: they are judged on their own (within
+  // 1 m of each), the closest any flight came there and its tail, both above zero and below the
+  // corner's own clearance (0.28 m: the flights start and end there).
+  ASSERT_EQ(s.corners.size(), 2u);
+  for (const CornerSafety& c : s.corners) {
+    EXPECT_GT(c.clearance_low_m, 0.0) << c.corner;
+    EXPECT_LE(c.clearance_low_m, c.clearance_min_m) << c.corner;
+    EXPECT_LT(c.clearance_min_m, 0.29) << c.corner;
+  }
+  EXPECT_EQ(s.corners[1].corner, 2);
   // Written and read back byte for byte; a typo in the block is an error.
   const std::string json = PlanToJson(result.plan);
   EXPECT_EQ(PlanToJson(ParsePlanJson(json, "p.json")), json);
@@ -251,6 +255,14 @@ TEST(MakePlan, SafetyBlockRecordsTheMarginsAndTheFlights) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kMalformedInput);
     EXPECT_NE(std::string(e.what()).find("safety.legs[0].deviation_maxx_m"), std::string::npos) << e.what();
+  }
+  std::string corner_typo = json;
+  corner_typo.replace(corner_typo.find("\"clearance_min_m\""), 17, "\"clearance_mni_m\"");
+  try {
+    ParsePlanJson(corner_typo, "p.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("safety.corners[0].clearance_mni_m"), std::string::npos) << e.what();
   }
 }
 

@@ -40,7 +40,7 @@ TEST(TetherValidityChecker, UavClearButTetherThroughABoxIsInvalid) {
   box.min = {-0.3, 0.0, 1.0};
   box.max = {0.3, 1.0, 1.3};
   scene.obstacles.push_back(box);
-  auto setup = MakeSetup(scene, PlannerKind::kRRTConnect);
+  auto setup = MakeSetup(scene, PlannerKind::kRRTConnect, 1);
   const auto* space = setup->getStateSpace()->as<TetherStateSpace>();
   ob::ScopedState<> behind(setup->getStateSpace()), over(setup->getStateSpace());
   space->Set(behind.get(), model::ToTether({0.0, 2.0, 3.0}).state);  // tether at z=1.15: y=0.77
@@ -56,7 +56,7 @@ TEST(TetherMotionValidator, RejectsTheSweepAndAcceptsTheClearMotion) {
   box.min = {-0.15, 0.6, 1.4};
   box.max = {0.15, 0.9, 1.6};
   scene.obstacles.push_back(box);
-  auto setup = MakeSetup(scene, PlannerKind::kRRTConnect);
+  auto setup = MakeSetup(scene, PlannerKind::kRRTConnect, 1);
   const auto* space = setup->getStateSpace()->as<TetherStateSpace>();
   const auto& mv = setup->getSpaceInformation()->getMotionValidator();
   ob::ScopedState<> a(setup->getStateSpace()), b(setup->getStateSpace()), c(setup->getStateSpace());

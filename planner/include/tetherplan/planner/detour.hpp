@@ -22,10 +22,16 @@ struct DetourOptions {
   // solution, so that a fixed seed gives the same path whatever the machine's speed.
   unsigned optimizing_iterations = 3000;
   bool simplify = true;
+  // RRTConnect queries per detour, each on its own seed; the shortest is kept (PlanDetour).
+  int attempts = 5;
   // OMPL samples tether lengths up to max(L_start, L_goal) * factor + 0.5 m (within the scene's
   // limits), so a detour stays in the neighbourhood of its leg instead of exploring 45 m of sky.
   double length_region_factor = 1.5;
   double recheck_step_m = 0.01;
+  // Seeds this query's own random generators (sampler, planner, simplifier): the same query and
+  // seed give the same detour whatever was planned before it in the process.  MakePlan derives
+  // one per leg and attempt from its request's seed.
+  std::uint64_t seed = 0;
 
   std::string Validate() const;
 };
@@ -47,8 +53,10 @@ struct DetourResult {
   std::string message;
 };
 
-// Routes OMPL's log to stderr (warnings and errors only) and seeds its random generator.  OMPL
-// accepts a seed only before its first random number is drawn in the process: the CLI calls this
+// Routes OMPL's log to stderr (warnings and errors only) and seeds OMPL's process-wide generator.
+// The detours do not depend on it (each query seeds its own generators, DetourOptions::seed)
+// except BIT*'s, whose implicit graph draws from that generator with no way to seed it; OMPL
+// accepts the seed only before its first random number in the process, so the CLI calls this
 // first thing.  Returns false when the seed came too late to take effect.
 bool ConfigureOmpl(std::uint64_t seed);
 

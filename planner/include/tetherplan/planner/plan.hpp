@@ -74,8 +74,15 @@ struct LegSafety {
   double deviation_m = 0.0, deviation_max_m = 0.0;
   double uav_clearance_min_m = ClearanceQuantiles::kNone, tether_clearance_min_m = ClearanceQuantiles::kNone;
   int collisions = 0;  // flights whose first contact was on this leg
-  // The flights' least clearance (UAV or tether) on this leg, extrapolated into its lower tail.
+  // The flights' least clearance (UAV or tether) on this leg more than 1 m from its corners,
+  // extrapolated into its lower tail.
   double clearance_low_m = ClearanceQuantiles::kNone;
+};
+// Per corner of the input (the user's waypoints, which the plan cannot move): the flights' least
+// clearance (UAV or tether) within 1 m of it, the least seen and its lower tail.
+struct CornerSafety {
+  int corner = 0;  // 1-based, the input's waypoint
+  double clearance_min_m = ClearanceQuantiles::kNone, clearance_low_m = ClearanceQuantiles::kNone;
 };
 struct SafetyRecord {
   bool has = false;
@@ -87,6 +94,7 @@ struct SafetyRecord {
   int collisions = 0;               // in this plan's verification: 0 for every plan written
   double completion_rate = 1.0;
   std::vector<LegSafety> legs;
+  std::vector<CornerSafety> corners;
   ClearanceQuantiles uav, tether, height;  // height: y - min_height
 };
 

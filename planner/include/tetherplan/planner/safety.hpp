@@ -14,10 +14,13 @@
 //   2. plan with those margins (InflateScene per leg: detours around the grown obstacles, straight
 //      legs that come within the margin detoured too) and verify: `trials` flights over the band,
 //      judged on the ground truth against the real scene (AssessFlight);
-//   3. any collision, or a leg whose flights' least clearance, extrapolated the same way into its
-//      lower tail, is below zero (a collision waiting for more flights): those legs get a larger margin (by growth_m at
-//      least, to the new flights' deviation at least), and the plan is made again, up to max_rounds plans; if none
-//      passes, Error(kNoPlan), exit 4, naming the obstacle and the best clearance reached.
+//   3. any collision, or a leg (or a corner) whose flights' least clearance, extrapolated the same
+//      way into its lower tail, is below zero (a collision waiting for more flights): those legs
+//      get a larger margin (by growth_m at least, to the new flights' deviation at least), and the
+//      plan is made again, up to max_rounds plans; if none passes, Error(kNoPlan), exit 4, naming
+//      the obstacle and the best clearance reached.  The corners are judged apart from the legs'
+//      bodies (1 m round each): every flight starts at the first corner, with that corner's own
+//      clearance, which would otherwise hide the tail of everything else on the leg.
 //
 // docs/safety.md has the design and the measurements.
 #pragma once
@@ -65,10 +68,17 @@ struct SafetyFlights {
   // its upper tail at tail_probability (the margin the flights call for) and the largest; the
   // least clearances, and the flights whose first contact was on it.
   std::vector<double> leg_deviation_m, leg_deviation_max_m, leg_uav_clearance_m, leg_tether_clearance_m;
-  // Per leg, of the per-flight least clearance (UAV or tether, whichever is less): its lower tail
-  // at tail_probability, the clearance about one flight in 3*10^4 falls below.
-  // A leg with this below zero fails the verification as a collision does (+inf: no obstacles).
+  // Per leg, of the per-flight least clearance (UAV or tether, whichever is less) away from its
+  // corners (more than 1 m from both): its lower tail at tail_probability, the clearance about
+  // one flight in 3*10^4 falls below.  A leg with this below zero fails the verification as a
+  // collision does (+inf: no obstacles, or no sample away from the corners).
   std::vector<double> leg_clearance_low_m;
+  // Per corner of the input (legs + 1; the reference's first point and each leg's end): the
+  // per-flight least clearance within 1 m of it, the least and its lower tail.  A corner's tail
+  // below zero fails the legs that meet there: the corner itself is the user's and cannot move,
+  // but the way the plan arrives at it can.
+  std::vector<Vec3> corners;
+  std::vector<double> corner_clearance_min_m, corner_clearance_low_m;
   std::vector<int> leg_collisions;
   ClearanceQuantiles uav, tether, height;
   // The first collision (lowest trial) and the obstacle the flights came closest to.
