@@ -13,15 +13,18 @@ endif()
 option(TETHERPLAN_BUILD_TESTS "Build the test suite" ON)
 option(TETHERPLAN_BUILD_BENCHMARKS "Build the performance benchmarks" ON)
 option(TETHERPLAN_WERROR "Treat warnings as errors" OFF)
+option(TETHERPLAN_BUILD_PYTHON "Build the Python module (when pybind11 is found)" ON)
 
 include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 include(cmake/Module.cmake)
 
-# Data flow: model -> control -> planner -> cli.  Each folder is one target and one namespace.
+# Data flow: model -> control -> planner -> mission -> cli.  Each folder is one target and one
+# namespace.
 add_subdirectory(model)
 add_subdirectory(control)
 add_subdirectory(planner)
+add_subdirectory(mission)
 
 # The version header, generated from project(): the one place the version is written.
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/tetherplan/version.hpp @ONLY)
@@ -31,7 +34,8 @@ install(FILES ${PROJECT_BINARY_DIR}/include/tetherplan/version.hpp DESTINATION $
 add_library(tetherplan_all INTERFACE)
 add_library(tetherplan::tetherplan ALIAS tetherplan_all)
 set_target_properties(tetherplan_all PROPERTIES EXPORT_NAME tetherplan)
-target_link_libraries(tetherplan_all INTERFACE tetherplan_model tetherplan_control tetherplan_planner)
+target_link_libraries(tetherplan_all INTERFACE tetherplan_model tetherplan_control tetherplan_planner
+  tetherplan_mission)
 target_include_directories(tetherplan_all INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
@@ -39,12 +43,29 @@ target_include_directories(tetherplan_all INTERFACE
 
 add_subdirectory(cli)
 
+
 if(TETHERPLAN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
 if(TETHERPLAN_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+add_subdirectory(examples)
+
+# The Python module: Debian's pybind11 against Debian's python3 (where python3-numpy and
+# python3-pytest are), not whatever python3 is first on PATH.
+if(TETHERPLAN_BUILD_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 CONFIG QUIET)
+  if(pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "pybind11 not found: the Python module is not built")
+  endif()
 endif()
 
 include(cmake/Install.cmake)

@@ -11,7 +11,8 @@ add_library(tetherplan_cli_core STATIC
   optimizer_bench.cpp
   safety_suite.cpp
   safety_bench.cpp
-  tune_command.cpp)
+  tune_command.cpp
+  export_command.cpp)
 target_include_directories(tetherplan_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tetherplan_cli_core PUBLIC tetherplan_all Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json)

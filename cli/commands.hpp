@@ -62,4 +62,12 @@ struct BenchArgs {
 };
 int RunBench(const BenchArgs& args);
 
+struct ExportArgs {
+  std::string plan;
+  std::string format;  // qgc | mavlink-csv | geojson | csv
+  std::string output;  // empty: stdout
+  double reel_lat = 0.0, reel_lon = 0.0, reel_alt = 0.0, reel_heading = 0.0;
+};
+int RunExport(const ExportArgs& args);
+
 }  // namespace tetherplan::cli

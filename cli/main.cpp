@@ -81,6 +81,20 @@ int main(int argc, char** argv) {
   tune_cmd->add_option("-o,--output", tune.output, "tuning record JSON (default: stdout)");
   tune_cmd->add_flag("--gains-only", tune.gains_only, "tune the gains only (speed 0.3 m/s, radius 0.4 m kept)");
 
+  tetherplan::cli::ExportArgs exp;
+  CLI::App* export_cmd =
+      app.add_subcommand("export", "write a plan for ground stations and autopilots (QGroundControl, MAVLink)");
+  export_cmd->add_option("PLAN", exp.plan, "plan JSON written by tetherplan plan")->required();
+  export_cmd->add_option("--format", exp.format, "qgc | mavlink-csv | geojson | csv")->required();
+  export_cmd->add_option("--reel-lat", exp.reel_lat, "the reel's latitude, degrees (WGS84)")->required();
+  export_cmd->add_option("--reel-lon", exp.reel_lon, "the reel's longitude, degrees (WGS84)")->required();
+  export_cmd->add_option("--reel-alt", exp.reel_alt, "the reel's altitude, metres AMSL")->required();
+  export_cmd
+      ->add_option("--reel-heading-deg", exp.reel_heading,
+                   "compass direction of the reel frame's +z, degrees clockwise from north")
+      ->capture_default_str();
+  export_cmd->add_option("-o,--output", exp.output, "output file (default: stdout)");
+
   BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand("bench", "run a benchmark suite (the paper's experiments)");
   bench_cmd->add_option("--suite", bench.suite, "paper | optimizer | safety")->capture_default_str();
@@ -107,6 +121,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand(sim_cmd)) return tetherplan::cli::RunSimulate(sim);
     if (app.got_subcommand(bench_cmd)) return tetherplan::cli::RunBench(bench);
     if (app.got_subcommand(tune_cmd)) return tetherplan::cli::RunTune(tune);
+    if (app.got_subcommand(export_cmd)) return tetherplan::cli::RunExport(exp);
   } catch (const tetherplan::Error& e) {
     const std::string hint = e.kind() == tetherplan::ErrorKind::kUsage ? " (run 'tetherplan --help')" : "";
     return Fail(e.what() + hint, tetherplan::ExitCode(e.kind()));

@@ -21,6 +21,16 @@ if(NOT TARGET tetherplan_ompl)
   target_link_libraries(tetherplan_ompl INTERFACE ${OMPL_LIBRARIES})
 endif()
 
+# GeographicLib 2.1 ships a Find module outside CMake's path and no config: find it directly.
+find_library(GEOGRAPHICLIB_LIBRARY NAMES GeographicLib REQUIRED)
+find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/LocalCartesian.hpp REQUIRED)
+if(NOT TARGET tetherplan_geographiclib)
+  add_library(tetherplan_geographiclib INTERFACE)
+  set_target_properties(tetherplan_geographiclib PROPERTIES EXPORT_NAME geographiclib)
+  target_include_directories(tetherplan_geographiclib SYSTEM INTERFACE ${GEOGRAPHICLIB_INCLUDE_DIR})
+  target_link_libraries(tetherplan_geographiclib INTERFACE ${GEOGRAPHICLIB_LIBRARY})
+endif()
+
 if(TETHERPLAN_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

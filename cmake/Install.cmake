@@ -1,6 +1,7 @@
 include(CMakePackageConfigHelpers)
 
-install(TARGETS tetherplan_model tetherplan_control tetherplan_planner tetherplan_all tetherplan_ompl
+install(TARGETS tetherplan_model tetherplan_control tetherplan_planner tetherplan_mission tetherplan_all
+  tetherplan_ompl tetherplan_geographiclib
   EXPORT tetherplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -27,6 +27,9 @@ tetherplan_test(planner_tests
   LIBS tetherplan::planner tetherplan_ompl)
 # The OMPL adapters are private to the planner; their tests reach into planner/src/.
 target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
+tetherplan_test(mission_tests
+  SOURCES mission/export_test.cpp
+  LIBS tetherplan::mission nlohmann_json::nlohmann_json)
 tetherplan_test(cli_tests
   SOURCES cli/paper_suite_test.cpp cli/safety_suite_test.cpp
   LIBS tetherplan_cli_core)
@@ -51,7 +54,7 @@ endif()
 # libFuzzer binaries (scripts/fuzz.sh runs them); otherwise each replays its committed seed corpus
 # (data/fuzz/NAME/) as a regression test.
 option(TETHERPLAN_BUILD_FUZZERS "Build libFuzzer targets (Clang only)" OFF)
-foreach(target path scene plan plant)
+foreach(target path scene plan plant mission)
   set(name fuzz_${target})
   if(TETHERPLAN_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     add_executable(${name} fuzz/${name}.cpp)
@@ -61,6 +64,6 @@ foreach(target path scene plan plant)
     add_executable(${name} fuzz/${name}.cpp fuzz/replay_main.cpp)
     add_test(NAME fuzz.${target}.corpus COMMAND ${name} ${PROJECT_SOURCE_DIR}/data/fuzz/${target})
   endif()
-  target_link_libraries(${name} PRIVATE tetherplan::planner)
+  target_link_libraries(${name} PRIVATE tetherplan::planner tetherplan::mission)
   tetherplan_warnings(${name})
 endforeach()

@@ -28,4 +28,7 @@
 #include "tetherplan/planner/spacing.hpp"
 #include "tetherplan/planner/tuning.hpp"
 
+#include "tetherplan/mission/export.hpp"
+#include "tetherplan/mission/reel_site.hpp"
+
 #include "tetherplan/version.hpp"

@@ -226,6 +226,33 @@ printf '{}' > empty_scene.json
 expect 0 "simulate --scene overrides the plan's" -- "$bin" simulate boxplan.json --trials 3 --seed 5 --scene empty_scene.json --metrics mnone.json
 check "no obstacles, no collisions" python3 -c "import json; assert json.load(open('mnone.json'))['aggregate']['collisions'] == 0"
 
+# Export for ground stations: the reel's place is required (64), plan files are checked as simulate
+# checks them, output is whole or absent, and the same plan gives the same bytes.
+R=(--reel-lat 47.3977 --reel-lon 8.5456 --reel-alt 488)
+for f in qgc mavlink-csv geojson csv; do
+  expect 0 "export $f" -- "$bin" export plan1.json --format $f "${R[@]}" -o "e1.$f"
+  "$bin" export plan1.json --format $f "${R[@]}" -o "e2.$f" 2>/dev/null
+  check "export $f byte-identical" cmp -s "e1.$f" "e2.$f"
+done
+check "qgc: a Plan whose waypoints keep the plan's" python3 -c "
+import json; d = json.load(open('e1.qgc')); p = json.load(open('plan1.json'))
+wp = [i for i in d['mission']['items'] if i['command'] == 16]
+assert d['fileType'] == 'Plan' and len(wp) == len(p['waypoints']), (len(wp), len(p['waypoints']))
+assert all(abs(i['params'][1] - w['acceptance_radius']) < 1e-12 for i, w in zip(wp, p['waypoints']))"
+check "mavlink-csv header" bash -c "head -1 e1.mavlink-csv | grep -qx 'QGC WPL 110'"
+expect 0 "export to stdout" -- "$bin" export plan1.json --format csv "${R[@]}"
+check "stdout is the csv" bash -c "cmp -s out.txt e1.csv"
+expect 64 "export without the reel's position" -- "$bin" export plan1.json --format qgc -o nopos.qgc
+check "no file written without the reel" test ! -e nopos.qgc
+expect 64 "export with a latitude out of range" -- "$bin" export plan1.json --format qgc --reel-lat 90.5 --reel-lon 0 --reel-alt 0
+check "latitude limit named" grep -q "reel-lat 90.5 must be within \[-90, 90\]" err.txt
+expect 64 "export an unknown format" -- "$bin" export plan1.json --format kml "${R[@]}"
+expect 3 "export a plan with a waypoint beyond the tether" -- "$bin" export far_plan.json --format qgc "${R[@]}" -o far.qgc
+check "no partial export" test ! -e far.qgc
+expect 65 "export a plan with a typo" -- "$bin" export typo_plan.json --format qgc "${R[@]}"
+expect 66 "export a missing plan" -- "$bin" export missing.json --format qgc "${R[@]}"
+expect 73 "export over its own input" -- "$bin" export plan1.json --format qgc "${R[@]}" -o plan1.json
+
 # The benchmark suite writes its files; same seed, same results.
 expect 0 "bench" -- "$bin" bench --suite paper --trials 2 --out b1 --quiet
 "$bin" bench --suite paper --trials 2 --out b2 --quiet 2>/dev/null

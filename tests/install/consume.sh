@@ -15,3 +15,9 @@ cmake -S "$here/consumer" -B "$prefix/build" -G Ninja -DCMAKE_PREFIX_PATH="$pref
   -DCMAKE_CXX_FLAGS="$cxx_flags" -DCMAKE_EXE_LINKER_FLAGS="$ld_flags" >/dev/null
 cmake --build "$prefix/build" >/dev/null
 "$prefix/build/consumer"
+# The Python module, installed beside the libraries, imports from there (when it was built).
+if [[ -n $(find "$prefix/usr" -name 'tetherplan*.so' -path '*dist-packages*' -print -quit) ]]; then
+  moddir=$(dirname "$(find "$prefix/usr" -name 'tetherplan*.so' -path '*dist-packages*' -print -quit)")
+  PYTHONPATH="$moddir" /usr/bin/python3 -c "import tetherplan; p = tetherplan.to_cartesian(2.0, 0.5, 1.0); assert abs(sum(v * v for v in p) - 4.0) < 1e-12"
+  echo "python module imports from $moddir"
+fi

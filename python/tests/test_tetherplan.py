@@ -1,0 +1,115 @@
+"""The Python module against the command line and the paper's kinematics (run by CTest)."""
+import json
+import math
+import os
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import tetherplan
+
+SRC = os.environ["TETHERPLAN_SOURCE_DIR"]
+BIN = os.environ["TETHERPLAN_BIN"]
+PATH1 = os.path.join(SRC, "data", "paths", "path1.csv")
+
+
+def test_kinematics_round_trip_and_jacobian_against_finite_differences():
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        q = (rng.uniform(0.5, 45), rng.uniform(0.05, 1.45), rng.uniform(-3.1, 3.1))
+        p = tetherplan.to_cartesian(*q)
+        assert p.shape == (3,)
+        back = tetherplan.to_tether(p)
+        assert np.allclose(back, q, atol=1e-9)
+        j = tetherplan.jacobian(*q)
+        h = 1e-6
+        for k in range(3):
+            dq = list(q)
+            dq[k] += h
+            plus = tetherplan.to_cartesian(*dq)
+            dq[k] -= 2 * h
+            minus = tetherplan.to_cartesian(*dq)
+            assert np.allclose(j[:, k], (plus - minus) / (2 * h), atol=1e-6)
+
+
+def test_plan_from_an_array_is_the_command_lines_plan(tmp_path):
+    corners = np.loadtxt(PATH1, delimiter=",", comments="#", skiprows=2)
+    plan = tetherplan.plan(corners, spacing="uniform:1", seed=2, safety_trials=0)
+    assert len(plan) == plan.waypoints.shape[0] > 2
+    assert plan.waypoints.shape[1] == 3
+    assert set(plan.modes) <= {"position", "velocity"}
+    assert any("not verified" in w for w in plan.warnings)
+    out = tmp_path / "p.json"
+    subprocess.run([BIN, "plan", PATH1, "--spacing", "uniform:1", "--seed", "2", "--safety-trials", "0",
+                    "-o", str(out)], check=True, capture_output=True)
+    # The CLI names its source file; the array has none: the rest is the same plan.
+    cli = json.loads(out.read_text())
+    ours = json.loads(plan.to_json())
+    assert cli["waypoints"] == ours["waypoints"]
+    assert cli["reference"] == ours["reference"]
+    # From a file name, the same bytes as the command line.
+    assert tetherplan.plan(PATH1, spacing="uniform:1", seed=2, safety_trials=0).to_json() == out.read_text()
+
+
+def test_simulate_flies_the_same_flights_as_the_command_line(tmp_path):
+    plan_file = tmp_path / "p.json"
+    subprocess.run([BIN, "plan", PATH1, "--spacing", "uniform:0.5", "--seed", "1", "-o", str(plan_file)],
+                   check=True, capture_output=True)
+    metrics_file = tmp_path / "m.json"
+    subprocess.run([BIN, "simulate", str(plan_file), "--trials", "8", "--seed", "4", "--metrics",
+                    str(metrics_file)], check=True, capture_output=True)
+    cli = json.loads(metrics_file.read_text())
+    result = tetherplan.simulate(tetherplan.Plan.load(str(plan_file)), trials=8, seed=4)
+    assert len(result["trials"]) == 8
+    for ours, theirs in zip(result["trials"], cli["trials"]):
+        assert ours["status"] == theirs["status"]
+        assert ours["cross_track_error_mean_m"] == pytest.approx(theirs["cross_track_error_mean_m"], abs=1e-12)
+        assert ours["time_s"] == pytest.approx(theirs["time_s"], abs=1e-12)
+    traj = result["trajectories"][0]
+    assert traj.shape[1] == 4 and traj.shape[0] > 100
+    assert np.all(np.diff(traj[:, 0]) > 0)
+    assert result["sensed"][0].shape == traj.shape
+    # metrics() of the ground truth against the reference is the trial's own.
+    m = tetherplan.metrics(traj[:, 1:], tetherplan.Plan.load(str(plan_file)).reference)
+    assert m["cross_track_error_mean_m"] == pytest.approx(result["trials"][0]["cross_track_error_mean_m"], abs=1e-12)
+
+
+def test_errors_carry_the_contracts_exit_code(tmp_path):
+    with pytest.raises(tetherplan.Error) as e:
+        tetherplan.plan(np.array([[1.0, 1.0, 1.0], [math.nan, 1.0, 1.0]]))
+    assert e.value.exit_code == 65 and "row 1" in str(e.value)
+    with pytest.raises(tetherplan.Error) as e:
+        tetherplan.plan(np.array([[1.0, 1.0, 1.0], [0.0, 1.0, 52.3]]), spacing="uniform:1", safety_trials=0)
+    assert e.value.exit_code == 3 and "max_length" in str(e.value)
+    with pytest.raises(tetherplan.Error) as e:
+        tetherplan.plan(str(tmp_path / "missing.csv"))
+    assert e.value.exit_code == 66
+    with pytest.raises(tetherplan.Error) as e:
+        tetherplan.plan(PATH1, controller="fast")
+    assert e.value.exit_code == 64
+    with pytest.raises(tetherplan.Error) as e:
+        tetherplan.Plan.from_json('{"waypoints": [{"x": 1, "y": 1, "z": 1, "acceptance_radis": 0.4}]}')
+    assert e.value.exit_code == 65
+    with pytest.raises(tetherplan.Error) as e:
+        tetherplan.plan(np.zeros((3, 2)))
+    assert e.value.exit_code == 65
+
+
+def test_the_gil_is_released_while_flying():
+    plan = tetherplan.plan(PATH1, spacing="uniform:1", safety_trials=0)
+    ticks = []
+    done = threading.Event()
+
+    def tick():
+        while not done.is_set():
+            ticks.append(1)
+            done.wait(0.001)
+
+    t = threading.Thread(target=tick)
+    t.start()
+    tetherplan.simulate(plan, trials=400, seed=1, trajectories=False)
+    done.set()
+    t.join()
+    assert len(ticks) > 5  # the other thread ran while the flights did
