@@ -27,6 +27,7 @@ nlohmann::ordered_json SafetyJson(const planner::FlightSafety& s) {
   j["uav_obstacle"] = s.uav_obstacle;
   j["tether_clearance_m"] = NumberOrNull(s.tether_clearance_m);
   j["tether_obstacle"] = s.tether_obstacle;
+  j["ground_clearance_m"] = NumberOrNull(s.ground_clearance_m);
   j["height_margin_m"] = NumberOrNull(s.height_margin_m);
   j["length_margin_m"] = NumberOrNull(s.length_margin_m);
   j["cone_samples"] = s.cone_samples;
@@ -102,6 +103,7 @@ int RunSimulate(const SimulateArgs& args) {
     collisions += s.collided ? 1 : 0;
     worst.uav_clearance_m = std::min(worst.uav_clearance_m, s.uav_clearance_m);
     worst.tether_clearance_m = std::min(worst.tether_clearance_m, s.tether_clearance_m);
+    worst.ground_clearance_m = std::min(worst.ground_clearance_m, s.ground_clearance_m);
     worst.height_margin_m = std::min(worst.height_margin_m, s.height_margin_m);
     worst.length_margin_m = std::min(worst.length_margin_m, s.length_margin_m);
     worst.cone_samples += s.cone_samples;
@@ -125,6 +127,7 @@ int RunSimulate(const SimulateArgs& args) {
                         {"collisions", collisions},
                         {"uav_clearance_min_m", NumberOrNull(worst.uav_clearance_m)},
                         {"tether_clearance_min_m", NumberOrNull(worst.tether_clearance_m)},
+                        {"ground_clearance_min_m", NumberOrNull(worst.ground_clearance_m)},
                         {"height_margin_min_m", NumberOrNull(worst.height_margin_m)},
                         {"length_margin_min_m", NumberOrNull(worst.length_margin_m)},
                         {"cone_samples", worst.cone_samples}};
@@ -141,7 +144,9 @@ int RunSimulate(const SimulateArgs& args) {
           << Fixed(agg.time_s, 2) << " s";
   if (!scene.obstacles.empty())
     summary << "; " << collisions << " collided; clearance min UAV " << Fixed(worst.uav_clearance_m, 3) << " m, tether "
-            << Fixed(worst.tether_clearance_m, 3) << " m";
+            << Fixed(worst.tether_clearance_m, 3) << " m, ground " << Fixed(worst.ground_clearance_m, 3) << " m";
+  else if (collisions > 0)  // the ground: there is always one
+    summary << "; " << collisions << " collided; clearance min ground " << Fixed(worst.ground_clearance_m, 3) << " m";
   summary << "\n";
   for (std::size_t t = 0; t < metrics.size(); ++t)
     if (!metrics[t].completed)

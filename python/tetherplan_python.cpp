@@ -243,6 +243,7 @@ PYBIND11_MODULE(tetherplan, m) {
           d["collided"] = safety[t].collided;
           d["uav_clearance_min_m"] = Clearance(safety[t].uav_clearance_m);
           d["tether_clearance_min_m"] = Clearance(safety[t].tether_clearance_m);
+          d["ground_clearance_min_m"] = Clearance(safety[t].ground_clearance_m);
           per_trial.append(d);
           collisions += safety[t].collided ? 1 : 0;
           if (!trajectories) continue;

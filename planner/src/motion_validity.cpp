@@ -83,6 +83,17 @@ std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Ve
       if (s >= length) break;
       s = std::min(length, s + step_scale * gap);
     }
+    // The ground's: the sphere kept uav_radius + margin above y = 0 (sphere tracing on the height).
+    for (double s = 0.0;;) {
+      const Vec3 p = a + d * (s / length);
+      const double gap = p.y() - scene.uav_radius_m - tracking.At(p);
+      if (gap < kContactToleranceM)
+        return Violation{Violation::Kind::kMinHeight, "the motion comes within " + Num(std::max(0.0, p.y())) +
+                                                          " m of the ground < uav_radius " + Num(scene.uav_radius_m) +
+                                                          " m + tracking margin " + Num(tracking.At(p)) + " m"};
+      if (s >= length) break;
+      s = std::min(length, s + step_scale * gap);
+    }
   }
   // A quick reject per obstacle: the triangle (reel, a, b) holds the UAV's segment and every
   // tether of the motion; if its bounding box stays farther from the obstacle's than anything the

@@ -9,6 +9,7 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/motion_validity.hpp"
 #include "tetherplan/planner/safety.hpp"
 
@@ -284,8 +285,9 @@ std::string DescribeFailure(const SafetyFlights& f, const std::vector<double>& m
        << " extrapolates to " << Fixed3(low) << " m (its tail read at one flight in " << std::lround(1.0 / probability)
        << ")";
   }
-  os << "; closest: obstacles[" << f.closest_obstacle << "] by the " << f.closest_by << ", least clearance UAV "
-     << Fixed3(f.uav.min) << " m, tether " << Fixed3(f.tether.min) << " m";
+  if (f.closest_obstacle >= 0)
+    os << "; closest: " << ObstacleName(f.closest_obstacle) << " by the " << f.closest_by
+       << ", least clearance UAV " << Fixed3(f.uav.min) << " m, tether " << Fixed3(f.tether.min) << " m";
   const double largest = margins.empty() ? 0.0 : *std::max_element(margins.begin(), margins.end());
   os << ", with margins up to " << Fixed3(largest) << " m";
   return os.str();
@@ -337,8 +339,10 @@ std::string RoundReport(int round, const Plan& plan, const std::vector<double>& 
      << "-point reference, margins";
   for (double m : margins) os << " " << Fixed3(m);
   os << " m): " << f.collisions << " of " << f.trials << " flights collided"
-     << (f.first_collision.empty() ? "" : " (first: " + f.first_collision + ")") << "; least clearance UAV "
-     << Fixed3(f.uav.min) << " m, tether " << Fixed3(f.tether.min) << " m; deviation";
+     << (f.first_collision.empty() ? "" : " (first: " + f.first_collision + ")");
+  if (std::isfinite(f.uav.min))
+    os << "; least clearance UAV " << Fixed3(f.uav.min) << " m, tether " << Fixed3(f.tether.min) << " m";
+  os << "; deviation";
   for (double d : f.leg_deviation_m) os << " " << Fixed3(d);
   os << " m; extrapolated least clearance";
   for (double c : f.leg_clearance_low_m) os << " " << (std::isfinite(c) ? Fixed3(c) : std::string("-"));
@@ -449,10 +453,12 @@ PlanResult MakePlan(const PlanRequest& request) {
     return FlySafety(r.plan.waypoints, used.points, used.leg_of_segment, legs_n, request.scene, band, flight, trials,
                      safety.tail_probability, seed);
   };
-  const bool can_replan = planning && !request.scene.obstacles.empty();
+  // Obstacles or not, the ground is there: a plan whose flights come down on it is re-planned
+  // with a margin from it (the probe's first margins only where there are obstacles).
+  const bool can_replan = planning;
 
   // 1. The probe: each leg's first margin from the no-margin plan's flights.
-  if (can_replan) {
+  if (can_replan && !request.scene.obstacles.empty()) {
     const SafetyFlights probe = fly(result, ref, safety.probe_trials, model::DeriveSeed(request.seed, 1));
     for (std::size_t l = 0; l < legs; ++l) margins[l] = std::min(probe.leg_deviation_m[l], safety.max_margin_m);
     Reference grown = BuildReference(request, corners, margins);

@@ -137,7 +137,7 @@ double CornerMargin(const Scene& scene, const Vec3& end, double margin_m) {
 Scene InflateScene(const Scene& scene, double margin_m, const Vec3& a, const Vec3& b) {
   Scene out = scene;
   out.tracking = TrackingMargin{};
-  if (!(margin_m > 0.0) || scene.obstacles.empty()) return out;
+  if (!(margin_m > 0.0)) return out;
   out.tracking.margin_m = margin_m;
   out.tracking.reliefs = {{a, CornerMargin(scene, a, margin_m)}, {b, CornerMargin(scene, b, margin_m)}};
   return out;
@@ -214,7 +214,7 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
       const int leg = std::clamp(segment < leg_of_segment.size() ? leg_of_segment[segment] : 0, 0, legs - 1);
       r.deviation[leg] = std::max(r.deviation[leg], best);
       r.height_min = std::min(r.height_min, p.y() - scene.min_height_m);
-      if (scene.obstacles.empty()) continue;
+      // Every sample against the ground (a contact ends the flight), the obstacles where there are any.
       const SampleClearance c = ClearanceAt(scene, p);
       r.uav[leg] = std::min(r.uav[leg], c.uav_m);
       r.tether[leg] = std::min(r.tether[leg], c.tether_m);
@@ -234,12 +234,10 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
       }
       if (c.contact()) {
         // The flight ends at its first contact (EndAtCollision): nothing after it counts.
-        const bool by_uav = c.uav_m <= 0.0;
         std::ostringstream os;
         os.precision(3);
-        os << std::fixed << "trial " << t << " (plant " << plant << "): " << (by_uav ? "uav" : "tether")
-           << " touched obstacles[" << (by_uav ? c.uav_obstacle : c.tether_obstacle) << "] at " << sample.t_s
-           << " s, on leg " << leg + 1;
+        os << std::fixed << "trial " << t << " (plant " << plant << "): " << c.ContactBy() << " touched "
+           << ObstacleName(c.ContactObstacle()) << " at " << sample.t_s << " s, on leg " << leg + 1;
         r.collided = true;
         r.contact_leg = leg;
         r.collision = os.str();

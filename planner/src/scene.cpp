@@ -273,6 +273,12 @@ std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool chec
           Violation::Kind::kSingularCone,
           "waypoint is " + Num(outside) + " m from the singular cone < tracking margin " + Num(margin) + " m"};
   }
+  // The ground is an obstacle like the others for the UAV's sphere once there is a margin to keep
+  // (min_height, checked above, is the scene's own limit).
+  if (margin > 0.0 && p.y() - scene.uav_radius_m < margin)
+    return Violation{Violation::Kind::kMinHeight, "waypoint is " + Num(p.y()) + " m above the ground < uav_radius " +
+                                                      Num(scene.uav_radius_m) + " m + tracking margin " + Num(margin) +
+                                                      " m"};
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
     const Obstacle& o = scene.obstacles[i];
     const double clearance = o.Distance(p);

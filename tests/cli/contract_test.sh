@@ -226,6 +226,19 @@ printf '{}' > empty_scene.json
 expect 0 "simulate --scene overrides the plan's" -- "$bin" simulate boxplan.json --trials 3 --seed 5 --scene empty_scene.json --metrics mnone.json
 check "no obstacles, no collisions" python3 -c "import json; assert json.load(open('mnone.json'))['aggregate']['collisions'] == 0"
 
+# The ground is an obstacle for the UAV: a path 0.4 m up (within min_height 0.3) whose flights
+# come down on it is refused (4), naming the ground, and nothing is written.
+printf 'x,y,z\n2,0.4,-1.5\n2,0.4,1.5\n-1,0.4,2.5\n' > low.csv
+expect 4 "a path too low for its flights" -- "$bin" plan low.csv -o low.json
+check "the ground named" grep -q "touched the ground" err.txt
+check "no plan written" test ! -e low.json
+expect 0 "the same path unverified" -- "$bin" plan low.csv --safety-trials 0 -o lowu.json
+expect 0 "simulate it" -- "$bin" simulate lowu.json --trials 100 --seed 3 --metrics mlow.json
+check "its flights hit the ground" python3 -c "
+import json; d = json.load(open('mlow.json'))
+assert d['aggregate']['collisions'] > 0 and d['aggregate']['ground_clearance_min_m'] <= 0, d['aggregate']
+assert any(t['status'] == 'collision' and t['collision']['obstacle'] == -2 for t in d['trials'])"
+
 # Export for ground stations: the reel's place is required (64), plan files are checked as simulate
 # checks them, output is whole or absent, and the same plan gives the same bytes.
 R=(--reel-lat 47.3977 --reel-lon 8.5456 --reel-alt 488)

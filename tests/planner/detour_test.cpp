@@ -120,6 +120,10 @@ TEST(Detour, SameSeedSameDetourWhateverWasPlannedBefore) {
     DetourOptions options;
     options.planner = k;
     options.seed = 41;
+    // The optimising planners stop by iterations, never by the clock (ASan on a loaded machine
+    // ran RRT* out of its 1 s before its 3000 iterations, and the path depended on the load).
+    options.optimizing_iterations = 400;
+    options.time_limit_s = 120.0;
     const DetourResult first = PlanDetour(scene, a, b, options);
     ASSERT_EQ(first.status, DetourStatus::kFound) << ToString(k);
     DetourOptions other = options;

@@ -77,6 +77,22 @@ TEST(AssessFlight, MarginsToTheGroundTheTetherLimitsAndTheCone) {
   EXPECT_TRUE(std::isinf(s.uav_clearance_m));
 }
 
+// The ground the reel stands on is an obstacle for the UAV's sphere: y <= uav_radius is contact,
+// with or without obstacles in the scene; just above it is not.
+TEST(AssessFlight, TheUavSphereTouchingTheGroundIsACollision) {
+  Scene scene;  // uav_radius 0.25, no obstacles
+  const FlightSafety low = AssessFlight(Line({1.0, 1.0, 1.0}, {2.0, 0.24, 1.0}), scene);
+  EXPECT_TRUE(low.collided);
+  EXPECT_EQ(low.collision_by, "uav");
+  EXPECT_EQ(low.collision_obstacle, FlightSafety::kGround);
+  EXPECT_NE(low.Describe().find("uav touched the ground at"), std::string::npos) << low.Describe();
+  EXPECT_LE(low.ground_clearance_m, 0.0);
+  const FlightSafety above = AssessFlight(Line({1.0, 1.0, 1.0}, {2.0, 0.26, 1.0}), scene);
+  EXPECT_FALSE(above.collided);
+  EXPECT_NEAR(above.ground_clearance_m, 0.01, 1e-9);
+  EXPECT_TRUE(std::isinf(above.uav_clearance_m));  // the obstacles' clearance: none
+}
+
 TEST(SegmentDistance, MatchesBruteForceOverRandomSegments) {
   model::Rng rng(31);
   auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); };

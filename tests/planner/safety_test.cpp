@@ -124,9 +124,19 @@ TEST(InflateScene, KeepsTheLegsOwnEndsValid) {
   const Scene g = InflateScene(scene, 0.4, a, b);
   EXPECT_FALSE(CheckPoint(scene, {0.85, 1.0, 1.0}));
   EXPECT_TRUE(CheckPoint(g, {0.85, 1.0, 1.0}));
-  // Without obstacles there is nothing to grow.
-  EXPECT_FALSE(InflateScene(Scene{}, 0.5, a, b).tracking.active());
+  // Without obstacles the margin still keeps the UAV off the ground: uav_radius + margin above
+  // y = 0, just inside and just outside, at a point far from the leg's relieved ends.
+  const Scene open = InflateScene(Scene{}, 0.5, {-3.0, 2.0, 3.0}, {3.0, 2.0, 3.0});
+  ASSERT_TRUE(open.tracking.active());
+  EXPECT_FALSE(CheckPoint(open, {0.0, 0.25 + 0.5 + 0.01, 6.0}));
+  const auto low = CheckPoint(open, {0.0, 0.25 + 0.5 - 0.01, 6.0});
+  ASSERT_TRUE(low);
+  EXPECT_EQ(low->kind, Violation::Kind::kMinHeight);
+  EXPECT_NE(low->message.find("above the ground"), std::string::npos) << low->message;
+  EXPECT_TRUE(CheckMotion(open, {-1.0, 1.5, 6.0}, {1.0, 0.6, 6.0}));   // dips to 0.6 m mid-way: too low
+  EXPECT_FALSE(CheckMotion(open, {-1.0, 1.5, 6.0}, {1.0, 0.8, 6.0}));  // 0.8 m: clear
 }
+
 
 TEST(TailExtrapolation, ReadsAnExponentialTailAndIsNeverInsideTheSample) {
   model::Rng rng(5);
@@ -305,6 +315,22 @@ TEST(MakePlan, LegValidWithoutItsMarginIsKeptWhenNoDetourIsFound) {
   EXPECT_EQ(m.find("no detour found"), std::string::npos) << m;
   EXPECT_NE(m.find("no plan passed its safety verification"), std::string::npos) << m;
   EXPECT_NE(m.find("with margins up to 0.000 m"), std::string::npos) << m;
+}
+
+// Issue 9's ground: a path 0.4 m up, every waypoint within the limits (min_height 0.3), came down
+// on the ground in 157 of 400 flights, each one reported `completed`, and `plan` wrote it.  Now
+// the ground is a collision, and the plan is refused (its corners cannot be moved up).
+TEST(MakePlan, APathTooLowForItsFlightsIsRefusedNamingTheGround) {
+  PlanRequest r;
+  r.path = {{2.0, 0.4, -1.5}, {2.0, 0.4, 1.5}, {-1.0, 0.4, 2.5}};
+  r.seed = 1;
+  r.spacing = ParseSpacingSpec("uniform:0.5");
+  r.prediction_trials = 0;
+  const std::string m = NoPlanMessage(r);
+  EXPECT_NE(m.find("touched the ground"), std::string::npos) << m;
+  // Flown as it is, the same: exit 4, never a plan whose flights hit the ground.
+  r.planning = PlanningMode::kOff;
+  EXPECT_NE(NoPlanMessage(r).find("touched the ground"), std::string::npos);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 // primitives' tracking error is 0.1-0.5 m (the paper's Fig. 8 and 11).
 #pragma once
 
+#include <algorithm>
 #include <limits>
 #include <string>
 
@@ -16,35 +17,52 @@ namespace tetherplan::planner {
 
 struct FlightSafety {
   static constexpr double kNone = std::numeric_limits<double>::infinity();
+  // The obstacle index that stands for the ground (the plane y = 0 the reel stands on).
+  static constexpr int kGround = -2;
   // Minimum over the samples of the UAV sphere's clearance (distance from its centre to the
-  // nearest obstacle, less uav_radius; negative: the sphere overlaps it), and which obstacle.
+  // nearest obstacle, less uav_radius; negative: the sphere overlaps it), and which.
   double uav_clearance_m = kNone;
   int uav_obstacle = -1;
   // Minimum distance from the straight tether (reel to UAV) to the nearest obstacle, and which.
   double tether_clearance_m = kNone;
   int tether_obstacle = -1;
+  // Min over the samples of the UAV sphere's height above the ground, y - uav_radius (<= 0: it
+  // touches the ground the reel stands on, a collision with obstacle kGround).
+  double ground_clearance_m = kNone;
   double height_margin_m = kNone;  // min over the samples of y - min_height
   double length_margin_m = kNone;  // min over the samples of min(L - min_length, max_length - L)
   int cone_samples = 0;            // samples inside the singular cone
   int samples = 0;
-  // The first contact: the UAV's sphere or its tether touching an obstacle.
+  // The first contact: the UAV's sphere touching an obstacle or the ground, or its tether an
+  // obstacle.
   bool collided = false;
   double collision_time_s = 0.0;
   int collision_obstacle = -1;
   std::string collision_by;  // "uav" or "tether"
 
-  // "uav touched obstacles[0] at 4.52 s" (empty without a collision).
+  // "uav touched obstacles[0] at 4.52 s", "uav touched the ground at 3.10 s" (empty without a
+  // collision).
   std::string Describe() const;
 };
 
-// One ground-truth position against the scene: the UAV sphere's clearance and the straight
-// tether's distance to the nearest obstacle (kNone without obstacles).  A value <= 0 is contact.
+// One ground-truth position against the scene: the UAV sphere's clearance to the nearest obstacle
+// and the straight tether's distance to it (kNone without obstacles), and the sphere's height
+// above the ground (the tether rises from the reel on the ground: the ground is not its obstacle).
+// A value <= 0 is contact.  The verification's tails are read on the obstacles' clearances only:
+// a flight that touches the ground is a collision, but the ground's near misses are not
+// extrapolated (every path at the paper's 1 m would fail a tail read at one flight in 33 333).
 struct SampleClearance {
   double uav_m = FlightSafety::kNone;
   int uav_obstacle = -1;
   double tether_m = FlightSafety::kNone;
   int tether_obstacle = -1;
-  bool contact() const { return uav_m <= 0.0 || tether_m <= 0.0; }
+  double ground_m = FlightSafety::kNone;
+  bool contact() const { return uav_m <= 0.0 || tether_m <= 0.0 || ground_m <= 0.0; }
+  // What a contact touched, and with what: an obstacle by the UAV, one by the tether, the ground.
+  int ContactObstacle() const {
+    return uav_m <= 0.0 ? uav_obstacle : tether_m <= 0.0 ? tether_obstacle : FlightSafety::kGround;
+  }
+  const char* ContactBy() const { return uav_m <= 0.0 || !(tether_m <= 0.0) ? "uav" : "tether"; }
   // Keeps the lesser of each clearance, with its obstacle.
   void KeepLeast(const SampleClearance& other) {
     if (other.uav_m < uav_m) {
@@ -55,9 +73,13 @@ struct SampleClearance {
       tether_m = other.tether_m;
       tether_obstacle = other.tether_obstacle;
     }
+    ground_m = std::min(ground_m, other.ground_m);
   }
 };
 SampleClearance ClearanceAt(const Scene& scene, const Vec3& p);
+
+// "obstacles[3]" or "the ground".
+std::string ObstacleName(int obstacle);
 
 // Judges every sample of the record (up to its end) against the scene.
 FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scene);
