@@ -7,10 +7,8 @@
 
 #include "commands.hpp"
 #include "output.hpp"
-#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
-#include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/plan.hpp"
@@ -82,32 +80,14 @@ int RunSimulate(const SimulateArgs& args) {
   options.executor.limits = control::RateLimits::FromPlant(plant);
   options.executor.velocity.form = form;
 
-  std::vector<control::FlightRecord> records(static_cast<std::size_t>(args.trials));
-  std::vector<control::TrialMetrics> metrics(records.size());
-  std::vector<planner::FlightSafety> safety(records.size());
-  const bool keep_samples = !args.trajectory.empty();
-  control::ParallelFor(args.trials, [&](int t) {
-    control::FlightRecord r = control::Fly(plan.waypoints, plant, options, model::DeriveSeed(args.seed, t));
-    // Judged on the ground truth; a trial that touched an obstacle ends there, `collision`.
-    safety[t] = planner::AssessFlight(r, scene);
-    planner::EndAtCollision(r, safety[t]);
-    metrics[t] = control::EvaluateTrial(t, r, plan.reference, plan.smoothness_weight_m_per_deg);
-    if (!keep_samples) r.samples = {};
-    records[t] = std::move(r);
-  });
+  const planner::JudgedFlights flights =
+      planner::FlyJudged(plan, scene, plant, options, args.trials, args.seed, !args.trajectory.empty());
+  const std::vector<control::FlightRecord>& records = flights.records;
+  const std::vector<control::TrialMetrics>& metrics = flights.metrics;
+  const std::vector<planner::FlightSafety>& safety = flights.safety;
   const control::AggregateMetrics agg = control::Aggregate(metrics);
-  // Over all trials: the closest approach to each thing, the collisions, the samples in the cone.
-  planner::FlightSafety worst;
-  int collisions = 0;
-  for (const auto& s : safety) {
-    collisions += s.collided ? 1 : 0;
-    worst.uav_clearance_m = std::min(worst.uav_clearance_m, s.uav_clearance_m);
-    worst.tether_clearance_m = std::min(worst.tether_clearance_m, s.tether_clearance_m);
-    worst.ground_clearance_m = std::min(worst.ground_clearance_m, s.ground_clearance_m);
-    worst.height_margin_m = std::min(worst.height_margin_m, s.height_margin_m);
-    worst.length_margin_m = std::min(worst.length_margin_m, s.length_margin_m);
-    worst.cone_samples += s.cone_samples;
-  }
+  const planner::FlightSafety& worst = flights.worst;
+  const int collisions = flights.collisions;
 
   if (!args.trajectory.empty()) WriteFileAtomically(args.trajectory, TrajectoryCsv(records), inputs);
   if (!args.metrics.empty()) {

@@ -1,6 +1,7 @@
 // docs/api.md's five steps for a mission planner, as one program the test suite builds and runs:
 // read a path, plan it in a scene, check the result, simulate and read the metrics, export.
 // Usage: mission_planner PATH.csv SCENE.json OUT_DIR
+#include <cmath>
 #include <iostream>
 #include <string>
 
@@ -8,7 +9,6 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/mission/export.hpp"
 #include "tetherplan/model/error.hpp"
-#include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/planner.hpp"
@@ -52,21 +52,13 @@ int main(int argc, char** argv) {
     tp::control::FlightOptions options;
     options.executor.controller = plan.controller;
     options.executor.limits = tp::control::RateLimits::FromPlant(plant);
-    int completed = 0, collided = 0;
-    double cte = 0.0;
-    for (int trial = 0; trial < 20; ++trial) {
-      tp::control::FlightRecord flight =
-          tp::control::Fly(plan.waypoints, plant, options, tp::model::DeriveSeed(7, trial));  // `simulate --seed 7`
-      const tp::planner::FlightSafety safety = tp::planner::AssessFlight(flight, plan.scene);  // ground truth
-      tp::planner::EndAtCollision(flight, safety);
-      const tp::control::TrialMetrics m =
-          tp::control::EvaluateTrial(trial, flight, plan.reference, plan.smoothness_weight_m_per_deg);
-      completed += m.completed ? 1 : 0;
-      collided += safety.collided ? 1 : 0;
-      cte += m.cross_track_error_mean_m / 20.0;
-    }
-    std::cout << completed << " of 20 flights completed, " << collided << " collided, mean cross-track error "
-              << cte << " m\n";
+    // 20 flights, as `tetherplan simulate --trials 20 --seed 7` flies them, judged on the ground truth.
+    const tp::planner::JudgedFlights flights =
+        tp::planner::FlyJudged(plan, plan.scene, plant, options, 20, 7, /*keep_samples=*/false);
+    const tp::control::AggregateMetrics metrics = tp::control::Aggregate(flights.metrics);
+    const int completed = static_cast<int>(std::lround(metrics.completion_rate * 20));
+    std::cout << completed << " of 20 flights completed, " << flights.collisions
+              << " collided, mean cross-track error " << metrics.cross_track_error_mean_m << " m\n";
     // [end]
 
     // [step 5: export]
@@ -77,7 +69,7 @@ int main(int argc, char** argv) {
     std::cout << "QGroundControl plan: " << qgc.size() << " bytes\n";
     // [end]
     const tp::mission::Mission back = tp::mission::ReadQgcPlan(qgc, "mission.plan");
-    return completed == 20 && collided == 0 && back.waypoints.size() == plan.waypoints.size() ? 0 : 1;
+    return completed == 20 && flights.collisions == 0 && back.waypoints.size() == plan.waypoints.size() ? 0 : 1;
   } catch (const tp::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
     return tp::ExitCode(e.kind());

@@ -14,11 +14,9 @@
 
 #include "tetherplan/control/flight.hpp"
 #include "tetherplan/control/metrics.hpp"
-#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/kinematics.hpp"
 #include "tetherplan/model/plant_params.hpp"
-#include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/plan.hpp"
@@ -212,23 +210,15 @@ PYBIND11_MODULE(tetherplan, m) {
         control::FlightOptions options;
         options.executor.controller = plan.controller;
         options.executor.limits = control::RateLimits::FromPlant(plant);
-        std::vector<control::FlightRecord> records(static_cast<std::size_t>(trials));
-        std::vector<control::TrialMetrics> metrics(records.size());
-        std::vector<planner::FlightSafety> safety(records.size());
+        planner::JudgedFlights flights;
         {
           py::gil_scoped_release release;
-          // The same seeds as `tetherplan simulate --seed`: the same flights.
-          control::ParallelFor(trials, [&](int t) {
-            control::FlightRecord r = control::Fly(plan.waypoints, plant, options, model::DeriveSeed(seed, t));
-            safety[t] = planner::AssessFlight(r, plan.scene);
-            planner::EndAtCollision(r, safety[t]);
-            metrics[t] = control::EvaluateTrial(t, r, plan.reference, plan.smoothness_weight_m_per_deg);
-            if (!trajectories) r.samples = {};
-            records[t] = std::move(r);
-          });
+          flights = planner::FlyJudged(plan, plan.scene, plant, options, trials, seed, trajectories);
         }
+        const auto& records = flights.records;
+        const auto& metrics = flights.metrics;
+        const auto& safety = flights.safety;
         py::list per_trial, truth, sensed;
-        int collisions = 0;
         for (std::size_t t = 0; t < records.size(); ++t) {
           const control::TrialMetrics& mt = metrics[t];
           py::dict d;
@@ -245,7 +235,6 @@ PYBIND11_MODULE(tetherplan, m) {
           d["tether_clearance_min_m"] = Clearance(safety[t].tether_clearance_m);
           d["ground_clearance_min_m"] = Clearance(safety[t].ground_clearance_m);
           per_trial.append(d);
-          collisions += safety[t].collided ? 1 : 0;
           if (!trajectories) continue;
           const auto& s = records[t].samples;
           Array a({static_cast<py::ssize_t>(s.size()), static_cast<py::ssize_t>(4)});
@@ -265,7 +254,7 @@ PYBIND11_MODULE(tetherplan, m) {
         }
         py::dict out;
         out["trials"] = per_trial;
-        out["aggregate"] = Aggregate(control::Aggregate(metrics), collisions);
+        out["aggregate"] = Aggregate(control::Aggregate(metrics), flights.collisions);
         out["trajectories"] = truth;
         out["sensed"] = sensed;
         return out;
