@@ -12,16 +12,17 @@
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/control/executor.hpp"
 #include "tetherplan/control/flight.hpp"
-#include "tetherplan/model/plant.hpp"
+#include "tetherplan/model/dynamic_plant.hpp"
+#include "tetherplan/model/kinematic_plant.hpp"
 #include "tetherplan/model/random.hpp"
 #include "optimizer/spacing_problem.hpp"
 #include "tetherplan/planner/planner.hpp"
 
 namespace tp = tetherplan;
 
-// One physics step of the plant (1 kHz), with a changing command.
+// One physics step of the kinematic plant (1 kHz), with a changing command.
 static void BM_PlantStep(benchmark::State& state) {
-  tp::model::Plant plant{tp::model::PlantParams{}};
+  tp::model::KinematicPlant plant{tp::model::PlantParams{}};
   plant.Reset({2.0, 0.4, 0.3}, 1);
   int i = 0;
   for (auto _ : state) {
@@ -32,6 +33,23 @@ static void BM_PlantStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_PlantStep);
+
+// One physics step of the dynamic plant (1 kHz; its flight controller, gusts and drift every 10th
+// step, so the mean over steps includes them), with a changing command.
+static void BM_DynamicPlantStep(benchmark::State& state) {
+  tp::model::PlantParams params;
+  params.model = tp::model::PlantModel::kDynamic;
+  tp::model::DynamicPlant plant{params};
+  plant.Reset({2.0, 0.4, 0.3}, 1);
+  int i = 0;
+  for (auto _ : state) {
+    if ((++i & 1023) == 0) plant.Command({0.1, (i & 2048) ? 0.05 : -0.05, 0.02});
+    plant.Step();
+    benchmark::DoNotOptimize(plant.Position());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_DynamicPlantStep);
 
 // One control step of the executor for each controller, on readings of a flight.
 static void BM_ControlStep(benchmark::State& state) {

@@ -1,5 +1,5 @@
 # tetherplan::model — tether kinematics (the paper's Eq. 1, 2, 6), polyline geometry, and the
-# simulated tether plant.
+# simulated tether plants (kinematic and dynamic) with their shared sensing.
 tetherplan_add_module(model SOURCES
   src/error.cpp
   src/kinematics.cpp
@@ -7,6 +7,8 @@ tetherplan_add_module(model SOURCES
   src/random.cpp
   src/plant_params.cpp
   src/plant_params_json.cpp
-  src/plant.cpp
+  src/tether_sensor.cpp
+  src/kinematic_plant.cpp
+  src/dynamic_plant.cpp
   src/plant_band.cpp)
 target_link_libraries(tetherplan_model PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

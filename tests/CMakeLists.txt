@@ -11,7 +11,7 @@ function(tetherplan_test name)
 endfunction()
 
 tetherplan_test(model_tests
-  SOURCES model/kinematics_test.cpp model/polyline_test.cpp model/plant_test.cpp model/plant_params_test.cpp
+  SOURCES model/kinematics_test.cpp model/polyline_test.cpp model/plant_test.cpp model/dynamic_plant_test.cpp model/plant_params_test.cpp
           model/plant_band_test.cpp model/alloc_counter.cpp
   LIBS tetherplan::model)
 tetherplan_test(control_tests

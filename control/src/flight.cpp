@@ -51,7 +51,8 @@ FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_
                  std::uint64_t seed) {
   const std::string why = options.Validate();
   if (!why.empty()) throw Error(ErrorKind::kMalformedInput, "flight: " + why);
-  model::Plant plant(plant_params);
+  const std::unique_ptr<model::Plant> plant_ptr = model::MakePlant(plant_params);
+  model::Plant& plant = *plant_ptr;
   Executor executor(options.executor);
   executor.Reset(waypoints);
 
@@ -74,7 +75,7 @@ FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_
     s.t_s = static_cast<double>(log_tick) * log_dt;
     s.position = plant.Position();
     s.sensed_position = out.sensed_position;
-    s.tether = plant.state();
+    s.tether = plant.Tether();
     s.command = out.rates;
     s.mode = out.mode;
     s.waypoint = out.waypoint;
@@ -111,13 +112,14 @@ FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_
       // the plant's stop says the apex; elsewhere, the waypoint is out of the primitive's reach).
       const int k = executor.waypoint();
       const Vec3& w = waypoints[static_cast<std::size_t>(k)].position;
-      const double stop_deg = plant_params.max_elevation_deg;
-      const double elevation_deg = plant.state().elevation * model::kRadToDeg;
+      const double stop_deg = options.executor.limits.max_elevation_deg;
+      const double elevation_deg = plant.Tether().elevation * model::kRadToDeg;
       std::ostringstream os;
       os.precision(3);
       os << "waypoint " << k << " (" << w.x() << ", " << w.y() << ", " << w.z() << "): no closer than "
          << executor.closest_distance_m() << " m for " << options.executor.stuck_time_s << " s, held at elevation "
-         << elevation_deg << " deg" << (elevation_deg >= stop_deg - 0.5 ? " (the plant's elevation stop)" : "");
+         << elevation_deg << " deg"
+         << (stop_deg < 90.0 && elevation_deg >= stop_deg - 0.5 ? " (the plant's elevation stop)" : "");
       if (record.recoveries > 0) os << ", after " << record.recoveries << " apex recovery attempt(s)";
       record.fault = os.str();
       break;

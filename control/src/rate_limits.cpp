@@ -7,8 +7,9 @@
 namespace tetherplan::control {
 
 RateLimits RateLimits::FromPlant(const model::PlantParams& plant) {
-  return {plant.max_length_rate_mps, plant.max_elevation_rate_radps, plant.max_azimuth_rate_radps,
-          plant.max_elevation_deg};
+  // The dynamic plant has no elevation stop: its flight controller can fly over the reel.
+  const double stop = plant.model == model::PlantModel::kDynamic ? 90.0 : plant.max_elevation_deg;
+  return {plant.max_length_rate_mps, plant.max_elevation_rate_radps, plant.max_azimuth_rate_radps, stop};
 }
 
 std::string RateLimits::Validate() const {

@@ -4,6 +4,8 @@
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/kinematics.hpp"
 #include "tetherplan/model/plant.hpp"
+#include "tetherplan/model/kinematic_plant.hpp"
+#include "tetherplan/model/dynamic_plant.hpp"
 #include "tetherplan/model/plant_band.hpp"
 #include "tetherplan/model/plant_params.hpp"
 #include "tetherplan/model/polyline.hpp"

@@ -17,6 +17,10 @@ const char* ToString(SensorFault fault) {
   return "none";
 }
 
+const char* ToString(PlantModel model) {
+  return model == PlantModel::kDynamic ? "dynamic" : "kinematic";
+}
+
 namespace {
 
 // Collects the first broken limit as "field = value, must be ...".
@@ -56,6 +60,29 @@ class Checker {
 
 }  // namespace
 
+std::string DynamicParams::Validate() const {
+  Checker c;
+  c.InRange("mass_kg", mass_kg, 0.05, 50.0);
+  c.InRange("thrust_to_weight", thrust_to_weight, 1.05, 10.0);
+  c.InRange("max_tilt_deg", max_tilt_deg, 5.0, 80.0);
+  c.InRange("attitude_time_constant_s", attitude_time_constant_s, 1e-3, 5.0);
+  c.InRange("motor_time_constant_s", motor_time_constant_s, 1e-3, 5.0);
+  c.InRange("drag_area_m2", drag_area_m2, 0.0, 10.0);
+  c.InRange("mean_wind_east_mps", mean_wind_east_mps, -30.0, 30.0);
+  c.InRange("mean_wind_north_mps", mean_wind_north_mps, -30.0, 30.0);
+  c.InRange("velocity_gain_per_s", velocity_gain_per_s, 0.05, 50.0);
+  c.InRange("velocity_integral_gain_per_s2", velocity_integral_gain_per_s2, 0.0, 50.0);
+  c.InRange("max_speed_mps", max_speed_mps, 0.05, 20.0);
+  c.InRange("observer_bandwidth_radps", observer_bandwidth_radps, 0.05, 20.0);
+  c.InRange("accel_noise_std_mps2", accel_noise_std_mps2, 0.0, 10.0);
+  c.InRange("tension_noise_std_n", tension_noise_std_n, 0.0, 100.0);
+  c.InRange("reel_tension_n", reel_tension_n, 0.01, 500.0);
+  c.InRange("reel_drum_mass_kg", reel_drum_mass_kg, 1e-3, 100.0);
+  c.InRange("reel_damping_ns_per_m", reel_damping_ns_per_m, 0.0, 1000.0);
+  c.InRange("tether_mass_kg_per_m", tether_mass_kg_per_m, 0.0, 1.0);
+  return c.message();
+}
+
 std::string PlantParams::Validate() const {
   Checker c;
   c.InRange("physics_rate_hz", physics_rate_hz, 100.0, 1e6);
@@ -82,6 +109,25 @@ std::string PlantParams::Validate() const {
   c.InRange("catenary_sag_deg_per_m", catenary_sag_deg_per_m, 0.0, 10.0);
   c.InRange("catenary_residual_fraction", catenary_residual_fraction, 0.0, 1.0);
   c.NonNegative("sensor_fault_time_s", sensor_fault_time_s);
+  if (!c.message().empty() || model != PlantModel::kDynamic) return c.message();
+  std::string why = dynamic.Validate();
+  if (!why.empty()) return why;
+  // The explicit lags need at least two physics steps per time constant.
+  const double dt = 1.0 / physics_rate_hz;
+  c.InRange("attitude_time_constant_s", dynamic.attitude_time_constant_s, 2.0 * dt, 5.0);
+  c.InRange("motor_time_constant_s", dynamic.motor_time_constant_s, 2.0 * dt, 5.0);
+  // The thrust must lift the airframe against the reel's pull and the tether's weight at full length.
+  constexpr double kG = 9.80665;
+  const double needed = (dynamic.mass_kg * kG + dynamic.reel_tension_n +
+                         0.5 * dynamic.tether_mass_kg_per_m * kG * max_length_m) /
+                        (dynamic.mass_kg * kG);
+  if (c.message().empty() && !(dynamic.thrust_to_weight > 1.05 * needed)) {
+    std::ostringstream os;
+    os << "thrust_to_weight = " << dynamic.thrust_to_weight << " must be > " << 1.05 * needed
+       << " to lift mass_kg = " << dynamic.mass_kg << " against reel_tension_n = " << dynamic.reel_tension_n
+       << " and the tether's weight at max_length_m = " << max_length_m << " (5 % margin)";
+    return os.str();
+  }
   return c.message();
 }
 

@@ -74,5 +74,73 @@ TEST(PlantParams, JsonRoundTripAndErrorsNameTheKey) {
   EXPECT_NE(message("{"), "accepted");
 }
 
+TEST(PlantParams, DynamicModelLimitsJustInsideAndJustOutside) {
+  struct Case {
+    double DynamicParams::*field;
+    double inside, outside;
+    const char* name;
+  };
+  const Case cases[] = {
+      {&DynamicParams::mass_kg, 50.0, 50.001, "mass_kg"},
+      {&DynamicParams::max_tilt_deg, 80.0, 80.001, "max_tilt_deg"},
+      {&DynamicParams::attitude_time_constant_s, 2e-3, 1.999e-3, "attitude_time_constant_s"},  // 2 steps at 1 kHz
+      {&DynamicParams::motor_time_constant_s, 5.0, 5.001, "motor_time_constant_s"},
+      {&DynamicParams::drag_area_m2, 0.0, -1e-12, "drag_area_m2"},
+      {&DynamicParams::mean_wind_east_mps, -30.0, -30.001, "mean_wind_east_mps"},
+      {&DynamicParams::velocity_integral_gain_per_s2, 0.0, -1e-9, "velocity_integral_gain_per_s2"},
+      {&DynamicParams::observer_bandwidth_radps, 20.0, 20.001, "observer_bandwidth_radps"},
+      {&DynamicParams::reel_tension_n, 0.01, 0.0099, "reel_tension_n"},
+      {&DynamicParams::tether_mass_kg_per_m, 0.0, std::numeric_limits<double>::quiet_NaN(), "tether_mass_kg_per_m"},
+      // The thrust must lift 1 kg, the reel's 3 N and half of 45 m of 3 g/m tether, with 5 % margin.
+      {&DynamicParams::thrust_to_weight, 1.45, 1.44, "thrust_to_weight"},
+  };
+  for (const Case& c : cases) {
+    PlantParams p;
+    p.model = PlantModel::kDynamic;
+    p.dynamic.*c.field = c.inside;
+    std::string why;
+    EXPECT_TRUE(p.IsValid(&why)) << c.name << " = " << c.inside << ": " << why;
+    p.dynamic.*c.field = c.outside;
+    EXPECT_FALSE(p.IsValid(&why)) << c.name << " = " << c.outside;
+    EXPECT_NE(why.find(c.name), std::string::npos) << why;
+  }
+  // The kinematic model does not read them.
+  PlantParams k;
+  k.dynamic.mass_kg = -1.0;
+  EXPECT_TRUE(k.IsValid());
+}
+
+TEST(PlantParams, JsonNamesTheModelAndRejectsKeysTheModelDoesNotRead) {
+  const PlantParams d = ParsePlantParamsJson(R"({"model": "dynamic", "mass_kg": 1.5, "gust_std_mps": 0.1})", "d.json");
+  EXPECT_EQ(d.model, PlantModel::kDynamic);
+  EXPECT_EQ(d.dynamic.mass_kg, 1.5);
+  EXPECT_EQ(d.gust_std_mps, 0.1);
+  EXPECT_EQ(ParsePlantParamsJson(R"({"model": "kinematic"})", "k.json").model, PlantModel::kKinematic);
+  EXPECT_EQ(ParsePlantParamsJson("{}", "k.json").model, PlantModel::kKinematic);
+  // Round trip, and the kinematic form is unchanged (no "model" key written for it).
+  EXPECT_EQ(PlantParamsToJson(ParsePlantParamsJson(PlantParamsToJson(d), "d.json")), PlantParamsToJson(d));
+  EXPECT_EQ(PlantParamsToJson(PlantParams{}).find("\"model\""), std::string::npos);
+  EXPECT_EQ(PlantParamsToJson(d).find("airframe_time_constant_s"), std::string::npos);
+
+  auto message = [](const std::string& text) {
+    try {
+      ParsePlantParamsJson(text, "plant.json");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message(R"({"model": "quantum"})").find("\"model\" = \"quantum\" must be kinematic or dynamic"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"model": 2})").find("\"model\" must be a string"), std::string::npos);
+  EXPECT_NE(message(R"({"mass_kg": 1.5})").find("\"mass_kg\" applies to the dynamic model only"), std::string::npos);
+  EXPECT_NE(message(R"({"model": "dynamic", "max_elevation_deg": 80})").find("applies to the kinematic model only"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"model": "dynamic", "mass_kg": "heavy"})").find("\"mass_kg\" must be a number"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"model": "dynamic", "thrust_to_weight": 1.1})").find("plant.json: thrust_to_weight = 1.1"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace tetherplan::model

@@ -1,4 +1,4 @@
-#include "tetherplan/model/plant.hpp"
+#include "tetherplan/model/kinematic_plant.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,7 +23,7 @@ PlantParams Quiet() {
 
 TEST(Plant, SameSeedSameBytesDifferentSeedDifferentFlight) {
   auto run = [](std::uint64_t seed) {
-    Plant plant{PlantParams{}};
+    KinematicPlant plant{PlantParams{}};
     plant.Reset({2.0, 0.5, 0.3}, seed);
     std::vector<double> out;
     for (int i = 0; i < 3000; ++i) {
@@ -45,7 +45,7 @@ TEST(Plant, SameSeedSameBytesDifferentSeedDifferentFlight) {
 
 TEST(Plant, EachAxisLagsItsCommandTheReelFasterThanTheAirframe) {
   const PlantParams params = Quiet();
-  Plant plant{params};
+  KinematicPlant plant{params};
   plant.Reset({2.0, 0.3, 0.0}, 1);
   plant.Command({0.1, 0.1, 0.1});
   // After one reel time constant the length rate is at 1 - 1/e of its command (within the
@@ -60,7 +60,7 @@ TEST(Plant, EachAxisLagsItsCommandTheReelFasterThanTheAirframe) {
 
 TEST(Plant, RateAndAccelerationLimitsHold) {
   const PlantParams params = Quiet();
-  Plant plant{params};
+  KinematicPlant plant{params};
   plant.Reset({5.0, 0.3, 0.0}, 1);
   plant.Command({100.0, -100.0, 100.0});
   double previous = 0.0;
@@ -79,7 +79,7 @@ TEST(Plant, LengthStaysWithinLimitsUnderGustsAndCommands) {
   PlantParams params;
   params.gust_std_mps = 2.0;  // a storm
   params.max_length_m = 3.0;
-  Plant plant{params};
+  KinematicPlant plant{params};
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     plant.Reset({2.9, 0.4, 0.0}, seed);
     for (int i = 0; i < 20000; ++i) {
@@ -95,7 +95,7 @@ TEST(Plant, LengthStaysWithinLimitsUnderGustsAndCommands) {
 
 TEST(Plant, ElevationStopsShortOfVertical) {
   const PlantParams params = Quiet();
-  Plant plant{params};
+  KinematicPlant plant{params};
   plant.Reset({2.0, 1.3, 0.0}, 1);
   plant.Command({0.0, 1.0, 0.0});
   plant.AdvanceTo(5.0);
@@ -107,7 +107,7 @@ TEST(Plant, ElevationStopsShortOfVertical) {
 }
 
 TEST(Plant, StartIsClampedIntoTheLimits) {
-  Plant plant{Quiet()};
+  KinematicPlant plant{Quiet()};
   plant.Reset({100.0, 2.0, 7.0}, 0);
   EXPECT_EQ(plant.state().length, 45.0);
   EXPECT_DOUBLE_EQ(plant.state().elevation, 85.0 * kDegToRad);
@@ -117,7 +117,7 @@ TEST(Plant, StartIsClampedIntoTheLimits) {
 }
 
 TEST(Plant, NonFiniteCommandsCountAsZero) {
-  Plant plant{Quiet()};
+  KinematicPlant plant{Quiet()};
   plant.Reset({2.0, 0.3, 0.0}, 0);
   plant.Command({std::nan(""), INFINITY, -INFINITY});
   plant.AdvanceTo(1.0);
@@ -129,7 +129,7 @@ TEST(Plant, AzimuthNoiseGrowsLikeOneOverCosElevation) {
   PlantParams params = Quiet();
   params.direction_noise_std_deg = 1.0;
   auto azimuth_std = [&](double elevation) {
-    Plant plant{params};
+    KinematicPlant plant{params};
     plant.Reset({2.0, elevation, 0.5}, 7);
     double sum2 = 0.0;
     const int n = 20000;
@@ -148,7 +148,7 @@ TEST(Plant, AzimuthNoiseGrowsLikeOneOverCosElevation) {
 TEST(Plant, LocalisationDriftHasItsStationaryStd) {
   PlantParams params = Quiet();
   params.localisation_drift_std_m = 0.14;
-  Plant plant{params};
+  KinematicPlant plant{params};
   double sum2 = 0.0;
   int n = 0;
   for (std::uint64_t seed = 0; seed < 40; ++seed) {
@@ -166,7 +166,7 @@ TEST(Plant, InjectedSensorFaults) {
   PlantParams params;
   params.sensor_fault = SensorFault::kNonFinite;
   params.sensor_fault_time_s = 1.0;
-  Plant plant{params};
+  KinematicPlant plant{params};
   plant.Reset({2.0, 0.3, 0.0}, 0);
   plant.AdvanceTo(0.5);
   EXPECT_TRUE(std::isfinite(plant.Sense().tether.length));
@@ -174,7 +174,7 @@ TEST(Plant, InjectedSensorFaults) {
   EXPECT_TRUE(std::isnan(plant.Sense().tether.length));
 
   params.sensor_fault = SensorFault::kFrozen;
-  Plant frozen{params};
+  KinematicPlant frozen{params};
   frozen.Reset({2.0, 0.3, 0.0}, 0);
   frozen.AdvanceTo(0.99);
   const SensorReading before = frozen.Sense();
@@ -186,7 +186,7 @@ TEST(Plant, InjectedSensorFaults) {
 }
 
 TEST(Plant, StepAndSenseAllocateNothing) {
-  Plant plant{PlantParams{}};
+  KinematicPlant plant{PlantParams{}};
   plant.Reset({2.0, 0.3, 0.0}, 0);
   const std::size_t before = tetherplan::testing::AllocationCount();
   for (int i = 0; i < 10000; ++i) {
@@ -201,7 +201,7 @@ TEST(Plant, InvalidParamsAreRejectedNamingTheField) {
   PlantParams p;
   p.min_length_m = 50.0;
   try {
-    Plant plant{p};
+    KinematicPlant plant{p};
     FAIL() << "accepted min_length_m > max_length_m";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::kMalformedInput);

@@ -1,0 +1,240 @@
+#include "tetherplan/model/dynamic_plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tetherplan/model/error.hpp"
+
+namespace tetherplan::model {
+
+namespace {
+
+inline double FiniteOrZero(double v) { return std::isfinite(v) ? v : 0.0; }
+
+// The complementary filter's damping ratio (position from the tether, acceleration from the IMU).
+constexpr double kObserverDamping = 0.7;
+// The flight controller trusts the tension it measures up to this multiple of the reel's
+// setpoint: beyond it something other than the reel holds the tether (its end stop, its speed
+// limit), and compensating more would pull against that hold without bound.
+constexpr double kTensionTrustFactor = 2.0;
+// The velocity integrator's authority, as a fraction of g (anti-windup).
+constexpr double kIntegralAuthority = 0.3;
+// The thrust never drops below this fraction of the weight (the motors keep spinning).
+constexpr double kMinThrustFraction = 0.05;
+
+// The tangent's elevation at the upper end of a shallow catenary whose chord has elevation
+// `chord`: its slope exceeds the chord's by w s / (2 T) (w the weight per metre, s the length,
+// T the tension along the chord).  Written with atan2 so it stays finite at the vertical and as
+// the tension vanishes (the tangent then hangs straight down from the airframe: 90 deg).
+inline double TangentElevation(double chord, double slope_excess) {
+  return std::atan2(std::sin(chord) + slope_excess * std::cos(chord), std::cos(chord));
+}
+
+}  // namespace
+
+DynamicPlant::DynamicPlant(const PlantParams& params) : params_(params) {
+  params_.model = PlantModel::kDynamic;
+  const std::string why = params_.Validate();
+  if (!why.empty()) throw Error(ErrorKind::kMalformedInput, "plant: " + why);
+  dt_ = 1.0 / params_.physics_rate_hz;
+  slow_dt_ = dt_ * kSlowDivider;
+  const DynamicParams& d = params_.dynamic;
+  drag_coefficient_ = 0.5 * kAirDensity * d.drag_area_m2;
+  mean_wind_ = Vec3(d.mean_wind_east_mps, 0.0, d.mean_wind_north_mps);
+  gust_.Configure(params_.gust_std_mps, params_.gust_time_constant_s, slow_dt_);
+  sensor_.Configure(params_, slow_dt_);
+  Reset(TetherState{std::max(params_.min_length_m, 2.0), 0.5, 0.0}, 0);
+}
+
+void DynamicPlant::Reset(const TetherState& start, std::uint64_t seed) {
+  const DynamicParams& d = params_.dynamic;
+  TetherState q;
+  q.length = std::clamp(FiniteOrZero(start.length), params_.min_length_m, params_.max_length_m);
+  q.elevation = std::clamp(FiniteOrZero(start.elevation), 0.0, 0.5 * kPi);
+  q.azimuth = WrapAngle(FiniteOrZero(start.azimuth));
+  position_ = ToCartesian(q);
+  velocity_ = Vec3::Zero();
+  reel_length_ = q.length;
+  reel_speed_ = 0.0;
+  tension_ = d.reel_tension_n;
+  command_ = TetherState{};
+  frozen_ = false;
+  time_s_ = 0.0;
+  step_count_ = 0;
+  wind_rng_.Seed(DeriveSeed(seed, 1));
+  imu_rng_.Seed(DeriveSeed(seed, 4));
+  gust_.Start(wind_rng_);
+  sensor_.Reset(seed, q);
+
+  // Trimmed hover: the thrust balances the weight, half the tether's weight and the reel's pull,
+  // and the velocity integrator already holds the part of it the controller does not model (the
+  // tether's weight).  The estimate has converged on what the localiser believes.
+  const Vec3 e = position_ / q.length;
+  const double tether_load = 0.5 * d.tether_mass_kg_per_m * kGravity * reel_length_;
+  const Vec3 hover = (d.mass_kg * kGravity + tether_load) * Vec3::UnitY() + d.reel_tension_n * e;
+  thrust_ = hover;
+  thrust_mag_ = thrust_mag_cmd_ = hover.norm();
+  thrust_dir_ = thrust_dir_cmd_ = hover / thrust_mag_;
+  velocity_integral_ = Vec3::Zero();
+  if (d.velocity_integral_gain_per_s2 > 0.0)
+    velocity_integral_.y() = tether_load / (d.mass_kg * d.velocity_integral_gain_per_s2);
+  est_position_ = position_ + sensor_.drift_m();
+  est_velocity_ = Vec3::Zero();
+  velocity_at_last_tick_ = velocity_;
+}
+
+void DynamicPlant::Command(const TetherState& rates) {
+  command_.length = FiniteOrZero(rates.length);
+  command_.elevation = FiniteOrZero(rates.elevation);
+  command_.azimuth = FiniteOrZero(rates.azimuth);
+}
+
+TetherState DynamicPlant::Seen() const {
+  TetherState q = ToTether(position_).state;
+  const double w = params_.dynamic.tether_mass_kg_per_m * kGravity;
+  if (w > 0.0) {
+    const double actual = TangentElevation(q.elevation, w * reel_length_ / (2.0 * std::max(tension_, 1e-9)));
+    // The localiser inverts the same catenary with the tension it expects.
+    const double expected = w * reel_length_ / (2.0 * params_.dynamic.reel_tension_n);
+    q.elevation = std::atan2(std::sin(actual) - expected * std::cos(actual), std::cos(actual));
+  }
+  return q;
+}
+
+SensorReading DynamicPlant::Sense() { return sensor_.Read(time_s_, reel_length_, Seen()); }
+
+void DynamicPlant::SlowUpdate() {
+  if (step_count_ > 0) {
+    gust_.Advance(wind_rng_);
+    sensor_.AdvanceDrift();
+  }
+  if (!frozen_) FlightController();
+}
+
+void DynamicPlant::FlightController() {
+  const PlantParams& p = params_;
+  const DynamicParams& d = p.dynamic;
+  const double h = slow_dt_;
+
+  // The estimate: predict with the accelerometer (the mean acceleration since the last tick,
+  // its white noise averaged over the steps), correct with the FC's own tether reading.
+  Vec3 accel = (velocity_ - velocity_at_last_tick_) / h;
+  velocity_at_last_tick_ = velocity_;
+  const double imu_sigma = d.accel_noise_std_mps2 / std::sqrt(static_cast<double>(kSlowDivider));
+  for (int i = 0; i < 3; ++i) accel[i] += imu_sigma * imu_rng_.StandardNormal();
+  est_position_ += est_velocity_ * h + 0.5 * accel * h * h;
+  est_velocity_ += accel * h;
+  const SensorReading reading = sensor_.Read(time_s_, reel_length_, Seen());
+  if (std::isfinite(reading.tether.length) && std::isfinite(reading.tether.elevation) &&
+      std::isfinite(reading.tether.azimuth)) {
+    const double w = d.observer_bandwidth_radps;
+    const Vec3 innovation = ToCartesian(reading.tether) - est_position_;
+    est_position_ += (2.0 * kObserverDamping * w * h) * innovation;
+    est_velocity_ += (w * w * h) * innovation;
+  }
+
+  // The commanded velocity: Eq. 6 at the estimated tether state, the command within the FC's limits.
+  const TetherState q = ToTether(est_position_).state;
+  const TetherBasis b = Basis(q);
+  const double l_rate = std::clamp(command_.length, -p.max_length_rate_mps, p.max_length_rate_mps);
+  const double e_rate = std::clamp(command_.elevation, -p.max_elevation_rate_radps, p.max_elevation_rate_radps);
+  const double a_rate = std::clamp(command_.azimuth, -p.max_azimuth_rate_radps, p.max_azimuth_rate_radps);
+  Vec3 v_ref = l_rate * b.radial + q.length * e_rate * b.elevation + q.length * std::cos(q.elevation) * a_rate * b.azimuth;
+  const double speed = v_ref.norm();
+  if (speed > d.max_speed_mps) v_ref *= d.max_speed_mps / speed;
+
+  // PI velocity loop -> the acceleration wanted.
+  const Vec3 error = v_ref - est_velocity_;
+  velocity_integral_ += error * h;
+  if (d.velocity_integral_gain_per_s2 > 0.0) {
+    const double cap = kIntegralAuthority * kGravity / d.velocity_integral_gain_per_s2;
+    const double n = velocity_integral_.norm();
+    if (n > cap) velocity_integral_ *= cap / n;
+  }
+  const Vec3 accel_wanted = d.velocity_gain_per_s * error + d.velocity_integral_gain_per_s2 * velocity_integral_;
+
+  // Thrust: the acceleration, gravity and the measured tension (along the estimated chord).
+  const double measured = std::max(0.0, tension_ + d.tension_noise_std_n * imu_rng_.StandardNormal());
+  const double pull = std::min(measured, kTensionTrustFactor * d.reel_tension_n);
+  const double l_est = est_position_.norm();
+  const Vec3 chord = l_est > 1e-9 ? Vec3(est_position_ / l_est) : Vec3::UnitY();
+  Vec3 force = d.mass_kg * (accel_wanted + kGravity * Vec3::UnitY()) + pull * chord;
+
+  // Limits, the vertical first: the thrust's magnitude within [min, max], its tilt within the limit.
+  const double f_max = d.thrust_to_weight * d.mass_kg * kGravity;
+  const double vertical = std::clamp(force.y(), kMinThrustFraction * d.mass_kg * kGravity, f_max);
+  const double tilt = d.max_tilt_deg * kDegToRad;
+  const double horizontal_max = std::min(vertical * std::tan(tilt), std::sqrt(f_max * f_max - vertical * vertical));
+  Vec3 horizontal(force.x(), 0.0, force.z());
+  const double hn = horizontal.norm();
+  if (hn > horizontal_max) horizontal *= horizontal_max / hn;
+  force = horizontal + vertical * Vec3::UnitY();
+  thrust_mag_cmd_ = force.norm();
+  thrust_dir_cmd_ = force / thrust_mag_cmd_;
+}
+
+void DynamicPlant::Step() {
+  if (step_count_ % kSlowDivider == 0) SlowUpdate();
+  const PlantParams& p = params_;
+  const DynamicParams& d = p.dynamic;
+
+  // Actuators: the attitude (the thrust's direction) and the motors (its magnitude) lag.
+  thrust_dir_ += (thrust_dir_cmd_ - thrust_dir_) * (dt_ / d.attitude_time_constant_s);
+  thrust_dir_.normalize();
+  thrust_mag_ += (thrust_mag_cmd_ - thrust_mag_) * (dt_ / d.motor_time_constant_s);
+  thrust_ = thrust_mag_ * thrust_dir_;
+
+  // The airframe's forces other than the tether's tension.
+  const Vec3 relative_air = velocity_ - (mean_wind_ + gust_.value());
+  const Vec3 drag = -drag_coefficient_ * relative_air.norm() * relative_air;
+  const double tether_load = 0.5 * d.tether_mass_kg_per_m * kGravity * reel_length_;
+  const Vec3 force = thrust_ + drag - (d.mass_kg * kGravity + tether_load) * Vec3::UnitY();
+  Vec3 v = velocity_ + force * (dt_ / d.mass_kg);
+
+  // The drum: the motor pulls in with the setpoint, friction resists.  Its speed after this step
+  // is bounded by the motor's speed and acceleration and by the length stops.
+  double r = reel_speed_ + (-d.reel_tension_n - d.reel_damping_ns_per_m * reel_speed_) * (dt_ / d.reel_drum_mass_kg);
+  const double accel_step = p.max_length_accel_mps2 * dt_;
+  const double hi = std::min({p.max_length_rate_mps, reel_speed_ + accel_step, (p.max_length_m - reel_length_) / dt_});
+  const double lo = std::max({-p.max_length_rate_mps, reel_speed_ - accel_step, (p.min_length_m - reel_length_) / dt_});
+
+  // The tether: if the chord would outgrow the paid-out length this step, an impulse along it
+  // stops that, shared between the airframe and the drum; if the drum cannot take its share
+  // within its bounds, it is held at the bound and the airframe alone takes the impulse.
+  const double chord = position_.norm();
+  const Vec3 e = chord > 1e-9 ? Vec3(position_ / chord) : Vec3::UnitY();
+  const double separation = (chord - reel_length_) / dt_ + e.dot(v) - r;
+  double impulse = 0.0;
+  if (separation > 0.0) {
+    const double m_eff = 1.0 / (1.0 / d.mass_kg + 1.0 / d.reel_drum_mass_kg);
+    impulse = m_eff * separation;
+    const double r_shared = r + impulse / d.reel_drum_mass_kg;
+    if (r_shared > hi || r_shared < lo) {
+      r = std::clamp(r_shared, lo, hi);
+      impulse = std::max(0.0, d.mass_kg * ((chord - reel_length_) / dt_ + e.dot(v) - r));
+    } else {
+      r = r_shared;
+    }
+    v -= (impulse / d.mass_kg) * e;
+  }
+  r = std::clamp(r, lo, hi);
+  tension_ = impulse / dt_;
+
+  // Semi-implicit Euler, then the chord projected back within the paid-out length (what the
+  // velocity constraint leaves of the sphere's curvature, second order in dt).
+  velocity_ = v;
+  reel_speed_ = r;
+  position_ += velocity_ * dt_;
+  reel_length_ += reel_speed_ * dt_;
+  const double new_chord = position_.norm();
+  if (new_chord > reel_length_) position_ *= reel_length_ / new_chord;
+  // The ground: an inelastic floor.
+  if (position_.y() < 0.0) {
+    position_.y() = 0.0;
+    if (velocity_.y() < 0.0) velocity_.y() = 0.0;
+  }
+  ++step_count_;
+  time_s_ = static_cast<double>(step_count_) * dt_;
+}
+
+}  // namespace tetherplan::model
