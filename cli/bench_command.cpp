@@ -18,6 +18,7 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/planner.hpp"
 
 namespace tetherplan::cli {
@@ -76,6 +77,7 @@ std::string ResultsJson(const std::vector<Run>& runs, const BenchArgs& args) {
   doc["suite"] = args.suite;
   doc["trials_per_configuration"] = args.trials;
   doc["seed"] = args.seed;
+  if (!args.plant.empty()) doc["plant"] = {{"file", args.plant}, {"model", model::ToString(BenchPlant(args).model)}};
   doc["configurations"] = Json::array();
   for (const Run& r : runs) {
     Json c;
@@ -113,7 +115,7 @@ std::string ResultsMarkdown(const std::vector<Run>& runs, const BenchArgs& args)
   std::ostringstream s;
   s << "# tetherplan bench --suite " << args.suite << "\n\n"
     << args.trials << " trials per configuration, seed " << args.seed
-    << "; means over the trials. CTE: cross-track error (m); angle: angular difference (deg, lower is "
+    << (args.plant.empty() ? "" : ", in " + BenchPlantName(args)) << "; means over the trials. CTE: cross-track error (m); angle: angular difference (deg, lower is "
        "smoother); done: trials completed.\n";
   for (std::size_t p = 0; p < PaperPaths().size(); ++p) {
     s << "\n## " << PaperPaths()[p].name << ": " << PaperPaths()[p].description << "\n\n"
@@ -220,6 +222,16 @@ void WriteSuiteResults(const std::string& dir, const std::string& csv, const std
   std::cerr << "tetherplan: wrote " << dir << "/results.{csv,json,md}" << also << "\n";
 }
 
+model::PlantParams BenchPlant(const BenchArgs& args) {
+  if (args.plant.empty()) return model::PlantParams{};
+  return model::ParsePlantParamsJson(planner::ReadTextFile(args.plant), args.plant);
+}
+
+std::string BenchPlantName(const BenchArgs& args) {
+  if (args.plant.empty()) return "the default plant";
+  return "`" + args.plant + "` (" + model::ToString(BenchPlant(args).model) + " model)";
+}
+
 std::function<void(int, int)> ProgressBar() {
   if (isatty(STDERR_FILENO) == 0) return {};
   return [](int done, int total) {
@@ -238,6 +250,7 @@ int RunBench(const BenchArgs& given) {
   if (args.trials == 0) args.trials = args.suite == "paper" ? 3 : args.suite == "safety" ? 250 : 40;
   if (args.trials < 1 || args.trials > 1000)
     throw Error(ErrorKind::kUsage, "--trials " + std::to_string(args.trials) + " must be within [1, 1000]");
+  const model::PlantParams plant = BenchPlant(args);  // a bad file fails before anything is written
   if (args.suite == "optimizer") return RunOptimizerBench(args);
   if (args.suite == "safety") return RunSafetyBench(args);
   PrepareOutputDirectory(args.out);
@@ -260,8 +273,9 @@ int RunBench(const BenchArgs& given) {
         const int t = job % args.trials;
         control::FlightOptions options;
         options.executor.controller = r.experiment.controller;
+        options.executor.limits = control::RateLimits::FromPlant(plant);
         const std::uint64_t seed = model::DeriveSeed(args.seed, static_cast<std::uint64_t>(job));
-        r.records[t] = control::Fly(r.plan.waypoints, model::PlantParams{}, options, seed);
+        r.records[t] = control::Fly(r.plan.waypoints, plant, options, seed);
         r.metrics[t] = control::EvaluateTrial(t, r.records[t], r.plan.reference, r.plan.smoothness_weight_m_per_deg);
         // Only trial 0 is drawn; the others need no samples once measured.
         if (t != 0) r.records[t].samples = {};

@@ -4,6 +4,8 @@
 #include <functional>
 #include <string>
 
+#include "tetherplan/model/plant_params.hpp"
+
 namespace tetherplan::cli {
 
 // Creates DIR if needed and checks that DIR/results.csv can be written; returns DIR.
@@ -18,8 +20,13 @@ void WriteSuiteResults(const std::string& dir, const std::string& csv, const std
 // A progress bar on stderr, drawn only when stderr is a terminal (the contract).
 std::function<void(int, int)> ProgressBar();
 
-// Runs `bench --suite optimizer` (optimizer_bench.cpp).
+// The plant `bench --plant FILE` names (the default plant without it).  Throws Error (65, 66).
 struct BenchArgs;
+model::PlantParams BenchPlant(const BenchArgs& args);
+// "the default plant" or "FILE (kinematic|dynamic model)", for the suites' reports.
+std::string BenchPlantName(const BenchArgs& args);
+
+// Runs `bench --suite optimizer` (optimizer_bench.cpp).
 int RunOptimizerBench(const BenchArgs& args);
 // Runs `bench --suite safety` (safety_bench.cpp).
 int RunSafetyBench(const BenchArgs& args);

@@ -59,6 +59,10 @@ struct BenchArgs {
   std::string out = "bench-out";
   std::uint64_t seed = 1;
   bool quiet = false;  // no summary on stdout
+  // The plant the suite flies in (empty: the model's default).  The paper suite flies in it; the
+  // optimizer and safety suites derive their judging plants from it, while their plans are still
+  // made for the default plant, so that a file of the other model measures their predictions.
+  std::string plant;
 };
 int RunBench(const BenchArgs& args);
 

@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--out", bench.out, "output directory")->capture_default_str();
   bench_cmd->add_option("--seed", bench.seed, "random seed")->capture_default_str();
   bench_cmd->add_flag("--quiet", bench.quiet, "no summary on stdout");
+  bench_cmd->add_option("--plant", bench.plant, "plant parameters JSON the suite flies in (kinematic or dynamic)");
 
   try {
     app.parse(argc, argv);

@@ -44,7 +44,7 @@ int RunOptimizerBench(const BenchArgs& args) {
   const int trials = args.trials;
   const std::string out = PrepareOutputDirectory(args.out);
   const auto& missions = OptimizerMissions();
-  const auto& plants = OptimizerPlants();
+  const std::vector<SuitePlant> plants = OptimizerPlants(BenchPlant(args));
 
   // The plans: for every mission, the fifteen uniform ones and the optimised one.
   std::vector<std::vector<Candidate>> plans(missions.size());
@@ -134,13 +134,16 @@ int RunOptimizerBench(const BenchArgs& args) {
   doc["suite"] = "optimizer";
   doc["trials"] = trials;
   doc["seed"] = args.seed;
+  if (!args.plant.empty()) doc["plant"] = {{"file", args.plant}, {"model", model::ToString(BenchPlant(args).model)}};
   doc["results"] = Json::array();
   std::ostringstream md;
   md << "# tetherplan bench --suite optimizer\n\n"
      << trials << " selection and " << trials << " evaluation trials per plan and plant, seed " << args.seed
      << ". J = CTE + 0.01 m/deg x angle, means over the evaluation trials. The optimised plan (composite) was "
         "planned for the default plant and its band only; the hindsight best of the fifteen uniform plans was "
-        "chosen on the selection trials in the judging plant itself.\n";
+        "chosen on the selection trials in the judging plant itself."
+     << (args.plant.empty() ? std::string() : " The judging plants derive from " + BenchPlantName(args) + ".")
+     << "\n";
   std::string csv =
       "mission,plant,plan,waypoints,selection_objective,selection_completion,objective,cross_track_error_m,"
       "angular_difference_deg,completion\n";

@@ -29,6 +29,7 @@ struct SuitePlant {
 // The paper's two paths (path 2 flown over the reel, as the paper flew it) and six of ours.
 const std::vector<SuiteMission>& OptimizerMissions();
 // The default plant and three plants off it by up to 30 % per field.
-const std::vector<SuitePlant>& OptimizerPlants();
+// The judging plants, derived from `nominal` (the first is `nominal` itself).
+std::vector<SuitePlant> OptimizerPlants(const model::PlantParams& nominal = model::PlantParams{});
 
 }  // namespace tetherplan::cli

@@ -59,16 +59,16 @@ const std::vector<SuiteMission>& SafetyMissions() {
   return missions;
 }
 
-std::vector<SuitePlant> SafetyPlants() {
-  std::vector<SuitePlant> plants = OptimizerPlants();
+std::vector<SuitePlant> SafetyPlants(const model::PlantParams& nominal) {
+  std::vector<SuitePlant> plants = OptimizerPlants(nominal);
   model::PlantBandOptions band;
   band.plants = 9;
   band.fraction = 0.3;
   band.seed = 0x6a75646765ull;  // "judge": not a seed the planner's band is drawn from by default
-  const std::vector<model::PlantParams> drawn = model::PlantBand(model::PlantParams{}, band);
+  const std::vector<model::PlantParams> drawn = model::PlantBand(nominal, band);
   for (std::size_t k = 1; k < drawn.size(); ++k)
     plants.push_back(
-        {"band" + std::to_string(k), "every field within +-30 % of the default (Latin hypercube)", drawn[k]});
+        {"band" + std::to_string(k), "every field within +-30 % of the nominal plant (Latin hypercube)", drawn[k]});
   return plants;
 }
 

@@ -16,6 +16,6 @@ const std::vector<SuiteMission>& SafetyMissions();
 // The judging plants: the default, the optimiser suite's three plants off it, and eight plants
 // drawn within +-30 % per field (model::PlantBand) on a seed of their own, apart from the band the
 // planner verified over.
-std::vector<SuitePlant> SafetyPlants();
+std::vector<SuitePlant> SafetyPlants(const model::PlantParams& nominal = model::PlantParams{});
 
 }  // namespace tetherplan::cli

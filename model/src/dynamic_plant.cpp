@@ -21,6 +21,12 @@ constexpr double kTensionTrustFactor = 2.0;
 constexpr double kIntegralAuthority = 0.3;
 // The thrust never drops below this fraction of the weight (the motors keep spinning).
 constexpr double kMinThrustFraction = 0.05;
+// The flight controller never closes on the reel faster than this fraction of the reel's top
+// wind-in speed: the margin that the velocity loop's overshoot (6 % on a step) and the apparent
+// velocity of the localisation drift (about 0.05 m/s) need for the drum to keep the tether taut.
+// Without it a reel slower than the commands (a plant 30 % off) let a 27 m tether go slack, sag,
+// and mislead the localiser by metres (found by bench --suite safety; docs/model.md, "Slack").
+constexpr double kReelMargin = 0.8;
 
 // The tangent's elevation at the upper end of a shallow catenary whose chord has elevation
 // `chord`: its slope exceeds the chord's by w s / (2 T) (w the weight per metre, s the length,
@@ -28,6 +34,14 @@ constexpr double kMinThrustFraction = 0.05;
 // the tension vanishes (the tangent then hangs straight down from the airframe: 90 deg).
 inline double TangentElevation(double chord, double slope_excess) {
   return std::atan2(std::sin(chord) + slope_excess * std::cos(chord), std::cos(chord));
+}
+
+// A heavy tether between two points a chord `d` apart, `excess` longer than the chord, hangs in a
+// catenary whose tension along the chord is, for a shallow cable, T = w d^(3/2) cos(theta) /
+// sqrt(24 excess): returns the factor A = w d^(3/2) cos(theta) / sqrt(24), so that T = A / sqrt(excess).
+inline double CatenaryFactor(double weight_per_m, const Vec3& p, double d) {
+  const double horizontal = std::hypot(p.x(), p.z());  // d cos(theta)
+  return weight_per_m * std::sqrt(d) * horizontal / std::sqrt(24.0);
 }
 
 }  // namespace
@@ -40,6 +54,10 @@ DynamicPlant::DynamicPlant(const PlantParams& params) : params_(params) {
   slow_dt_ = dt_ * kSlowDivider;
   const DynamicParams& d = params_.dynamic;
   drag_coefficient_ = 0.5 * kAirDensity * d.drag_area_m2;
+  // The stiffest catenary an explicit step resolves: k dt^2 / m_eff = 0.05 (m_eff of the airframe
+  // and the drum in series).
+  const double m_eff = 1.0 / (1.0 / d.mass_kg + 1.0 / d.reel_drum_mass_kg);
+  max_catenary_stiffness_ = 0.05 * m_eff / (dt_ * dt_);
   mean_wind_ = Vec3(d.mean_wind_east_mps, 0.0, d.mean_wind_north_mps);
   gust_.Configure(params_.gust_std_mps, params_.gust_time_constant_s, slow_dt_);
   sensor_.Configure(params_, slow_dt_);
@@ -54,7 +72,13 @@ void DynamicPlant::Reset(const TetherState& start, std::uint64_t seed) {
   q.azimuth = WrapAngle(FiniteOrZero(start.azimuth));
   position_ = ToCartesian(q);
   velocity_ = Vec3::Zero();
-  reel_length_ = q.length;
+  // At rest the tether hangs with the excess length at which its catenary holds the reel's pull,
+  // or taut at the stiff limit if that is shorter (a short or steep tether).
+  const double a = CatenaryFactor(d.tether_mass_kg_per_m * kGravity, position_, q.length);
+  const double rest_excess = std::max(StiffLimit(a), (a / d.reel_tension_n) * (a / d.reel_tension_n));
+  reel_length_ = std::clamp(q.length + rest_excess, params_.min_length_m, params_.max_length_m);
+  // Near the end of the tether the airframe starts where the catenary still reaches.
+  if (q.length > reel_length_ - rest_excess) position_ *= std::max(reel_length_ - rest_excess, 1e-3) / q.length;
   reel_speed_ = 0.0;
   tension_ = d.reel_tension_n;
   command_ = TetherState{};
@@ -69,7 +93,7 @@ void DynamicPlant::Reset(const TetherState& start, std::uint64_t seed) {
   // Trimmed hover: the thrust balances the weight, half the tether's weight and the reel's pull,
   // and the velocity integrator already holds the part of it the controller does not model (the
   // tether's weight).  The estimate has converged on what the localiser believes.
-  const Vec3 e = position_ / q.length;
+  const Vec3 e = position_.normalized();
   const double tether_load = 0.5 * d.tether_mass_kg_per_m * kGravity * reel_length_;
   const Vec3 hover = (d.mass_kg * kGravity + tether_load) * Vec3::UnitY() + d.reel_tension_n * e;
   thrust_ = hover;
@@ -89,6 +113,22 @@ void DynamicPlant::Command(const TetherState& rates) {
   command_.azimuth = FiniteOrZero(rates.azimuth);
 }
 
+double DynamicPlant::StiffLimit(double a) const {
+  // The catenary stiffens as the excess shrinks (dT/d excess = A / (2 excess^1.5)); below the
+  // excess at which an explicit step would stop resolving it, the tether counts as taut: the
+  // velocity constraint holds it there.  Weightless (a = 0): taut means exactly the paid-out length.
+  return a > 0.0 ? std::cbrt((a / (2.0 * max_catenary_stiffness_)) * (a / (2.0 * max_catenary_stiffness_))) : 0.0;
+}
+
+double DynamicPlant::ChordLength() const {
+  // What the localiser makes of the encoder: the paid-out length less the catenary's excess at the
+  // tension it expects (the reel's setpoint).
+  const double d = position_.norm();
+  const double a = CatenaryFactor(params_.dynamic.tether_mass_kg_per_m * kGravity, position_, d);
+  const double expected = a / params_.dynamic.reel_tension_n;
+  return reel_length_ - std::max(StiffLimit(a), expected * expected);
+}
+
 TetherState DynamicPlant::Seen() const {
   TetherState q = ToTether(position_).state;
   const double w = params_.dynamic.tether_mass_kg_per_m * kGravity;
@@ -101,7 +141,7 @@ TetherState DynamicPlant::Seen() const {
   return q;
 }
 
-SensorReading DynamicPlant::Sense() { return sensor_.Read(time_s_, reel_length_, Seen()); }
+SensorReading DynamicPlant::Sense() { return sensor_.Read(time_s_, ChordLength(), Seen()); }
 
 void DynamicPlant::SlowUpdate() {
   if (step_count_ > 0) {
@@ -124,7 +164,7 @@ void DynamicPlant::FlightController() {
   for (int i = 0; i < 3; ++i) accel[i] += imu_sigma * imu_rng_.StandardNormal();
   est_position_ += est_velocity_ * h + 0.5 * accel * h * h;
   est_velocity_ += accel * h;
-  const SensorReading reading = sensor_.Read(time_s_, reel_length_, Seen());
+  const SensorReading reading = sensor_.Read(time_s_, ChordLength(), Seen());
   if (std::isfinite(reading.tether.length) && std::isfinite(reading.tether.elevation) &&
       std::isfinite(reading.tether.azimuth)) {
     const double w = d.observer_bandwidth_radps;
@@ -142,6 +182,10 @@ void DynamicPlant::FlightController() {
   Vec3 v_ref = l_rate * b.radial + q.length * e_rate * b.elevation + q.length * std::cos(q.elevation) * a_rate * b.azimuth;
   const double speed = v_ref.norm();
   if (speed > d.max_speed_mps) v_ref *= d.max_speed_mps / speed;
+  const double l_est = est_position_.norm();
+  const Vec3 chord = l_est > 1e-9 ? Vec3(est_position_ / l_est) : Vec3::UnitY();
+  const double closing = -v_ref.dot(chord), closing_max = kReelMargin * p.max_length_rate_mps;
+  if (closing > closing_max) v_ref += (closing - closing_max) * chord;
 
   // PI velocity loop -> the acceleration wanted.
   const Vec3 error = v_ref - est_velocity_;
@@ -156,8 +200,6 @@ void DynamicPlant::FlightController() {
   // Thrust: the acceleration, gravity and the measured tension (along the estimated chord).
   const double measured = std::max(0.0, tension_ + d.tension_noise_std_n * imu_rng_.StandardNormal());
   const double pull = std::min(measured, kTensionTrustFactor * d.reel_tension_n);
-  const double l_est = est_position_.norm();
-  const Vec3 chord = l_est > 1e-9 ? Vec3(est_position_ / l_est) : Vec3::UnitY();
   Vec3 force = d.mass_kg * (accel_wanted + kGravity * Vec3::UnitY()) + pull * chord;
 
   // Limits, the vertical first: the thrust's magnitude within [min, max], its tilt within the limit.
@@ -184,26 +226,43 @@ void DynamicPlant::Step() {
   thrust_mag_ += (thrust_mag_cmd_ - thrust_mag_) * (dt_ / d.motor_time_constant_s);
   thrust_ = thrust_mag_ * thrust_dir_;
 
-  // The airframe's forces other than the tether's tension.
+  // The tether's chord, and the catenary's tension when it hangs longer than its stiff limit.
+  const double chord = position_.norm();
+  const Vec3 e = chord > 1e-9 ? Vec3(position_ / chord) : Vec3::UnitY();
+  const double a = CatenaryFactor(d.tether_mass_kg_per_m * kGravity, position_, chord);
+  const double limit = StiffLimit(a);
+  const double excess = std::max(reel_length_ - chord, limit);
+  const double catenary = a > 0.0 ? a / std::sqrt(excess) : 0.0;
+
+  // The airframe's forces other than the taut tether's constraint.
   const Vec3 relative_air = velocity_ - (mean_wind_ + gust_.value());
   const Vec3 drag = -drag_coefficient_ * relative_air.norm() * relative_air;
   const double tether_load = 0.5 * d.tether_mass_kg_per_m * kGravity * reel_length_;
-  const Vec3 force = thrust_ + drag - (d.mass_kg * kGravity + tether_load) * Vec3::UnitY();
+  const Vec3 force = thrust_ + drag - (d.mass_kg * kGravity + tether_load) * Vec3::UnitY() - catenary * e;
   Vec3 v = velocity_ + force * (dt_ / d.mass_kg);
 
-  // The drum: the motor pulls in with the setpoint, friction resists.  Its speed after this step
-  // is bounded by the motor's speed and acceleration and by the length stops.
-  double r = reel_speed_ + (-d.reel_tension_n - d.reel_damping_ns_per_m * reel_speed_) * (dt_ / d.reel_drum_mass_kg);
+  // The drum: the motor pulls in with the setpoint, the catenary pulls out, friction resists.  Its
+  // speed after this step is bounded by the motor's speed and acceleration and by the length stops.
+  double r = reel_speed_ +
+             (catenary - d.reel_tension_n - d.reel_damping_ns_per_m * reel_speed_) * (dt_ / d.reel_drum_mass_kg);
   const double accel_step = p.max_length_accel_mps2 * dt_;
-  const double hi = std::min({p.max_length_rate_mps, reel_speed_ + accel_step, (p.max_length_m - reel_length_) / dt_});
-  const double lo = std::max({-p.max_length_rate_mps, reel_speed_ - accel_step, (p.min_length_m - reel_length_) / dt_});
+  const double to_max = (p.max_length_m - reel_length_) / dt_, to_min = (p.min_length_m - reel_length_) / dt_;
+  double hi = std::min({p.max_length_rate_mps, reel_speed_ + accel_step, to_max});
+  double lo = std::max({-p.max_length_rate_mps, reel_speed_ - accel_step, to_min});
+  // A stop is harder than the motor's acceleration limit: arriving at one, the drum stops there.
+  if (hi < lo) {
+    if (hi == to_max)
+      lo = hi;
+    else
+      hi = lo;
+  }
 
-  // The tether: if the chord would outgrow the paid-out length this step, an impulse along it
-  // stops that, shared between the airframe and the drum; if the drum cannot take its share
-  // within its bounds, it is held at the bound and the airframe alone takes the impulse.
-  const double chord = position_.norm();
-  const Vec3 e = chord > 1e-9 ? Vec3(position_ / chord) : Vec3::UnitY();
-  const double separation = (chord - reel_length_) / dt_ + e.dot(v) - r;
+  // The taut tether: if the chord would come closer to the paid-out length than the stiff limit
+  // this step, an impulse along it stops that, shared between the airframe and the drum; if the
+  // drum cannot take its share within its bounds, it is held at the bound and the airframe alone
+  // takes the impulse.
+  const double taut_length = reel_length_ - limit;
+  const double separation = (chord - taut_length) / dt_ + e.dot(v) - r;
   double impulse = 0.0;
   if (separation > 0.0) {
     const double m_eff = 1.0 / (1.0 / d.mass_kg + 1.0 / d.reel_drum_mass_kg);
@@ -211,14 +270,14 @@ void DynamicPlant::Step() {
     const double r_shared = r + impulse / d.reel_drum_mass_kg;
     if (r_shared > hi || r_shared < lo) {
       r = std::clamp(r_shared, lo, hi);
-      impulse = std::max(0.0, d.mass_kg * ((chord - reel_length_) / dt_ + e.dot(v) - r));
+      impulse = std::max(0.0, d.mass_kg * ((chord - taut_length) / dt_ + e.dot(v) - r));
     } else {
       r = r_shared;
     }
     v -= (impulse / d.mass_kg) * e;
   }
   r = std::clamp(r, lo, hi);
-  tension_ = impulse / dt_;
+  tension_ = impulse / dt_ + catenary;
 
   // Semi-implicit Euler, then the chord projected back within the paid-out length (what the
   // velocity constraint leaves of the sphere's curvature, second order in dt).
@@ -227,7 +286,8 @@ void DynamicPlant::Step() {
   position_ += velocity_ * dt_;
   reel_length_ += reel_speed_ * dt_;
   const double new_chord = position_.norm();
-  if (new_chord > reel_length_) position_ *= reel_length_ / new_chord;
+  const double new_taut = reel_length_ - limit;
+  if (new_chord > new_taut) position_ *= new_taut / new_chord;
   // The ground: an inelastic floor.
   if (position_.y() < 0.0) {
     position_.y() = 0.0;

@@ -35,15 +35,31 @@ std::vector<PlantParams> PlantBand(const PlantParams& nominal, const PlantBandOp
       &PlantParams::length_noise_std_m,
   };
   Rng rng(DeriveSeed(options.seed, 0x62616e64));  // "band"
-  for (double PlantParams::*field : fields) {
-    // Latin hypercube: one factor per stratum of [-1, 1], the strata shuffled (Fisher-Yates).
+  // Latin hypercube: one factor per stratum of [-1, 1], the strata shuffled (Fisher-Yates).
+  auto factors = [&] {
     std::vector<double> u(static_cast<std::size_t>(perturbed));
     for (int k = 0; k < perturbed; ++k) u[k] = -1.0 + 2.0 * (k + rng.Uniform01()) / perturbed;
     for (int k = perturbed - 1; k > 0; --k) {
       const int j = static_cast<int>(rng.NextU64() % static_cast<std::uint64_t>(k + 1));
       std::swap(u[k], u[j]);
     }
-    for (int k = 0; k < perturbed; ++k) band[k + 1].*field = nominal.*field * (1.0 + options.fraction * u[k]);
+    for (double& f : u) f = 1.0 + options.fraction * f;
+    return u;
+  };
+  for (double PlantParams::*field : fields) {
+    const std::vector<double> u = factors();
+    for (int k = 0; k < perturbed; ++k) band[k + 1].*field = nominal.*field * u[k];
+  }
+  if (nominal.model != PlantModel::kDynamic) return band;
+  // The dynamic airframe's physics too (after the shared fields, so a kinematic band is unchanged):
+  // its mass, its attitude and motor lags, its drag and the tether's weight.  The flight
+  // controller's gains and the reel's setpoint are the user's own settings, not perturbed.
+  double DynamicParams::*dynamic_fields[] = {&DynamicParams::mass_kg, &DynamicParams::attitude_time_constant_s,
+                                             &DynamicParams::motor_time_constant_s, &DynamicParams::drag_area_m2,
+                                             &DynamicParams::tether_mass_kg_per_m};
+  for (double DynamicParams::*field : dynamic_fields) {
+    const std::vector<double> u = factors();
+    for (int k = 0; k < perturbed; ++k) band[k + 1].dynamic.*field = nominal.dynamic.*field * u[k];
   }
   return band;
 }

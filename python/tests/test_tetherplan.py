@@ -76,6 +76,23 @@ def test_simulate_flies_the_same_flights_as_the_command_line(tmp_path):
     assert m["cross_track_error_mean_m"] == pytest.approx(result["trials"][0]["cross_track_error_mean_m"], abs=1e-12)
 
 
+def test_simulate_in_the_dynamic_plant_is_the_command_lines_too(tmp_path):
+    plan_file = tmp_path / "p.json"
+    subprocess.run([BIN, "plan", PATH1, "--spacing", "uniform:1", "--seed", "1", "-o", str(plan_file)],
+                   check=True, capture_output=True)
+    plant = os.path.join(SRC, "data", "plants", "dynamic.json")
+    metrics_file = tmp_path / "m.json"
+    subprocess.run([BIN, "simulate", str(plan_file), "--trials", "4", "--seed", "2", "--plant", plant,
+                    "--metrics", str(metrics_file)], check=True, capture_output=True)
+    cli = json.loads(metrics_file.read_text())
+    plan = tetherplan.Plan.load(str(plan_file))
+    dynamic = tetherplan.simulate(plan, trials=4, seed=2, plant=plant)
+    kinematic = tetherplan.simulate(plan, trials=4, seed=2)
+    for ours, theirs, other in zip(dynamic["trials"], cli["trials"], kinematic["trials"]):
+        assert ours["cross_track_error_mean_m"] == pytest.approx(theirs["cross_track_error_mean_m"], abs=1e-12)
+        assert ours["cross_track_error_mean_m"] != other["cross_track_error_mean_m"]
+
+
 def test_errors_carry_the_contracts_exit_code(tmp_path):
     with pytest.raises(tetherplan.Error) as e:
         tetherplan.plan(np.array([[1.0, 1.0, 1.0], [math.nan, 1.0, 1.0]]))

@@ -155,6 +155,22 @@ printf '{"sensor_fault": "non_finite", "sensor_fault_time_s": 1.0}' > fault.json
 expect 0 "sensor fault is a trial status, not a crash" -- "$bin" simulate plan1.json --plant fault.json --metrics mf.json
 check "fault recorded" grep -q '"status": "fault"' mf.json
 
+# The dynamic plant: every command that takes --plant accepts either model.
+cp "$src/data/plants/dynamic.json" dyn.json
+expect 0 "simulate in the dynamic plant" -- "$bin" simulate plan1.json --trials 3 --seed 2 --plant dyn.json --metrics md1.json
+"$bin" simulate plan1.json --trials 3 --seed 2 --plant dyn.json --metrics md2.json 2>/dev/null
+check "dynamic plant: same seed, same bytes" cmp -s md1.json md2.json
+check "dynamic plant flies another flight" bash -c "! cmp -s md1.json m1.json"
+printf '{"model": "dynamic", "max_elevation_deg": 80}' > dyn_kin_key.json
+expect 65 "a kinematic key in a dynamic plant" -- "$bin" simulate plan1.json --plant dyn_kin_key.json
+check "the key and the model named" grep -q 'max_elevation_deg" applies to the kinematic model only' err.txt
+printf '{"mass_kg": 2}' > kin_dyn_key.json
+expect 65 "a dynamic key in a kinematic plant" -- "$bin" simulate plan1.json --plant kin_dyn_key.json
+printf '{"model": "dynamic", "thrust_to_weight": 1.2}' > dyn_weak.json
+expect 65 "a dynamic airframe that cannot lift itself" -- "$bin" simulate plan1.json --plant dyn_weak.json
+check "the limit named" grep -q 'thrust_to_weight = 1.2 must be >' err.txt
+expect 0 "plan for the dynamic plant" -- "$bin" plan p1.csv --plant dyn.json --plant-band 0 --safety-trials 20 -o opt_dyn.json
+
 # Planning (--planning auto, the default): the cone detour for path 2, OMPL kept off stdout.
 expect 0 "auto-planned path 2" -- "$bin" plan p2.csv --spacing uniform:0.5 --seed 3 -o auto2.json
 check "detour recorded" grep -q '"detours"' auto2.json
@@ -279,6 +295,11 @@ check "no progress bar off a terminal" bash -c "! grep -q '\[#' err.txt"
 expect 64 "unknown suite" -- "$bin" bench --suite nope
 expect 0 "optimizer suite" -- "$bin" bench --suite optimizer --trials 2 --out ob --quiet
 check "optimizer suite: 8 missions x 4 plants" python3 -c "import json; assert json.load(open('ob/results.json'))['summary']['cells'] == 32"
+expect 0 "bench in the dynamic plant" -- "$bin" bench --suite paper --trials 2 --plant dyn.json --out bd --quiet
+check "dynamic bench names its plant" python3 -c "import json; assert json.load(open('bd/results.json'))['plant']['model'] == 'dynamic'"
+check "dynamic bench flies other flights" bash -c "! cmp -s b1/results.csv bd/results.csv"
+expect 65 "bench with a bad plant" -- "$bin" bench --suite paper --plant bad_plant.json --out bbad
+check "nothing written for a bad plant" test ! -e bbad
 
 echo "$passed passed, $failed failed"
 [[ $failed -eq 0 ]]

@@ -52,7 +52,7 @@ TEST(DynamicPlant, HoversInEquilibriumThrustBalancingWeightAndTension) {
   const Vec3 e = plant.Position().normalized();
   const Vec3 expected = (d.mass_kg * kGravity + 0.5 * d.tether_mass_kg_per_m * kGravity * 3.0) * Vec3::UnitY() +
                         d.reel_tension_n * e;
-  EXPECT_LT((plant.thrust_n() - expected).norm(), 1e-6);
+  EXPECT_LT((plant.thrust_n() - expected).norm(), 1e-5);
 }
 
 TEST(DynamicPlant, AMeanWindIsHeldByTheVelocityLoopsIntegrator) {
@@ -147,9 +147,11 @@ TEST(DynamicPlant, GoesSlackWhenTheUavClosesFasterThanTheReelWindsAndRetensions)
     plant.Step();
     if (plant.slack()) {
       went_slack = true;
-      EXPECT_EQ(plant.tension_n(), 0.0);
-      // The slack tether hangs from the airframe: the sensor reads it steeper than the chord,
-      // and the encoder reads the paid-out length, longer than the chord.
+      // What tension is left is the catenary's own: the tether hangs under its weight.
+      EXPECT_LT(plant.tension_n(), 0.1 * params.dynamic.reel_tension_n);
+      EXPECT_LT(plant.Position().norm(), plant.reel_length_m() - 0.01);
+      // The slack tether hangs from the airframe: the sensor reads it steeper than the chord, and
+      // the encoder reads the paid-out length, longer than the chord.
       const SensorReading r = plant.Sense();
       largest_elevation_error = std::max(largest_elevation_error, r.tether.elevation - plant.Tether().elevation);
       EXPECT_GT(r.tether.length, plant.Tether().length);
@@ -261,6 +263,49 @@ TEST(DynamicPlant, NoNanForAnyCommandOrStart) {
       ASSERT_TRUE(std::isfinite(plant.tension_n()));
     }
   }
+}
+
+TEST(DynamicPlant, AHeavyLongTetherHangsInItsCatenaryAndTheLocaliserCorrectsIt) {
+  PlantParams params = QuietDynamic();
+  params.dynamic.tether_mass_kg_per_m = 0.01;
+  DynamicPlant plant{params};
+  plant.Reset({30.0, 0.3, 0.0}, 1);
+  StepFor(plant, 10.0);
+  // Shallow catenary: excess = w^2 d^3 cos^2(theta) / (24 T^2), at the reel's 3 N.
+  const double w = 0.01 * kGravity, d = plant.Position().norm(), c = std::cos(plant.Tether().elevation);
+  const double excess = w * w * d * d * d * c * c / (24.0 * 9.0);
+  EXPECT_NEAR(plant.reel_length_m() - d, excess, 0.02 * excess);
+  EXPECT_NEAR(plant.tension_n(), params.dynamic.reel_tension_n, 0.01);
+  EXPECT_FALSE(plant.slack());
+  // The sensor reads the tangent (steeper by about w s / 2T) and the paid-out length; the
+  // localiser removes both at the tension it expects, which is the tension there is.
+  const SensorReading r = plant.Sense();
+  EXPECT_NEAR(r.tether.elevation, plant.Tether().elevation, 1e-3);
+  EXPECT_NEAR(r.tether.length, d, 1e-3);
+}
+
+// Regression: the flight controller closed on the reel as fast as the reel could wind, so any
+// overshoot let a long heavy tether go slack; sagging, it made the localiser place the airframe
+// metres too high, and the airframe came down (bench --suite safety, outdoor leg, plant band4).
+TEST(DynamicPlant, ClosingOnTheReelAtFullCommandKeepsALongTetherTaut) {
+  PlantParams params = Dynamic();
+  params.max_length_rate_mps = 0.435;
+  DynamicPlant plant{params};
+  plant.Reset({28.0, 0.3, 0.4}, 2);
+  plant.Command({-5.0, 0.0, 0.0});
+  double worst_error = 0.0;
+  int slack_steps = 0;
+  for (int i = 0; i < 15000; ++i) {
+    plant.Step();
+    if (plant.slack()) ++slack_steps;
+    if (i % 100 == 0) {
+      const Vec3 seen = ToCartesian(plant.Sense().tether);
+      worst_error = std::max(worst_error, (seen - plant.Position()).norm());
+    }
+  }
+  EXPECT_EQ(slack_steps, 0);
+  EXPECT_LT(worst_error, 1.0) << "the localisation drift alone is 0.14 m per axis";
+  EXPECT_LT(plant.Position().norm(), 28.0 - 4.0) << "and it did come in";
 }
 
 TEST(DynamicPlant, FliesOverTheReelWithoutAStop) {

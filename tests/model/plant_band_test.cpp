@@ -38,6 +38,32 @@ TEST(PlantBand, NominalFirstEveryPlantValidAndWithinTheFraction) {
   EXPECT_NE(PlantBand(nominal, o)[1].gust_std_mps, band[1].gust_std_mps);
 }
 
+TEST(PlantBand, ADynamicBandAlsoVariesTheAirframeAndKeepsTheSharedDraws) {
+  PlantParams nominal;
+  nominal.model = PlantModel::kDynamic;
+  PlantBandOptions o;
+  o.plants = 12;
+  const auto band = PlantBand(nominal, o);
+  const auto kinematic = PlantBand(PlantParams{}, o);
+  double lo = 10, hi = 0;
+  for (std::size_t k = 0; k < band.size(); ++k) {
+    std::string why;
+    EXPECT_TRUE(band[k].IsValid(&why)) << why;
+    EXPECT_EQ(band[k].model, PlantModel::kDynamic);
+    // The shared fields are drawn first, in the same order: the same factors as a kinematic band.
+    EXPECT_EQ(band[k].gust_std_mps, kinematic[k].gust_std_mps);
+    const double f = band[k].dynamic.mass_kg / nominal.dynamic.mass_kg;
+    EXPECT_GE(f, 0.7 - 1e-12);
+    EXPECT_LE(f, 1.3 + 1e-12);
+    lo = std::min(lo, f);
+    hi = std::max(hi, f);
+    EXPECT_EQ(band[k].dynamic.reel_tension_n, nominal.dynamic.reel_tension_n);  // the user's setting
+  }
+  EXPECT_LT(lo, 0.8);
+  EXPECT_GT(hi, 1.2);
+  EXPECT_EQ(kinematic[3].dynamic.mass_kg, nominal.dynamic.mass_kg) << "a kinematic band leaves them alone";
+}
+
 TEST(PlantBand, ZeroFractionIsTheNominalPlantAndBadOptionsAreUsageErrors) {
   PlantBandOptions o;
   o.fraction = 0.0;

@@ -5,26 +5,30 @@
 //   the Ornstein-Uhlenbeck gusts), the tether, and a thrust vector whose direction follows the
 //   commanded attitude through a lag and a tilt limit and whose magnitude follows its command
 //   through the motors' lag, bounded by the thrust-to-weight ratio.
-// - The tether is the straight chord from the reel: inextensible when taut (the chord can never
-//   exceed the paid-out length), slack when shorter.  Half its weight loads the airframe, and it
-//   sags: the direction the angle sensor reads is the tangent at the airframe, which the
-//   localiser corrects with the tension it expects (the reel's setpoint), not the one there is.
+// - The tether is inextensible and heavy.  Paid out longer than the chord it hangs in a shallow
+//   catenary whose tension T = w d^(3/2) cos(theta) / sqrt(24 excess) pulls the airframe and the
+//   drum along the chord; as the excess shrinks the catenary stiffens, and below the excess an
+//   explicit step resolves it counts as taut: a velocity constraint then keeps the chord from
+//   growing.  Half its weight loads the airframe, and the direction the angle sensor reads is the
+//   tangent at the airframe; the localiser corrects the tangent and the encoder's length with the
+//   tension it expects (the reel's setpoint), not the one there is.
 // - The reel is a drum in torque mode: its motor pulls in with the tension setpoint, so it pays
 //   out when the UAV pulls harder and winds in when less, its speed and acceleration bounded and
 //   stopped at the length limits.  When the UAV closes faster than the drum can wind, the tether
-//   goes slack: the tension is zero, the encoder reads the paid-out length (longer than the
-//   chord) and the slack tether hangs from the airframe, so the sensed elevation climbs towards
-//   the vertical; the drum winds the slack in and the tether snaps taut again (an inelastic jerk).
+//   goes slack: only the catenary's small tension is left, the encoder reads more than the chord
+//   and the hanging tether meets the airframe steeply, so the localiser places the UAV too far out
+//   and too high; the drum winds the slack in and the tether comes taut again.
 // - The flight controller receives (L-dot, theta-dot, phi-dot) exactly as the kinematic plant
 //   does and turns them, at 100 Hz, into thrust and attitude: the commanded velocity by Eq. 6
 //   from its own estimate of the tether state (a complementary filter of the tether reading and
-//   the accelerometer), a PI velocity loop, gravity and the measured tension compensated.  Near
+//   the accelerometer), a PI velocity loop, gravity and the measured tension compensated, and it
+//   never closes on the reel faster than 80 % of the reel's top speed.  Near
 //   the vertical nothing is special-cased: the azimuth of its estimate is as noisy there as the
 //   sensing makes it, and the commands it receives are what the primitives make of Eq. 10.
 //
 // Integrated by semi-implicit Euler at physics_rate_hz; the taut tether is a velocity-level
 // constraint solved between the airframe and the drum every step, followed by a projection that
-// keeps the chord within the paid-out length.  Step() allocates nothing.
+// keeps the chord within the taut length.  Step() allocates nothing.
 #pragma once
 
 #include <cstdint>
@@ -60,8 +64,9 @@ class DynamicPlant final : public Plant {
   const Vec3& thrust_n() const { return thrust_; }
   double reel_length_m() const { return reel_length_; }   // paid out
   double reel_speed_mps() const { return reel_speed_; }   // > 0 paying out
-  double tension_n() const { return tension_; }           // 0 when slack
-  bool slack() const { return position_.norm() < reel_length_ - 1e-6; }
+  double tension_n() const { return tension_; }           // the catenary's alone when not taut
+  // Slack: the tether no longer holds the airframe (its tension under a tenth of the reel's pull).
+  bool slack() const { return tension_ < 0.1 * params_.dynamic.reel_tension_n; }
   Vec3 air_velocity_mps() const { return mean_wind_ + gust_.value(); }
   const Vec3& estimated_position_m() const { return est_position_; }
   const Vec3& estimated_velocity_mps() const { return est_velocity_; }
@@ -73,6 +78,10 @@ class DynamicPlant final : public Plant {
 
  private:
   void SlowUpdate();
+  // The catenary's excess length below which the tether counts as taut, for a factor `a`.
+  double StiffLimit(double a) const;
+  // The localiser's chord length from the encoder.
+  double ChordLength() const;
   void FlightController();
   // The tether's direction at the airframe as the localiser has corrected it.
   TetherState Seen() const;
@@ -83,6 +92,7 @@ class DynamicPlant final : public Plant {
   static constexpr int kSlowDivider = 10;
   double slow_dt_ = 1e-2;
   double drag_coefficient_ = 0.0;  // 0.5 rho C_d A
+  double max_catenary_stiffness_ = 0.0;
   Vec3 mean_wind_ = Vec3::Zero();
 
   // Airframe, actuators, reel.

@@ -21,8 +21,9 @@ struct PlantBandOptions {
 
 // The band: element 0 is `nominal` itself.  Each perturbed plant scales every perturbed field
 // (reel and airframe time constants, rate and acceleration limits, gust std, localisation drift
-// std, direction and length noise std) by its own factor, stratified per field over the band
-// (a Latin hypercube) so that even a small band spans the whole range.  Deterministic in the seed.
+// std, direction and length noise std; for a dynamic plant also its mass, attitude and motor lags,
+// drag area and tether mass) by its own factor, stratified per field over the band (a Latin
+// hypercube) so that even a small band spans the whole range.  Deterministic in the seed.
 // Throws Error(kUsage) for invalid options.
 std::vector<PlantParams> PlantBand(const PlantParams& nominal, const PlantBandOptions& options);
 

@@ -38,7 +38,7 @@ struct DynamicParams {
   double velocity_gain_per_s = 3.0;
   double velocity_integral_gain_per_s2 = 1.0;
   double max_speed_mps = 2.0;
-  double observer_bandwidth_radps = 3.0;   // tether position and IMU fused by a complementary filter
+  double observer_bandwidth_radps = 1.1;   // tether position and IMU fused by a complementary filter
   double accel_noise_std_mps2 = 0.06;      // the accelerometer's white noise per physics step
   double tension_noise_std_n = 0.05;       // the tension measurement's white noise
   // The reel: a drum in torque mode holding the tether's tension, its speed and acceleration bounded.
