@@ -10,9 +10,11 @@ if ! command -v clang++-14 >/dev/null || [[ ! -d /usr/lib/llvm-14/lib/clang/14.0
   "${sudo[@]}" apt-get install -y -qq clang-14 libclang-rt-14-dev
 fi
 san="-fsanitize=address,undefined,float-divide-by-zero,float-cast-overflow -fno-sanitize-recover=all"
+# The libraries get libFuzzer's coverage instrumentation too (fuzzer-no-link), not only the
+# harnesses: without it the fuzzer sees a handful of edges and cannot steer into the parsers.
 cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
   -DTETHERPLAN_BUILD_FUZZERS=ON -DTETHERPLAN_BUILD_BENCHMARKS=OFF -DTETHERPLAN_BUILD_PYTHON=OFF \
-  -DCMAKE_CXX_FLAGS="$san" -DCMAKE_EXE_LINKER_FLAGS="$san" >/dev/null
+  -DCMAKE_CXX_FLAGS="$san -fsanitize=fuzzer-no-link" -DCMAKE_EXE_LINKER_FLAGS="$san" >/dev/null
 cmake --build build/fuzz --target fuzz_path fuzz_scene fuzz_plan fuzz_plant fuzz_mission
 for target in path scene plan plant mission; do
   corpus=$(mktemp -d)
