@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "campaign_command.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 #include "paper_suite.hpp"
@@ -244,12 +245,32 @@ std::function<void(int, int)> ProgressBar() {
 
 int RunBench(const BenchArgs& given) {
   BenchArgs args = given;
+  if (args.flights < 0) throw Error(ErrorKind::kUsage, "--flights " + std::to_string(args.flights) + " must be >= 0");
+  if (args.threads > 4096) throw Error(ErrorKind::kUsage, "--threads " + std::to_string(args.threads) + " must be <= 4096");
+  // Campaigns: a campaign file, a built-in one, or the robustness suite (itself a campaign).
+  if (!args.campaign.empty() || args.suite == "robustness") {
+    if (args.trials != 0) throw Error(ErrorKind::kUsage, "--trials: a campaign's size is --flights (or its \"trials\")");
+    return RunCampaignBench(args);
+  }
   if (args.suite != "paper" && args.suite != "optimizer" && args.suite != "safety")
-    throw Error(ErrorKind::kUsage, "--suite: '" + args.suite + "' is not a suite (paper, optimizer, safety)");
+    throw Error(ErrorKind::kUsage, "--suite: '" + args.suite + "' is not a suite (paper, optimizer, safety, robustness)");
+  if (!args.shard.empty() || args.resume)
+    throw Error(ErrorKind::kUsage, "--shard and --resume are for campaigns (--campaign, --suite robustness)");
+  if (args.threads > 0) control::SetDefaultThreads(args.threads);
+  // --flights N: the suite's trials per configuration so that it flies at least N flights.
+  if (args.flights > 0) {
+    if (args.trials != 0) throw Error(ErrorKind::kUsage, "--flights and --trials: give one");
+    const std::int64_t per_trial = args.suite == "paper"       ? static_cast<std::int64_t>(PaperExperiments().size())
+                                   : args.suite == "optimizer" ? 8 * 4 * 16 * 2
+                                                               : 16 * 12;
+    args.trials = static_cast<int>(std::min<std::int64_t>((args.flights + per_trial - 1) / per_trial, 100000));
+  }
   // 0: the suite's own default (the paper ran 3 trials; the optimiser's comparison needs more).
   if (args.trials == 0) args.trials = args.suite == "paper" ? 3 : args.suite == "safety" ? 250 : 40;
-  if (args.trials < 1 || args.trials > 1000)
-    throw Error(ErrorKind::kUsage, "--trials " + std::to_string(args.trials) + " must be within [1, 1000]");
+  const int max_trials = args.flights > 0 ? 100000 : 1000;
+  if (args.trials < 1 || args.trials > max_trials)
+    throw Error(ErrorKind::kUsage, "--trials " + std::to_string(args.trials) + " must be within [1, " +
+                                       std::to_string(max_trials) + "]");
   const model::PlantParams plant = BenchPlant(args);  // a bad file fails before anything is written
   if (args.suite == "optimizer") return RunOptimizerBench(args);
   if (args.suite == "safety") return RunSafetyBench(args);

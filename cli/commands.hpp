@@ -59,6 +59,13 @@ struct BenchArgs {
   std::string out = "bench-out";
   std::uint64_t seed = 1;
   bool quiet = false;  // no summary on stdout
+  // Campaigns (docs/campaigns.md): a campaign file, or a built-in one's name (paper, robustness).
+  std::string campaign;
+  std::int64_t flights = 0;  // the campaign's size (0: its own trials); for the suites, their trials
+  std::string shard;         // "K/N": the K-th of N balanced slices (0-based)
+  bool resume = false;       // keep the flights an interrupted run finished
+  unsigned threads = 0;      // 0: every core
+  bool seed_given = false;   // --seed given: it overrides the campaign's own
   // The plant the suite flies in (empty: the model's default).  The paper suite flies in it; the
   // optimizer and safety suites derive their judging plants from it, while their plans are still
   // made for the default plant, so that a file of the other model measures their predictions.

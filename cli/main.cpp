@@ -5,6 +5,8 @@
 #include <iostream>
 #include <new>
 
+#include "bench_options.hpp"
+#include "campaign_command.hpp"
 #include "commands.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/tetherplan.hpp"
@@ -96,13 +98,20 @@ int main(int argc, char** argv) {
   export_cmd->add_option("-o,--output", exp.output, "output file (default: stdout)");
 
   BenchArgs bench;
-  CLI::App* bench_cmd = app.add_subcommand("bench", "run a benchmark suite (the paper's experiments)");
-  bench_cmd->add_option("--suite", bench.suite, "paper | optimizer | safety")->capture_default_str();
-  bench_cmd->add_option("--trials", bench.trials, "trials per configuration (default: paper 3, optimizer 40)");
-  bench_cmd->add_option("--out", bench.out, "output directory")->capture_default_str();
-  bench_cmd->add_option("--seed", bench.seed, "random seed")->capture_default_str();
-  bench_cmd->add_flag("--quiet", bench.quiet, "no summary on stdout");
-  bench_cmd->add_option("--plant", bench.plant, "plant parameters JSON the suite flies in (kinematic or dynamic)");
+  CLI::App* bench_cmd =
+      app.add_subcommand("bench", "run a benchmark suite (the paper's experiments) or a Monte Carlo campaign");
+  CLI::Option* bench_seed = tetherplan::cli::AddBenchOptions(bench_cmd, bench);
+
+  tetherplan::cli::MergeArgs merge;
+  CLI::App* merge_cmd = app.add_subcommand("merge", "merge a campaign's shards into the output of one run");
+  merge_cmd->add_option("--out", merge.out, "output directory")->required();
+  merge_cmd->add_option("SHARD_DIR", merge.shards, "the shards' output directories")->required();
+
+  tetherplan::cli::ReplayArgs replay;
+  CLI::App* replay_cmd = app.add_subcommand("replay", "fly one flight of a campaign again, from its row");
+  replay_cmd->add_option("FLIGHTS", replay.flights, "DIR/flights.csv written by bench --campaign")->required();
+  replay_cmd->add_option("FLIGHT", replay.flight, "the flight (its row's first column)")->required();
+  replay_cmd->add_option("--trajectory", replay.trajectory, "trajectory CSV to write");
 
   try {
     app.parse(argc, argv);
@@ -117,10 +126,13 @@ int main(int argc, char** argv) {
   }
 
   plan.max_speed_given = max_speed->count() > 0;
+  bench.seed_given = bench_seed->count() > 0;
   try {
     if (app.got_subcommand(plan_cmd)) return tetherplan::cli::RunPlan(plan);
     if (app.got_subcommand(sim_cmd)) return tetherplan::cli::RunSimulate(sim);
     if (app.got_subcommand(bench_cmd)) return tetherplan::cli::RunBench(bench);
+    if (app.got_subcommand(merge_cmd)) return tetherplan::cli::RunMerge(merge);
+    if (app.got_subcommand(replay_cmd)) return tetherplan::cli::RunReplay(replay);
     if (app.got_subcommand(tune_cmd)) return tetherplan::cli::RunTune(tune);
     if (app.got_subcommand(export_cmd)) return tetherplan::cli::RunExport(exp);
   } catch (const tetherplan::Error& e) {

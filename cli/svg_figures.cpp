@@ -155,4 +155,82 @@ std::string LineChartSvg(const std::string& title, const std::string& x_label, c
   return s.str();
 }
 
+namespace {
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double rank = p * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(rank);
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (rank - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+}  // namespace
+
+std::string BoxPlotSvg(const std::string& title, const std::string& y_label, const std::vector<BoxSeries>& boxes) {
+  const double width = 520, height = 340;
+  double hi_y = 0.0;
+  for (const auto& b : boxes) hi_y = std::max(hi_y, Percentile(b.values, 0.95));
+  if (!(hi_y > 0)) hi_y = 1;
+  const double n = static_cast<double>(std::max<std::size_t>(boxes.size(), 1));
+  const Box b{70, 40, width - 110, height - 90, 0.0, n, 0.0, hi_y * 1.1};
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << Fixed(width, 0) << "\" height=\"" << Fixed(height, 0)
+    << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    << "<text x=\"" << Fixed(width / 2, 0) << "\" y=\"22\" font-size=\"14\" text-anchor=\"middle\">" << Escape(title)
+    << "</text>\n";
+  s << Axes(b, "", y_label);
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const auto& v = boxes[i].values;
+    const char* colour = kColours[i % 6];
+    const double cx = b.X(static_cast<double>(i) + 0.5), half = 0.25 * b.w / n;
+    s << "<text x=\"" << Fixed(cx, 1) << "\" y=\"" << Fixed(b.y0 + b.h + 16, 1)
+      << "\" font-size=\"11\" text-anchor=\"middle\">" << Escape(boxes[i].label) << " (" << v.size() << ")</text>\n";
+    if (v.empty()) continue;
+    const double p5 = Percentile(v, 0.05), p25 = Percentile(v, 0.25), p50 = Percentile(v, 0.5),
+                 p75 = Percentile(v, 0.75), p95 = Percentile(v, 0.95);
+    s << "<line x1=\"" << Fixed(cx, 1) << "\" y1=\"" << Fixed(b.Y(p5), 1) << "\" x2=\"" << Fixed(cx, 1) << "\" y2=\""
+      << Fixed(b.Y(p95), 1) << "\" stroke=\"" << colour << "\"/>\n"
+      << "<rect x=\"" << Fixed(cx - half, 1) << "\" y=\"" << Fixed(b.Y(p75), 1) << "\" width=\"" << Fixed(2 * half, 1)
+      << "\" height=\"" << Fixed(b.Y(p25) - b.Y(p75), 1) << "\" fill=\"white\" stroke=\"" << colour << "\"/>\n"
+      << "<line x1=\"" << Fixed(cx - half, 1) << "\" y1=\"" << Fixed(b.Y(p50), 1) << "\" x2=\"" << Fixed(cx + half, 1)
+      << "\" y2=\"" << Fixed(b.Y(p50), 1) << "\" stroke=\"" << colour << "\" stroke-width=\"2\"/>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+std::string ScatterSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
+                       const std::vector<Series>& series) {
+  const double width = 520, height = 340;
+  double lo_x = std::numeric_limits<double>::infinity(), hi_x = -lo_x, lo_y = lo_x, hi_y = -lo_x;
+  for (const auto& se : series) {
+    for (double v : se.x) lo_x = std::min(lo_x, v), hi_x = std::max(hi_x, v);
+    for (double v : se.y) lo_y = std::min(lo_y, v), hi_y = std::max(hi_y, v);
+  }
+  if (!(hi_x > lo_x)) lo_x -= 1, hi_x += 1;
+  if (!(hi_y > lo_y)) lo_y -= 1, hi_y += 1;
+  const double px = 0.05 * (hi_x - lo_x), py = 0.1 * (hi_y - lo_y);
+  const Box b{70, 40, width - 200, height - 90, lo_x - px, hi_x + px, lo_y - py, hi_y + py};
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << Fixed(width, 0) << "\" height=\"" << Fixed(height, 0)
+    << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    << "<text x=\"" << Fixed(width / 2, 0) << "\" y=\"22\" font-size=\"14\" text-anchor=\"middle\">" << Escape(title)
+    << "</text>\n";
+  s << Axes(b, x_label, y_label);
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const char* colour = kColours[i % 6];
+    for (std::size_t k = 0; k < series[i].x.size(); ++k)
+      s << "<circle cx=\"" << Fixed(b.X(series[i].x[k]), 1) << "\" cy=\"" << Fixed(b.Y(series[i].y[k]), 1)
+        << "\" r=\"3\" fill=\"" << colour << "\"/>\n";
+    const double ly = b.y0 + 14 + 18.0 * static_cast<double>(i);
+    s << "<circle cx=\"" << Fixed(b.x0 + b.w + 20, 1) << "\" cy=\"" << Fixed(ly - 4, 1) << "\" r=\"3\" fill=\""
+      << colour << "\"/>\n<text x=\"" << Fixed(b.x0 + b.w + 30, 1) << "\" y=\"" << Fixed(ly, 1)
+      << "\" font-size=\"11\">" << Escape(series[i].label) << "</text>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
 }  // namespace tetherplan::cli

@@ -25,4 +25,16 @@ struct Series {
 std::string LineChartSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
                          const std::vector<Series>& series);
 
+// Box plots (whiskers at the 5th and 95th percentiles, the box from the 25th to the 75th, the
+// median marked), one per series: the spread over flights, not only the mean.
+struct BoxSeries {
+  std::string label;
+  std::vector<double> values;
+};
+std::string BoxPlotSvg(const std::string& title, const std::string& y_label, const std::vector<BoxSeries>& boxes);
+
+// Points only (no lines), one colour per series.
+std::string ScatterSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
+                       const std::vector<Series>& series);
+
 }  // namespace tetherplan::cli

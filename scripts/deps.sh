@@ -6,7 +6,8 @@ set -euo pipefail
 packages=(g++ cmake ninja-build pkg-config libgeographiclib-dev
   libeigen3-dev coinor-libipopt-dev libnlopt-cxx-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
-  nlohmann-json3-dev libcli11-dev pybind11-dev python3-dev python3-numpy)
+  nlohmann-json3-dev libcli11-dev pybind11-dev python3-dev python3-numpy
+  libopenmpi-dev openmpi-bin)
 if [[ "${1:-}" == "--test" ]]; then
   packages+=(libgtest-dev libgmock-dev libbenchmark-dev ompl-demos python3-pytest)
 fi

@@ -30,6 +30,9 @@ target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/s
 tetherplan_test(mission_tests
   SOURCES mission/export_test.cpp
   LIBS tetherplan::mission nlohmann_json::nlohmann_json)
+tetherplan_test(campaign_tests
+  SOURCES campaign/campaign_test.cpp
+  LIBS tetherplan::campaign)
 tetherplan_test(cli_tests
   SOURCES cli/paper_suite_test.cpp cli/safety_suite_test.cpp
   LIBS tetherplan_cli_core)
@@ -37,6 +40,15 @@ tetherplan_test(cli_tests
 # The command line as a user meets it: exit codes, error lines, no partial output, determinism.
 add_test(NAME cli.contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/contract_test.sh
   $<TARGET_FILE:tetherplan_cli> ${PROJECT_SOURCE_DIR})
+
+# Campaigns end to end: shards merged and MPI ranks give the bytes of one run, resume, replay.
+set(campaign_mpi "")
+if(TARGET tetherplan_mpi)
+  set(campaign_mpi $<TARGET_FILE:tetherplan_mpi>)
+endif()
+add_test(NAME cli.campaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/campaign_test.sh
+  $<TARGET_FILE:tetherplan_cli> "${campaign_mpi}" ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.campaign PROPERTIES TIMEOUT 600)
 
 # The installed CMake package, consumed by a tiny project (find_package(tetherplan)).
 add_test(NAME install.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consume.sh

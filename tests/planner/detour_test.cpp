@@ -116,7 +116,11 @@ TEST(Detour, PapersPath2GoesAroundTheCone) {
 TEST(Detour, SameSeedSameDetourWhateverWasPlannedBefore) {
   const Scene scene;
   const Vec3 a{1.06, 1.5, 1.06}, b{-1.06, 1.5, -1.06};
-  for (PlannerKind k : {PlannerKind::kRRTConnect, PlannerKind::kRRTstar, PlannerKind::kPRMstar}) {
+  // Not PRM*: OMPL's PRM grows its roadmap on one thread while another looks for a solution, and
+  // the iterations are counted over both, so its result depends on their interleaving (seen: an
+  // approximate solution in 1 of 3 runs of the whole suite on two loaded cores).  Like BIT*'s, its
+  // detours are not reproducible (docs/planner.md).
+  for (PlannerKind k : {PlannerKind::kRRTConnect, PlannerKind::kRRTstar}) {
     DetourOptions options;
     options.planner = k;
     options.seed = 41;

@@ -12,12 +12,24 @@
 
 namespace tetherplan::control {
 
-// Calls job(i) for i in [0, n) on up to `threads` threads (0: hardware concurrency), and
+// The thread count `threads = 0` means: by default every core; SetDefaultThreads(n) makes it n for
+// the whole process (`bench --threads`, one thread per MPI rank).
+inline std::atomic<unsigned>& DefaultThreadsSetting() {
+  static std::atomic<unsigned> n{0};
+  return n;
+}
+inline void SetDefaultThreads(unsigned n) { DefaultThreadsSetting() = n; }
+inline unsigned DefaultThreads() {
+  const unsigned n = DefaultThreadsSetting();
+  return n > 0 ? n : std::max(1u, std::thread::hardware_concurrency());
+}
+
+// Calls job(i) for i in [0, n) on up to `threads` threads (0: DefaultThreads()), and
 // progress(done, n) after each one from the finishing thread (serialised).  The first exception
 // thrown by a job is rethrown after all threads have stopped.
 inline void ParallelFor(int n, const std::function<void(int)>& job, unsigned threads = 0,
                         const std::function<void(int, int)>& progress = {}) {
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  if (threads == 0) threads = DefaultThreads();
   threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max(n, 1)));
   std::atomic<int> next{0}, done{0};
   std::exception_ptr error;

@@ -1,0 +1,168 @@
+// Campaigns: the file's errors name their key, expansion is deterministic and within its limits,
+// the flights' order and seeds, rows that round-trip, any slice flies the rows of the whole, and
+// the summary's statistics.
+#include "tetherplan/campaign/campaign.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "tetherplan/campaign/flights.hpp"
+#include "tetherplan/campaign/summary.hpp"
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/kinematics.hpp"
+
+namespace tetherplan::campaign {
+namespace {
+
+const char* kSmall = R"({
+  "name": "t", "seed": 4, "trials": 2,
+  "paths": [{"name": "leg", "corners": [[1.5, 1.0, -1.0], [1.5, 1.2, 1.0]]},
+            {"generate": {"count": 2, "seed": 3, "corners": [2, 3], "length_m": [1.5, 5], "elevation_deg": [15, 60], "leg_m": [0.8, 2]}}],
+  "controllers": ["velocity", "position"],
+  "spacings": ["uniform:0.5"],
+  "plants": [{"name": "default"}, {"name": "dyn", "model": "dynamic"}]
+})";
+
+std::string Message(const std::string& text) {
+  try {
+    ParseCampaignJson(text, "c.json", "");
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kMalformedInput) << e.what();
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(Campaign, ErrorsNameTheKeyAndTheLimit) {
+  EXPECT_NE(Message(R"({"paths": [{"file": "x"}], "trails": 3})").find("unknown key \"trails\""), std::string::npos);
+  EXPECT_NE(Message(R"({})").find("\"paths\" is required"), std::string::npos);
+  EXPECT_NE(Message(R"({"paths": [{"corners": [[1,1,1],[2,1,1]]}], "trials": 0})").find("\"trials\" = 0 must be within [1, 10000000]"),
+            std::string::npos);
+  EXPECT_NE(Message(R"({"paths": [{"corners": [[1,1,1],[2,1,1]]}], "controllers": ["pid"]})").find("\"pid\" is not position"),
+            std::string::npos);
+  EXPECT_NE(Message(R"({"paths": [{"corners": [[1,1,1],[2,1,1]]}], "spacings": ["uniform:-1"]})").find("key \"spacings\""),
+            std::string::npos);
+  EXPECT_NE(Message(R"({"paths": [{"generate": {"count": 2, "corners": [2, 3], "length_m": [1, 50], "elevation_deg": [0, 40], "leg_m": [1, 2]}}]})")
+                .find("paths[0].generate.length_m\" = [1, 50] must satisfy 0.5 <= low <= high <= 45"),
+            std::string::npos);
+  EXPECT_NE(Message(R"({"paths": [{"corners": [[1,1,1],[2,1,1]]}], "plants": [{"sample": {"count": 2, "fields": {"wind": {"uniform": [0, 1]}}}}]})")
+                .find("\"wind\" is not a field of the kinematic plant"),
+            std::string::npos);
+  // A drawn value out of its field's limits is named with the plant it was drawn for.
+  EXPECT_NE(Message(R"({"paths": [{"corners": [[1,1,1],[2,1,1]]}], "plants": [{"sample": {"count": 3, "fields": {"gust_std_mps": {"uniform": [-1, -0.5]}}}}]})")
+                .find("gust_std_mps = -"),
+            std::string::npos);
+  EXPECT_NE(Message(R"({"paths": [{"corners": [[1,1,1],[2,1,1]]}], "plants": [{"name": "x", "model": "quantum"}]})")
+                .find("plants[0].model\" = \"quantum\""),
+            std::string::npos);
+  EXPECT_NE(Message(R"({"paths": [{"corners": [[1,1,1],[2,1,1]]}], "metrics": ["speed"]})").find("\"speed\" is not a metric"),
+            std::string::npos);
+  EXPECT_NE(Message("[1]").find("JSON object"), std::string::npos);
+  EXPECT_NE(Message("{").find("invalid JSON"), std::string::npos);
+  try {
+    ParseCampaignJson(R"({"paths": [{"file": "/no/such/path.csv"}]})", "c.json", "");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kCannotOpen);
+  }
+}
+
+TEST(Campaign, GeneratedPathsAreDeterministicAndWithinTheirLimits) {
+  const char* text = R"({"paths": [{"generate": {"count": 200, "seed": 9, "corners": [2, 5], "length_m": [2, 10],
+                         "elevation_deg": [10, 70], "leg_m": [1, 4], "min_height_m": 1.2}}]})";
+  const Campaign a = ParseCampaignJson(text, "c.json", ""), b = ParseCampaignJson(text, "c.json", "");
+  ASSERT_EQ(a.paths.size(), 200u);
+  int corners_seen[6] = {0};
+  for (std::size_t i = 0; i < a.paths.size(); ++i) {
+    ASSERT_EQ(a.paths[i].corners, b.paths[i].corners);
+    const auto& c = a.paths[i].corners;
+    ASSERT_GE(c.size(), 2u);
+    ASSERT_LE(c.size(), 5u);
+    ++corners_seen[c.size()];
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      const model::TetherState q = model::ToTether(c[k]).state;
+      EXPECT_GE(q.length, 2.0 - 2e-3);
+      EXPECT_LE(q.length, 10.0 + 2e-3);
+      EXPECT_GE(c[k].y(), 1.2 - 1e-3);
+      EXPECT_LE(q.elevation * model::kRadToDeg, 70.0 + 0.1);
+      if (k > 0) {
+        EXPECT_GE((c[k] - c[k - 1]).norm(), 1.0 - 2e-3);
+        EXPECT_LE((c[k] - c[k - 1]).norm(), 4.0 + 2e-3);
+      }
+    }
+  }
+  for (int n = 2; n <= 5; ++n) EXPECT_GT(corners_seen[n], 20) << n << " corners";
+}
+
+TEST(Campaign, FlightsAreNumberedTrialFastestWithTheirOwnSeeds) {
+  const Campaign c = ParseCampaignJson(kSmall, "c.json", "");
+  ASSERT_EQ(c.paths.size(), 3u);
+  EXPECT_EQ(c.Flights(), 3 * 2 * 1 * 2 * 2);
+  const FlightKey k = KeyOf(c, 13);  // ((path 1, controller 1), spacing 0, plant 0, trial 1)
+  EXPECT_EQ(k.trial, 1);
+  EXPECT_EQ(k.plant, 0);
+  EXPECT_EQ(k.controller, 1);
+  EXPECT_EQ(k.path, 1);
+  EXPECT_NE(FlightSeed(c, 0), FlightSeed(c, 1));
+  for (std::int64_t f = 0; f < c.Flights(); ++f) {
+    const FlightKey q = KeyOf(c, f);
+    EXPECT_EQ(((((q.path * 2 + q.controller) * 1 + q.spacing) * 2 + q.plant) * 2 + q.trial), f);
+  }
+}
+
+TEST(Campaign, AnySliceFliesTheRowsOfTheWholeAndTheyRoundTrip) {
+  const Campaign c = ParseCampaignJson(kSmall, "c.json", "");
+  const std::vector<std::string> all = RunFlights(c, {});
+  ASSERT_EQ(static_cast<std::int64_t>(all.size()), c.Flights());
+  RunOptions slice;
+  slice.first = 5;
+  slice.last = 17;
+  slice.threads = 1;
+  const std::vector<std::string> part = RunFlights(c, slice);
+  ASSERT_EQ(part.size(), 12u);
+  for (std::size_t i = 0; i < part.size(); ++i) EXPECT_EQ(part[i], all[5 + i]);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const FlightRow r = ParseFlightsCsvRow(c, all[i], "f.csv", static_cast<long>(i) + 2);
+    EXPECT_EQ(r.flight, static_cast<std::int64_t>(i));
+    EXPECT_EQ(r.line, all[i]);
+    EXPECT_EQ(r.metrics.size(), MetricNames().size());
+  }
+  // A replay is the row.
+  EXPECT_EQ(ReplayFlight(c, 9).row, all[9]);
+  // Rows of another campaign are refused.
+  const Campaign other = ParseCampaignJson(std::string(kSmall).replace(std::string(kSmall).find("\"seed\": 4"), 9, "\"seed\": 5"),
+                                           "o.json", "");
+  EXPECT_THROW(ParseFlightsCsvRow(other, all[3], "f.csv", 5), Error);
+  EXPECT_THROW(ParseFlightsCsvRow(c, all[3] + ",extra", "f.csv", 5), Error);
+}
+
+TEST(Campaign, APathNoPlanCanBeMadeForEndsNoPlanWithTheReason) {
+  const Campaign c = ParseCampaignJson(R"({"trials": 2, "paths": [{"corners": [[1, 1, 1], [60, 1, 1]]}], "spacings": ["uniform:1"]})",
+                                       "c.json", "");
+  const std::vector<std::string> rows = RunFlights(c, {});
+  ASSERT_EQ(rows.size(), 2u);
+  const FlightRow r = ParseFlightsCsvRow(c, rows[0], "f.csv", 2);
+  EXPECT_EQ(r.status, "no_plan");
+  EXPECT_NE(r.note.find("infeasible"), std::string::npos) << r.note;
+}
+
+TEST(Summary, WilsonIntervalsAndNearestRankQuantiles) {
+  const Rate zero = WilsonRate(0, 100);
+  EXPECT_EQ(zero.value, 0.0);
+  EXPECT_EQ(zero.low, 0.0);
+  EXPECT_NEAR(zero.high, 0.0370, 1e-4);  // the rule of three's neighbour
+  const Rate half = WilsonRate(50, 100);
+  EXPECT_NEAR(half.low, 0.4038, 1e-4);
+  EXPECT_NEAR(half.high, 0.5962, 1e-4);
+  const Quantiles q = QuantilesOf({5, 1, 4, 2, 3, 10, 9, 8, 7, 6});
+  EXPECT_EQ(q.p50, 5);
+  EXPECT_EQ(q.p90, 9);
+  EXPECT_EQ(q.p99, 10);
+  EXPECT_EQ(q.max, 10);
+  EXPECT_DOUBLE_EQ(q.mean, 5.5);
+}
+
+}  // namespace
+}  // namespace tetherplan::campaign
