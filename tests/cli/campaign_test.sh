@@ -97,7 +97,14 @@ expect 64 "--trials with a campaign" -- "$bin" bench --campaign c.json --trials 
 expect 0 "--flights" -- "$bin" bench --campaign c.json --flights 100 --out small --quiet
 check "--flights 100 flies 128 (2 trials x 64 combinations)" bash -c "test \$(tail -n +2 small/flights.csv | wc -l) -eq 128"
 
+if [[ -n "$mpi" ]] && ! command -v mpirun >/dev/null; then
+  echo "SKIP: tetherplan-mpi built but mpirun not found (scripts/deps.sh installs openmpi-bin)"
+  mpi=""
+fi
 if [[ -n "$mpi" ]]; then
+  # In containers without ptrace rights Open MPI's shared-memory single copy (CMA) fails; plain
+  # copies work everywhere.
+  export OMPI_MCA_btl_vader_single_copy_mechanism=none
   # Under ASan, Open MPI's own allocations outlive MPI_Finalize: leak checking is for our code,
   # which the single-process runs above cover.
   [[ -n "${ASAN_OPTIONS:-}" ]] && export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"
