@@ -110,13 +110,22 @@ if [[ -n "$mpi" ]]; then
   [[ -n "${ASAN_OPTIONS:-}" ]] && export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"
   run=(mpirun --oversubscribe -n 2)
   [[ $(id -u) -eq 0 ]] && run+=(--allow-run-as-root)
+  # mpirun itself must be able to start two processes here (a sandbox may forbid it): that is the
+  # machine, not tetherplan, and is skipped with its message; everything after it is tested.
+  if ! "${run[@]}" true >mpi_probe.txt 2>&1; then
+    echo "SKIP: mpirun cannot start 2 processes on this machine:"
+    head -5 mpi_probe.txt
+    mpi=""
+  fi
+fi
+if [[ -n "$mpi" ]]; then
   expect 0 "2 MPI ranks" -- "${run[@]}" "$mpi" bench --campaign c.json --out mpi2 --quiet
   for f in $files; do check "2 ranks write the same bytes: $f" cmp -s full/$f mpi2/$f; done
   "${run[@]}" "$mpi" bench --campaign c.json --out /proc/no/such --quiet >out.txt 2>err.txt
   check "an MPI rank that cannot write stops the job with 73" test $? -eq 73
   check "one error line" bash -c "test \$(grep -c '^error: ' err.txt) -eq 1"
 else
-  echo "SKIP: tetherplan-mpi not built (Open MPI not found)"
+  echo "SKIP: no MPI runs (tetherplan-mpi not built, or mpirun unusable: see above)"
 fi
 
 echo "$passed passed, $failed failed"
