@@ -72,13 +72,13 @@ std::string ResultsCsv(const std::vector<Run>& runs) {
   return s;
 }
 
-std::string ResultsJson(const std::vector<Run>& runs, const BenchArgs& args) {
+std::string ResultsJson(const std::vector<Run>& runs, const BenchArgs& args, const model::PlantParams& plant) {
   using Json = nlohmann::ordered_json;
   Json doc;
   doc["suite"] = args.suite;
   doc["trials_per_configuration"] = args.trials;
   doc["seed"] = args.seed;
-  if (!args.plant.empty()) doc["plant"] = {{"file", args.plant}, {"model", model::ToString(BenchPlant(args).model)}};
+  if (!args.plant.empty()) doc["plant"] = {{"file", args.plant}, {"model", model::ToString(plant.model)}};
   doc["configurations"] = Json::array();
   for (const Run& r : runs) {
     Json c;
@@ -112,11 +112,11 @@ std::string ResultsJson(const std::vector<Run>& runs, const BenchArgs& args) {
   return doc.dump(2) + "\n";
 }
 
-std::string ResultsMarkdown(const std::vector<Run>& runs, const BenchArgs& args) {
+std::string ResultsMarkdown(const std::vector<Run>& runs, const BenchArgs& args, const model::PlantParams& plant) {
   std::ostringstream s;
   s << "# tetherplan bench --suite " << args.suite << "\n\n"
     << args.trials << " trials per configuration, seed " << args.seed
-    << (args.plant.empty() ? "" : ", in " + BenchPlantName(args)) << "; means over the trials. CTE: cross-track error (m); angle: angular difference (deg, lower is "
+    << (args.plant.empty() ? "" : ", in " + BenchPlantName(args, plant)) << "; means over the trials. CTE: cross-track error (m); angle: angular difference (deg, lower is "
        "smoother); done: trials completed.\n";
   for (std::size_t p = 0; p < PaperPaths().size(); ++p) {
     s << "\n## " << PaperPaths()[p].name << ": " << PaperPaths()[p].description << "\n\n"
@@ -228,9 +228,9 @@ model::PlantParams BenchPlant(const BenchArgs& args) {
   return model::ParsePlantParamsJson(planner::ReadTextFile(args.plant), args.plant);
 }
 
-std::string BenchPlantName(const BenchArgs& args) {
+std::string BenchPlantName(const BenchArgs& args, const model::PlantParams& plant) {
   if (args.plant.empty()) return "the default plant";
-  return "`" + args.plant + "` (" + model::ToString(BenchPlant(args).model) + " model)";
+  return "`" + args.plant + "` (" + model::ToString(plant.model) + " model)";
 }
 
 std::function<void(int, int)> ProgressBar() {
@@ -272,8 +272,8 @@ int RunBench(const BenchArgs& given) {
     throw Error(ErrorKind::kUsage, "--trials " + std::to_string(args.trials) + " must be within [1, " +
                                        std::to_string(max_trials) + "]");
   const model::PlantParams plant = BenchPlant(args);  // a bad file fails before anything is written
-  if (args.suite == "optimizer") return RunOptimizerBench(args);
-  if (args.suite == "safety") return RunSafetyBench(args);
+  if (args.suite == "optimizer") return RunOptimizerBench(args, plant);
+  if (args.suite == "safety") return RunSafetyBench(args, plant);
   PrepareOutputDirectory(args.out);
 
   std::vector<Run> runs;
@@ -305,7 +305,7 @@ int RunBench(const BenchArgs& given) {
   for (Run& r : runs) r.aggregate = control::Aggregate(r.metrics);
 
   WriteFigures(runs, args.out);
-  WriteSuiteResults(args.out, ResultsCsv(runs), ResultsJson(runs, args), ResultsMarkdown(runs, args), args.quiet,
+  WriteSuiteResults(args.out, ResultsCsv(runs), ResultsJson(runs, args, plant), ResultsMarkdown(runs, args, plant), args.quiet,
                     " and the SVG figures");
   return 0;
 }

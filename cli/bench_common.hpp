@@ -23,12 +23,13 @@ std::function<void(int, int)> ProgressBar();
 // The plant `bench --plant FILE` names (the default plant without it).  Throws Error (65, 66).
 struct BenchArgs;
 model::PlantParams BenchPlant(const BenchArgs& args);
-// "the default plant" or "FILE (kinematic|dynamic model)", for the suites' reports.
-std::string BenchPlantName(const BenchArgs& args);
+// "`FILE` (kinematic|dynamic model)", for the suites' reports (`plant` is BenchPlant's).
+std::string BenchPlantName(const BenchArgs& args, const model::PlantParams& plant);
 
 // Runs `bench --suite optimizer` (optimizer_bench.cpp).
-int RunOptimizerBench(const BenchArgs& args);
+// `plant`: BenchPlant(args), read once by RunBench.
+int RunOptimizerBench(const BenchArgs& args, const model::PlantParams& plant);
 // Runs `bench --suite safety` (safety_bench.cpp).
-int RunSafetyBench(const BenchArgs& args);
+int RunSafetyBench(const BenchArgs& args, const model::PlantParams& plant);
 
 }  // namespace tetherplan::cli

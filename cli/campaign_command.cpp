@@ -71,11 +71,6 @@ struct Slice {
   int k = 0, n = 1;
   std::int64_t chunk = 1, flights = 0;
   bool Has(std::int64_t f) const { return n == 1 || (f / chunk) % n == k; }
-  std::int64_t Count() const {
-    std::int64_t count = 0;
-    for (std::int64_t f = 0; f < flights; ++f) count += Has(f) ? 1 : 0;
-    return count;
-  }
 };
 
 Slice SliceOf(const std::string& shard, std::int64_t flights) {

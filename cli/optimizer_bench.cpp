@@ -39,12 +39,12 @@ std::string CandidateName(control::ControllerKind c, double h) {
 
 }  // namespace
 
-int RunOptimizerBench(const BenchArgs& args) {
+int RunOptimizerBench(const BenchArgs& args, const model::PlantParams& plant) {
   planner::ConfigureOmpl(args.seed);  // the obstacle mission's detour: before any OMPL use
   const int trials = args.trials;
   const std::string out = PrepareOutputDirectory(args.out);
   const auto& missions = OptimizerMissions();
-  const std::vector<SuitePlant> plants = OptimizerPlants(BenchPlant(args));
+  const std::vector<SuitePlant> plants = OptimizerPlants(plant);
 
   // The plans: for every mission, the fifteen uniform ones and the optimised one.
   std::vector<std::vector<Candidate>> plans(missions.size());
@@ -134,7 +134,7 @@ int RunOptimizerBench(const BenchArgs& args) {
   doc["suite"] = "optimizer";
   doc["trials"] = trials;
   doc["seed"] = args.seed;
-  if (!args.plant.empty()) doc["plant"] = {{"file", args.plant}, {"model", model::ToString(BenchPlant(args).model)}};
+  if (!args.plant.empty()) doc["plant"] = {{"file", args.plant}, {"model", model::ToString(plant.model)}};
   doc["results"] = Json::array();
   std::ostringstream md;
   md << "# tetherplan bench --suite optimizer\n\n"
@@ -142,7 +142,7 @@ int RunOptimizerBench(const BenchArgs& args) {
      << ". J = CTE + 0.01 m/deg x angle, means over the evaluation trials. The optimised plan (composite) was "
         "planned for the default plant and its band only; the hindsight best of the fifteen uniform plans was "
         "chosen on the selection trials in the judging plant itself."
-     << (args.plant.empty() ? std::string() : " The judging plants derive from " + BenchPlantName(args) + ".")
+     << (args.plant.empty() ? std::string() : " The judging plants derive from " + BenchPlantName(args, plant) + ".")
      << "\n";
   std::string csv =
       "mission,plant,plan,waypoints,selection_objective,selection_completion,objective,cross_track_error_m,"

@@ -90,10 +90,10 @@ std::string Percent(int part, int whole) { return whole > 0 ? Fixed(100.0 * part
 
 }  // namespace
 
-int RunSafetyBench(const BenchArgs& args) {
+int RunSafetyBench(const BenchArgs& args, const model::PlantParams& plant) {
   planner::ConfigureOmpl(args.seed);  // before any OMPL use: the detours are reproducible
   const std::string out = PrepareOutputDirectory(args.out);
-  const std::vector<SuitePlant> plants = SafetyPlants(BenchPlant(args));
+  const std::vector<SuitePlant> plants = SafetyPlants(plant);
 
   // The plans, made as `tetherplan plan` makes them (default plant, its band, 200 safety flights).
   std::vector<Case> cases;
@@ -148,7 +148,7 @@ int RunSafetyBench(const BenchArgs& args) {
   doc["suite"] = "safety";
   doc["flights_per_plan_and_plant"] = args.trials;
   doc["seed"] = args.seed;
-  if (!args.plant.empty()) doc["plant"] = {{"file", args.plant}, {"model", model::ToString(BenchPlant(args).model)}};
+  if (!args.plant.empty()) doc["plant"] = {{"file", args.plant}, {"model", model::ToString(plant.model)}};
   doc["plants"] = Json::array();
   for (const SuitePlant& p : plants) doc["plants"].push_back({{"name", p.name}, {"description", p.description}});
   doc["results"] = Json::array();
@@ -160,7 +160,7 @@ int RunSafetyBench(const BenchArgs& args) {
      << args.trials << " flights per plan and plant, seed " << args.seed
      << "; each plan made by `plan` for the default plant (verified by its own 200 flights over its band), then "
         "judged on the ground truth in "
-     << (args.plant.empty() ? std::string("the default plant") : "the judging plant " + BenchPlantName(args))
+     << (args.plant.empty() ? std::string("the default plant") : "the judging plant " + BenchPlantName(args, plant))
      << " (the `default` column) and in " << plants.size() - 1
      << " plants off it by up to 30 % per field, on seeds the planner never saw.\n\n"
      << "| mission | spacing | plan | safety margins (m) | default: done / collided | off plants: done / collided | "

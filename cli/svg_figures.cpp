@@ -75,16 +75,21 @@ std::string Axes(const Box& b, const std::string& x_label, const std::string& y_
   return s.str();
 }
 
+// The document's opening: its size, a white background and the title centred at `title_y`.
+std::string SvgOpen(double width, double height, const std::string& title, int title_y) {
+  return "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + Fixed(width, 0) + "\" height=\"" + Fixed(height, 0) +
+         "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"" +
+         Fixed(width / 2, 0) + "\" y=\"" + std::to_string(title_y) +
+         "\" font-size=\"14\" text-anchor=\"middle\">" + Escape(title) + "</text>\n";
+}
+
 }  // namespace
 
 std::string TopViewSvg(const std::string& title, const std::vector<TopViewPanel>& panels) {
   const double panel = 220, margin = 45;
   const double width = margin + static_cast<double>(panels.size()) * (panel + margin), height = panel + 2 * margin + 20;
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << Fixed(width, 0) << "\" height=\"" << Fixed(height, 0)
-    << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"" << Fixed(width / 2, 0) << "\" y=\"18\" font-size=\"14\" text-anchor=\"middle\">" << Escape(title)
-    << "</text>\n";
+  s << SvgOpen(width, height, title, 18);
   for (std::size_t i = 0; i < panels.size(); ++i) {
     const TopViewPanel& p = panels[i];
     // Equal scales on both axes; the studio's 4 x 4 m floor unless the flight leaves it.
@@ -132,10 +137,7 @@ std::string LineChartSvg(const std::string& title, const std::string& x_label, c
   const double pad = 0.05 * (hi_x - lo_x);
   const Box b{70, 40, width - 200, height - 90, lo_x - pad, hi_x + pad, 0.0, hi_y * 1.1};
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << Fixed(width, 0) << "\" height=\"" << Fixed(height, 0)
-    << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"" << Fixed(width / 2, 0) << "\" y=\"22\" font-size=\"14\" text-anchor=\"middle\">" << Escape(title)
-    << "</text>\n";
+  s << SvgOpen(width, height, title, 22);
   s << Axes(b, x_label, y_label);
   for (std::size_t i = 0; i < series.size(); ++i) {
     const char* colour = kColours[i % 6];
@@ -176,10 +178,7 @@ std::string BoxPlotSvg(const std::string& title, const std::string& y_label, con
   const double n = static_cast<double>(std::max<std::size_t>(boxes.size(), 1));
   const Box b{70, 40, width - 110, height - 90, 0.0, n, 0.0, hi_y * 1.1};
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << Fixed(width, 0) << "\" height=\"" << Fixed(height, 0)
-    << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"" << Fixed(width / 2, 0) << "\" y=\"22\" font-size=\"14\" text-anchor=\"middle\">" << Escape(title)
-    << "</text>\n";
+  s << SvgOpen(width, height, title, 22);
   s << Axes(b, "", y_label);
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const auto& v = boxes[i].values;
@@ -214,10 +213,7 @@ std::string ScatterSvg(const std::string& title, const std::string& x_label, con
   const double px = 0.05 * (hi_x - lo_x), py = 0.1 * (hi_y - lo_y);
   const Box b{70, 40, width - 200, height - 90, lo_x - px, hi_x + px, lo_y - py, hi_y + py};
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << Fixed(width, 0) << "\" height=\"" << Fixed(height, 0)
-    << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"" << Fixed(width / 2, 0) << "\" y=\"22\" font-size=\"14\" text-anchor=\"middle\">" << Escape(title)
-    << "</text>\n";
+  s << SvgOpen(width, height, title, 22);
   s << Axes(b, x_label, y_label);
   for (std::size_t i = 0; i < series.size(); ++i) {
     const char* colour = kColours[i % 6];

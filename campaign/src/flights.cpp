@@ -1,5 +1,7 @@
 #include "tetherplan/campaign/flights.hpp"
 
+#include "decimal.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -17,16 +19,8 @@ namespace tetherplan::campaign {
 
 namespace {
 
-// Four decimals, locale-independent; empty for a value that does not exist (NaN, no obstacle).
-std::string Cell(double v) {
-  if (!std::isfinite(v)) return "";
-  if (v == 0.0) v = 0.0;  // no "-0"
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v, std::chars_format::fixed, 4);
-  std::string s(buf, r.ptr);
-  if (s == "-0.0000") s = "0.0000";
-  return s;
-}
+// Four decimals; empty for a value that does not exist.
+std::string Cell(double v) { return internal::Decimal(v, 4, ""); }
 
 std::string NoteSafe(std::string s) {
   for (char& ch : s)

@@ -1,5 +1,7 @@
 #include "tetherplan/campaign/summary.hpp"
 
+#include "decimal.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -29,12 +31,7 @@ double Round(double v, int decimals) {
   return std::round(v * f) / f;
 }
 
-std::string Fixed(double v, int decimals) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v == 0.0 ? 0.0 : v, std::chars_format::fixed, decimals);
-  return std::string(buf, r.ptr);
-}
+std::string Fixed(double v, int decimals) { return internal::Decimal(v, decimals, "-"); }
 
 std::string Percent(const Rate& r) {
   return Fixed(100.0 * r.value, 2) + " % [" + Fixed(100.0 * r.low, 2) + ", " + Fixed(100.0 * r.high, 2) + "]";

@@ -4,27 +4,11 @@
 # row replays to itself; bad input gets one error line and the contract's exit code.
 # Usage: campaign_test.sh TETHERPLAN [TETHERPLAN_MPI] SOURCE_DIR
 set -u
+source "$(dirname "${BASH_SOURCE[0]}")/harness.sh"
 bin=$1 mpi=$2 src=$3
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
-passed=0 failed=0
-check() {
-  local what=$1
-  shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $what"; fi
-}
-expect() {  # expect CODE WHAT -- command...: the exit code, and one error line when it fails
-  local code=$1 what=$2
-  shift 3
-  "$@" >out.txt 2>err.txt
-  local got=$?
-  local ok=1
-  [[ $got -eq $code ]] || ok=0
-  if [[ $code -ne 0 ]]; then [[ $(grep -c '^error: ' err.txt) -eq 1 ]] || ok=0; fi
-  if [[ $ok -eq 1 ]]; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $what (exit $got)"; cat err.txt; fi
-}
-
 cp "$src/data/paths/path1.csv" p1.csv
 cat > c.json <<'JSON'
 {

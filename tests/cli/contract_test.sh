@@ -2,41 +2,12 @@
 # The command line as the contract fixes it: exit codes, one `error:` line, no partial output,
 # inputs never overwritten, byte-identical reruns.  Usage: contract_test.sh TETHERPLAN SOURCE_DIR
 set -u
+source "$(dirname "${BASH_SOURCE[0]}")/harness.sh"
 bin=$1
 src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
-passed=0
-failed=0
-
-# expect CODE DESCRIPTION -- COMMAND...: the exit code, and for non-zero codes exactly one stderr
-# line starting "error: " and nothing on stdout.
-expect() {
-  local code=$1 what=$2
-  shift 3
-  "$@" >out.txt 2>err.txt
-  local got=$?
-  local ok=1
-  [[ $got -eq $code ]] || ok=0
-  if [[ $code -ne 0 ]]; then
-    [[ $(grep -c '^error: ' err.txt) -eq 1 ]] || ok=0
-    [[ ! -s out.txt ]] || ok=0
-  fi
-  if [[ $ok -eq 1 ]]; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $what: expected exit $code, got $got"
-    sed 's/^/  stderr: /' err.txt | head -5
-  fi
-}
-check() {
-  local what=$1
-  shift
-  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL: $what"; fi
-}
-
 cp "$src/data/paths/path1.csv" p1.csv
 cp "$src/data/paths/path2.csv" p2.csv
 printf 'x,y,z\n1,1,1\n' > one.csv
