@@ -19,13 +19,14 @@ include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 include(cmake/Module.cmake)
 
-# Data flow: model -> control -> planner -> mission, campaign -> cli.  Each folder is one target and one
+# Data flow: model -> control -> planner -> mission, campaign, viewer -> cli.  Each folder is one target and one
 # namespace.
 add_subdirectory(model)
 add_subdirectory(control)
 add_subdirectory(planner)
 add_subdirectory(mission)
 add_subdirectory(campaign)
+add_subdirectory(viewer)
 
 # The version header, generated from project(): the one place the version is written.
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/tetherplan/version.hpp @ONLY)
@@ -36,7 +37,7 @@ add_library(tetherplan_all INTERFACE)
 add_library(tetherplan::tetherplan ALIAS tetherplan_all)
 set_target_properties(tetherplan_all PROPERTIES EXPORT_NAME tetherplan)
 target_link_libraries(tetherplan_all INTERFACE tetherplan_model tetherplan_control tetherplan_planner
-  tetherplan_mission tetherplan_campaign)
+  tetherplan_mission tetherplan_campaign tetherplan_viewer)
 target_include_directories(tetherplan_all INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>

@@ -2,6 +2,8 @@
 // results as CSV, JSON, a Markdown table and SVG figures like the paper's.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -21,6 +23,7 @@
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/planner.hpp"
+#include "tetherplan/viewer/view_page.hpp"
 
 namespace tetherplan::cli {
 
@@ -164,10 +167,27 @@ void WriteFigures(const std::vector<Run>& runs, const std::string& dir) {
     std::map<control::ControllerKind, std::vector<const Run*>> by_controller;
     for (const Run& r : runs)
       if (r.experiment.path == static_cast<int>(p)) by_controller[r.experiment.controller].push_back(&r);
-    std::vector<Series> accuracy, smoothness;
+    // The densities flown, and per controller the trials' values at each (the paper's Fig. 8, 9
+    // and 11 show the spread over trials, not only the mean).
+    std::vector<double> intervals;
+    for (const Run& r : runs)
+      if (r.experiment.path == static_cast<int>(p) &&
+          std::find(intervals.begin(), intervals.end(), r.experiment.interval_m) == intervals.end())
+        intervals.push_back(r.experiment.interval_m);
+    std::sort(intervals.begin(), intervals.end());
+    std::vector<std::string> groups;
+    for (double h : intervals) {
+      int waypoints = 0;
+      for (const Run& r : runs)
+        if (r.experiment.path == static_cast<int>(p) && r.experiment.interval_m == h)
+          waypoints = static_cast<int>(r.plan.waypoints.size());
+      groups.push_back(Fixed(h, h < 1 || h != std::floor(h) ? 1 : 0) + " m (" + std::to_string(waypoints) + " wp)");
+    }
+    std::vector<GroupedBoxSeries> accuracy, smoothness;
     for (const auto& [controller, list] : by_controller) {
       std::vector<TopViewPanel> panels;
-      Series a{control::ToString(controller), {}, {}}, sm{control::ToString(controller), {}, {}};
+      GroupedBoxSeries a{control::ToString(controller), std::vector<std::vector<double>>(intervals.size())};
+      GroupedBoxSeries sm{control::ToString(controller), std::vector<std::vector<double>>(intervals.size())};
       for (const Run* r : list) {
         TopViewPanel panel;
         panel.title = Fixed(r->experiment.interval_m, 1) + " m (" + std::to_string(r->plan.waypoints.size()) +
@@ -179,10 +199,12 @@ void WriteFigures(const std::vector<Run>& runs, const std::string& dir) {
         for (std::size_t k = 0; k < truth.size(); k += 4) panel.trajectory.push_back(truth[k]);
         if (!truth.empty()) panel.trajectory.push_back(truth.back());
         panels.push_back(panel);
-        a.x.push_back(r->experiment.interval_m);
-        a.y.push_back(r->aggregate.cross_track_error_mean_m);
-        sm.x.push_back(r->experiment.interval_m);
-        sm.y.push_back(r->aggregate.angular_difference_mean_deg);
+        const auto g = static_cast<std::size_t>(
+            std::find(intervals.begin(), intervals.end(), r->experiment.interval_m) - intervals.begin());
+        for (const auto& m : r->metrics) {
+          a.values[g].push_back(m.cross_track_error_mean_m);
+          sm.values[g].push_back(m.angular_difference_mean_deg);
+        }
       }
       const std::string name = PaperPaths()[p].name + "_" + control::ToString(controller);
       WriteFileAtomically(
@@ -193,12 +215,49 @@ void WriteFigures(const std::vector<Run>& runs, const std::string& dir) {
       smoothness.push_back(sm);
     }
     const std::string path = PaperPaths()[p].name;
-    WriteFileAtomically(
-        dir + "/accuracy_" + path + ".svg",
-        LineChartSvg("Flight accuracy, " + path, "waypoint interval (m)", "cross-track error, mean (m)", accuracy));
+    const std::string trials = std::to_string(runs.front().metrics.size()) + " trials each";
+    WriteFileAtomically(dir + "/accuracy_" + path + ".svg",
+                        GroupedBoxPlotSvg("Flight accuracy, " + path + " (" + trials + ")",
+                                          "waypoint interval (m), and the waypoints it gives",
+                                          "cross-track error, mean of a trial (m)", groups, accuracy));
     WriteFileAtomically(dir + "/smoothness_" + path + ".svg",
-                        LineChartSvg("Path smoothness, " + path, "waypoint interval (m)",
-                                     "angular difference, mean (deg)", smoothness));
+                        GroupedBoxPlotSvg("Path smoothness, " + path + " (" + trials + ")",
+                                          "waypoint interval (m), and the waypoints it gives",
+                                          "angular difference, mean of a trial (deg)", groups, smoothness));
+  }
+}
+
+// bench --view: one 3-D page per run, every trial (docs/viewer.md).
+void WriteViews(const std::vector<Run>& runs, const BenchArgs& args, const std::string& plant_name) {
+  const std::string dir = args.out + "/views";
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(ErrorKind::kCannotWrite, dir + ": cannot create: " + ec.message());
+  for (const Run& r : runs) {
+    viewer::ViewInput view;
+    view.title = Name(r);
+    view.subtitle = std::string(control::ToString(r.experiment.controller)) + " control, " +
+                    std::to_string(r.plan.waypoints.size()) + " waypoints (uniform " + Fixed(r.experiment.interval_m, 1) +
+                    " m); " + std::to_string(r.metrics.size()) + " trials, seed " + std::to_string(args.seed) + ", " +
+                    plant_name;
+    view.plan = r.plan;
+    view.scene = r.plan.scene;
+    for (std::size_t t = 0; t < r.records.size(); ++t) {
+      viewer::TrialView v;
+      v.trial = static_cast<int>(t);
+      v.record = r.records[t];
+      v.has_status = true;
+      v.status = r.metrics[t].status;
+      v.completed = r.metrics[t].completed;
+      v.has_metrics = true;
+      v.metrics = r.metrics[t];
+      view.trials.push_back(std::move(v));
+    }
+    view.measured_source = "tetherplan bench --suite paper";
+    viewer::ComputeMissingFigures(view);
+    std::string file = Name(r);  // path1/position/0.2 -> path1_position_0.2.html
+    std::replace(file.begin(), file.end(), '/', '_');
+    WriteFileAtomically(dir + "/" + file + ".html", viewer::ViewPageHtml(view));
   }
 }
 
@@ -249,11 +308,17 @@ int RunBench(const BenchArgs& given) {
   if (args.threads > 4096) throw Error(ErrorKind::kUsage, "--threads " + std::to_string(args.threads) + " must be <= 4096");
   // Campaigns: a campaign file, a built-in one, or the robustness suite (itself a campaign).
   if (!args.campaign.empty() || args.suite == "robustness") {
+    if (args.view)
+      throw Error(ErrorKind::kUsage, "--view: the paper suite writes a page per run; for a campaign's flight, "
+                                     "replay it with --trajectory and run tetherplan view");
     if (args.trials != 0) throw Error(ErrorKind::kUsage, "--trials: a campaign's size is --flights (or its \"trials\")");
     return RunCampaignBench(args);
   }
   if (args.suite != "paper" && args.suite != "optimizer" && args.suite != "safety")
     throw Error(ErrorKind::kUsage, "--suite: '" + args.suite + "' is not a suite (paper, optimizer, safety, robustness)");
+  if (args.view && args.suite != "paper")
+    throw Error(ErrorKind::kUsage, "--view: the paper suite writes a page per run; for a campaign's flight, "
+                                   "replay it with --trajectory and run tetherplan view");
   if (!args.shard.empty() || args.resume)
     throw Error(ErrorKind::kUsage, "--shard and --resume are for campaigns (--campaign, --suite robustness)");
   if (args.threads > 0) control::SetDefaultThreads(args.threads);
@@ -298,13 +363,14 @@ int RunBench(const BenchArgs& given) {
         const std::uint64_t seed = model::DeriveSeed(args.seed, static_cast<std::uint64_t>(job));
         r.records[t] = control::Fly(r.plan.waypoints, plant, options, seed);
         r.metrics[t] = control::EvaluateTrial(t, r.records[t], r.plan.reference, r.plan.smoothness_weight_m_per_deg);
-        // Only trial 0 is drawn; the others need no samples once measured.
-        if (t != 0) r.records[t].samples = {};
+        // Only trial 0 is drawn (but every trial in a view); the others need no samples once measured.
+        if (t != 0 && !args.view) r.records[t].samples = {};
       },
       0, progress);
   for (Run& r : runs) r.aggregate = control::Aggregate(r.metrics);
 
   WriteFigures(runs, args.out);
+  if (args.view) WriteViews(runs, args, BenchPlantName(args, plant));
   WriteSuiteResults(args.out, ResultsCsv(runs), ResultsJson(runs, args, plant), ResultsMarkdown(runs, args, plant), args.quiet,
                     " and the SVG figures");
   return 0;

@@ -21,6 +21,7 @@ inline CLI::Option* AddBenchOptions(CLI::App* bench_cmd, BenchArgs& bench) {
   bench_cmd->add_option("--out", bench.out, "output directory")->capture_default_str();
   CLI::Option* seed = bench_cmd->add_option("--seed", bench.seed, "random seed")->capture_default_str();
   bench_cmd->add_flag("--quiet", bench.quiet, "no summary on stdout");
+  bench_cmd->add_flag("--view", bench.view, "the paper suite: a 3-D page per run in DIR/views/ (HTML)");
   bench_cmd->add_option("--plant", bench.plant, "plant parameters JSON the suite flies in (kinematic or dynamic)");
   return seed;
 }

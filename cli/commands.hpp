@@ -38,6 +38,7 @@ struct SimulateArgs {
   std::string plant;
   std::string scene;  // judge the flights against this scene instead of the plan's own
   std::string velocity_form = "paper";  // paper | dls
+  std::string view;  // the 3-D page of the plan and these flights (docs/viewer.md)
 };
 int RunSimulate(const SimulateArgs& args);
 
@@ -59,6 +60,7 @@ struct BenchArgs {
   std::string out = "bench-out";
   std::uint64_t seed = 1;
   bool quiet = false;  // no summary on stdout
+  bool view = false;   // the paper suite: one 3-D page per run (DIR/views/, docs/viewer.md)
   // Campaigns (docs/campaigns.md): a campaign file, or a built-in one's name (paper, robustness).
   std::string campaign;
   std::int64_t flights = 0;  // the campaign's size (0: its own trials); for the suites, their trials
@@ -72,6 +74,15 @@ struct BenchArgs {
   std::string plant;
 };
 int RunBench(const BenchArgs& args);
+
+struct ViewArgs {
+  std::string plan;
+  std::string trajectory;  // the flights (simulate --trajectory)
+  std::string scene;       // instead of the plan's own
+  std::string metrics;     // their statuses and figures (simulate --metrics)
+  std::string output;      // the page
+};
+int RunView(const ViewArgs& args);
 
 struct ExportArgs {
   std::string plan;

@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
       ->add_option("--velocity-form", sim.velocity_form,
                    "paper (Eq. 10 exactly) | dls (damped least squares near the apex)")
       ->capture_default_str();
+  sim_cmd->add_option("--view", sim.view, "write the 3-D page of the plan and these flights (HTML)");
 
   tetherplan::cli::TuneArgs tune;
   CLI::App* tune_cmd = app.add_subcommand("tune", "tune the controllers' parameters on simulated flights (NLopt)");
@@ -107,6 +108,15 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("--out", merge.out, "output directory")->required();
   merge_cmd->add_option("SHARD_DIR", merge.shards, "the shards' output directories")->required();
 
+  tetherplan::cli::ViewArgs view;
+  CLI::App* view_cmd =
+      app.add_subcommand("view", "a self-contained 3-D page of a plan, its scene and its flights (HTML)");
+  view_cmd->add_option("PLAN", view.plan, "plan JSON written by tetherplan plan")->required();
+  view_cmd->add_option("--trajectory", view.trajectory, "trajectory CSV written by tetherplan simulate");
+  view_cmd->add_option("--scene", view.scene, "scene JSON (default: the plan's own)");
+  view_cmd->add_option("--metrics", view.metrics, "metrics JSON written by tetherplan simulate");
+  view_cmd->add_option("-o,--output", view.output, "the page to write (HTML)")->required();
+
   tetherplan::cli::ReplayArgs replay;
   CLI::App* replay_cmd = app.add_subcommand("replay", "fly one flight of a campaign again, from its row");
   replay_cmd->add_option("FLIGHTS", replay.flights, "DIR/flights.csv written by bench --campaign")->required();
@@ -135,6 +145,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand(replay_cmd)) return tetherplan::cli::RunReplay(replay);
     if (app.got_subcommand(tune_cmd)) return tetherplan::cli::RunTune(tune);
     if (app.got_subcommand(export_cmd)) return tetherplan::cli::RunExport(exp);
+    if (app.got_subcommand(view_cmd)) return tetherplan::cli::RunView(view);
   } catch (const tetherplan::Error& e) {
     const std::string hint = e.kind() == tetherplan::ErrorKind::kUsage ? " (run 'tetherplan --help')" : "";
     return Fail(e.what() + hint, tetherplan::ExitCode(e.kind()));

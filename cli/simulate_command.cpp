@@ -14,6 +14,7 @@
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/planner.hpp"
 #include "trajectory_csv.hpp"
+#include "view_command.hpp"
 
 namespace tetherplan::cli {
 
@@ -66,6 +67,7 @@ int RunSimulate(const SimulateArgs& args) {
   const std::vector<std::string> inputs{args.plan, args.plant, args.scene};
   if (!args.trajectory.empty()) CheckWritable(args.trajectory, inputs);
   if (!args.metrics.empty()) CheckWritable(args.metrics, inputs);
+  if (!args.view.empty()) CheckWritable(args.view, inputs);
 
   const planner::Plan plan = planner::ParsePlanJson(planner::ReadTextFile(args.plan), args.plan);
   // The scene the flights are judged against: --scene, else the plan's own, else the defaults.
@@ -81,7 +83,8 @@ int RunSimulate(const SimulateArgs& args) {
   options.executor.velocity.form = form;
 
   const planner::JudgedFlights flights =
-      planner::FlyJudged(plan, scene, plant, options, args.trials, args.seed, !args.trajectory.empty());
+      planner::FlyJudged(plan, scene, plant, options, args.trials, args.seed,
+                         !args.trajectory.empty() || !args.view.empty());
   const std::vector<control::FlightRecord>& records = flights.records;
   const std::vector<control::TrialMetrics>& metrics = flights.metrics;
   const std::vector<planner::FlightSafety>& safety = flights.safety;
@@ -113,6 +116,20 @@ int RunSimulate(const SimulateArgs& args) {
                         {"cone_samples", worst.cone_samples}};
     WriteFileAtomically(args.metrics, doc.dump(2) + "\n", inputs);
   }
+  if (!args.view.empty()) {
+    viewer::ViewInput view;
+    const auto slash = args.plan.find_last_of('/');
+    view.title = slash == std::string::npos ? args.plan : args.plan.substr(slash + 1);
+    view.subtitle = std::string(control::ToString(plan.controller)) + " control, " +
+                    std::to_string(plan.waypoints.size()) + " waypoints; " + std::to_string(args.trials) +
+                    " simulated trial(s), seed " + std::to_string(args.seed) +
+                    (args.plant.empty() ? "" : ", plant " + args.plant);
+    view.plan = plan;
+    view.scene = scene;
+    view.trials = TrialViewsOf(flights);
+    view.measured_source = "tetherplan simulate";
+    WriteViewPage(args.view, std::move(view), inputs);
+  }
   std::ostringstream summary;
   int completed = 0;
   for (const auto& m : metrics) completed += m.completed ? 1 : 0;
@@ -132,7 +149,7 @@ int RunSimulate(const SimulateArgs& args) {
     if (!metrics[t].completed)
       summary << "  trial " << metrics[t].trial << ": " << metrics[t].status << " at " << Fixed(metrics[t].time_s, 2)
               << " s" << (records[t].fault.empty() ? "" : " (" + records[t].fault + ")") << "\n";
-  if (args.trajectory.empty() && args.metrics.empty())
+  if (args.trajectory.empty() && args.metrics.empty() && args.view.empty())
     WriteStdout(summary.str());
   else
     std::cerr << summary.str();

@@ -52,12 +52,13 @@ double NiceStep(double range) {
   return 10.0 * mag;
 }
 
-std::string Axes(const Box& b, const std::string& x_label, const std::string& y_label) {
+// numeric_x false: the x axis is categories the caller labels itself.
+std::string Axes(const Box& b, const std::string& x_label, const std::string& y_label, bool numeric_x = true) {
   std::ostringstream s;
   s << "<rect x=\"" << Fixed(b.x0, 1) << "\" y=\"" << Fixed(b.y0, 1) << "\" width=\"" << Fixed(b.w, 1) << "\" height=\""
     << Fixed(b.h, 1) << "\" fill=\"none\" stroke=\"#444\"/>\n";
   const double sx = NiceStep(b.hi_x - b.lo_x), sy = NiceStep(b.hi_y - b.lo_y);
-  for (double v = std::ceil(b.lo_x / sx) * sx; v <= b.hi_x + 1e-9; v += sx)
+  for (double v = std::ceil(b.lo_x / sx) * sx; numeric_x && v <= b.hi_x + 1e-9; v += sx)
     s << "<text x=\"" << Fixed(b.X(v), 1) << "\" y=\"" << Fixed(b.y0 + b.h + 14, 1)
       << "\" font-size=\"10\" text-anchor=\"middle\">" << Fixed(v, sx < 1 ? 1 : 0) << "</text>\n";
   for (double v = std::ceil(b.lo_y / sy) * sy; v <= b.hi_y + 1e-9; v += sy)
@@ -170,6 +171,25 @@ double Percentile(std::vector<double> v, double p) {
 
 }  // namespace
 
+namespace {
+
+// One box (25th-75th percentile, the median marked, whiskers at the 5th and 95th) centred at cx.
+std::string BoxSvg(const Box& b, double cx, double half, const std::vector<double>& v, const char* colour) {
+  if (v.empty()) return {};
+  const double p5 = Percentile(v, 0.05), p25 = Percentile(v, 0.25), p50 = Percentile(v, 0.5),
+               p75 = Percentile(v, 0.75), p95 = Percentile(v, 0.95);
+  std::ostringstream s;
+  s << "<line x1=\"" << Fixed(cx, 1) << "\" y1=\"" << Fixed(b.Y(p5), 1) << "\" x2=\"" << Fixed(cx, 1) << "\" y2=\""
+    << Fixed(b.Y(p95), 1) << "\" stroke=\"" << colour << "\"/>\n"
+    << "<rect x=\"" << Fixed(cx - half, 1) << "\" y=\"" << Fixed(b.Y(p75), 1) << "\" width=\"" << Fixed(2 * half, 1)
+    << "\" height=\"" << Fixed(b.Y(p25) - b.Y(p75), 1) << "\" fill=\"white\" stroke=\"" << colour << "\"/>\n"
+    << "<line x1=\"" << Fixed(cx - half, 1) << "\" y1=\"" << Fixed(b.Y(p50), 1) << "\" x2=\"" << Fixed(cx + half, 1)
+    << "\" y2=\"" << Fixed(b.Y(p50), 1) << "\" stroke=\"" << colour << "\" stroke-width=\"2\"/>\n";
+  return s.str();
+}
+
+}  // namespace
+
 std::string BoxPlotSvg(const std::string& title, const std::string& y_label, const std::vector<BoxSeries>& boxes) {
   const double width = 520, height = 340;
   double hi_y = 0.0;
@@ -181,21 +201,61 @@ std::string BoxPlotSvg(const std::string& title, const std::string& y_label, con
   s << SvgOpen(width, height, title, 22);
   s << Axes(b, "", y_label);
   for (std::size_t i = 0; i < boxes.size(); ++i) {
-    const auto& v = boxes[i].values;
-    const char* colour = kColours[i % 6];
-    const double cx = b.X(static_cast<double>(i) + 0.5), half = 0.25 * b.w / n;
+    const double cx = b.X(static_cast<double>(i) + 0.5);
     s << "<text x=\"" << Fixed(cx, 1) << "\" y=\"" << Fixed(b.y0 + b.h + 16, 1)
-      << "\" font-size=\"11\" text-anchor=\"middle\">" << Escape(boxes[i].label) << " (" << v.size() << ")</text>\n";
-    if (v.empty()) continue;
-    const double p5 = Percentile(v, 0.05), p25 = Percentile(v, 0.25), p50 = Percentile(v, 0.5),
-                 p75 = Percentile(v, 0.75), p95 = Percentile(v, 0.95);
-    s << "<line x1=\"" << Fixed(cx, 1) << "\" y1=\"" << Fixed(b.Y(p5), 1) << "\" x2=\"" << Fixed(cx, 1) << "\" y2=\""
-      << Fixed(b.Y(p95), 1) << "\" stroke=\"" << colour << "\"/>\n"
-      << "<rect x=\"" << Fixed(cx - half, 1) << "\" y=\"" << Fixed(b.Y(p75), 1) << "\" width=\"" << Fixed(2 * half, 1)
-      << "\" height=\"" << Fixed(b.Y(p25) - b.Y(p75), 1) << "\" fill=\"white\" stroke=\"" << colour << "\"/>\n"
-      << "<line x1=\"" << Fixed(cx - half, 1) << "\" y1=\"" << Fixed(b.Y(p50), 1) << "\" x2=\"" << Fixed(cx + half, 1)
-      << "\" y2=\"" << Fixed(b.Y(p50), 1) << "\" stroke=\"" << colour << "\" stroke-width=\"2\"/>\n";
+      << "\" font-size=\"11\" text-anchor=\"middle\">" << Escape(boxes[i].label) << " (" << boxes[i].values.size()
+      << ")</text>\n";
+    s << BoxSvg(b, cx, 0.25 * b.w / n, boxes[i].values, kColours[i % 6]);
   }
+  s << "</svg>\n";
+  return s.str();
+}
+
+std::string GroupedBoxPlotSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
+                              const std::vector<std::string>& groups, const std::vector<GroupedBoxSeries>& series) {
+  const double width = 680, height = 360;
+  double hi_y = 0.0;
+  for (const auto& se : series)
+    for (const auto& v : se.values)
+      for (double x : v) hi_y = std::max(hi_y, x);
+  if (!(hi_y > 0)) hi_y = 1;
+  const double n = static_cast<double>(std::max<std::size_t>(groups.size(), 1));
+  const double per = static_cast<double>(std::max<std::size_t>(series.size(), 1));
+  // A slot per group, a box per series in it, the group's label under it.
+  const Box b{70, 40, width - 230, height - 90, 0.0, n, 0.0, hi_y * 1.1};
+  std::ostringstream s;
+  s << SvgOpen(width, height, title, 22);
+  s << Axes(b, x_label, y_label, false);
+  const double slot = b.w / n, half = 0.35 * slot / per;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const double x0 = b.x0 + slot * static_cast<double>(g);
+    s << "<text x=\"" << Fixed(x0 + slot / 2, 1) << "\" y=\"" << Fixed(b.y0 + b.h + 14, 1)
+      << "\" font-size=\"10\" text-anchor=\"middle\">" << Escape(groups[g]) << "</text>\n";
+    if (g > 0)
+      s << "<line x1=\"" << Fixed(x0, 1) << "\" y1=\"" << Fixed(b.y0, 1) << "\" x2=\"" << Fixed(x0, 1) << "\" y2=\""
+        << Fixed(b.y0 + b.h, 1) << "\" stroke=\"#ddd\"/>\n";
+    for (std::size_t i = 0; i < series.size(); ++i) {
+      if (g >= series[i].values.size()) continue;
+      const char* colour = kColours[i % 6];
+      const double cx = x0 + slot * (static_cast<double>(i) + 0.5) / per;
+      s << BoxSvg(b, cx, half, series[i].values[g], colour);
+      // Every trial as a dot beside its box: with a handful of trials the dots are the spread.
+      for (double v : series[i].values[g])
+        s << "<circle cx=\"" << Fixed(cx + half + 2.5, 1) << "\" cy=\"" << Fixed(b.Y(v), 1) << "\" r=\"1.8\" fill=\""
+          << colour << "\" fill-opacity=\"0.6\"/>\n";
+    }
+  }
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const double ly = b.y0 + 14 + 18.0 * static_cast<double>(i);
+    s << "<rect x=\"" << Fixed(b.x0 + b.w + 12, 1) << "\" y=\"" << Fixed(ly - 9, 1)
+      << "\" width=\"14\" height=\"10\" fill=\"white\" stroke=\"" << kColours[i % 6] << "\" stroke-width=\"2\"/>\n<text x=\""
+      << Fixed(b.x0 + b.w + 32, 1) << "\" y=\"" << Fixed(ly, 1) << "\" font-size=\"11\">" << Escape(series[i].label)
+      << "</text>\n";
+  }
+  s << "<text x=\"" << Fixed(b.x0 + b.w + 12, 1) << "\" y=\"" << Fixed(b.y0 + 14 + 18.0 * per + 10, 1)
+    << "\" font-size=\"9\" fill=\"#555\">box 25-75 %, line median,</text>\n<text x=\"" << Fixed(b.x0 + b.w + 12, 1)
+    << "\" y=\"" << Fixed(b.y0 + 14 + 18.0 * per + 21, 1)
+    << "\" font-size=\"9\" fill=\"#555\">whiskers 5-95 %, dots trials</text>\n";
   s << "</svg>\n";
   return s.str();
 }

@@ -1,5 +1,5 @@
 // SVG figures written directly (no plotting dependency): top views of flights (the paper's
-// Fig. 5-7, 10) and metric-against-density charts (Fig. 8, 9, 11).
+// Fig. 5-7, 10), box plots of a metric at each density flown (Fig. 8, 9, 11) and line charts.
 #pragma once
 
 #include <string>
@@ -32,6 +32,15 @@ struct BoxSeries {
   std::vector<double> values;
 };
 std::string BoxPlotSvg(const std::string& title, const std::string& y_label, const std::vector<BoxSeries>& boxes);
+
+// Box plots in groups (the paper's Fig. 8, 9 and 11: one group per waypoint interval, one box per
+// controller in each), with every value as a dot beside its box.  values[g] is group g's.
+struct GroupedBoxSeries {
+  std::string label;
+  std::vector<std::vector<double>> values;
+};
+std::string GroupedBoxPlotSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
+                              const std::vector<std::string>& groups, const std::vector<GroupedBoxSeries>& series);
 
 // Points only (no lines), one colour per series.
 std::string ScatterSvg(const std::string& title, const std::string& x_label, const std::string& y_label,

@@ -1,6 +1,6 @@
 include(CMakePackageConfigHelpers)
 
-install(TARGETS tetherplan_model tetherplan_control tetherplan_planner tetherplan_mission tetherplan_campaign tetherplan_all
+install(TARGETS tetherplan_model tetherplan_control tetherplan_planner tetherplan_mission tetherplan_campaign tetherplan_viewer tetherplan_all
   tetherplan_ompl tetherplan_geographiclib
   EXPORT tetherplanTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -15,8 +15,8 @@ san="-fsanitize=address,undefined,float-divide-by-zero,float-cast-overflow -fno-
 cmake -S . -B build/fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
   -DTETHERPLAN_BUILD_FUZZERS=ON -DTETHERPLAN_BUILD_BENCHMARKS=OFF -DTETHERPLAN_BUILD_PYTHON=OFF \
   -DCMAKE_CXX_FLAGS="$san -fsanitize=fuzzer-no-link" -DCMAKE_EXE_LINKER_FLAGS="$san" >/dev/null
-cmake --build build/fuzz --target fuzz_path fuzz_scene fuzz_plan fuzz_plant fuzz_mission
-for target in path scene plan plant mission; do
+cmake --build build/fuzz --target fuzz_path fuzz_scene fuzz_plan fuzz_plant fuzz_mission fuzz_flights
+for target in path scene plan plant mission flights; do
   corpus=$(mktemp -d)
   cp data/fuzz/$target/* "$corpus/"
   echo "== fuzz_$target: $runs runs"

@@ -33,6 +33,9 @@ tetherplan_test(mission_tests
 tetherplan_test(campaign_tests
   SOURCES campaign/campaign_test.cpp
   LIBS tetherplan::campaign)
+tetherplan_test(viewer_tests
+  SOURCES viewer/view_page_test.cpp
+  LIBS tetherplan::viewer tetherplan_cli_core nlohmann_json::nlohmann_json)
 tetherplan_test(cli_tests
   SOURCES cli/paper_suite_test.cpp cli/safety_suite_test.cpp
   LIBS tetherplan_cli_core)
@@ -50,6 +53,16 @@ add_test(NAME cli.campaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/campaign
   $<TARGET_FILE:tetherplan_cli> "${campaign_mpi}" ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.campaign PROPERTIES TIMEOUT 600)
 
+# The view page in a real browser (Debian's Chromium, headless, driven over the DevTools
+# protocol): loads from file:// with no error and no request, the scene's objects, the slider, the
+# pixels.  Skipped (77) where Chromium or python3-websocket is not installed.
+add_test(NAME viewer.browser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.sh
+  $<TARGET_FILE:tetherplan_cli> ${PROJECT_SOURCE_DIR})
+set_tests_properties(viewer.browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# The three.js the pages inline is the pinned package's, byte for byte (scripts/vendor_three.sh).
+add_test(NAME viewer.vendored_three COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/vendor_three.sh --check)
+
 # The installed CMake package, consumed by a tiny project (find_package(tetherplan)).
 add_test(NAME install.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consume.sh
   ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/install)
@@ -66,7 +79,7 @@ endif()
 # libFuzzer binaries (scripts/fuzz.sh runs them); otherwise each replays its committed seed corpus
 # (data/fuzz/NAME/) as a regression test.
 option(TETHERPLAN_BUILD_FUZZERS "Build libFuzzer targets (Clang only)" OFF)
-foreach(target path scene plan plant mission)
+foreach(target path scene plan plant mission flights)
   set(name fuzz_${target})
   if(TETHERPLAN_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     add_executable(${name} fuzz/${name}.cpp)
@@ -76,6 +89,6 @@ foreach(target path scene plan plant mission)
     add_executable(${name} fuzz/${name}.cpp fuzz/replay_main.cpp)
     add_test(NAME fuzz.${target}.corpus COMMAND ${name} ${PROJECT_SOURCE_DIR}/data/fuzz/${target})
   endif()
-  target_link_libraries(${name} PRIVATE tetherplan::planner tetherplan::mission)
+  target_link_libraries(${name} PRIVATE tetherplan::planner tetherplan::mission tetherplan::viewer)
   tetherplan_warnings(${name})
 endforeach()

@@ -33,4 +33,7 @@
 #include "tetherplan/mission/export.hpp"
 #include "tetherplan/mission/reel_site.hpp"
 
+#include "tetherplan/viewer/flight_files.hpp"
+#include "tetherplan/viewer/view_page.hpp"
+
 #include "tetherplan/version.hpp"

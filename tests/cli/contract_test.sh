@@ -253,6 +253,29 @@ expect 65 "export a plan with a typo" -- "$bin" export typo_plan.json --format q
 expect 66 "export a missing plan" -- "$bin" export missing.json --format qgc "${R[@]}"
 expect 73 "export over its own input" -- "$bin" export plan1.json --format qgc "${R[@]}" -o plan1.json
 
+# The 3-D view page (docs/viewer.md; in a browser: tests/viewer/browser_test.sh).
+expect 0 "view a plan and its flights" -- "$bin" view plan1.json --trajectory t1.csv --metrics m1.json -o v1.html
+"$bin" view plan1.json --trajectory t1.csv --metrics m1.json -o v2.html 2>/dev/null
+check "view byte-identical" cmp -s v1.html v2.html
+check "view: one self-contained page" bash -c "grep -q 'id=\"tetherplan-data\"' v1.html && ! grep -q '<script src' v1.html"
+expect 0 "view a plan alone" -- "$bin" view plan1.json -o v3.html
+expect 0 "simulate --view" -- "$bin" simulate plan1.json --trials 3 --seed 5 --view v4.html
+check "simulate --view wrote a page" test -s v4.html
+expect 64 "view without -o" -- "$bin" view plan1.json --trajectory t1.csv
+expect 66 "view a missing trajectory" -- "$bin" view plan1.json --trajectory missing.csv -o vm.html
+check "no page for a missing trajectory" test ! -e vm.html
+head -5 t1.csv >t_bad.csv
+sed -n 5p t1.csv | awk -F, -v OFS=, '{$4 = "nan"; print}' >>t_bad.csv  # y of a sixth line
+expect 65 "view a trajectory with a NaN" -- "$bin" view plan1.json --trajectory t_bad.csv -o vb.html
+check "the NaN's line and column named" grep -q "t_bad.csv:6: y 'nan' is not a finite number" err.txt
+check "no page for a bad trajectory" test ! -e vb.html
+printf '{"trials": [{"trial": 0, "completed": true, "status": "lost"}]}\n' >m_bad.json
+expect 65 "view bad metrics" -- "$bin" view plan1.json --metrics m_bad.json -o vb.html
+expect 65 "view a malformed plan" -- "$bin" view typo_plan.json -o vb.html
+expect 73 "view over its own input" -- "$bin" view plan1.json --trajectory t1.csv -o t1.csv
+expect 73 "view into a missing directory" -- "$bin" view plan1.json -o no/such/dir/v.html
+expect 64 "bench --view outside the paper suite" -- "$bin" bench --suite optimizer --view --out bv
+
 # The benchmark suite writes its files; same seed, same results.
 expect 0 "bench" -- "$bin" bench --suite paper --trials 2 --out b1 --quiet
 "$bin" bench --suite paper --trials 2 --out b2 --quiet 2>/dev/null
@@ -261,6 +284,9 @@ for f in results.csv results.json results.md top_view_path1_position.svg top_vie
          accuracy_path1.svg accuracy_path2.svg smoothness_path1.svg; do
   check "bench wrote $f" test -s "b1/$f"
 done
+expect 0 "bench --view" -- "$bin" bench --suite paper --trials 2 --out b3 --quiet --view
+check "bench --view: a page per run" bash -c "test \$(ls b3/views/*.html | wc -l) -eq 30"
+check "bench --view flies the same flights" cmp -s b1/results.csv b3/results.csv
 check "bench covers 30 configurations x 2 trials" bash -c "test \$(tail -n +2 b1/results.csv | wc -l) -eq 60"
 check "no progress bar off a terminal" bash -c "! grep -q '\[#' err.txt"
 expect 64 "unknown suite" -- "$bin" bench --suite nope

@@ -1,0 +1,18 @@
+// The view pages that `view`, `simulate --view` and `bench --view` write (docs/viewer.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/viewer/view_page.hpp"
+
+namespace tetherplan::cli {
+
+// The trials of judged flights, with their statuses, metrics and clearances.
+std::vector<viewer::TrialView> TrialViewsOf(const planner::JudgedFlights& flights);
+
+// Fills what the trials lack, writes the page atomically and says so on stderr.
+void WriteViewPage(const std::string& path, viewer::ViewInput input, const std::vector<std::string>& inputs);
+
+}  // namespace tetherplan::cli
