@@ -11,6 +11,7 @@
 #include "tetherplan/model/plant_band.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/path_io.hpp"
+#include "tetherplan/planner/scene.hpp"
 #include "tetherplan/planner/spacing.hpp"
 
 namespace tetherplan::campaign {
@@ -49,6 +50,21 @@ std::string StringAt(const Json& parent, const char* key, const std::string& sou
   const Json& v = parent.at(key);
   if (!v.is_string()) Fail(source, "key \"" + where + key + "\" must be a string");
   return v.get<std::string>();
+}
+
+// A path entry's own "scene" (the contract's scene JSON: limits, cone, obstacles) and "planning".
+void PathOptions(const Json& p, const std::string& source, const std::string& where, CampaignPath* cp) {
+  if (p.contains("scene")) {
+    ObjectAt(p, "scene", source, where);
+    cp->scene = planner::ParseSceneJson(p["scene"].dump(), source + " (" + where + "scene)");
+    cp->has_scene = true;
+  }
+  if (p.contains("planning")) {
+    const std::string m = StringAt(p, "planning", source, where);
+    if (m != "auto" && m != "off") Fail(source, "key \"" + where + "planning\" = \"" + m + "\" must be auto or off");
+    cp->planning = m == "auto" ? planner::PlanningMode::kAuto : planner::PlanningMode::kOff;
+    cp->has_planning = true;
+  }
 }
 
 double NumberAt(const Json& parent, const char* key, double lo, double hi, const std::string& source,
@@ -248,16 +264,17 @@ Campaign ParseCampaignJson(const std::string& text, const std::string& source, c
       const Json& p = paths[i];
       if (!p.is_object()) Fail(source, "key \"paths[" + std::to_string(i) + "]\" must be an object");
       if (p.contains("file")) {
-        OnlyKeys(p, {"file", "name"}, source, where);
+        OnlyKeys(p, {"file", "name", "scene", "planning"}, source, where);
         const std::string file = Resolve(StringAt(p, "file", source, where), base_dir);
         canonical["paths"][i]["file"] = file;
         CampaignPath cp;
         cp.name = p.contains("name") ? StringAt(p, "name", source, where) : std::filesystem::path(file).stem().string();
         cp.origin = file;
         cp.corners = planner::ParsePathCsv(planner::ReadTextFile(file), file);
+        PathOptions(p, source, where, &cp);
         c.paths.push_back(cp);
       } else if (p.contains("corners")) {
-        OnlyKeys(p, {"corners", "name"}, source, where);
+        OnlyKeys(p, {"corners", "name", "scene", "planning"}, source, where);
         const Json& corners = p["corners"];
         if (!corners.is_array() || corners.size() < 2) Fail(source, "key \"" + where + "corners\" must hold >= 2 points");
         CampaignPath cp;
@@ -270,6 +287,7 @@ Campaign ParseCampaignJson(const std::string& text, const std::string& source, c
           if (!v.allFinite()) Fail(source, "key \"" + where + "corners\" holds a non-finite coordinate");
           cp.corners.push_back(v);
         }
+        PathOptions(p, source, where, &cp);
         c.paths.push_back(cp);
       } else if (p.contains("generate")) {
         OnlyKeys(p, {"generate"}, source, where);
@@ -468,7 +486,9 @@ void Override(Campaign& c, int trials, std::uint64_t seed) {
   c.canonical = doc.dump(2) + "\n";
 }
 
-bool IsBuiltinCampaign(const std::string& name) { return name == "robustness" || name == "paper"; }
+bool IsBuiltinCampaign(const std::string& name) {
+  return name == "robustness" || name == "paper" || name == "optimizer";
+}
 
 std::string BuiltinCampaignJson(const std::string& name) {
   if (name == "paper")
@@ -506,7 +526,37 @@ std::string BuiltinCampaignJson(const std::string& name) {
   ]
 }
 )";
-  throw Error(ErrorKind::kUsage, "'" + name + "' is not a built-in campaign (paper, robustness)");
+  // The optimizer suite's missions (cli/optimizer_suite.cpp) as a campaign: every plan the suite
+  // compares, flown in the default plant and three within +-30 %.  The suite itself also picks the
+  // best uniform plan in hindsight on held-apart seeds; a campaign reports every plan per factor.
+  if (name == "optimizer")
+    return R"({
+  "name": "optimizer",
+  "seed": 1,
+  "trials": 10,
+  "paths": [
+    {"name": "path1", "corners": [[1.5, 1.0, -1.5], [1.5, 1.0, 1.5], [-1.5, 2.0, 1.5]]},
+    {"name": "path2", "corners": [[1.06, 1.5, 1.06], [-1.06, 1.5, -1.06]], "planning": "off"},
+    {"name": "square", "corners": [[2, 1, 2], [2, 1, -2], [-2, 1, -2], [-2, 1, 2], [2, 1, 2]]},
+    {"name": "outdoor_leg", "corners": [[-10, 8, 25], [10, 8, 25], [4, 14, 18]]},
+    {"name": "zigzag", "corners": [[-2, 1.2, 1.5], [-1, 1.2, 2.5], [0, 1.2, 1.5], [1, 1.2, 2.5], [2, 1.2, 1.5]]},
+    {"name": "near_apex", "corners": [[1.5, 2, -0.5], [-0.5, 2, 1.5]]},
+    {"name": "climb", "corners": [[1.5, 0.6, 0.5], [3, 3.5, 1.5], [0.5, 3.5, 3]]},
+    {"name": "obstacle", "corners": [[-1.5, 1, 1], [1.5, 1, 1]],
+     "scene": {"singular_cone_half_angle_deg": 12, "uav_radius": 0.2,
+               "obstacles": [{"type": "box", "min": [-0.4, 0, 0.6], "max": [0.4, 1.8, 1.4]}]}}
+  ],
+  "controllers": ["position", "velocity", "composite"],
+  "spacings": ["optimized", "uniform:0.2", "uniform:0.5", "uniform:1", "uniform:1.5", "uniform:3"],
+  "planning": "auto",
+  "safety_trials": 200,
+  "plants": [
+    {"name": "default"},
+    {"sample": {"model": "kinematic", "count": 3, "seed": 31, "fraction": 0.3}}
+  ]
+}
+)";
+  throw Error(ErrorKind::kUsage, "'" + name + "' is not a built-in campaign (paper, optimizer, robustness)");
 }
 
 }  // namespace tetherplan::campaign

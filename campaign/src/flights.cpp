@@ -44,7 +44,7 @@ double MetricValue(const std::string& name, const control::TrialMetrics& m, cons
 std::string Factors(const Campaign& c, std::int64_t flight, const FlightKey& k) {
   std::string s = std::to_string(flight) + "," + c.paths[k.path].name + "," +
                   control::ToString(c.controllers[k.controller]) + "," + c.spacings[k.spacing] + "," +
-                  planner::ToString(c.planning) + "," + c.plants[k.plant].name + "," +
+                  planner::ToString(c.PlanningOf(k.path)) + "," + c.plants[k.plant].name + "," +
                   model::ToString(c.plants[k.plant].params.model) + "," + std::to_string(k.trial) + "," +
                   std::to_string(FlightSeed(c, flight));
   return s;
@@ -56,7 +56,8 @@ planner::PlanRequest Request(const Campaign& c, const FlightKey& k) {
   r.source = c.paths[k.path].name;
   r.controller = c.controllers[k.controller];
   r.spacing = planner::ParseSpacingSpec(c.spacings[k.spacing]);
-  r.planning = c.planning;
+  r.planning = c.PlanningOf(k.path);
+  if (c.paths[k.path].has_scene) r.scene = c.paths[k.path].scene;
   r.seed = c.seed;
   r.plant = c.plan_plant;
   r.safety.trials = c.safety_trials;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -146,6 +147,51 @@ TEST(Campaign, APathNoPlanCanBeMadeForEndsNoPlanWithTheReason) {
   const FlightRow r = ParseFlightsCsvRow(c, rows[0], "f.csv", 2);
   EXPECT_EQ(r.status, "no_plan");
   EXPECT_NE(r.note.find("infeasible"), std::string::npos) << r.note;
+}
+
+TEST(Campaign, APathsOwnSceneAndPlanningArePlannedAndJudgedWith) {
+  const Campaign c = ParseCampaignJson(R"({"trials": 1, "planning": "off", "spacings": ["uniform:0.5"],
+    "paths": [{"name": "box", "corners": [[-1.5, 1, 1], [1.5, 1, 1]], "planning": "auto",
+               "scene": {"uav_radius": 0.2, "obstacles": [{"type": "box", "min": [-0.4, 0, 0.6], "max": [0.4, 1.8, 1.4]}]}},
+              {"name": "open", "corners": [[-1.5, 1, 1], [1.5, 1, 1]]}]})",
+                                       "c.json", "");
+  ASSERT_TRUE(c.paths[0].has_scene);
+  EXPECT_EQ(c.PlanningOf(0), planner::PlanningMode::kAuto);
+  EXPECT_EQ(c.PlanningOf(1), planner::PlanningMode::kOff);
+  const Replayed boxed = ReplayFlight(c, 0), open = ReplayFlight(c, 1);
+  ASSERT_TRUE(boxed.planned);
+  EXPECT_EQ(boxed.plan.scene.obstacles.size(), 1u);
+  EXPECT_EQ(boxed.plan.detours.size(), 1u);  // the straight leg runs through the box
+  EXPECT_TRUE(open.plan.scene.obstacles.empty());
+  const std::vector<std::string> rows = RunFlights(c, {});
+  const FlightRow a = ParseFlightsCsvRow(c, rows[0], "f.csv", 2), b = ParseFlightsCsvRow(c, rows[1], "f.csv", 3);
+  EXPECT_NE(rows[0].find(",box,composite,uniform:0.5,auto,"), std::string::npos) << rows[0];
+  EXPECT_NE(rows[1].find(",open,composite,uniform:0.5,off,"), std::string::npos) << rows[1];
+  // Judged against the path's scene: a clearance to the box, none where there is nothing.
+  const auto uav = std::find(c.metrics.begin(), c.metrics.end(), "uav_clearance_min_m") - c.metrics.begin();
+  EXPECT_TRUE(std::isfinite(a.metrics[static_cast<std::size_t>(uav)]));
+  EXPECT_FALSE(std::isfinite(b.metrics[static_cast<std::size_t>(uav)]));
+
+  EXPECT_NE(Message(R"({"paths": [{"corners": [[1, 1, 1], [2, 1, 1]], "scene": {"uav_radius": -1}}]})").find("paths[0].scene"),
+            std::string::npos);
+  EXPECT_NE(Message(R"({"paths": [{"corners": [[1, 1, 1], [2, 1, 1]], "scene": 3}]})").find("\"paths[0].scene\" must be an object"),
+            std::string::npos);
+  EXPECT_NE(Message(R"({"paths": [{"corners": [[1, 1, 1], [2, 1, 1]], "planning": "maybe"}]})")
+                .find("\"paths[0].planning\" = \"maybe\" must be auto or off"),
+            std::string::npos);
+}
+
+TEST(Campaign, TheOptimizerSuiteIsACampaignOfItsMissions) {
+  const Campaign c = ParseCampaignJson(BuiltinCampaignJson("optimizer"), "optimizer", "");
+  ASSERT_EQ(c.paths.size(), 8u);
+  EXPECT_EQ(c.paths[1].name, "path2");
+  EXPECT_EQ(c.PlanningOf(1), planner::PlanningMode::kOff);  // over the reel, as the paper flew it
+  EXPECT_EQ(c.paths[7].name, "obstacle");
+  ASSERT_TRUE(c.paths[7].has_scene);
+  EXPECT_EQ(c.paths[7].scene.obstacles.size(), 1u);
+  EXPECT_EQ(c.spacings.front(), "optimized");
+  EXPECT_EQ(c.Flights(), 8 * 3 * 6 * 4 * 10);
+  EXPECT_TRUE(IsBuiltinCampaign("optimizer"));
 }
 
 TEST(Summary, WilsonIntervalsAndNearestRankQuantiles) {

@@ -19,6 +19,12 @@ struct CampaignPath {
   std::string name;    // "path1", "gen17"
   std::string origin;  // the file, or "generated"
   model::Polyline corners;
+  // A path's own scene (obstacles, limits) and planning mode; without them, the default scene and
+  // the campaign's "planning".
+  bool has_scene = false;
+  planner::Scene scene;
+  bool has_planning = false;
+  planner::PlanningMode planning = planner::PlanningMode::kOff;
 };
 
 struct CampaignPlant {
@@ -45,6 +51,11 @@ struct Campaign {
   std::vector<std::string> metrics;   // the columns kept, in MetricNames() order
   std::string canonical;              // the campaign as JSON, files resolved: DIR/campaign.json
 
+  // The planning mode a path is planned with: its own, else the campaign's.
+  planner::PlanningMode PlanningOf(int path) const {
+    return paths[static_cast<std::size_t>(path)].has_planning ? paths[static_cast<std::size_t>(path)].planning
+                                                                : planning;
+  }
   std::int64_t Combinations() const;  // paths x controllers x spacings x plants
   std::int64_t Flights() const { return Combinations() * trials; }
   std::int64_t Plans() const { return static_cast<std::int64_t>(paths.size() * controllers.size() * spacings.size()); }
@@ -72,7 +83,9 @@ Campaign ParseCampaignJson(const std::string& text, const std::string& source, c
 void Override(Campaign& c, int trials, std::uint64_t seed);
 
 // The built-in suites that are campaigns: "robustness" (1000 generated paths, every controller,
-// optimized and uniform spacings, plants varied +-30 % over both models), "paper" (the paper's two
+// optimized and uniform spacings, plants varied +-30 % over both models), "optimizer" (the
+// optimizer suite's eight missions, its obstacle scene included, every controller, the optimised
+// plan and the paper's five densities, in the default plant and three within +-30 %), "paper" (the paper's two
 // paths and five densities).  Their JSON is campaign::BuiltinCampaignJson(name).
 std::string BuiltinCampaignJson(const std::string& name);
 bool IsBuiltinCampaign(const std::string& name);
