@@ -126,7 +126,7 @@ int RunSimulate(const SimulateArgs& args) {
                     (args.plant.empty() ? "" : ", plant " + args.plant);
     view.plan = plan;
     view.scene = scene;
-    view.trials = TrialViewsOf(flights);
+    view.trials = viewer::TrialViewsOf(flights);
     view.measured_source = "tetherplan simulate";
     WriteViewPage(args.view, std::move(view), inputs);
   }

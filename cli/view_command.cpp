@@ -23,24 +23,6 @@ std::string FileName(const std::string& path) {
 }
 }  // namespace
 
-std::vector<viewer::TrialView> TrialViewsOf(const planner::JudgedFlights& flights) {
-  std::vector<viewer::TrialView> out;
-  for (std::size_t t = 0; t < flights.records.size(); ++t) {
-    viewer::TrialView v;
-    v.trial = flights.metrics[t].trial;
-    v.record = flights.records[t];
-    v.has_status = true;
-    v.status = flights.metrics[t].status;
-    v.completed = flights.metrics[t].completed;
-    v.has_metrics = true;
-    v.metrics = flights.metrics[t];
-    v.uav_clearance_m = flights.safety[t].uav_clearance_m;
-    v.tether_clearance_m = flights.safety[t].tether_clearance_m;
-    out.push_back(std::move(v));
-  }
-  return out;
-}
-
 void WriteViewPage(const std::string& path, viewer::ViewInput input, const std::vector<std::string>& inputs) {
   viewer::ComputeMissingFigures(input);
   viewer::ViewSummary summary;

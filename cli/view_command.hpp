@@ -9,9 +9,6 @@
 
 namespace tetherplan::cli {
 
-// The trials of judged flights, with their statuses, metrics and clearances.
-std::vector<viewer::TrialView> TrialViewsOf(const planner::JudgedFlights& flights);
-
 // Fills what the trials lack, writes the page atomically and says so on stderr.
 void WriteViewPage(const std::string& path, viewer::ViewInput input, const std::vector<std::string>& inputs);
 

@@ -1,7 +1,9 @@
-// docs/api.md's five steps for a mission planner, as one program the test suite builds and runs:
-// read a path, plan it in a scene, check the result, simulate and read the metrics, export.
+// docs/api.md's six steps for a mission planner, as one program the test suite builds and runs:
+// read a path, plan it in a scene, check the result, simulate and read the metrics, export, and
+// see it in 3-D.
 // Usage: mission_planner PATH.csv SCENE.json OUT_DIR
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -12,6 +14,7 @@
 #include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/planner.hpp"
+#include "tetherplan/viewer/view_page.hpp"
 
 namespace tp = tetherplan;
 
@@ -68,11 +71,24 @@ int main(int argc, char** argv) {
     const std::string qgc = tp::mission::ExportPlan(plan, site, tp::mission::ExportFormat::kQgc);
     std::cout << "QGroundControl plan: " << qgc.size() << " bytes\n";
     // [end]
+    // [step 6: see it in 3-D]
+    tp::viewer::ViewInput view;  // the page `tetherplan simulate --view` writes (docs/viewer.md)
+    view.title = "box_across";
+    view.plan = plan;
+    view.scene = plan.scene;
+    view.trials = tp::viewer::TrialViewsOf(
+        tp::planner::FlyJudged(plan, plan.scene, plant, options, 5, 7, /*keep_samples=*/true));
+    std::ofstream(out_dir + "/mission.html") << tp::viewer::ViewPageHtml(view);
+    // [end]
     const tp::mission::Mission back = tp::mission::ReadQgcPlan(qgc, "mission.plan");
-    return completed == 20 && flights.collisions == 0 && back.waypoints.size() == plan.waypoints.size() ? 0 : 1;
+    std::ifstream page(out_dir + "/mission.html");
+    const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+    return completed == 20 && flights.collisions == 0 && back.waypoints.size() == plan.waypoints.size() &&
+                   html.find("tetherplan-data") != std::string::npos
+               ? 0
+               : 1;
   } catch (const tp::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
     return tp::ExitCode(e.kind());
   }
-  (void)out_dir;
 }

@@ -56,15 +56,21 @@ class Browser:
         port = open(port_file).read().split()[0]
         targets = json.load(urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=10))
         page = next(t for t in targets if t["type"] == "page")
-        self.ws = websocket.create_connection(page["webSocketDebuggerUrl"], timeout=60, suppress_origin=True)
+        # Generous: on a loaded 2-core machine software WebGL can take tens of seconds for a frame
+        # of a 100-trial page (seen once at 60 s with four busy loops beside it).
+        self.ws = websocket.create_connection(page["webSocketDebuggerUrl"], timeout=300, suppress_origin=True)
         self.next_id = 0
         self.events = []
 
     def call(self, method, **params):
         self.next_id += 1
         self.ws.send(json.dumps({"id": self.next_id, "method": method, "params": params}))
+        self.ws.settimeout(300)
         while True:
-            message = json.loads(self.ws.recv())
+            try:
+                message = json.loads(self.ws.recv())
+            except websocket.WebSocketTimeoutException:
+                raise RuntimeError(f"{method}: no answer from Chromium in 300 s")
             if message.get("id") == self.next_id:
                 if "error" in message:
                     raise RuntimeError(f"{method}: {message['error']}")
@@ -132,10 +138,10 @@ def main():
         url = "file://" + os.path.abspath(args.page)
         start = time.time()
         browser.call("Page.navigate", url=url)
-        if not browser.wait_for("Page.loadEventFired", 60):
-            failures.append("the page did not finish loading in 60 s")
+        if not browser.wait_for("Page.loadEventFired", 180):
+            failures.append("the page did not finish loading in 180 s")
         ready = False
-        deadline = time.time() + 60
+        deadline = time.time() + 180
         while time.time() < deadline:
             state = browser.evaluate("window.tetherplanView ? [window.tetherplanView.ready, window.tetherplanView.error] : [false, null]")
             if state[1]:
@@ -222,6 +228,8 @@ def main():
                 requested = params["request"]["url"]
                 if requested != url and not requested.startswith("data:"):
                     failures.append("network request: " + requested)
+    except (RuntimeError, websocket.WebSocketException, OSError) as e:
+        failures.append(f"the DevTools session failed: {e}")
     finally:
         browser.close()
     for f in failures:

@@ -37,7 +37,7 @@ browse() {  # browse NAME PAGE PLAN METRICS TRAJECTORY [extra args]
     --trajectory "$trajectory" "$@" >"$work/$name.out" 2>"$work/$name.err"; then
     pass "$name: $waypoints waypoints, $obstacles obstacles, $trials trials ($incomplete incomplete) $(cat "$work/$name.out")"
   else
-    fail "$name: $(cat "$work/$name.out")"
+    fail "$name: $(cat "$work/$name.out") $(tail -5 "$work/$name.err")"
   fi
 }
 

@@ -208,6 +208,11 @@ TEST(FlightFiles, ABadTrajectoryNamesTheLineTheColumnAndTheValue) {
   ExpectError(header + "0,0,1,1,1,1,1,1,position,1.5\n", "t.csv:2: waypoint '1.5'");
   ExpectError(header + "0,0,1,1,1,1,1,1,position\n", "t.csv:2: 9 fields, the header has 10");
   ExpectError(header + "0,1,1,1,1,1,1,1,position,1\n0,0.5,1,1,1,1,1,1,position,1\n", "t.csv:3: t 0.5 s is before");
+  ExpectError(header + "0,-0.001,1,1,1,1,1,1,position,1\n", "t.csv:2: t -0.001 s is outside [0, 10000000] s");
+  ExpectError(header + "0,10000000.5,1,1,1,1,1,1,position,1\n", "t.csv:2: t 10000000.5 s is outside");
+  ExpectError(header + "0,0,1,1,100000.01,1,1,1,position,1\n", "t.csv:2: z 100000.01 m is beyond +-100000 m");
+  ExpectError(header + "0,0,1,1,1,1,-1e300,1,position,1\n", "t.csv:2: y_sensed -1e300 m is beyond");
+  EXPECT_EQ(ParseTrajectoryCsv(header + "0,10000000,100000,-100000,1,1,1,1,position,1\n", "t.csv").size(), 1u);
   // Just inside: a BOM, CRLF, an extra column, a blank last line, trials interleaved.
   const auto ok = ParseTrajectoryCsv(
       "\xEF\xBB\xBFtrial,t,x,y,z,x_sensed,y_sensed,z_sensed,mode,waypoint,extra\r\n"

@@ -37,6 +37,10 @@ bool ParseIndex(std::string_view text, long limit, long* value) {
 }
 
 constexpr long kMaxTrial = 100000000;
+// Far beyond any tether (the scene's max_length is at most a few hundred metres) and any flight,
+// but well inside what the page's millimetres and milliseconds can hold.
+constexpr double kMaxCoordinateM = 100000.0;
+constexpr double kMaxTimeS = 10000000.0;
 constexpr long kMaxWaypoint = 100000000;
 const std::set<std::string> kStatuses{"completed", "timeout", "stuck", "fault", "collision"};
 
@@ -90,6 +94,13 @@ std::vector<TrialView> ParseTrajectoryCsv(const std::string& text, const std::st
       if (planner::ParseFiniteDouble(token, &v[k]) != planner::NumberStatus::kOk)
         Fail(where + ": " + required[1 + k] + " '" + token + "' is not a finite number");
     }
+    if (v[0] < 0.0 || v[0] > kMaxTimeS)
+      Fail(where + ": t " + std::string(fields[at[1]]) + " s is outside [0, " + std::to_string(static_cast<long>(kMaxTimeS)) +
+           "] s");
+    for (int k = 1; k < 7; ++k)
+      if (std::abs(v[k]) > kMaxCoordinateM)
+        Fail(where + ": " + required[1 + k] + " " + std::string(fields[at[1 + k]]) + " m is beyond +-" +
+             std::to_string(static_cast<long>(kMaxCoordinateM)) + " m of the reel");
     control::FlightSample s;
     s.t_s = v[0];
     s.position = model::Vec3(v[1], v[2], v[3]);

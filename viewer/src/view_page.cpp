@@ -170,6 +170,24 @@ std::string ThreeJsVersion() {
   return v;
 }
 
+std::vector<TrialView> TrialViewsOf(const planner::JudgedFlights& flights) {
+  std::vector<TrialView> out;
+  for (std::size_t t = 0; t < flights.records.size(); ++t) {
+    TrialView v;
+    v.trial = flights.metrics[t].trial;
+    v.record = flights.records[t];
+    v.has_status = true;
+    v.status = flights.metrics[t].status;
+    v.completed = flights.metrics[t].completed;
+    v.has_metrics = true;
+    v.metrics = flights.metrics[t];
+    v.uav_clearance_m = flights.safety[t].uav_clearance_m;
+    v.tether_clearance_m = flights.safety[t].tether_clearance_m;
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
 void ComputeMissingFigures(ViewInput& input) {
   for (TrialView& t : input.trials) {
     if (t.record.samples.empty()) continue;

@@ -196,7 +196,9 @@ const flights = data.trials.map((t, k) => {
   tetherGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(6), 3));
   const tether = tag('tether', new THREE.Line(tetherGeometry, new THREE.LineBasicMaterial({ color: COLORS.tether })));
   g.add(tether);
-  if (t.completed === false) {
+  // A trial the metrics list but the trajectory does not: nothing to draw but its table row.
+  uav.visible = tether.visible = truth.length >= 3;
+  if (t.completed === false && truth.length >= 3) {
     const n = truth.length - 3;
     const end = new THREE.Vector3(truth[n], truth[n + 1], truth[n + 2]);
     const marker = tag('incomplete', new THREE.Mesh(new THREE.OctahedronGeometry(Math.max(0.05, extent / 80)),

@@ -9,6 +9,7 @@
 
 #include "tetherplan/control/flight.hpp"
 #include "tetherplan/control/metrics.hpp"
+#include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/scene.hpp"
 
@@ -55,6 +56,10 @@ struct ViewSummary {
   int stride = 1;                 // every stride-th sample drawn
   std::size_t bytes = 0;          // of the page
 };
+
+// The trials of judged flights (planner::FlyJudged with keep_samples), with their statuses,
+// metrics and clearances: what `simulate --view` draws.
+std::vector<TrialView> TrialViewsOf(const planner::JudgedFlights& flights);
 
 // Fills the figures a trial lacks from its samples: the metrics against the plan's reference and
 // the clearances against the scene.  Trials with has_metrics keep theirs.
