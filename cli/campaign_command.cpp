@@ -16,6 +16,7 @@
 #include "bench_common.hpp"
 #include "output.hpp"
 #include "svg_figures.hpp"
+#include "view_command.hpp"
 #include "tetherplan/campaign/campaign.hpp"
 #include "tetherplan/campaign/flights.hpp"
 #include "tetherplan/campaign/summary.hpp"
@@ -395,12 +396,38 @@ int RunReplay(const ReplayArgs& args) {
   if (row == nullptr)
     throw Error(ErrorKind::kUsage, args.flights + ": no flight " + std::to_string(args.flight) + " in it (" +
                                        std::to_string(rows.size()) + " rows)");
-  if (!args.trajectory.empty()) CheckWritable(args.trajectory, {args.flights});
+  for (const std::string* out : {&args.trajectory, &args.plan, &args.view})
+    if (!out->empty()) CheckWritable(*out, {args.flights});
   const campaign::Replayed r = campaign::ReplayFlight(c, args.flight);
-  if (!args.trajectory.empty() && r.planned) WriteFileAtomically(args.trajectory, TrajectoryCsv({r.record}));
   if (r.row != row->line)
     throw Error(ErrorKind::kInternal, args.flights + ": flight " + std::to_string(args.flight) +
                                           " replays differently:\n  recorded " + row->line + "\n  replayed " + r.row);
+  if (!r.planned && (!args.trajectory.empty() || !args.plan.empty() || !args.view.empty()))
+    throw Error(row->note.rfind("infeasible", 0) == 0 ? ErrorKind::kInfeasible : ErrorKind::kNoPlan,
+                args.flights + ": flight " + std::to_string(args.flight) +
+                                            " has no plan to fly or draw (" + row->status + ": " + row->note + ")");
+  if (!args.trajectory.empty()) WriteFileAtomically(args.trajectory, TrajectoryCsv({r.record}));
+  if (!args.plan.empty()) WriteFileAtomically(args.plan, planner::PlanToJson(r.plan));
+  if (!args.view.empty()) {
+    viewer::ViewInput view;
+    view.title = "flight " + std::to_string(args.flight) + " of " + c.name;
+    const campaign::FlightKey k = campaign::KeyOf(c, args.flight);
+    view.subtitle = c.paths[static_cast<std::size_t>(k.path)].name + ", " +
+                    control::ToString(c.controllers[static_cast<std::size_t>(k.controller)]) + " control, " +
+                    c.spacings[static_cast<std::size_t>(k.spacing)] + ", plant " +
+                    c.plants[static_cast<std::size_t>(k.plant)].name + ", trial " + std::to_string(k.trial);
+    view.plan = r.plan;
+    view.scene = r.plan.scene;
+    viewer::TrialView t;
+    t.trial = k.trial;
+    t.record = r.record;
+    t.has_status = true;
+    t.status = row->status;
+    t.completed = row->status == "completed";
+    view.trials.push_back(std::move(t));
+    view.measured_source = "computed from the replayed flight";
+    WriteViewPage(args.view, std::move(view), {args.flights});
+  }
   WriteStdout(r.row + "\n");
   std::cerr << "tetherplan: flight " << args.flight << " replayed: the same row"
             << (args.trajectory.empty() ? "" : ", trajectory in " + args.trajectory) << "\n";

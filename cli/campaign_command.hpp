@@ -39,6 +39,8 @@ struct ReplayArgs {
   std::string flights;  // DIR/flights.csv
   std::int64_t flight = -1;
   std::string trajectory;
+  std::string plan;  // the plan the flight flew (JSON)
+  std::string view;  // the flight's 3-D page (docs/viewer.md)
 };
 int RunReplay(const ReplayArgs& args);
 

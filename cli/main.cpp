@@ -122,6 +122,8 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("FLIGHTS", replay.flights, "DIR/flights.csv written by bench --campaign")->required();
   replay_cmd->add_option("FLIGHT", replay.flight, "the flight (its row's first column)")->required();
   replay_cmd->add_option("--trajectory", replay.trajectory, "trajectory CSV to write");
+  replay_cmd->add_option("--plan", replay.plan, "the plan the flight flew (JSON) to write");
+  replay_cmd->add_option("--view", replay.view, "the flight's 3-D page (HTML) to write");
 
   try {
     app.parse(argc, argv);

@@ -65,6 +65,13 @@ check "the manifest named" grep -q "manifest.json: not this campaign" err.txt
 expect 0 "replay" -- "$bin" replay full/flights.csv 77 --trajectory t77.csv
 check "replayed row printed" bash -c "grep -q '^77,' out.txt && grep -q -F -x -f out.txt full/flights.csv"
 check "trajectory written" bash -c "head -1 t77.csv | grep -q '^trial,t,x,y,z'"
+expect 0 "replay to a plan and a view page" -- "$bin" replay full/flights.csv 77 --plan p77.json --view v77.html
+check "the replayed plan reads back and views with the trajectory" "$bin" view p77.json --trajectory t77.csv -o v77b.html
+check "the replay's page holds its one trial" python3 -c "
+import json, re
+page = open('v77.html').read()
+data = json.loads(re.search(r'id=\"tetherplan-data\">(.*?)</script>', page, re.S).group(1))
+assert len(data['trials']) == 1 and data['trials'][0]['status'] is not None, data['trials']"
 expect 64 "replay a flight that is not there" -- "$bin" replay full/flights.csv 100000
 expect 66 "replay without a campaign" -- "$bin" replay nothere/flights.csv 1
 
