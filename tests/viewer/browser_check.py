@@ -125,6 +125,8 @@ def main():
     parser.add_argument("--screenshot")
     parser.add_argument("--chromium", default=shutil.which("chromium") or "/usr/bin/chromium")
     parser.add_argument("--timing", action="store_true", help="print load and frame times as JSON")
+    parser.add_argument("--shot-view", default="fit", choices=["fit", "top", "side", "reel"],
+                        help="the view the screenshot is taken from")
     args = parser.parse_args()
     if not os.path.exists(args.chromium):
         print("skip: Chromium is not installed (Debian package chromium)")
@@ -208,6 +210,7 @@ def main():
                     " return (performance.now() - t0) / n; })()")
                 print(json.dumps(timing))
                 browser.evaluate("tetherplanView.setTimeFromSlider(500)")
+            browser.evaluate(f"tetherplanView.setView('{args.shot_view}')")
             shot = base64.b64decode(browser.call("Page.captureScreenshot", format="png")["data"])
             if len(shot) < 20000:
                 failures.append(f"the screenshot is {len(shot)} bytes: blank?")

@@ -264,7 +264,12 @@ function setView(name) {
   if (name === 'top') from = new THREE.Vector3(0, distance, 1e-3);        // north up on the screen
   else if (name === 'side') from = new THREE.Vector3(0, 0.15 * distance, distance);  // from the south
   else if (name === 'reel') {
-    camera.position.set(0, 0.15, 0);  // at the reel, looking along the tether to the flights
+    // From just behind the reel, looking past it along the tether to the flights: outside the
+    // minimum-length sphere and the cone, which would otherwise tint the whole view.
+    const away = new THREE.Vector3(-center.x, 0, -center.z);
+    if (away.lengthSq() < 1e-6) away.set(0, 0, 1);
+    away.normalize().multiplyScalar(s.min_length_m + 0.4);
+    camera.position.set(away.x, 0.25, away.z);
     controls.target.copy(target);
     controls.update();
     render();
