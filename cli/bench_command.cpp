@@ -242,17 +242,7 @@ void WriteViews(const std::vector<Run>& runs, const BenchArgs& args, const std::
                     plant_name;
     view.plan = r.plan;
     view.scene = r.plan.scene;
-    for (std::size_t t = 0; t < r.records.size(); ++t) {
-      viewer::TrialView v;
-      v.trial = static_cast<int>(t);
-      v.record = r.records[t];
-      v.has_status = true;
-      v.status = r.metrics[t].status;
-      v.completed = r.metrics[t].completed;
-      v.has_metrics = true;
-      v.metrics = r.metrics[t];
-      view.trials.push_back(std::move(v));
-    }
+    for (std::size_t t = 0; t < r.records.size(); ++t) view.trials.push_back(viewer::TrialViewOf(r.records[t], r.metrics[t]));
     view.measured_source = "tetherplan bench --suite paper";
     viewer::ComputeMissingFigures(view);
     std::string file = Name(r);  // path1/position/0.2 -> path1_position_0.2.html

@@ -1,6 +1,7 @@
 // `tetherplan simulate PLAN.json`: fly a plan in the simulated plant, N seeded trials.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -118,8 +119,7 @@ int RunSimulate(const SimulateArgs& args) {
   }
   if (!args.view.empty()) {
     viewer::ViewInput view;
-    const auto slash = args.plan.find_last_of('/');
-    view.title = slash == std::string::npos ? args.plan : args.plan.substr(slash + 1);
+    view.title = std::filesystem::path(args.plan).filename().string();
     view.subtitle = std::string(control::ToString(plan.controller)) + " control, " +
                     std::to_string(plan.waypoints.size()) + " waypoints; " + std::to_string(args.trials) +
                     " simulated trial(s), seed " + std::to_string(args.seed) +

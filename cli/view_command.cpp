@@ -1,5 +1,6 @@
 // `tetherplan view PLAN.json [--trajectory CSV] [--scene FILE] [--metrics FILE] -o view.html`:
 // the plan, its scene and its flights as one self-contained 3-D page (docs/viewer.md).
+#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
@@ -17,10 +18,7 @@ namespace {
 // A trajectory of 100 trials of a minute at 120 Hz is about 110 MB.
 constexpr std::size_t kMaxTrajectoryBytes = std::size_t{1} << 30;
 
-std::string FileName(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? path : path.substr(slash + 1);
-}
+std::string FileName(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 }  // namespace
 
 void WriteViewPage(const std::string& path, viewer::ViewInput input, const std::vector<std::string>& inputs) {

@@ -52,6 +52,22 @@ std::string StringAt(const Json& parent, const char* key, const std::string& sou
   return v.get<std::string>();
 }
 
+// An optional "model" key: kinematic (also when absent) or dynamic.
+model::PlantModel ModelAt(const Json& p, const std::string& source, const std::string& where) {
+  if (!p.contains("model")) return model::PlantModel::kKinematic;
+  const std::string m = StringAt(p, "model", source, where);
+  if (m != "kinematic" && m != "dynamic")
+    Fail(source, "key \"" + where + "model\" = \"" + m + "\" must be kinematic or dynamic");
+  return m == "dynamic" ? model::PlantModel::kDynamic : model::PlantModel::kKinematic;
+}
+
+// A "planning" key (present): auto or off.
+planner::PlanningMode PlanningAt(const Json& p, const std::string& source, const std::string& where) {
+  const std::string m = StringAt(p, "planning", source, where);
+  if (m != "auto" && m != "off") Fail(source, "key \"" + where + "planning\" = \"" + m + "\" must be auto or off");
+  return m == "auto" ? planner::PlanningMode::kAuto : planner::PlanningMode::kOff;
+}
+
 // A path entry's own "scene" (the contract's scene JSON: limits, cone, obstacles) and "planning".
 void PathOptions(const Json& p, const std::string& source, const std::string& where, CampaignPath* cp) {
   if (p.contains("scene")) {
@@ -60,9 +76,7 @@ void PathOptions(const Json& p, const std::string& source, const std::string& wh
     cp->has_scene = true;
   }
   if (p.contains("planning")) {
-    const std::string m = StringAt(p, "planning", source, where);
-    if (m != "auto" && m != "off") Fail(source, "key \"" + where + "planning\" = \"" + m + "\" must be auto or off");
-    cp->planning = m == "auto" ? planner::PlanningMode::kAuto : planner::PlanningMode::kOff;
+    cp->planning = PlanningAt(p, source, where);
     cp->has_planning = true;
   }
 }
@@ -184,13 +198,7 @@ model::PlantParams PlantFrom(const Json& p, const std::string& base_dir, const s
   }
   OnlyKeys(p, {"name", "model"}, source, where);
   model::PlantParams params;
-  if (p.contains("model")) {
-    const std::string m = StringAt(p, "model", source, where);
-    if (m == "dynamic")
-      params.model = model::PlantModel::kDynamic;
-    else if (m != "kinematic")
-      Fail(source, "key \"" + where + "model\" = \"" + m + "\" must be kinematic or dynamic");
-  }
+  params.model = ModelAt(p, source, where);
   *name = p.contains("name") ? StringAt(p, "name", source, where) : std::string(model::ToString(params.model));
   return params;
 }
@@ -338,13 +346,7 @@ Campaign ParseCampaignJson(const std::string& text, const std::string& source, c
     } else {
       c.spacings = {"optimized"};
     }
-    if (doc.contains("planning")) {
-      const std::string m = StringAt(doc, "planning", source, "");
-      if (m == "auto")
-        c.planning = planner::PlanningMode::kAuto;
-      else if (m != "off")
-        Fail(source, "key \"planning\" = \"" + m + "\" must be auto or off");
-    }
+    if (doc.contains("planning")) c.planning = PlanningAt(doc, source, "");
 
     // Plants.
     if (doc.contains("plan_plant")) {
@@ -376,13 +378,7 @@ Campaign ParseCampaignJson(const std::string& text, const std::string& source, c
         const int count = static_cast<int>(IntegerAt(s, "count", 1, 999, source, sw));
         const std::uint64_t seed = s.contains("seed") ? SeedAt(s, "seed", source, sw) : c.seed;
         model::PlantParams nominal;
-        if (s.contains("model")) {
-          const std::string m = StringAt(s, "model", source, sw);
-          if (m == "dynamic")
-            nominal.model = model::PlantModel::kDynamic;
-          else if (m != "kinematic")
-            Fail(source, "key \"" + sw + "model\" = \"" + m + "\" must be kinematic or dynamic");
-        }
+        nominal.model = ModelAt(s, source, sw);
         // The Latin-hypercube band of PlantBand around the model's nominal plant (element 0, the
         // nominal itself, is not part of the sample).
         std::vector<model::PlantParams> drawn(static_cast<std::size_t>(count), nominal);

@@ -170,17 +170,22 @@ std::string ThreeJsVersion() {
   return v;
 }
 
+TrialView TrialViewOf(const control::FlightRecord& record, const control::TrialMetrics& metrics) {
+  TrialView v;
+  v.trial = metrics.trial;
+  v.record = record;
+  v.has_status = true;
+  v.status = metrics.status;
+  v.completed = metrics.completed;
+  v.has_metrics = true;
+  v.metrics = metrics;
+  return v;
+}
+
 std::vector<TrialView> TrialViewsOf(const planner::JudgedFlights& flights) {
   std::vector<TrialView> out;
   for (std::size_t t = 0; t < flights.records.size(); ++t) {
-    TrialView v;
-    v.trial = flights.metrics[t].trial;
-    v.record = flights.records[t];
-    v.has_status = true;
-    v.status = flights.metrics[t].status;
-    v.completed = flights.metrics[t].completed;
-    v.has_metrics = true;
-    v.metrics = flights.metrics[t];
+    TrialView v = TrialViewOf(flights.records[t], flights.metrics[t]);
     v.uav_clearance_m = flights.safety[t].uav_clearance_m;
     v.tether_clearance_m = flights.safety[t].tether_clearance_m;
     out.push_back(std::move(v));

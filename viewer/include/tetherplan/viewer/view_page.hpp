@@ -57,6 +57,9 @@ struct ViewSummary {
   std::size_t bytes = 0;          // of the page
 };
 
+// One flown trial with its metrics (its status theirs).
+TrialView TrialViewOf(const control::FlightRecord& record, const control::TrialMetrics& metrics);
+
 // The trials of judged flights (planner::FlyJudged with keep_samples), with their statuses,
 // metrics and clearances: what `simulate --view` draws.
 std::vector<TrialView> TrialViewsOf(const planner::JudgedFlights& flights);
