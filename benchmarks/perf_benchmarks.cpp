@@ -12,6 +12,7 @@
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/control/executor.hpp"
 #include "tetherplan/control/flight.hpp"
+#include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/dynamic_plant.hpp"
 #include "tetherplan/model/kinematic_plant.hpp"
 #include "tetherplan/model/random.hpp"
@@ -180,5 +181,34 @@ BENCHMARK(BM_PlanOptimized)
     ->Args({1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+
+// One flight of path 1 (composite, uniform:0.5, the default kinematic or dynamic plant) and its
+// metrics, on one thread: the hot loop every batch of flights runs (issue 20's real-time factor).
+static void BM_FlyAndMeasurePath1(benchmark::State& state) {
+  tp::planner::PlanRequest request;
+  request.path = tp::cli::PaperPaths()[0].corners;
+  request.spacing = tp::planner::ParseSpacingSpec("uniform:0.5");
+  request.planning = tp::planner::PlanningMode::kOff;
+  request.prediction_trials = 0;
+  request.safety.trials = 0;
+  const tp::planner::Plan plan = tp::planner::MakePlan(request).plan;
+  tp::model::PlantParams plant;
+  if (state.range(0) == 1) plant.model = tp::model::PlantModel::kDynamic;
+  tp::control::FlightOptions options;
+  options.executor.limits = tp::control::RateLimits::FromPlant(plant);
+  double simulated = 0.0;
+  std::uint64_t trial = 0;
+  for (auto _ : state) {
+    const tp::control::FlightRecord r = tp::control::Fly(plan.waypoints, plant, options, tp::model::DeriveSeed(1, trial));
+    const tp::control::TrialMetrics m = tp::control::EvaluateTrial(static_cast<int>(trial), r, plan.reference, 0.01);
+    benchmark::DoNotOptimize(m);
+    simulated += r.time_s;
+    ++trial;
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.SetLabel(state.range(0) == 1 ? "dynamic" : "kinematic");
+}
+BENCHMARK(BM_FlyAndMeasurePath1)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

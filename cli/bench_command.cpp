@@ -16,6 +16,7 @@
 #include "output.hpp"
 #include "paper_suite.hpp"
 #include "tetherplan/control/parallel.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 #include "svg_figures.hpp"
 #include "bench_common.hpp"
 #include "tetherplan/control/metrics.hpp"
@@ -340,23 +341,28 @@ int RunBench(const BenchArgs& given) {
     r.metrics.resize(r.records.size());
     runs.push_back(std::move(r));
   }
-  const int jobs = static_cast<int>(runs.size()) * args.trials;
-  const std::function<void(int, int)> progress = ProgressBar();
-  control::ParallelFor(
-      jobs,
-      [&](int job) {
-        Run& r = runs[job / args.trials];
-        const int t = job % args.trials;
-        control::FlightOptions options;
-        options.executor.controller = r.experiment.controller;
-        options.executor.limits = control::RateLimits::FromPlant(plant);
-        const std::uint64_t seed = model::DeriveSeed(args.seed, static_cast<std::uint64_t>(job));
-        r.records[t] = control::Fly(r.plan.waypoints, plant, options, seed);
-        r.metrics[t] = control::EvaluateTrial(t, r.records[t], r.plan.reference, r.plan.smoothness_weight_m_per_deg);
-        // Only trial 0 is drawn (but every trial in a view); the others need no samples once measured.
-        if (t != 0 && !args.view) r.records[t].samples = {};
-      },
-      0, progress);
+  // Run r's trial t on DeriveSeed(seed, r * trials + t), the executor told the plant it flies.
+  planner::FlightBatch batch;
+  for (const Run& r : runs)
+    batch.plans.push_back({&r.plan.waypoints, r.experiment.controller, &r.plan.reference,
+                           r.plan.smoothness_weight_m_per_deg});
+  batch.plants = {plant};
+  batch.told = plant;
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    for (const planner::BatchFlight& f : planner::TrialsOverBand(static_cast<int>(r), 1, args.trials, args.seed,
+                                                                  static_cast<std::uint64_t>(r) * args.trials)) {
+      batch.flights.push_back(f);
+      // Only trial 0 is drawn (but every trial in a view); the others need no samples once measured.
+      batch.flights.back().keep_samples = f.trial == 0 || args.view;
+    }
+  batch.progress = ProgressBar();
+  std::vector<planner::FlownFlight> flown = planner::FlyBatch(batch);
+  for (std::size_t i = 0; i < flown.size(); ++i) {
+    Run& r = runs[i / static_cast<std::size_t>(args.trials)];
+    const std::size_t t = i % static_cast<std::size_t>(args.trials);
+    r.records[t] = std::move(flown[i].record);
+    r.metrics[t] = flown[i].metrics;
+  }
   for (Run& r : runs) r.aggregate = control::Aggregate(r.metrics);
 
   WriteFigures(runs, args.out);

@@ -16,7 +16,7 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/random.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/plan.hpp"
 
 namespace tetherplan::cli {
@@ -90,32 +90,33 @@ int RunOptimizerBench(const BenchArgs& args, const model::PlantParams& plant) {
   // Every flight: mission x plant x candidate x (selection + evaluation) trials, in fixed slots.
   const int sets = 2;
   const int jobs = static_cast<int>(missions.size() * plants.size()) * per_mission * sets * trials;
-  std::vector<control::TrialMetrics> metrics(static_cast<std::size_t>(jobs));
   const std::uint64_t selection_seed = model::DeriveSeed(args.seed, 0x73656c), evaluation_seed = model::DeriveSeed(args.seed, 0x6576616c);
-  control::ParallelFor(
-      jobs,
-      [&](int job) {
-        int rest = job;
-        const int t = rest % trials;
-        rest /= trials;
-        const int set = rest % sets;
-        rest /= sets;
-        const int k = rest % per_mission;
-        rest /= per_mission;
-        const int p = rest % static_cast<int>(plants.size());
-        const int m = rest / static_cast<int>(plants.size());
-        const planner::Plan& plan = plans[m][k].plan;
-        control::FlightOptions options;
-        options.executor.controller = plan.controller;  // configured for the default plant
-        // Common random numbers: trial t of a set has the same seed for every candidate.
-        const std::uint64_t seed = model::DeriveSeed(set == 0 ? selection_seed : evaluation_seed,
-                                                     static_cast<std::uint64_t>(m * 1000 + p * 100000 + t));
-        control::FlightRecord record = control::Fly(plan.waypoints, plants[p].params, options, seed);
-        // Judged against the mission's scene as `simulate` judges it: a contact ends the trial.
-        planner::EndAtCollision(record, planner::AssessFlight(record, missions[m].scene));
-        metrics[job] = control::EvaluateTrial(t, record, plan.reference, plan.smoothness_weight_m_per_deg);
-      },
-      0, ProgressBar());
+  planner::FlightBatch batch;  // the executor configured for the default plant
+  // Judged against the mission's scene as `simulate` judges it: a contact ends the trial.
+  for (std::size_t m = 0; m < missions.size(); ++m)
+    for (const auto& candidate : plans[m]) {
+      const planner::Plan& plan = candidate.plan;
+      batch.plans.push_back(
+          {&plan.waypoints, plan.controller, &plan.reference, plan.smoothness_weight_m_per_deg, &missions[m].scene});
+    }
+  for (const auto& p : plants) batch.plants.push_back(p.params);
+  for (int job = 0; job < jobs; ++job) {
+    int rest = job;
+    const int t = rest % trials;
+    rest /= trials;
+    const int set = rest % sets;
+    rest /= sets;
+    const int k = rest % per_mission;
+    rest /= per_mission;
+    const int p = rest % static_cast<int>(plants.size());
+    const int m = rest / static_cast<int>(plants.size());
+    // Common random numbers: trial t of a set has the same seed for every candidate.
+    const std::uint64_t seed = model::DeriveSeed(set == 0 ? selection_seed : evaluation_seed,
+                                                 static_cast<std::uint64_t>(m * 1000 + p * 100000 + t));
+    batch.flights.push_back({m * per_mission + k, p, t, seed});
+  }
+  batch.progress = ProgressBar();
+  const std::vector<control::TrialMetrics> metrics = planner::MetricsOf(planner::FlyBatch(batch));
 
   auto cell = [&](std::size_t m, std::size_t p, int k) {
     Cell c;

@@ -35,11 +35,7 @@ const std::vector<SuiteMission>& OptimizerMissions() {
     planner::Scene box;
     box.singular_cone_half_angle_deg = 12.0;
     box.uav_radius_m = 0.2;
-    planner::Obstacle o;
-    o.type = planner::Obstacle::Type::kBox;
-    o.min = {-0.4, 0.0, 0.6};
-    o.max = {0.4, 1.8, 1.4};
-    box.obstacles.push_back(o);
+    box.obstacles.push_back(planner::Obstacle::Box({-0.4, 0.0, 0.6}, {0.4, 1.8, 1.4}));
     m.push_back({"obstacle", "(-1.5, 1, 1) to (1.5, 1, 1) through a 0.8 x 1.8 x 0.8 m box: an OMPL detour",
                  {{-1.5, 1, 1}, {1.5, 1, 1}},
                  box,

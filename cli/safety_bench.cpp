@@ -20,7 +20,7 @@
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/detour.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 
 namespace tetherplan::cli {
 
@@ -46,18 +46,18 @@ struct Tally {
 };
 
 Tally Fly(const Case& c, const model::PlantParams& plant, int trials, std::uint64_t seed) {
-  control::FlightOptions options;
-  options.executor.controller = c.plan.controller;
   // The executor is configured for the plant the plan was made for, not the one it meets.
-  options.executor.limits = control::RateLimits::FromPlant(model::PlantParams{});
-  std::vector<planner::FlightSafety> safety(static_cast<std::size_t>(trials));
-  std::vector<control::TrialStatus> status(static_cast<std::size_t>(trials));
-  control::ParallelFor(trials, [&](int t) {
-    control::FlightRecord r = control::Fly(c.plan.waypoints, plant, options, model::DeriveSeed(seed, kJudgeStream + t));
-    safety[t] = planner::AssessFlight(r, c.plan.scene);
-    planner::EndAtCollision(r, safety[t]);
-    status[t] = r.status;
-  });
+  planner::FlightBatch batch;
+  batch.plans.push_back({&c.plan.waypoints, c.plan.controller, nullptr, 0.0, &c.plan.scene});
+  batch.plants = {plant};
+  batch.flights = planner::TrialsOverBand(0, 1, trials, seed, kJudgeStream);
+  const std::vector<planner::FlownFlight> flown = planner::FlyBatch(batch);
+  std::vector<planner::FlightSafety> safety;
+  std::vector<control::TrialStatus> status;
+  for (const planner::FlownFlight& f : flown) {
+    safety.push_back(f.safety);
+    status.push_back(f.record.status);
+  }
   Tally tally;
   for (int t = 0; t < trials; ++t) {
     ++tally.flights;

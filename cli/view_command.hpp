@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/viewer/view_page.hpp"
 

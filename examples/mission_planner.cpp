@@ -11,6 +11,7 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/mission/export.hpp"
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/planner.hpp"

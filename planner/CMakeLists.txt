@@ -11,6 +11,7 @@ tetherplan_add_module(planner SOURCES
   src/ompl_tether_space.cpp
   src/detour.cpp
   src/flight_safety.cpp
+  src/flight_batch.cpp
   src/safety.cpp
   src/optimizer/prediction_model.cpp
   src/optimizer/spacing_problem.cpp

@@ -17,6 +17,7 @@
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/kinematics.hpp"
 #include "tetherplan/model/plant_params.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/plan.hpp"
@@ -54,6 +55,25 @@ model::Polyline ToPolyline(const py::handle& object, const std::string& what) {
     out.push_back(p);
   }
   return out;
+}
+
+// One row (3,) or N rows (N, 3) of finite numbers; else Error(kMalformedInput) naming `what` and
+// what a row holds.
+model::Polyline RowsOf(const py::handle& object, const std::string& what, const std::string& row) {
+  Array a = Array::ensure(object);
+  if (!a || !((a.ndim() == 1 && a.shape(0) == 3) || (a.ndim() == 2 && a.shape(1) == 3)))
+    throw Error(ErrorKind::kMalformedInput, what + ": must be one row (3,) or N rows (N, 3) of " + row);
+  return ToPolyline(a.reshape({static_cast<py::ssize_t>(a.size() / 3), static_cast<py::ssize_t>(3)}), what);
+}
+
+// f applied to every row, in the input's shape.
+template <typename F>
+Array Rows(const py::object& object, const std::string& what, const std::string& row, F f) {
+  const bool one = Array::ensure(object) && Array::ensure(object).ndim() == 1;
+  model::Polyline rows = RowsOf(object, what, row);
+  for (model::Vec3& r : rows) r = f(r);
+  Array out = Points(rows);
+  return one ? Array(out.reshape({3})) : out;
 }
 
 model::PlantParams Plant(const std::optional<std::string>& file) {
@@ -285,14 +305,27 @@ PYBIND11_MODULE(tetherplan, m) {
       "metrics(trajectory, reference, smoothness_weight=0.01): the contract's metrics (docs/metrics.md) of an "
       "N x 3 trajectory against an M x 3 reference");
 
+  // The kinematics take what numpy users hold: one row (3,) or N rows (N, 3), and give back the
+  // same shape, so that to_cartesian(to_tether(p)) is p.  The three-float forms stay.
   m.def(
       "to_tether",
-      [](const py::object& point) {
-        const model::Polyline p = ToPolyline(Array::ensure(point).reshape({1, 3}), "point");
-        const model::TetherState q = model::ToTether(p[0]).state;
-        return py::make_tuple(q.length, q.elevation, q.azimuth);
+      [](const py::object& points) {
+        return Rows(points, "points", "(x, y, z) in metres", [](const model::Vec3& p) {
+          const model::TetherState q = model::ToTether(p).state;
+          return model::Vec3{q.length, q.elevation, q.azimuth};
+        });
       },
-      py::arg("point"), "to_tether((x, y, z)) -> (L m, elevation rad, azimuth rad), the paper's Eq. 1 inverted");
+      py::arg("points"),
+      "to_tether(points) -> (L m, elevation rad, azimuth rad) per row: the paper's Eq. 1 inverted; points (3,) or "
+      "(N, 3); the azimuth is 0 where it is undefined (on the vertical)");
+  m.def(
+      "to_cartesian",
+      [](const py::object& states) {
+        return Rows(states, "states", "(L m, elevation rad, azimuth rad)", [](const model::Vec3& q) {
+          return model::ToCartesian({q.x(), q.y(), q.z()});
+        });
+      },
+      py::arg("states"), "to_cartesian(states) -> (x, y, z) per row: the paper's Eq. 1; states (3,) or (N, 3)");
   m.def(
       "to_cartesian",
       [](double length, double elevation, double azimuth) {
@@ -300,6 +333,23 @@ PYBIND11_MODULE(tetherplan, m) {
       },
       py::arg("length"), py::arg("elevation"), py::arg("azimuth"),
       "to_cartesian(L, elevation, azimuth) -> array (x, y, z): the paper's Eq. 1");
+  auto jacobians = [](const py::object& states) {
+    const Array a = Array::ensure(states);
+    const bool one = a && a.ndim() == 1;
+    const model::Polyline q = RowsOf(states, "states", "(L m, elevation rad, azimuth rad)");
+    Array out(one ? std::vector<py::ssize_t>{3, 3}
+                  : std::vector<py::ssize_t>{static_cast<py::ssize_t>(q.size()), 3, 3});
+    double* o = out.mutable_data();
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const model::Mat3 j = model::Jacobian({q[i].x(), q[i].y(), q[i].z()});
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) o[9 * i + 3 * r + c] = j(r, c);
+    }
+    return out;
+  };
+  m.def("jacobian", jacobians, py::arg("states"),
+        "jacobian(states) -> d(x, y, z)/d(L, elevation, azimuth), the paper's Eq. 6: (3, 3) for a state (3,), "
+        "(N, 3, 3) for states (N, 3)");
   m.def(
       "jacobian",
       [](double length, double elevation, double azimuth) {

@@ -11,7 +11,7 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/error.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/planner.hpp"
 #include "tetherplan/planner/spacing.hpp"
 
@@ -70,31 +70,42 @@ struct PlanSlot {
   std::string error;
 };
 
-// One flight of a made plan (or none): the row, and the record when asked.
-std::string FlyRow(const Campaign& c, std::int64_t flight, const PlanSlot& slot, control::FlightRecord* keep) {
-  const FlightKey k = KeyOf(c, flight);
-  std::string row = Factors(c, flight, k);
-  if (!slot.ok) {
-    row += ",0,no_plan";
-    for (std::size_t i = 0; i < c.metrics.size(); ++i) row += ",";
-    return row + "," + NoteSafe(slot.error);
-  }
-  control::FlightOptions options;
-  options.executor.controller = slot.plan.controller;
-  // The executor is configured for the plant the plans were made for, not the one it meets.
-  options.executor.limits = control::RateLimits::FromPlant(c.plan_plant);
-  control::FlightRecord record = control::Fly(slot.plan.waypoints, c.plants[k.plant].params, options, FlightSeed(c, flight));
-  const planner::FlightSafety safety = planner::AssessFlight(record, slot.plan.scene);
-  planner::EndAtCollision(record, safety);
-  const control::TrialMetrics m =
-      control::EvaluateTrial(k.trial, record, slot.plan.reference, slot.plan.smoothness_weight_m_per_deg);
+// The row of a flight whose plan could not be made.
+std::string NoPlanRow(const Campaign& c, std::int64_t flight, const PlanSlot& slot) {
+  std::string row = Factors(c, flight, KeyOf(c, flight)) + ",0,no_plan";
+  for (std::size_t i = 0; i < c.metrics.size(); ++i) row += ",";
+  return row + "," + NoteSafe(slot.error);
+}
+
+// The row of a flown flight.
+std::string FlownRow(const Campaign& c, std::int64_t flight, const PlanSlot& slot, const planner::FlownFlight& f) {
+  std::string row = Factors(c, flight, KeyOf(c, flight));
+  const control::TrialMetrics& m = f.metrics;
   row += "," + std::to_string(slot.plan.waypoints.size()) + "," + m.status;
-  for (const std::string& name : c.metrics) row += "," + Cell(MetricValue(name, m, safety));
-  std::string note = record.fault;
-  if (safety.collided) note = safety.Describe();
-  row += "," + NoteSafe(note);
-  if (keep) *keep = std::move(record);
-  return row;
+  for (const std::string& name : c.metrics) row += "," + Cell(MetricValue(name, m, f.safety));
+  std::string note = f.record.fault;
+  if (f.safety.collided) note = f.safety.Describe();
+  return row + "," + NoteSafe(note);
+}
+
+// The batch of the flights `todo` whose plans were made: the executor is configured for the plant
+// the plans were made for, not the one it meets; each flight judged against its plan's scene.
+planner::FlightBatch CampaignBatch(const Campaign& c, const std::vector<PlanSlot>& slots,
+                                   const std::vector<std::int64_t>& todo, std::vector<std::size_t>& flown_of) {
+  planner::FlightBatch batch;
+  for (const PlanSlot& s : slots)
+    batch.plans.push_back({&s.plan.waypoints, s.plan.controller, &s.plan.reference, s.plan.smoothness_weight_m_per_deg,
+                           &s.plan.scene});
+  for (const CampaignPlant& p : c.plants) batch.plants.push_back(p.params);
+  batch.told = c.plan_plant;
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    const FlightKey k = KeyOf(c, todo[i]);
+    const int plan = k.Plan(c);
+    if (!slots[static_cast<std::size_t>(plan)].ok) continue;
+    flown_of.push_back(i);
+    batch.flights.push_back({plan, k.plant, k.trial, FlightSeed(c, todo[i])});
+  }
+  return batch;
 }
 
 PlanSlot MakeSlot(const Campaign& c, const FlightKey& k) {
@@ -211,14 +222,27 @@ std::vector<std::string> RunFlights(const Campaign& c, const RunOptions& o) {
   std::vector<std::string> rows(todo.size());
   std::mutex mutex;
   std::int64_t done = 0;
-  control::ParallelFor(static_cast<int>(todo.size()), [&](int i) {
-    const std::int64_t f = todo[static_cast<std::size_t>(i)];
-    rows[static_cast<std::size_t>(i)] = FlyRow(c, f, slots[static_cast<std::size_t>(KeyOf(c, f).Plan(c))], nullptr);
-    std::lock_guard<std::mutex> lock(mutex);
+  auto finished = [&](std::size_t i) {  // under the mutex
     ++done;
-    if (o.on_row) o.on_row(rows[static_cast<std::size_t>(i)]);
+    if (o.on_row) o.on_row(rows[i]);
     if (o.progress) o.progress(done, static_cast<std::int64_t>(todo.size()));
-  }, o.threads);
+  };
+  std::vector<std::size_t> flown_of;  // the batch's flight j is todo[flown_of[j]]
+  planner::FlightBatch batch = CampaignBatch(c, slots, todo, flown_of);
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    const PlanSlot& slot = slots[static_cast<std::size_t>(KeyOf(c, todo[i]).Plan(c))];
+    if (slot.ok) continue;
+    rows[i] = NoPlanRow(c, todo[i], slot);
+    finished(i);
+  }
+  batch.threads = o.threads;
+  batch.observe = [&](int j, const planner::FlownFlight& f) {
+    const std::size_t i = flown_of[static_cast<std::size_t>(j)];
+    rows[i] = FlownRow(c, todo[i], slots[static_cast<std::size_t>(batch.flights[static_cast<std::size_t>(j)].plan)], f);
+    std::lock_guard<std::mutex> lock(mutex);
+    finished(i);
+  };
+  planner::FlyBatch(batch);
   return rows;
 }
 
@@ -227,11 +251,22 @@ Replayed ReplayFlight(const Campaign& c, std::int64_t flight) {
     throw Error(ErrorKind::kUsage, "flight " + std::to_string(flight) + " is not within [0, " +
                                        std::to_string(c.Flights()) + ")");
   const FlightKey k = KeyOf(c, flight);
-  const PlanSlot slot = MakeSlot(c, k);
+  std::vector<PlanSlot> slots(static_cast<std::size_t>(c.Plans()));
+  PlanSlot& slot = slots[static_cast<std::size_t>(k.Plan(c))];
+  slot = MakeSlot(c, k);
   Replayed r;
-  r.row = FlyRow(c, flight, slot, &r.record);
   r.plan = slot.plan;
   r.planned = slot.ok;
+  if (!slot.ok) {
+    r.row = NoPlanRow(c, flight, slot);
+    return r;
+  }
+  std::vector<std::size_t> flown_of;
+  planner::FlightBatch batch = CampaignBatch(c, slots, {flight}, flown_of);
+  batch.flights.front().keep_samples = true;
+  planner::FlownFlight f = std::move(planner::FlyBatch(batch).front());
+  r.row = FlownRow(c, flight, slot, f);
+  r.record = std::move(f.record);
   return r;
 }
 

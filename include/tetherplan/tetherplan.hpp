@@ -21,6 +21,7 @@
 #include "tetherplan/control/waypoint.hpp"
 
 #include "tetherplan/planner/path_io.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/optimizer.hpp"
 #include "tetherplan/planner/plan.hpp"

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "tetherplan/control/parallel.hpp"
-#include "tetherplan/model/random.hpp"
 
 namespace tetherplan::planner {
 
@@ -69,35 +67,6 @@ void EndAtCollision(control::FlightRecord& record, const FlightSafety& safety) {
   auto after = std::find_if(record.samples.begin(), record.samples.end(),
                             [&](const control::FlightSample& s) { return s.t_s > safety.collision_time_s; });
   record.samples.erase(after, record.samples.end());
-}
-
-JudgedFlights FlyJudged(const Plan& plan, const Scene& scene, const model::PlantParams& plant,
-                        const control::FlightOptions& options, int trials, std::uint64_t seed, bool keep_samples) {
-  JudgedFlights out;
-  const auto n = static_cast<std::size_t>(std::max(trials, 0));
-  out.records.resize(n);
-  out.metrics.resize(n);
-  out.safety.resize(n);
-  control::ParallelFor(trials, [&](int t) {
-    control::FlightRecord r = control::Fly(plan.waypoints, plant, options, model::DeriveSeed(seed, t));
-    // Judged on the ground truth; a trial that touched an obstacle ends there, `collision`.
-    out.safety[t] = AssessFlight(r, scene);
-    EndAtCollision(r, out.safety[t]);
-    out.metrics[t] = control::EvaluateTrial(t, r, plan.reference, plan.smoothness_weight_m_per_deg);
-    if (!keep_samples) r.samples = {};
-    out.records[t] = std::move(r);
-  });
-  FlightSafety& w = out.worst;
-  for (const FlightSafety& s : out.safety) {
-    out.collisions += s.collided ? 1 : 0;
-    w.uav_clearance_m = std::min(w.uav_clearance_m, s.uav_clearance_m);
-    w.tether_clearance_m = std::min(w.tether_clearance_m, s.tether_clearance_m);
-    w.ground_clearance_m = std::min(w.ground_clearance_m, s.ground_clearance_m);
-    w.height_margin_m = std::min(w.height_margin_m, s.height_margin_m);
-    w.length_margin_m = std::min(w.length_margin_m, s.length_margin_m);
-    w.cone_samples += s.cone_samples;
-  }
-  return out;
 }
 
 }  // namespace tetherplan::planner

@@ -9,6 +9,7 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/flight_safety.hpp"
 #include "tetherplan/planner/motion_validity.hpp"
 #include "tetherplan/planner/safety.hpp"
@@ -61,14 +62,13 @@ Prediction Predict(const Plan& plan, const model::PlantParams& plant, const cont
                    std::uint64_t seed) {
   Prediction p;
   if (trials <= 0) return p;
-  control::FlightOptions options = flight;
-  options.executor.controller = plan.controller;
-  std::vector<control::TrialMetrics> metrics;
-  for (int t = 0; t < trials; ++t) {
-    const control::FlightRecord record =
-        control::Fly(plan.waypoints, plant, options, model::DeriveSeed(seed, 1000 + t));
-    metrics.push_back(control::EvaluateTrial(t, record, plan.reference, plan.smoothness_weight_m_per_deg));
-  }
+  FlightBatch batch;
+  batch.plans.push_back({&plan.waypoints, plan.controller, &plan.reference, plan.smoothness_weight_m_per_deg});
+  batch.plants = {plant};
+  batch.told = plant;
+  batch.options = flight;
+  batch.flights = TrialsOverBand(0, 1, trials, seed, 1000);
+  const std::vector<control::TrialMetrics> metrics = MetricsOf(FlyBatch(batch));
   const control::AggregateMetrics a = control::Aggregate(metrics);
   p.cross_track_error_m = a.cross_track_error_mean_m;
   p.angular_difference_deg = a.angular_difference_mean_deg;
@@ -240,9 +240,7 @@ PlanResult SpacePlan(const PlanRequest& request, const Reference& ref) {
   AssignModes(request.controller, request.flight.executor.guard, plan.waypoints);
   plan.solver.status = "not_run";
   plan.solver.message = "uniform spacing: no optimisation";
-  control::FlightOptions flight = request.flight;
-  flight.executor.limits = control::RateLimits::FromPlant(request.plant);
-  plan.predicted = Predict(plan, request.plant, flight, request.prediction_trials, request.seed);
+  plan.predicted = Predict(plan, request.plant, request.flight, request.prediction_trials, request.seed);
   return result;
 }
 
@@ -447,10 +445,9 @@ PlanResult MakePlan(const PlanRequest& request) {
   const std::vector<model::PlantParams> band = model::PlantBand(request.plant, band_options);
   control::FlightOptions flight = request.flight;
   flight.executor.controller = request.controller;
-  flight.executor.limits = control::RateLimits::FromPlant(request.plant);
   const int legs_n = static_cast<int>(legs);
   auto fly = [&](const PlanResult& r, const Reference& used, int trials, std::uint64_t seed) {
-    return FlySafety(r.plan.waypoints, used.points, used.leg_of_segment, legs_n, request.scene, band, flight, trials,
+    return FlySafety(r.plan.waypoints, used.points, used.leg_of_segment, legs_n, request.scene, band, request.plant, flight, trials,
                      safety.tail_probability, seed);
   };
   // Obstacles or not, the ground is there: a plan whose flights come down on it is re-planned

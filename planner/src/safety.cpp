@@ -5,8 +5,8 @@
 #include <limits>
 #include <sstream>
 
-#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/flight_safety.hpp"
 
 namespace tetherplan::planner {
@@ -145,8 +145,9 @@ Scene InflateScene(const Scene& scene, double margin_m, const Vec3& a, const Vec
 
 SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Polyline& reference,
                         const std::vector<int>& leg_of_segment, int legs, const Scene& scene,
-                        const std::vector<model::PlantParams>& band, const control::FlightOptions& flight, int trials,
-                        double tail_probability, std::uint64_t seed) {
+                        const std::vector<model::PlantParams>& band, const model::PlantParams& told,
+                        const control::FlightOptions& flight, int trials, double tail_probability,
+                        std::uint64_t seed) {
   SafetyFlights out;
   out.trials = trials;
   out.leg_deviation_m.assign(static_cast<std::size_t>(legs), 0.0);
@@ -184,10 +185,16 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
     }
   }
   std::vector<TrialSafety> results(static_cast<std::size_t>(trials));
-  control::ParallelFor(trials, [&](int t) {
+  FlightBatch batch;
+  batch.plans.push_back({&waypoints, flight.executor.controller});
+  batch.plants = band;
+  batch.told = told;
+  batch.options = flight;
+  batch.flights = TrialsOverBand(0, static_cast<int>(band.size()), trials, seed, kSafetyStream);
+  // Each sample judged here rather than by AssessFlight: by leg and corner, for the margins.
+  batch.observe = [&](int t, const FlownFlight& flown) {
+    const control::FlightRecord& record = flown.record;
     const std::size_t plant = static_cast<std::size_t>(t) % band.size();
-    const control::FlightRecord record =
-        control::Fly(waypoints, band[plant], flight, model::DeriveSeed(seed, kSafetyStream + t));
     TrialSafety& r = results[static_cast<std::size_t>(t)];
     r.deviation.assign(static_cast<std::size_t>(legs), 0.0);
     r.uav.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
@@ -245,7 +252,8 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
       }
     }
     r.completed = record.completed() && !r.collided;
-  });
+  };
+  FlyBatch(batch);
 
   std::vector<double> uav, tether, height;
   std::vector<std::vector<double>> deviation(static_cast<std::size_t>(legs)), clearance(static_cast<std::size_t>(legs)),

@@ -35,6 +35,23 @@ bool SegmentHitsBox(const Vec3& a, const Vec3& b, const Vec3& lo, const Vec3& hi
 
 }  // namespace
 
+Obstacle Obstacle::Box(const Vec3& min, const Vec3& max) {
+  Obstacle o;
+  o.type = Type::kBox;
+  o.min = min;
+  o.max = max;
+  return o;
+}
+
+Obstacle Obstacle::Cylinder(const Vec3& base, double radius, double height) {
+  Obstacle o;
+  o.type = Type::kCylinder;
+  o.base = base;
+  o.radius = radius;
+  o.height = height;
+  return o;
+}
+
 double Obstacle::Distance(const Vec3& p) const {
   if (type == Type::kBox) {
     const Vec3 outside = (min - p).cwiseMax(p - max).cwiseMax(Vec3::Zero());
@@ -224,17 +241,15 @@ Scene ParseSceneJson(const std::string& text, const std::string& source) {
       if (type == "box") {
         OnlyKeys(o, {"type", "min", "max"}, source, key + ".");
         if (!o.contains("min") || !o.contains("max")) Bad(source, "key \"" + key + "\" needs min and max");
-        ob.type = Obstacle::Type::kBox;
-        ob.min = Point(o["min"], source, key + ".min");
-        ob.max = Point(o["max"], source, key + ".max");
+        const Vec3 lo = Point(o["min"], source, key + ".min");
+        ob = Obstacle::Box(lo, Point(o["max"], source, key + ".max"));
       } else if (type == "cylinder") {
         OnlyKeys(o, {"type", "base", "radius", "height"}, source, key + ".");
         if (!o.contains("base") || !o.contains("radius") || !o.contains("height"))
           Bad(source, "key \"" + key + "\" needs base, radius and height");
-        ob.type = Obstacle::Type::kCylinder;
-        ob.base = Point(o["base"], source, key + ".base");
-        ob.radius = Number(o["radius"], source, key + ".radius");
-        ob.height = Number(o["height"], source, key + ".height");
+        const Vec3 base = Point(o["base"], source, key + ".base");
+        const double radius = Number(o["radius"], source, key + ".radius");
+        ob = Obstacle::Cylinder(base, radius, Number(o["height"], source, key + ".height"));
       } else {
         Bad(source, "key \"" + key + ".type\" = \"" + type + "\" must be \"box\" or \"cylinder\"");
       }

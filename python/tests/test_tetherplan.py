@@ -34,6 +34,33 @@ def test_kinematics_round_trip_and_jacobian_against_finite_differences():
             assert np.allclose(j[:, k], (plus - minus) / (2 * h), atol=1e-6)
 
 
+def test_kinematics_take_and_return_arrays_point_or_rows():
+    rng = np.random.default_rng(5)
+    points = np.column_stack([rng.uniform(-5, 5, 50), rng.uniform(0.2, 5, 50), rng.uniform(-5, 5, 50)])
+    # The round trip a newcomer writes first, for one point and for N.
+    assert np.allclose(tetherplan.to_cartesian(tetherplan.to_tether(points[0])), points[0], atol=1e-12)
+    states = tetherplan.to_tether(points)
+    assert states.shape == (50, 3)
+    assert np.allclose(tetherplan.to_cartesian(states), points, atol=1e-12)
+    # Row by row, the same numbers as the one-point form, and as the three-float form.
+    for p, q in zip(points, states):
+        assert np.array_equal(tetherplan.to_tether(p), q)
+        assert np.array_equal(tetherplan.to_cartesian(q), tetherplan.to_cartesian(*q))
+    assert tetherplan.to_tether([1.0, 2.0, 3.0]).shape == (3,)
+    j = tetherplan.jacobian(states)
+    assert j.shape == (50, 3, 3)
+    for k in (0, 17, 49):
+        assert np.array_equal(j[k], tetherplan.jacobian(*states[k]))
+    assert tetherplan.jacobian(states[3]).shape == (3, 3)
+    assert tetherplan.to_tether(np.zeros((0, 3))).shape == (0, 3)
+    # Wrong shapes and non-finite rows are errors that say what a row must be.
+    for bad in (np.zeros((4, 2)), np.zeros(4), np.zeros((2, 3, 3))):
+        with pytest.raises(tetherplan.Error, match="one row"):
+            tetherplan.to_tether(bad)
+    with pytest.raises(tetherplan.Error, match="row 1 is not finite"):
+        tetherplan.to_cartesian(np.array([[1.0, 0.5, 0.0], [np.nan, 0.5, 0.0]]))
+
+
 def test_plan_from_an_array_is_the_command_lines_plan(tmp_path):
     corners = np.loadtxt(PATH1, delimiter=",", comments="#", skiprows=2)
     plan = tetherplan.plan(corners, spacing="uniform:1", seed=2, safety_trials=0)

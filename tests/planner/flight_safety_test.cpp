@@ -5,13 +5,12 @@
 
 #include <cmath>
 
-#include "test_obstacles.hpp"
 #include "tetherplan/model/random.hpp"
 
 namespace tetherplan::planner {
 namespace {
 
-using test_scenes::Box;
+constexpr auto Box = &Obstacle::Box;
 
 // A straight flight from a to b at 1 m/s, logged every 10 ms.
 control::FlightRecord Line(const Vec3& a, const Vec3& b) {
@@ -102,10 +101,9 @@ TEST(SegmentDistance, MatchesBruteForceOverRandomSegments) {
       const Vec3 lo{u(-1, 1), u(0, 1), u(-1, 1)};
       o = Box(lo, lo + Vec3{u(0.1, 1), u(0.1, 1), u(0.1, 1)});
     } else {
-      o.type = Obstacle::Type::kCylinder;
-      o.base = {u(-1, 1), u(0, 1), u(-1, 1)};
-      o.radius = u(0.1, 0.6);
-      o.height = u(0.2, 2);
+      const Vec3 base{u(-1, 1), u(0, 1), u(-1, 1)};
+      const double radius = u(0.1, 0.6);
+      o = Obstacle::Cylinder(base, radius, u(0.2, 2));
     }
     const Vec3 a{u(-3, 3), u(0, 3), u(-3, 3)}, b{u(-3, 3), u(0, 3), u(-3, 3)};
     double brute = 1e300;
@@ -124,12 +122,7 @@ TEST(SceneToJson, RoundTripsEveryField) {
   s.min_height_m = 0.1;
   s.uav_radius_m = 0.3;
   s.obstacles = {Box({-0.4, 0, 0.6}, {0.4, 1.8, 1.4})};
-  Obstacle c;
-  c.type = Obstacle::Type::kCylinder;
-  c.base = {1, 0, 2};
-  c.radius = 0.25;
-  c.height = 2.5;
-  s.obstacles.push_back(c);
+  s.obstacles.push_back(Obstacle::Cylinder({1, 0, 2}, 0.25, 2.5));
   const std::string json = SceneToJson(s);
   const Scene back = ParseSceneJson(json, "scene");
   EXPECT_EQ(SceneToJson(back), json);

@@ -49,18 +49,14 @@ TEST(CheckMotion, NeverPassesWhatBruteForceRejects) {
   int agree_valid = 0, conservative = 0;
   for (int scene_i = 0; scene_i < 40; ++scene_i) {
     Scene s;
-    Obstacle box;
     const Vec3 c = RandomPoint(rng, 3.0);
-    box.min = c - Vec3(0.2 + 0.3 * rng.Uniform01(), 0.2 + 0.3 * rng.Uniform01(), 0.2 + 0.3 * rng.Uniform01());
-    box.max = c + Vec3(0.2 + 0.3 * rng.Uniform01(), 0.2 + 0.3 * rng.Uniform01(), 0.2 + 0.3 * rng.Uniform01());
-    s.obstacles.push_back(box);
-    Obstacle cyl;
-    cyl.type = Obstacle::Type::kCylinder;
-    cyl.base = RandomPoint(rng, 3.0);
-    cyl.base.y() = 0.0;
-    cyl.radius = 0.2 + 0.3 * rng.Uniform01();
-    cyl.height = 0.5 + 2.0 * rng.Uniform01();
-    s.obstacles.push_back(cyl);
+    const Vec3 lo = c - Vec3(0.2 + 0.3 * rng.Uniform01(), 0.2 + 0.3 * rng.Uniform01(), 0.2 + 0.3 * rng.Uniform01());
+    const Vec3 hi = c + Vec3(0.2 + 0.3 * rng.Uniform01(), 0.2 + 0.3 * rng.Uniform01(), 0.2 + 0.3 * rng.Uniform01());
+    s.obstacles.push_back(Obstacle::Box(lo, hi));
+    Vec3 base = RandomPoint(rng, 3.0);
+    base.y() = 0.0;
+    const double radius = 0.2 + 0.3 * rng.Uniform01();
+    s.obstacles.push_back(Obstacle::Cylinder(base, radius, 0.5 + 2.0 * rng.Uniform01()));
     for (int i = 0; i < 50; ++i) {
       const Vec3 a = RandomPoint(rng),
                  b = a + 1.5 * Vec3(rng.StandardNormal(), 0.3 * rng.StandardNormal(), rng.StandardNormal());

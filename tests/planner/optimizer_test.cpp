@@ -12,7 +12,6 @@
 #include <thread>
 
 #include "optimizer/spacing_problem.hpp"
-#include "test_obstacles.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/detour.hpp"
@@ -336,7 +335,7 @@ TEST(MakePlan, UnverifiedPlanCountsCollisionsAndWarns) {
   r.path = {{-1.5, 1, 1}, {1.5, 1, 1}};
   r.scene.singular_cone_half_angle_deg = 12.0;
   r.scene.uav_radius_m = 0.2;
-  r.scene.obstacles = {test_scenes::Box({-0.4, 0.0, 0.6}, {0.4, 1.8, 1.4})};
+  r.scene.obstacles = {Obstacle::Box({-0.4, 0.0, 0.6}, {0.4, 1.8, 1.4})};
   r.seed = 0;  // its no-margin detour grazes the box (every seed's does, some more than others)
   r.safety.trials = 0;
   ConfigureOmpl(1);

@@ -6,7 +6,6 @@
 
 #include <cmath>
 
-#include "test_obstacles.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/detour.hpp"
@@ -16,7 +15,7 @@
 namespace tetherplan::planner {
 namespace {
 
-using test_scenes::Box;
+constexpr auto Box = &Obstacle::Box;
 
 Obstacle RandomObstacle(model::Rng& rng) {
   Obstacle o;
@@ -25,10 +24,9 @@ Obstacle RandomObstacle(model::Rng& rng) {
     const Vec3 h(0.1 + 0.5 * rng.Uniform01(), 0.1 + 0.5 * rng.Uniform01(), 0.1 + 0.5 * rng.Uniform01());
     o = Box(c - h, c + h);
   } else {
-    o.type = Obstacle::Type::kCylinder;
-    o.base = {-2.0 + 4.0 * rng.Uniform01(), 0.0, -2.0 + 4.0 * rng.Uniform01()};
-    o.radius = 0.1 + 0.4 * rng.Uniform01();
-    o.height = 0.5 + 2.5 * rng.Uniform01();
+    const Vec3 base{-2.0 + 4.0 * rng.Uniform01(), 0.0, -2.0 + 4.0 * rng.Uniform01()};
+    const double radius = 0.1 + 0.4 * rng.Uniform01();
+    o = Obstacle::Cylinder(base, radius, 0.5 + 2.5 * rng.Uniform01());
   }
   return o;
 }

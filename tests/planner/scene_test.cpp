@@ -107,11 +107,7 @@ TEST(CheckPoint, TetherThroughABoxIsInvalidWhenTheUavIsClear) {
 }
 
 TEST(Obstacle, CylinderDistanceAndSegment) {
-  Obstacle c;
-  c.type = Obstacle::Type::kCylinder;
-  c.base = {2.0, 0.0, 0.0};
-  c.radius = 0.5;
-  c.height = 2.0;
+  const Obstacle c = Obstacle::Cylinder({2.0, 0.0, 0.0}, 0.5, 2.0);
   EXPECT_NEAR(c.Distance({3.0, 1.0, 0.0}), 0.5, 1e-12);
   EXPECT_NEAR(c.Distance({2.0, 3.0, 0.0}), 1.0, 1e-12);
   EXPECT_EQ(c.Distance({2.1, 1.0, 0.1}), 0.0);

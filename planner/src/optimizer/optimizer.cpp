@@ -8,10 +8,9 @@
 #include "optimize.hpp"
 #include "spacing_problem.hpp"
 #include "tetherplan/control/metrics.hpp"
-#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/spacing.hpp"
 
 namespace tetherplan::planner {
@@ -86,17 +85,16 @@ double Uniform(model::Rng& rng, double lo, double hi) { return lo + (hi - lo) * 
 // judges it (a trial that touches an obstacle ends `collision`, and does not count as completed).
 std::vector<control::TrialMetrics> FlyOverBand(const control::WaypointList& waypoints, const model::Polyline& reference,
                                                const Scene& scene, const std::vector<model::PlantParams>& band,
-                                               const control::FlightOptions& flight, int trials, double weight,
+                                               const control::FlightOptions& flight,
+                                               const model::PlantParams& told, int trials, double weight,
                                                std::uint64_t seed, int first_trial) {
-  std::vector<control::TrialMetrics> metrics(static_cast<std::size_t>(trials));
-  control::ParallelFor(trials, [&](int k) {
-    const int t = first_trial + k;
-    control::FlightRecord r = control::Fly(waypoints, band[t % band.size()], flight,
-                                           model::DeriveSeed(seed, kVerificationStream + t));
-    EndAtCollision(r, AssessFlight(r, scene));
-    metrics[k] = control::EvaluateTrial(t, r, reference, weight);
-  });
-  return metrics;
+  FlightBatch batch;
+  batch.plans.push_back({&waypoints, flight.executor.controller, &reference, weight, &scene});
+  batch.plants = band;
+  batch.told = told;
+  batch.options = flight;
+  batch.flights = TrialsOverBand(0, static_cast<int>(band.size()), trials, seed, kVerificationStream, first_trial);
+  return MetricsOf(FlyBatch(batch));
 }
 
 VerifiedCandidate Summarise(const std::string& name, const control::WaypointList& waypoints, double model_objective,
@@ -267,10 +265,14 @@ Calibration CalibratePrediction(const model::Polyline& reference, const PlanRequ
   const int primitives = controller == control::ControllerKind::kComposite ? 2 : 1;
   const int flights = std::clamp((primitives * opt.calibration_observations + legs - 1) / std::max(legs, 1),
                                  opt.min_calibration_flights, opt.max_calibration_flights);
-  std::vector<std::vector<LegObservation>> per_flight(static_cast<std::size_t>(flights));
-  control::ParallelFor(flights, [&](int f) {
-    model::Rng rng(model::DeriveSeed(request.seed, internal::kCalibrationStream + f));
-    std::vector<LegChoice> choices;
+  // Each flight its own plan: a random choice per leg, drawn on the flight's seed.
+  std::vector<std::vector<LegChoice>> choices(static_cast<std::size_t>(flights));
+  std::vector<std::vector<int>> first(static_cast<std::size_t>(flights));
+  std::vector<control::WaypointList> waypoints(static_cast<std::size_t>(flights));
+  FlightBatch batch;
+  for (int f = 0; f < flights; ++f) {
+    const std::uint64_t seed = model::DeriveSeed(request.seed, internal::kCalibrationStream + f);
+    model::Rng rng(seed);
     for (const LegGeometry& leg : cal.legs) {
       LegChoice c;
       c.segments = std::round(std::exp(std::log(leg.max_segments) * rng.Uniform01()));
@@ -278,15 +280,21 @@ Calibration CalibratePrediction(const model::Polyline& reference, const PlanRequ
       c.acceptance_radius_m = internal::Uniform(rng, leg.min_acceptance_radius_m, leg.max_acceptance_radius_m);
       const std::vector<double> shares = internal::Shares(leg, controller);
       c.velocity_share = shares[shares.size() == 1 ? 0 : (rng.Uniform01() < 0.5 ? 0 : 1)];
-      choices.push_back(c);
+      choices[f].push_back(c);
     }
-    std::vector<int> first;
-    const control::WaypointList waypoints =
-        BuildWaypoints(cal.legs, choices, controller, request.acceptance_radius_m, &first, cal.flight.executor.guard);
-    const control::FlightRecord record = control::Fly(waypoints, cal.band[f % cal.band.size()], cal.flight,
-                                                      model::DeriveSeed(request.seed, internal::kCalibrationStream + f));
-    per_flight[f] = ObserveLegs(record, reference, cal.legs, choices, first);
-  });
+    waypoints[f] = BuildWaypoints(cal.legs, choices[f], controller, request.acceptance_radius_m, &first[f],
+                                  cal.flight.executor.guard);
+    batch.flights.push_back({f, f % static_cast<int>(cal.band.size()), f, seed});
+  }
+  for (const control::WaypointList& w : waypoints) batch.plans.push_back({&w, controller});
+  batch.plants = cal.band;
+  batch.told = request.plant;
+  batch.options = cal.flight;
+  std::vector<std::vector<LegObservation>> per_flight(static_cast<std::size_t>(flights));
+  batch.observe = [&](int f, const FlownFlight& flown) {
+    per_flight[f] = ObserveLegs(flown.record, reference, cal.legs, choices[f], first[f]);
+  };
+  FlyBatch(batch);
   std::vector<LegObservation> observations;
   for (const auto& v : per_flight) observations.insert(observations.end(), v.begin(), v.end());
   cal.flights = flights;
@@ -372,7 +380,7 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
   for (const Candidate& c : candidates) {
     waypoint_lists.push_back(
         BuildWaypoints(legs, c.choices, controller, request.acceptance_radius_m, nullptr, flight.executor.guard));
-    flown.push_back(FlyOverBand(waypoint_lists.back(), reference, request.scene, band, flight, trials, w, request.seed, 0));
+    flown.push_back(FlyOverBand(waypoint_lists.back(), reference, request.scene, band, flight, request.plant, trials, w, request.seed, 0));
     summary.candidates.push_back(Summarise(c.name, waypoint_lists.back(), c.model_objective, flown.back(), band.size()));
   }
   // The better of two: more trials completed, then the lower mean J; the earlier on a tie (the
@@ -391,7 +399,7 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
     for (int f = 0; f < finalists; ++f) {
       const int k = order[f];
       const std::vector<control::TrialMetrics> more =
-          FlyOverBand(waypoint_lists[k], reference, request.scene, band, flight, 2 * trials, w, request.seed, trials);
+          FlyOverBand(waypoint_lists[k], reference, request.scene, band, flight, request.plant, 2 * trials, w, request.seed, trials);
       flown[k].insert(flown[k].end(), more.begin(), more.end());
       summary.candidates[k] =
           Summarise(candidates[k].name, waypoint_lists[k], candidates[k].model_objective, flown[k], band.size());
@@ -474,7 +482,7 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
           BuildWaypoints(legs, s.rounded, controller, request.acceptance_radius_m, nullptr, flight.executor.guard);
       const PredictionModel::Totals t = summary.model.Plan(legs, s.rounded, pw);
       const control::AggregateMetrics a =
-          control::Aggregate(FlyOverBand(wl, reference, request.scene, band, flight, trials, pw, request.seed, 0));
+          control::Aggregate(FlyOverBand(wl, reference, request.scene, band, flight, request.plant, trials, pw, request.seed, 0));
       point.waypoints = static_cast<int>(wl.size());
       point.model_cross_track_error_m = t.error_m;
       point.model_angular_difference_deg = t.angle_deg;

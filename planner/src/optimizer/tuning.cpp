@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "tetherplan/control/metrics.hpp"
-#include "tetherplan/control/parallel.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/spacing.hpp"
@@ -110,14 +110,14 @@ TuningScore Score(const TuningRequest& r, const Space& space, const std::vector<
                   int trials, std::uint64_t seed) {
   control::FlightOptions flight;
   flight.executor.controller = r.controller;
-  flight.executor.limits = control::RateLimits::FromPlant(r.plant);
   double speed = 0.3, radius = 0.4;
   space.Apply(x, flight.executor, speed, radius);
-  const int jobs = static_cast<int>(r.paths.size()) * trials;
-  std::vector<control::TrialMetrics> metrics(static_cast<std::size_t>(jobs));
-  control::ParallelFor(jobs, [&](int job) {
-    const std::size_t p = static_cast<std::size_t>(job / trials);
-    control::WaypointList list;
+  // Every training path's waypoints, flown `trials` times: trial t of path p in plant t mod |band|
+  // on DeriveSeed(seed, p * trials + t).
+  std::vector<control::WaypointList> lists(r.paths.size());
+  FlightBatch batch;
+  for (std::size_t p = 0; p < r.paths.size(); ++p) {
+    control::WaypointList& list = lists[p];
     for (const auto& q : waypoints[p]) {
       control::Waypoint w;
       w.position = q;
@@ -132,10 +132,15 @@ TuningScore Score(const TuningRequest& r, const Space& space, const std::vector<
         if (control::LegNearApex(list[k - 1].position, list[k].position, flight.executor.guard))
           list[k].mode = control::Primitive::kPosition;
     if (list.size() > 1) list[0].mode = list[1].mode;
-    const control::FlightRecord rec =
-        control::Fly(list, band[static_cast<std::size_t>(job % trials) % band.size()], flight, model::DeriveSeed(seed, job));
-    metrics[job] = control::EvaluateTrial(job, rec, r.paths[p], r.smoothness_weight_m_per_deg);
-  });
+    batch.plans.push_back({&list, r.controller, &r.paths[p], r.smoothness_weight_m_per_deg});
+    const std::vector<BatchFlight> flights = TrialsOverBand(static_cast<int>(p), static_cast<int>(band.size()), trials,
+                                                            seed, static_cast<std::uint64_t>(p) * trials);
+    batch.flights.insert(batch.flights.end(), flights.begin(), flights.end());
+  }
+  batch.plants = band;
+  batch.told = r.plant;
+  batch.options = flight;
+  const std::vector<control::TrialMetrics> metrics = MetricsOf(FlyBatch(batch));
   const control::AggregateMetrics a = control::Aggregate(metrics);
   TuningScore score{a.objective + (1.0 - a.completion_rate), a.completion_rate, {}};
   for (const auto& m : metrics) score.per_trial.push_back(m.objective + (m.completed ? 0.0 : 1.0));

@@ -24,17 +24,29 @@ inline unsigned DefaultThreads() {
   return n > 0 ? n : std::max(1u, std::thread::hardware_concurrency());
 }
 
+// True in a thread that runs ParallelFor's jobs.
+inline bool& InParallelWorker() {
+  thread_local bool in_worker = false;
+  return in_worker;
+}
+
 // Calls job(i) for i in [0, n) on up to `threads` threads (0: DefaultThreads()), and
 // progress(done, n) after each one from the finishing thread (serialised).  The first exception
 // thrown by a job is rethrown after all threads have stopped.
+// The pool does not nest: called from inside a job (a campaign's plan, made in parallel with the
+// others, flies its own verification batch), it runs in the calling thread, which is one of the
+// cores already busy.  The results are the same either way: each job writes its own slot.
 inline void ParallelFor(int n, const std::function<void(int)>& job, unsigned threads = 0,
                         const std::function<void(int, int)>& progress = {}) {
   if (threads == 0) threads = DefaultThreads();
+  if (InParallelWorker()) threads = 1;
   threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max(n, 1)));
   std::atomic<int> next{0}, done{0};
   std::exception_ptr error;
   std::mutex mutex;
   auto worker = [&] {
+    const bool was_worker = InParallelWorker();
+    InParallelWorker() = true;
     for (int i = next++; i < n; i = next++) {
       try {
         job(i);
@@ -49,6 +61,7 @@ inline void ParallelFor(int n, const std::function<void(int)>& job, unsigned thr
         progress(finished, n);
       }
     }
+    InParallelWorker() = was_worker;
   };
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);

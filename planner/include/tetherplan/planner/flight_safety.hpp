@@ -94,19 +94,4 @@ FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scen
 // is left as it is.
 void EndAtCollision(control::FlightRecord& record, const FlightSafety& safety);
 
-// A plan flown `trials` times the way `tetherplan simulate --seed` flies it (trial t on
-// DeriveSeed(seed, t), over all cores), each judged on the ground truth against `scene`, ended at
-// its first contact, and measured against the plan's reference.  The command line, the Python
-// module and the examples share it, so their flights are the same flights.
-struct JudgedFlights {
-  std::vector<control::FlightRecord> records;  // samples dropped unless keep_samples
-  std::vector<control::TrialMetrics> metrics;
-  std::vector<FlightSafety> safety;
-  int collisions = 0;
-  // Over all trials: each least clearance and margin, and the samples in the cone.
-  FlightSafety worst;
-};
-JudgedFlights FlyJudged(const Plan& plan, const Scene& scene, const model::PlantParams& plant,
-                        const control::FlightOptions& options, int trials, std::uint64_t seed, bool keep_samples);
-
 }  // namespace tetherplan::planner

@@ -93,7 +93,8 @@ Calibration CalibratePrediction(const model::Polyline& reference, const PlanRequ
 void CheckPlanWithinLimits(const Plan& plan, const Scene& scene, const model::PlantParams& plant,
                            const std::string& source);
 
-// Flies the plan `trials` times and averages the contract's metrics.
+// Flies the plan `trials` times in `plant` (the executor told it; trial t on DeriveSeed(seed, 1000 + t))
+// and averages the contract's metrics.
 Prediction Predict(const Plan& plan, const model::PlantParams& plant, const control::FlightOptions& flight, int trials,
                    std::uint64_t seed);
 

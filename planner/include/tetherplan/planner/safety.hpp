@@ -92,8 +92,9 @@ struct SafetyFlights {
 // 0-based input leg of reference segment k; `legs` the number of input legs.  Deterministic.
 SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Polyline& reference,
                         const std::vector<int>& leg_of_segment, int legs, const Scene& scene,
-                        const std::vector<model::PlantParams>& band, const control::FlightOptions& flight, int trials,
-                        double tail_probability, std::uint64_t seed);
+                        const std::vector<model::PlantParams>& band, const model::PlantParams& told,
+                        const control::FlightOptions& flight, int trials, double tail_probability,
+                        std::uint64_t seed);
 
 // The value that a fraction `probability` of draws falls below (upper: exceeds), extrapolated from
 // the sample's outer tenth as an exponential tail (the value linear in the log of the plotting

@@ -18,6 +18,11 @@ struct Obstacle {
   Vec3 base = Vec3::Zero();                     // cylinder: centre of the bottom face
   double radius = 0.0, height = 0.0;            // cylinder (vertical, along +y)
 
+  // An axis-aligned box by its corners (min <= max on each axis).
+  static Obstacle Box(const Vec3& min, const Vec3& max);
+  // A vertical cylinder (along +y) by the centre of its bottom face, its radius and height.
+  static Obstacle Cylinder(const Vec3& base, double radius, double height);
+
   // Distance from p to the solid (0 inside).
   double Distance(const Vec3& p) const;
   // The solid grown by `margin` in every direction (a box on every side, a cylinder in radius and
