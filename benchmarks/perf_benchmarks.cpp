@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "paper_suite.hpp"
+#include "tetherplan/campaign/suites.hpp"
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/control/executor.hpp"
 #include "tetherplan/control/flight.hpp"
@@ -58,7 +58,7 @@ static void BM_ControlStep(benchmark::State& state) {
   options.controller = static_cast<tp::control::ControllerKind>(state.range(0));
   tp::control::Executor executor(options);
   tp::control::WaypointList waypoints;
-  for (const auto& p : tp::planner::UniformSpacing(tp::cli::PaperPaths()[0].corners, 0.2)) {
+  for (const auto& p : tp::planner::UniformSpacing(tp::campaign::PaperPaths()[0].corners, 0.2)) {
     tp::control::Waypoint w;
     w.position = p;
     waypoints.push_back(w);
@@ -92,7 +92,7 @@ BENCHMARK(BM_ControlStep)->Arg(0)->Arg(1)->Arg(2);
 // the counter is simulated seconds per wall-clock second.
 static void BM_Simulate200TrialsPath1(benchmark::State& state) {
   tp::planner::PlanRequest request;
-  request.path = tp::cli::PaperPaths()[0].corners;
+  request.path = tp::campaign::PaperPaths()[0].corners;
   request.spacing = tp::planner::ParseSpacingSpec("uniform:0.5");
   request.planning = tp::planner::PlanningMode::kOff;
   request.prediction_trials = 0;
@@ -138,7 +138,7 @@ static void BM_IpoptSolve100Legs(benchmark::State& state) {
   tp::planner::PlanRequest request;
   request.path = HundredCorners();
   request.planning = tp::planner::PlanningMode::kOff;
-  const tp::planner::Calibration cal = tp::planner::CalibratePrediction(request.path, request);
+  const tp::planner::Calibration cal = tp::planner::CalibratePrediction(tp::planner::OptimizerRequestOf(request, request.path));
   tp::planner::internal::SpacingProblem problem;
   problem.model = &cal.model;
   problem.legs = &cal.legs;
@@ -163,7 +163,7 @@ static void BM_PlanOptimized(benchmark::State& state) {
   request.safety.trials = static_cast<int>(state.range(1));
   // 0 path 1, 1 path 2 over the reel (--planning off), 2 a 100-corner path, 3 path 2 as `plan`
   // makes it by default (--planning auto: a detour round the cone).
-  request.path = which == 2 ? HundredCorners() : tp::cli::PaperPaths()[which == 3 ? 1 : which].corners;
+  request.path = which == 2 ? HundredCorners() : tp::campaign::PaperPaths()[which == 3 ? 1 : which].corners;
   request.planning = which == 3 ? tp::planner::PlanningMode::kAuto : tp::planner::PlanningMode::kOff;
   std::size_t waypoints = 0;
   for (auto _ : state) waypoints = tp::planner::MakePlan(request).plan.waypoints.size();
@@ -187,7 +187,7 @@ BENCHMARK(BM_PlanOptimized)
 // metrics, on one thread: the hot loop every batch of flights runs (issue 20's real-time factor).
 static void BM_FlyAndMeasurePath1(benchmark::State& state) {
   tp::planner::PlanRequest request;
-  request.path = tp::cli::PaperPaths()[0].corners;
+  request.path = tp::campaign::PaperPaths()[0].corners;
   request.spacing = tp::planner::ParseSpacingSpec("uniform:0.5");
   request.planning = tp::planner::PlanningMode::kOff;
   request.prediction_trials = 0;

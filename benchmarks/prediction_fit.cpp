@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <numeric>
 
-#include "optimizer_suite.hpp"
+#include "tetherplan/campaign/suites.hpp"
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/random.hpp"
@@ -47,7 +47,7 @@ std::vector<double> Ranks(const std::vector<double>& v) {
 int main(int argc, char** argv) {
   const int trials = argc > 1 ? std::atoi(argv[1]) : 32;
   tp::planner::ConfigureOmpl(1);
-  const auto& missions = tp::cli::OptimizerMissions();
+  const auto& missions = tp::campaign::OptimizerMissions();
   std::vector<tp::planner::Calibration> cal;
   std::vector<tp::model::Polyline> references;
   std::vector<tp::planner::PlanRequest> requests;
@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
     references.push_back(tp::planner::MakePlan(r).plan.reference);
     r.spacing.kind = tp::planner::SpacingSpec::Kind::kOptimized;
     requests.push_back(r);
-    cal.push_back(tp::planner::CalibratePrediction(references.back(), r));
+    cal.push_back(tp::planner::CalibratePrediction(tp::planner::OptimizerRequestOf(r, references.back())));
   }
   std::printf("| mission | plan | flown J | own model | others' model |\n|---|---|---|---|---|\n");
   std::vector<double> all_flown, all_own, all_other;

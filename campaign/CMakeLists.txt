@@ -4,5 +4,8 @@
 tetherplan_add_module(campaign SOURCES
   src/campaign.cpp
   src/flights.cpp
-  src/summary.cpp)
+  src/summary.cpp
+  src/suites.cpp
+  src/shards.cpp)
 target_link_libraries(tetherplan_campaign PUBLIC tetherplan_planner PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(tetherplan_campaign PRIVATE ${PROJECT_BINARY_DIR}/include)  # version.hpp (the manifest)

@@ -1,15 +1,10 @@
 # The tetherplan command.  Everything but main() is a library so the tests can call it.
 add_library(tetherplan_cli_core STATIC
   output.cpp
-  trajectory_csv.cpp
-  paper_suite.cpp
-  svg_figures.cpp
   plan_command.cpp
   simulate_command.cpp
   bench_command.cpp
-  optimizer_suite.cpp
   optimizer_bench.cpp
-  safety_suite.cpp
   safety_bench.cpp
   tune_command.cpp
   export_command.cpp

@@ -14,12 +14,13 @@
 #include "campaign_command.hpp"
 #include "commands.hpp"
 #include "output.hpp"
-#include "paper_suite.hpp"
+#include "tetherplan/campaign/suites.hpp"
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
-#include "svg_figures.hpp"
+#include "tetherplan/viewer/svg_figures.hpp"
 #include "bench_common.hpp"
 #include "tetherplan/control/metrics.hpp"
+#include "tetherplan/control/metrics_json.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/path_io.hpp"
@@ -31,17 +32,17 @@ namespace tetherplan::cli {
 namespace {
 
 struct Run {
-  Experiment experiment;
+  campaign::Experiment experiment;
   planner::Plan plan;
   std::vector<control::FlightRecord> records;
   std::vector<control::TrialMetrics> metrics;
   control::AggregateMetrics aggregate;
 };
 
-planner::Plan BuildPlan(const Experiment& e) {
+planner::Plan BuildPlan(const campaign::Experiment& e) {
   planner::PlanRequest request;
-  request.path = PaperPaths()[e.path].corners;
-  request.source = PaperPaths()[e.path].name;
+  request.path = campaign::PaperPaths()[e.path].corners;
+  request.source = campaign::PaperPaths()[e.path].name;
   request.controller = e.controller;
   request.spacing.kind = planner::SpacingSpec::Kind::kUniform;
   request.spacing.interval_m = e.interval_m;
@@ -53,7 +54,7 @@ planner::Plan BuildPlan(const Experiment& e) {
 
 std::string Name(const Run& r) {
   std::ostringstream os;
-  os << PaperPaths()[r.experiment.path].name << "/" << control::ToString(r.experiment.controller) << "/"
+  os << campaign::PaperPaths()[r.experiment.path].name << "/" << control::ToString(r.experiment.controller) << "/"
      << Fixed(r.experiment.interval_m, 1);
   return os.str();
 }
@@ -65,7 +66,7 @@ std::string ResultsCsv(const std::vector<Run>& runs) {
   for (const Run& r : runs)
     for (std::size_t t = 0; t < r.metrics.size(); ++t) {
       const auto& m = r.metrics[t];
-      s += PaperPaths()[r.experiment.path].name + "," + control::ToString(r.experiment.controller) + "," +
+      s += campaign::PaperPaths()[r.experiment.path].name + "," + control::ToString(r.experiment.controller) + "," +
            Fixed(r.experiment.interval_m, 1) + "," + std::to_string(r.plan.waypoints.size()) + "," +
            (r.experiment.in_paper ? "true" : "false") + "," + std::to_string(t) + "," + m.status + "," +
            (m.completed ? "true" : "false") + "," + Fixed(m.time_s, 3) + "," + Fixed(m.cross_track_error_mean_m, 4) +
@@ -86,30 +87,24 @@ std::string ResultsJson(const std::vector<Run>& runs, const BenchArgs& args, con
   doc["configurations"] = Json::array();
   for (const Run& r : runs) {
     Json c;
-    c["path"] = PaperPaths()[r.experiment.path].name;
+    c["path"] = campaign::PaperPaths()[r.experiment.path].name;
     c["controller"] = control::ToString(r.experiment.controller);
     c["interval_m"] = r.experiment.interval_m;
     c["waypoints"] = r.plan.waypoints.size();
     c["in_paper"] = r.experiment.in_paper;
-    c["aggregate"] = {{"completed", r.aggregate.completion_rate},
-                      {"time_s", r.aggregate.time_s},
-                      {"cross_track_error_mean_m", r.aggregate.cross_track_error_mean_m},
-                      {"cross_track_error_max_m", r.aggregate.cross_track_error_max_m},
-                      {"angular_difference_mean_deg", r.aggregate.angular_difference_mean_deg},
-                      {"objective", r.aggregate.objective}};
+    c["aggregate"]["completed"] = r.aggregate.completion_rate;
+    control::PutMetrics(c["aggregate"], r.aggregate);
     c["trials"] = Json::array();
     for (std::size_t t = 0; t < r.metrics.size(); ++t) {
       const auto& m = r.metrics[t];
-      c["trials"].push_back({{"trial", m.trial},
-                             {"status", m.status},
-                             {"completed", m.completed},
-                             {"time_s", m.time_s},
-                             {"cross_track_error_mean_m", m.cross_track_error_mean_m},
-                             {"cross_track_error_max_m", m.cross_track_error_max_m},
-                             {"angular_difference_mean_deg", m.angular_difference_mean_deg},
-                             {"objective", m.objective},
-                             {"mode_switches", r.records[t].switches.size()},
-                             {"degraded_steps", r.records[t].degraded_steps}});
+      Json trial;
+      trial["trial"] = m.trial;
+      trial["status"] = m.status;
+      trial["completed"] = m.completed;
+      control::PutMetrics(trial, m);
+      trial["mode_switches"] = r.records[t].switches.size();
+      trial["degraded_steps"] = r.records[t].degraded_steps;
+      c["trials"].push_back(trial);
     }
     doc["configurations"].push_back(c);
   }
@@ -122,8 +117,8 @@ std::string ResultsMarkdown(const std::vector<Run>& runs, const BenchArgs& args,
     << args.trials << " trials per configuration, seed " << args.seed
     << (args.plant.empty() ? "" : ", in " + BenchPlantName(args, plant)) << "; means over the trials. CTE: cross-track error (m); angle: angular difference (deg, lower is "
        "smoother); done: trials completed.\n";
-  for (std::size_t p = 0; p < PaperPaths().size(); ++p) {
-    s << "\n## " << PaperPaths()[p].name << ": " << PaperPaths()[p].description << "\n\n"
+  for (std::size_t p = 0; p < campaign::PaperPaths().size(); ++p) {
+    s << "\n## " << campaign::PaperPaths()[p].name << ": " << campaign::PaperPaths()[p].description << "\n\n"
       << "| interval (m) | waypoints |";
     std::vector<control::ControllerKind> controllers;
     for (const Run& r : runs)
@@ -134,7 +129,7 @@ std::string ResultsMarkdown(const std::vector<Run>& runs, const BenchArgs& args,
     s << "\n|---|---|";
     for (std::size_t i = 0; i < controllers.size(); ++i) s << "---|---|---|";
     s << "\n";
-    for (double h : PaperIntervals()) {
+    for (double h : campaign::PaperIntervals()) {
       std::string waypoints;
       std::ostringstream row;
       for (auto c : controllers)
@@ -164,7 +159,7 @@ std::string ResultsMarkdown(const std::vector<Run>& runs, const BenchArgs& args,
 }
 
 void WriteFigures(const std::vector<Run>& runs, const std::string& dir) {
-  for (std::size_t p = 0; p < PaperPaths().size(); ++p) {
+  for (std::size_t p = 0; p < campaign::PaperPaths().size(); ++p) {
     std::map<control::ControllerKind, std::vector<const Run*>> by_controller;
     for (const Run& r : runs)
       if (r.experiment.path == static_cast<int>(p)) by_controller[r.experiment.controller].push_back(&r);
@@ -184,13 +179,13 @@ void WriteFigures(const std::vector<Run>& runs, const std::string& dir) {
           waypoints = static_cast<int>(r.plan.waypoints.size());
       groups.push_back(Fixed(h, h < 1 || h != std::floor(h) ? 1 : 0) + " m (" + std::to_string(waypoints) + " wp)");
     }
-    std::vector<GroupedBoxSeries> accuracy, smoothness;
+    std::vector<viewer::GroupedBoxSeries> accuracy, smoothness;
     for (const auto& [controller, list] : by_controller) {
-      std::vector<TopViewPanel> panels;
-      GroupedBoxSeries a{control::ToString(controller), std::vector<std::vector<double>>(intervals.size())};
-      GroupedBoxSeries sm{control::ToString(controller), std::vector<std::vector<double>>(intervals.size())};
+      std::vector<viewer::TopViewPanel> panels;
+      viewer::GroupedBoxSeries a{control::ToString(controller), std::vector<std::vector<double>>(intervals.size())};
+      viewer::GroupedBoxSeries sm{control::ToString(controller), std::vector<std::vector<double>>(intervals.size())};
       for (const Run* r : list) {
-        TopViewPanel panel;
+        viewer::TopViewPanel panel;
         panel.title = Fixed(r->experiment.interval_m, 1) + " m (" + std::to_string(r->plan.waypoints.size()) +
                       " waypoints): " + r->metrics.front().status;
         panel.reference = r->plan.reference;
@@ -207,22 +202,22 @@ void WriteFigures(const std::vector<Run>& runs, const std::string& dir) {
           sm.values[g].push_back(m.angular_difference_mean_deg);
         }
       }
-      const std::string name = PaperPaths()[p].name + "_" + control::ToString(controller);
+      const std::string name = campaign::PaperPaths()[p].name + "_" + control::ToString(controller);
       WriteFileAtomically(
           dir + "/top_view_" + name + ".svg",
-          TopViewSvg("Top view, " + PaperPaths()[p].name + ", " + control::ToString(controller) + " control (trial 0)",
+          viewer::TopViewSvg("Top view, " + campaign::PaperPaths()[p].name + ", " + control::ToString(controller) + " control (trial 0)",
                      panels));
       accuracy.push_back(a);
       smoothness.push_back(sm);
     }
-    const std::string path = PaperPaths()[p].name;
+    const std::string path = campaign::PaperPaths()[p].name;
     const std::string trials = std::to_string(runs.front().metrics.size()) + " trials each";
     WriteFileAtomically(dir + "/accuracy_" + path + ".svg",
-                        GroupedBoxPlotSvg("Flight accuracy, " + path + " (" + trials + ")",
+                        viewer::GroupedBoxPlotSvg("Flight accuracy, " + path + " (" + trials + ")",
                                           "waypoint interval (m), and the waypoints it gives",
                                           "cross-track error, mean of a trial (m)", groups, accuracy));
     WriteFileAtomically(dir + "/smoothness_" + path + ".svg",
-                        GroupedBoxPlotSvg("Path smoothness, " + path + " (" + trials + ")",
+                        viewer::GroupedBoxPlotSvg("Path smoothness, " + path + " (" + trials + ")",
                                           "waypoint interval (m), and the waypoints it gives",
                                           "angular difference, mean of a trial (deg)", groups, smoothness));
   }
@@ -316,7 +311,7 @@ int RunBench(const BenchArgs& given) {
   // --flights N: the suite's trials per configuration so that it flies at least N flights.
   if (args.flights > 0) {
     if (args.trials != 0) throw Error(ErrorKind::kUsage, "--flights and --trials: give one");
-    const std::int64_t per_trial = args.suite == "paper"       ? static_cast<std::int64_t>(PaperExperiments().size())
+    const std::int64_t per_trial = args.suite == "paper"       ? static_cast<std::int64_t>(campaign::PaperExperiments().size())
                                    : args.suite == "optimizer" ? 8 * 4 * 16 * 2
                                                                : 16 * 12;
     args.trials = static_cast<int>(std::min<std::int64_t>((args.flights + per_trial - 1) / per_trial, 100000));
@@ -333,7 +328,7 @@ int RunBench(const BenchArgs& given) {
   PrepareOutputDirectory(args.out);
 
   std::vector<Run> runs;
-  for (const Experiment& e : PaperExperiments()) {
+  for (const campaign::Experiment& e : campaign::PaperExperiments()) {
     Run r;
     r.experiment = e;
     r.plan = BuildPlan(e);

@@ -15,16 +15,17 @@
 
 #include "bench_common.hpp"
 #include "output.hpp"
-#include "svg_figures.hpp"
+#include "tetherplan/viewer/svg_figures.hpp"
 #include "view_command.hpp"
 #include "tetherplan/campaign/campaign.hpp"
 #include "tetherplan/campaign/flights.hpp"
+#include "tetherplan/campaign/shards.hpp"
 #include "tetherplan/campaign/summary.hpp"
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/version.hpp"
-#include "trajectory_csv.hpp"
+#include "tetherplan/viewer/flight_files.hpp"
 
 namespace tetherplan::cli {
 
@@ -32,17 +33,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 namespace fs = std::filesystem;
-
-std::string Hash(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a 64
-  for (unsigned char ch : text) {
-    h ^= ch;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 campaign::Campaign LoadCampaign(const BenchArgs& args) {
   const std::string& name = args.campaign.empty() ? args.suite : args.campaign;
@@ -65,94 +55,22 @@ campaign::Campaign LoadCampaign(const BenchArgs& args) {
   return c;
 }
 
-// A shard (or an MPI rank): the flights whose chunk index is k modulo n.  Interleaved chunks, not
-// one contiguous range, balance the work: flights differ in cost by path and controller (a stuck
-// flight runs to its timeout), and those are the slow indices of the canonical order.
-struct Slice {
-  int k = 0, n = 1;
-  std::int64_t chunk = 1, flights = 0;
-  bool Has(std::int64_t f) const { return n == 1 || (f / chunk) % n == k; }
-};
-
-Slice SliceOf(const std::string& shard, std::int64_t flights) {
-  Slice s;
-  if (!shard.empty()) {
-    const auto slash = shard.find('/');
-    char* end = nullptr;
-    const long k = slash == std::string::npos ? -1 : std::strtol(shard.c_str(), &end, 10);
-    const bool k_ok = slash != std::string::npos && end == shard.c_str() + slash;
-    const long n = k_ok ? std::strtol(shard.c_str() + slash + 1, &end, 10) : -1;
-    if (!k_ok || *end != '\0' || n < 1 || n > 1000000 || k < 0 || k >= n)
-      throw Error(ErrorKind::kUsage, "--shard '" + shard + "' must be K/N with 0 <= K < N <= 1000000");
-    s.k = static_cast<int>(k);
-    s.n = static_cast<int>(n);
-  }
-  // 256 chunks per shard at least, so that every shard meets every kind of flight.
-  s.flights = flights;
-  s.chunk = std::max<std::int64_t>(1, flights / (static_cast<std::int64_t>(s.n) * 256));
-  return s;
-}
-
-std::string ManifestJson(const campaign::Campaign& c, const Slice& s) {
-  Json m;
-  m["tetherplan"] = kVersion;
-  m["campaign"] = c.name;
-  m["hash"] = Hash(c.canonical);
-  m["flights"] = c.Flights();
-  m["shard"] = {s.k, s.n};
-  m["chunk"] = s.chunk;
-  return m.dump(2) + "\n";
-}
-
-// Reads the rows of a flights file (the final one or the partial one being appended to): every
-// complete line that parses; a line cut short by an interruption is dropped.
-std::vector<campaign::FlightRow> ReadRows(const campaign::Campaign& c, const std::string& path, bool partial) {
-  std::vector<campaign::FlightRow> rows;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return rows;
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::size_t pos = 0;
-  long line_number = 0;
-  const std::string header = campaign::FlightsCsvHeader(c);
-  while (pos < text.size()) {
-    const std::size_t nl = text.find('\n', pos);
-    if (nl == std::string::npos) {
-      if (partial) break;  // an interrupted write: that flight is flown again
-      throw Error(ErrorKind::kMalformedInput, path + ":" + std::to_string(line_number + 1) + ": no final newline");
-    }
-    const std::string line = text.substr(pos, nl - pos);
-    pos = nl + 1;
-    ++line_number;
-    if (line_number == 1 && !partial) {
-      if (line != header)
-        throw Error(ErrorKind::kMalformedInput, path + ":1: the header is not this campaign's (" + header + ")");
-      continue;
-    }
-    try {
-      rows.push_back(campaign::ParseFlightsCsvRow(c, line, path, line_number));
-    } catch (const Error&) {
-      if (!partial) throw;
-    }
-  }
-  return rows;
-}
-
 // Box plots of a metric per level of a factor, and completion per plant against a varied field.
 void WriteFigures(const campaign::Campaign& c, const std::vector<campaign::FlightRow>& rows, const std::string& dir) {
   int cte = -1;
   for (std::size_t i = 0; i < c.metrics.size(); ++i)
     if (c.metrics[i] == "cross_track_error_mean_m") cte = static_cast<int>(i);
   if (cte >= 0) {
-    std::vector<BoxSeries> boxes;
+    std::vector<viewer::BoxSeries> boxes;
     for (std::size_t k = 0; k < c.controllers.size(); ++k) {
-      BoxSeries b{control::ToString(c.controllers[k]), {}};
+      viewer::BoxSeries b{control::ToString(c.controllers[k]), {}};
       for (const auto& r : rows)
         if (r.key.controller == static_cast<int>(k) && std::isfinite(r.metrics[static_cast<std::size_t>(cte)]))
           b.values.push_back(r.metrics[static_cast<std::size_t>(cte)]);
       boxes.push_back(b);
     }
     WriteFileAtomically(dir + "/error_by_controller.svg",
-                        BoxPlotSvg("Cross-track error per controller, " + c.name, "cross-track error, mean (m)", boxes));
+                        viewer::BoxPlotSvg("Cross-track error per controller, " + c.name, "cross-track error, mean (m)", boxes));
   }
   // Completion per plant against each field the plants varied.
   std::map<std::string, bool> fields;
@@ -164,24 +82,24 @@ void WriteFigures(const campaign::Campaign& c, const std::vector<campaign::Fligh
     if (r.status == "completed") ++done[static_cast<std::size_t>(r.key.plant)];
   }
   for (const auto& [field, unused] : fields) {
-    Series kinematic{"kinematic", {}, {}}, dynamic{"dynamic", {}, {}};
+    viewer::Series kinematic{"kinematic", {}, {}}, dynamic{"dynamic", {}, {}};
     for (std::size_t p = 0; p < c.plants.size(); ++p)
       for (const auto& [name, value] : c.plants[p].varied)
         if (name == field && flown[p] > 0) {
-          Series& s = c.plants[p].params.model == model::PlantModel::kDynamic ? dynamic : kinematic;
+          viewer::Series& s = c.plants[p].params.model == model::PlantModel::kDynamic ? dynamic : kinematic;
           s.x.push_back(value);
           s.y.push_back(100.0 * static_cast<double>(done[p]) / static_cast<double>(flown[p]));
         }
-    std::vector<Series> series;
-    for (Series* s : {&kinematic, &dynamic})
+    std::vector<viewer::Series> series;
+    for (viewer::Series* s : {&kinematic, &dynamic})
       if (!s->x.empty()) series.push_back(*s);
     if (!series.empty())
       WriteFileAtomically(dir + "/completion_vs_" + field + ".svg",
-                          ScatterSvg("Completion per plant against " + field, field, "completed (%)", series));
+                          viewer::ScatterSvg("Completion per plant against " + field, field, "completed (%)", series));
   }
 }
 
-void WriteOutputs(const campaign::Campaign& c, std::vector<campaign::FlightRow> rows, const Slice& s,
+void WriteOutputs(const campaign::Campaign& c, std::vector<campaign::FlightRow> rows, const campaign::Slice& s,
                   const std::string& dir, bool quiet) {
   std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.flight < b.flight; });
   // Exactly the slice's flights, each once.
@@ -198,7 +116,7 @@ void WriteOutputs(const campaign::Campaign& c, std::vector<campaign::FlightRow> 
   std::string csv = campaign::FlightsCsvHeader(c) + "\n";
   for (const auto& r : rows) csv += r.line + "\n";
   WriteFileAtomically(dir + "/campaign.json", c.canonical);
-  WriteFileAtomically(dir + "/manifest.json", ManifestJson(c, s));
+  WriteFileAtomically(dir + "/manifest.json", campaign::ManifestJson(c, s));
   WriteFileAtomically(dir + "/flights.csv", csv);
   const campaign::CampaignSummary summary = campaign::Summarise(c, rows);
   WriteFileAtomically(dir + "/summary.json", campaign::SummaryJson(c, summary, rows));
@@ -232,7 +150,7 @@ std::function<void(std::int64_t, std::int64_t)> CampaignProgress(const char* wha
 
 int RunCampaignBench(const BenchArgs& args, RankExchange* mpi) {
   campaign::Campaign c;
-  Slice s;
+  campaign::Slice s;
   std::exception_ptr setup_error;
   try {
     if (!args.plant.empty()) throw Error(ErrorKind::kUsage, "--plant: a campaign names its plants itself (\"plants\")");
@@ -240,7 +158,7 @@ int RunCampaignBench(const BenchArgs& args, RankExchange* mpi) {
       throw Error(ErrorKind::kUsage, "--resume: tetherplan-mpi runs a campaign whole (use shards to resume)");
     if (args.threads > 0) control::SetDefaultThreads(args.threads);
     c = LoadCampaign(args);
-    s = SliceOf(args.shard, c.Flights());
+    s = campaign::SliceOf(args.shard, c.Flights());
     if (mpi == nullptr || mpi->rank == 0) PrepareOutputDirectory(args.out);
   } catch (...) {
     setup_error = std::current_exception();
@@ -253,11 +171,11 @@ int RunCampaignBench(const BenchArgs& args, RankExchange* mpi) {
   if (setup_error) std::rethrow_exception(setup_error);
   const std::string dir = args.out;
   const std::string partial = dir + "/flights.partial.csv";
-  const std::string manifest = ManifestJson(c, s);
+  const std::string manifest = campaign::ManifestJson(c, s);
 
   if (mpi != nullptr) {
     // Rank r flies its own interleaved part of the slice; rank 0 gathers the rows and writes.
-    Slice rank_slice;
+    campaign::Slice rank_slice;
     rank_slice.k = mpi->rank;
     rank_slice.n = mpi->ranks;
     rank_slice.flights = s.flights;
@@ -294,10 +212,10 @@ int RunCampaignBench(const BenchArgs& args, RankExchange* mpi) {
                           "resume with the same arguments, or run without --resume");
       if (fs::exists(dir + "/flights.csv", ec) && !fs::exists(partial, ec)) {
         // Finished already: nothing is flown again, the outputs are rewritten from the rows.
-        WriteOutputs(c, ReadRows(c, dir + "/flights.csv", false), s, dir, args.quiet);
+        WriteOutputs(c, campaign::ReadFlightsCsv(c, dir + "/flights.csv", false), s, dir, args.quiet);
         return 0;
       }
-      for (auto& r : ReadRows(c, partial, true))
+      for (auto& r : campaign::ReadFlightsCsv(c, partial, true))
         if (s.Has(r.flight)) kept.push_back(std::move(r));
     }
   } else {
@@ -361,7 +279,7 @@ int RunMerge(const MergeArgs& args) {
     if (!fs::exists(dir + "/flights.csv", ec))
       throw Error(ErrorKind::kCannotOpen, dir + "/flights.csv: the shard is not finished (run it again with --resume)");
     if (holder.empty()) holder.assign(static_cast<std::size_t>(c.Flights()), std::string());
-    for (auto& r : ReadRows(c, dir + "/flights.csv", false)) {
+    for (auto& r : campaign::ReadFlightsCsv(c, dir + "/flights.csv", false)) {
       std::string& h = holder[static_cast<std::size_t>(r.flight)];
       if (!h.empty())
         throw Error(ErrorKind::kMalformedInput, "merge: flight " + std::to_string(r.flight) + " is in both " + h +
@@ -379,7 +297,7 @@ int RunMerge(const MergeArgs& args) {
     throw Error(ErrorKind::kMalformedInput, "merge: " + std::to_string(missing) + " flights (the first " +
                                                 std::to_string(first_missing) + ") are in no shard given");
   PrepareOutputDirectory(args.out);
-  Slice whole;
+  campaign::Slice whole;
   whole.flights = c.Flights();
   WriteOutputs(c, rows, whole, args.out, true);
   return 0;
@@ -389,7 +307,7 @@ int RunReplay(const ReplayArgs& args) {
   const std::string dir = fs::path(args.flights).parent_path().string();
   const std::string campaign_file = (dir.empty() ? std::string(".") : dir) + "/campaign.json";
   const campaign::Campaign c = campaign::ParseCampaignJson(planner::ReadTextFile(campaign_file), campaign_file, dir);
-  const std::vector<campaign::FlightRow> rows = ReadRows(c, args.flights, false);
+  const std::vector<campaign::FlightRow> rows = campaign::ReadFlightsCsv(c, args.flights, false);
   const campaign::FlightRow* row = nullptr;
   for (const auto& r : rows)
     if (r.flight == args.flight) row = &r;
@@ -406,7 +324,7 @@ int RunReplay(const ReplayArgs& args) {
     throw Error(row->note.rfind("infeasible", 0) == 0 ? ErrorKind::kInfeasible : ErrorKind::kNoPlan,
                 args.flights + ": flight " + std::to_string(args.flight) +
                                             " has no plan to fly or draw (" + row->status + ": " + row->note + ")");
-  if (!args.trajectory.empty()) WriteFileAtomically(args.trajectory, TrajectoryCsv({r.record}));
+  if (!args.trajectory.empty()) WriteFileAtomically(args.trajectory, viewer::TrajectoryCsv({r.record}));
   if (!args.plan.empty()) WriteFileAtomically(args.plan, planner::PlanToJson(r.plan));
   if (!args.view.empty()) {
     viewer::ViewInput view;

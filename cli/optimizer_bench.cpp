@@ -10,9 +10,11 @@
 
 #include "bench_common.hpp"
 #include "commands.hpp"
-#include "optimizer_suite.hpp"
+#include "tetherplan/campaign/suites.hpp"
+#include "tetherplan/planner/planner.hpp"
 #include "output.hpp"
-#include "paper_suite.hpp"
+#include "tetherplan/campaign/suites.hpp"
+#include "tetherplan/planner/planner.hpp"
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/random.hpp"
@@ -43,8 +45,8 @@ int RunOptimizerBench(const BenchArgs& args, const model::PlantParams& plant) {
   planner::ConfigureOmpl(args.seed);  // the obstacle mission's detour: before any OMPL use
   const int trials = args.trials;
   const std::string out = PrepareOutputDirectory(args.out);
-  const auto& missions = OptimizerMissions();
-  const std::vector<SuitePlant> plants = OptimizerPlants(plant);
+  const auto& missions = campaign::OptimizerMissions();
+  const std::vector<campaign::SuitePlant> plants = campaign::OptimizerPlants(plant);
 
   // The plans: for every mission, the fifteen uniform ones and the optimised one.
   std::vector<std::vector<Candidate>> plans(missions.size());
@@ -65,12 +67,12 @@ int RunOptimizerBench(const BenchArgs& args, const model::PlantParams& plant) {
       base.path = planner::MakePlan(r).plan.reference;
       base.planning = planner::PlanningMode::kOff;  // the reference is already valid in the scene
     }
-    // The reference was planned with its tracking margins and verified in flight (safety.hpp); the
+    // The reference was planned with its tracking margins and verified in flight (safety_verification.hpp); the
     // sixteen plans on it are compared on the judging flights, not re-verified one by one.
     base.safety.trials = 0;
     for (control::ControllerKind c :
          {control::ControllerKind::kPosition, control::ControllerKind::kVelocity, control::ControllerKind::kComposite})
-      for (double h : PaperIntervals()) {
+      for (double h : campaign::PaperIntervals()) {
         planner::PlanRequest r = base;
         r.controller = c;
         r.spacing.kind = planner::SpacingSpec::Kind::kUniform;

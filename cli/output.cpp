@@ -61,14 +61,4 @@ void WriteStdout(const std::string& content) {
     throw Error(ErrorKind::kCannotWrite, "stdout: cannot write");
 }
 
-std::string Fixed(double value, int decimals) {
-  char buffer[64];
-  const auto [ptr, ec] = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, decimals);
-  if (ec != std::errc()) return "nan";
-  std::string s(buffer, ptr);
-  // "-0.000" is zero.
-  if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
-  return s;
-}
-
 }  // namespace tetherplan::cli

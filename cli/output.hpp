@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "tetherplan/model/number_text.hpp"
+
 namespace tetherplan::cli {
 
 // Throws Error(kCannotWrite) if `path` is a directory, is one of `inputs`, or cannot be written.
@@ -25,7 +27,6 @@ inline nlohmann::ordered_json NumberOrNull(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
-// Fixed-point with `decimals` digits, locale-independent, "-0" printed as "0".
-std::string Fixed(double value, int decimals);
+using model::Fixed;  // fixed-point with `decimals` digits, locale-independent, "-0" printed as "0"
 
 }  // namespace tetherplan::cli

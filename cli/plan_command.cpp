@@ -5,7 +5,7 @@
 
 #include "commands.hpp"
 #include "output.hpp"
-#include "svg_figures.hpp"
+#include "tetherplan/viewer/svg_figures.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/planner.hpp"
@@ -37,14 +37,14 @@ std::string ParetoCsv(const std::vector<planner::ParetoPoint>& front) {
 }
 
 std::string ParetoSvg(const std::vector<planner::ParetoPoint>& front) {
-  Series model{"predicted (model)", {}, {}}, flown{"flown (band of plants)", {}, {}};
+  viewer::Series model{"predicted (model)", {}, {}}, flown{"flown (band of plants)", {}, {}};
   for (const auto& p : front) {
     model.x.push_back(p.model_angular_difference_deg);
     model.y.push_back(p.model_cross_track_error_m);
     flown.x.push_back(p.angular_difference_deg);
     flown.y.push_back(p.cross_track_error_m);
   }
-  return LineChartSvg("Pareto front over the smoothness weight (0.001 to 0.1 m/deg)", "angular difference, mean (deg)",
+  return viewer::LineChartSvg("Pareto front over the smoothness weight (0.001 to 0.1 m/deg)", "angular difference, mean (deg)",
                       "cross-track error, mean (m)", {model, flown});
 }
 
@@ -90,11 +90,7 @@ int RunPlan(const PlanArgs& args) {
   // Options first: a usage error is reported before any file is read.
   if (!control::ParseControllerKind(args.controller.c_str(), &request.controller))
     throw Error(ErrorKind::kUsage, "--controller: '" + args.controller + "' is not composite, position or velocity");
-  if (args.planning == "auto")
-    request.planning = planner::PlanningMode::kAuto;
-  else if (args.planning == "off")
-    request.planning = planner::PlanningMode::kOff;
-  else
+  if (!planner::ParsePlanningMode(args.planning.c_str(), &request.planning))
     throw Error(ErrorKind::kUsage, "--planning: '" + args.planning + "' is not auto or off");
   request.spacing = planner::ParseSpacingSpec(args.spacing);
   if (!planner::ParsePlannerKind(args.planner, &request.detour.planner))

@@ -15,7 +15,8 @@
 #include "bench_common.hpp"
 #include "commands.hpp"
 #include "output.hpp"
-#include "safety_suite.hpp"
+#include "tetherplan/campaign/suites.hpp"
+#include "tetherplan/planner/planner.hpp"
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
@@ -93,11 +94,11 @@ std::string Percent(int part, int whole) { return whole > 0 ? Fixed(100.0 * part
 int RunSafetyBench(const BenchArgs& args, const model::PlantParams& plant) {
   planner::ConfigureOmpl(args.seed);  // before any OMPL use: the detours are reproducible
   const std::string out = PrepareOutputDirectory(args.out);
-  const std::vector<SuitePlant> plants = SafetyPlants(plant);
+  const std::vector<campaign::SuitePlant> plants = campaign::SafetyPlants(plant);
 
   // The plans, made as `tetherplan plan` makes them (default plant, its band, 200 safety flights).
   std::vector<Case> cases;
-  auto add = [&](const SuiteMission& m, const std::string& spacing, bool obstacles) {
+  auto add = [&](const campaign::SuiteMission& m, const std::string& spacing, bool obstacles) {
     Case c;
     c.mission = m.name;
     c.spacing = spacing;
@@ -119,13 +120,13 @@ int RunSafetyBench(const BenchArgs& args, const model::PlantParams& plant) {
     }
     cases.push_back(std::move(c));
   };
-  for (const SuiteMission& m : SafetyMissions())
+  for (const campaign::SuiteMission& m : campaign::SafetyMissions())
     for (const char* spacing : {"optimized", "uniform:0.5"}) add(m, spacing, true);
-  for (const SuiteMission& m : OptimizerMissions()) {
+  for (const campaign::SuiteMission& m : campaign::OptimizerMissions()) {
     if (!m.scene.obstacles.empty()) continue;  // the box is the first safety mission
     add(m, "optimized", false);
     if (m.name == "path2") {  // the paper's path 2 also as `plan` makes it by default
-      SuiteMission automatic = m;
+      campaign::SuiteMission automatic = m;
       automatic.name = "path2_auto";
       automatic.planning = planner::PlanningMode::kAuto;
       add(automatic, "optimized", false);
@@ -150,7 +151,7 @@ int RunSafetyBench(const BenchArgs& args, const model::PlantParams& plant) {
   doc["seed"] = args.seed;
   if (!args.plant.empty()) doc["plant"] = {{"file", args.plant}, {"model", model::ToString(plant.model)}};
   doc["plants"] = Json::array();
-  for (const SuitePlant& p : plants) doc["plants"].push_back({{"name", p.name}, {"description", p.description}});
+  for (const campaign::SuitePlant& p : plants) doc["plants"].push_back({{"name", p.name}, {"description", p.description}});
   doc["results"] = Json::array();
   std::string csv =
       "mission,spacing,plant,planned,flights,completed,collisions,stuck,timeout,fault,uav_clearance_min_m,"

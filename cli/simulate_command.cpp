@@ -10,12 +10,13 @@
 #include "output.hpp"
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/control/metrics_json.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_judgement.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/planner.hpp"
-#include "trajectory_csv.hpp"
+#include "tetherplan/viewer/flight_files.hpp"
 #include "view_command.hpp"
 
 namespace tetherplan::cli {
@@ -42,11 +43,7 @@ nlohmann::ordered_json TrialJson(const control::TrialMetrics& m, const control::
   j["completed"] = m.completed;
   j["status"] = m.status;
   if (!r.fault.empty()) j["fault"] = r.fault;
-  j["time_s"] = m.time_s;
-  j["cross_track_error_mean_m"] = m.cross_track_error_mean_m;
-  j["cross_track_error_max_m"] = m.cross_track_error_max_m;
-  j["angular_difference_mean_deg"] = m.angular_difference_mean_deg;
-  j["objective"] = m.objective;
+  control::PutMetrics(j, m);
   j["mode_switches"] = r.switches.size();
   j["degraded_steps"] = r.degraded_steps;
   j["control_steps"] = r.control_steps;
@@ -94,7 +91,7 @@ int RunSimulate(const SimulateArgs& args) {
   const planner::FlightSafety& worst = flights.worst;
   const int collisions = flights.collisions;
 
-  if (!args.trajectory.empty()) WriteFileAtomically(args.trajectory, TrajectoryCsv(records), inputs);
+  if (!args.trajectory.empty()) WriteFileAtomically(args.trajectory, viewer::TrajectoryCsv(records), inputs);
   if (!args.metrics.empty()) {
     nlohmann::ordered_json doc;
     doc["plan"] = args.plan;
@@ -102,20 +99,17 @@ int RunSimulate(const SimulateArgs& args) {
     doc["trials"] = nlohmann::ordered_json::array();
     for (std::size_t t = 0; t < records.size(); ++t)
       doc["trials"].push_back(TrialJson(metrics[t], records[t], safety[t]));
-    doc["aggregate"] = {{"trials", agg.trials},
-                        {"completed", agg.completion_rate},
-                        {"time_s", agg.time_s},
-                        {"cross_track_error_mean_m", agg.cross_track_error_mean_m},
-                        {"cross_track_error_max_m", agg.cross_track_error_max_m},
-                        {"angular_difference_mean_deg", agg.angular_difference_mean_deg},
-                        {"objective", agg.objective},
-                        {"collisions", collisions},
-                        {"uav_clearance_min_m", NumberOrNull(worst.uav_clearance_m)},
-                        {"tether_clearance_min_m", NumberOrNull(worst.tether_clearance_m)},
-                        {"ground_clearance_min_m", NumberOrNull(worst.ground_clearance_m)},
-                        {"height_margin_min_m", NumberOrNull(worst.height_margin_m)},
-                        {"length_margin_min_m", NumberOrNull(worst.length_margin_m)},
-                        {"cone_samples", worst.cone_samples}};
+    nlohmann::ordered_json& a = doc["aggregate"];
+    a["trials"] = agg.trials;
+    a["completed"] = agg.completion_rate;
+    control::PutMetrics(a, agg);
+    a["collisions"] = collisions;
+    a["uav_clearance_min_m"] = NumberOrNull(worst.uav_clearance_m);
+    a["tether_clearance_min_m"] = NumberOrNull(worst.tether_clearance_m);
+    a["ground_clearance_min_m"] = NumberOrNull(worst.ground_clearance_m);
+    a["height_margin_min_m"] = NumberOrNull(worst.height_margin_m);
+    a["length_margin_min_m"] = NumberOrNull(worst.length_margin_m);
+    a["cone_samples"] = worst.cone_samples;
     WriteFileAtomically(args.metrics, doc.dump(2) + "\n", inputs);
   }
   if (!args.view.empty()) {

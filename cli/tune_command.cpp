@@ -4,7 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "optimizer_suite.hpp"
+#include "tetherplan/campaign/suites.hpp"
+#include "tetherplan/planner/planner.hpp"
 #include "output.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/planner/path_io.hpp"
@@ -22,7 +23,7 @@ int RunTune(const TuneArgs& args) {
   request.seed = args.seed;
   request.tune_plan_settings = !args.gains_only;
   // The studio-sized missions without obstacles (the long outdoor leg would dominate the time).
-  for (const SuiteMission& m : OptimizerMissions())
+  for (const campaign::SuiteMission& m : campaign::OptimizerMissions())
     if (m.scene.obstacles.empty() && m.name != "outdoor_leg") request.paths.push_back(m.corners);
   {
     const std::string why = request.Validate();

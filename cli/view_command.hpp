@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "tetherplan/planner/flight_batch.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_judgement.hpp"
 #include "tetherplan/viewer/view_page.hpp"
 
 namespace tetherplan::cli {

@@ -12,7 +12,7 @@
 #include "tetherplan/mission/export.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_judgement.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/planner.hpp"
 #include "tetherplan/viewer/view_page.hpp"

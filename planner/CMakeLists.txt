@@ -10,9 +10,11 @@ tetherplan_add_module(planner SOURCES
   src/motion_validity.cpp
   src/ompl_tether_space.cpp
   src/detour.cpp
-  src/flight_safety.cpp
+  src/flight_judgement.cpp
   src/flight_batch.cpp
-  src/safety.cpp
+  src/safety_flights.cpp
+  src/reference.cpp
+  src/safety_verification.cpp
   src/optimizer/prediction_model.cpp
   src/optimizer/spacing_problem.cpp
   src/optimizer/ipopt_solver.cpp

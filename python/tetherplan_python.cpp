@@ -18,7 +18,7 @@
 #include "tetherplan/model/kinematics.hpp"
 #include "tetherplan/model/plant_params.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_judgement.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/planner.hpp"
@@ -187,11 +187,7 @@ PYBIND11_MODULE(tetherplan, m) {
         }
         if (!control::ParseControllerKind(controller.c_str(), &request.controller))
           throw Error(ErrorKind::kUsage, "controller: '" + controller + "' is not composite, position or velocity");
-        if (planning == "auto")
-          request.planning = planner::PlanningMode::kAuto;
-        else if (planning == "off")
-          request.planning = planner::PlanningMode::kOff;
-        else
+        if (!planner::ParsePlanningMode(planning.c_str(), &request.planning))
           throw Error(ErrorKind::kUsage, "planning: '" + planning + "' is not auto or off");
         request.spacing = planner::ParseSpacingSpec(spacing);
         if (scene) request.scene = planner::ParseSceneJson(planner::ReadTextFile(*scene), *scene);

@@ -18,6 +18,7 @@ add_custom_command(OUTPUT ${assets}
   COMMENT "Embedding the view page and three.js" VERBATIM)
 tetherplan_add_module(viewer SOURCES
   src/view_page.cpp
+  src/svg_figures.cpp
   src/flight_files.cpp
   ${assets})
 target_link_libraries(tetherplan_viewer PUBLIC tetherplan_planner PRIVATE nlohmann_json::nlohmann_json)

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/json_document.hpp"
 #include "tetherplan/model/kinematics.hpp"
 #include "tetherplan/model/plant_band.hpp"
 #include "tetherplan/model/random.hpp"
@@ -30,15 +31,7 @@ std::string Num(double v) {
   return os.str();
 }
 
-// Checks that `object` has no key outside `allowed`, naming the first stray one at `where`.
-void OnlyKeys(const Json& object, std::initializer_list<const char*> allowed, const std::string& source,
-              const std::string& where) {
-  for (const auto& [key, value] : object.items()) {
-    bool ok = false;
-    for (const char* a : allowed) ok = ok || key == a;
-    if (!ok) Fail(source, "unknown key \"" + where + key + "\"");
-  }
-}
+using model::OnlyKeys;
 
 const Json& ObjectAt(const Json& parent, const char* key, const std::string& source, const std::string& where) {
   const Json& v = parent.at(key);
@@ -64,8 +57,10 @@ model::PlantModel ModelAt(const Json& p, const std::string& source, const std::s
 // A "planning" key (present): auto or off.
 planner::PlanningMode PlanningAt(const Json& p, const std::string& source, const std::string& where) {
   const std::string m = StringAt(p, "planning", source, where);
-  if (m != "auto" && m != "off") Fail(source, "key \"" + where + "planning\" = \"" + m + "\" must be auto or off");
-  return m == "auto" ? planner::PlanningMode::kAuto : planner::PlanningMode::kOff;
+  planner::PlanningMode mode = planner::PlanningMode::kAuto;
+  if (!planner::ParsePlanningMode(m.c_str(), &mode))
+    Fail(source, "key \"" + where + "planning\" = \"" + m + "\" must be auto or off");
+  return mode;
 }
 
 // A path entry's own "scene" (the contract's scene JSON: limits, cone, obstacles) and "planning".
@@ -244,12 +239,7 @@ std::uint64_t FlightSeed(const Campaign& c, std::int64_t flight) {
 }
 
 Campaign ParseCampaignJson(const std::string& text, const std::string& source, const std::string& base_dir) {
-  Json doc;
-  try {
-    doc = Json::parse(text);
-  } catch (const Json::exception& e) {
-    Fail(source, std::string("invalid JSON: ") + e.what());
-  }
+  const Json doc = model::ParseJsonDocument<Json>(text, source);
   if (!doc.is_object()) Fail(source, "a campaign must be a JSON object");
   OnlyKeys(doc, {"name", "seed", "trials", "paths", "controllers", "spacings", "planning", "safety_trials", "plan_plant",
                  "plants", "metrics"},
@@ -522,8 +512,9 @@ std::string BuiltinCampaignJson(const std::string& name) {
   ]
 }
 )";
-  // The optimizer suite's missions (cli/optimizer_suite.cpp) as a campaign: every plan the suite
-  // compares, flown in the default plant and three within +-30 %.  The suite itself also picks the
+  // The optimizer suite's missions (OptimizerMissions in suites.hpp; the test
+  // BuiltinCampaigns.FlyTheSuitesMissions checks that they agree) as a campaign: every plan the
+  // suite compares, flown in the default plant and three within +-30 %.  The suite itself also picks the
   // best uniform plan in hindsight on held-apart seeds; a campaign reports every plan per factor.
   if (name == "optimizer")
     return R"({

@@ -4,6 +4,8 @@
 #include <sstream>
 
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/dynamic_plant.hpp"
+#include "tetherplan/model/kinematic_plant.hpp"
 #include "tetherplan/model/plant.hpp"
 
 namespace tetherplan::control {
@@ -47,21 +49,13 @@ double TimeLimit(const WaypointList& waypoints, const FlightOptions& options) {
   return options.timeout_factor * seconds + options.timeout_margin_s;
 }
 
-FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_params, const FlightOptions& options,
-                 std::uint64_t seed) {
-  const std::string why = options.Validate();
-  if (!why.empty()) throw Error(ErrorKind::kMalformedInput, "flight: " + why);
-  const std::unique_ptr<model::Plant> plant_ptr = model::MakePlant(plant_params);
-  model::Plant& plant = *plant_ptr;
-  Executor executor(options.executor);
-  executor.Reset(waypoints);
+namespace {
 
-  FlightRecord record;
-  record.time_limit_s = TimeLimit(waypoints, options);
-  const model::TetherState start = waypoints.empty() ? model::TetherState{plant_params.min_length_m, 0.0, 0.0}
-                                                     : model::ToTether(waypoints.front().position).state;
-  plant.Reset(start, seed);
-
+// The closed loop on a concrete plant type: the physics steps between two control steps are the
+// hot loop of every flight, and through the final class their calls are direct (time_s and dt_s
+// inlined) rather than virtual.
+template <typename P>
+ExecutorState RunLoop(P& plant, Executor& executor, const FlightOptions& options, FlightRecord& record) {
   const double control_dt = 1.0 / options.executor.control_rate_hz;
   const double log_dt = 1.0 / options.log_rate_hz;
   record.samples.reserve(static_cast<std::size_t>(record.time_limit_s / log_dt) + 2);
@@ -95,11 +89,38 @@ FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_
     if (plant.time_s() >= record.time_limit_s) break;
     ++control_tick;
     const double next_control = static_cast<double>(control_tick) * control_dt;
-    while (plant.time_s() + 0.5 * plant.dt_s() < next_control) {
+    const double half_dt = 0.5 * plant.dt_s();
+    while (plant.time_s() + half_dt < next_control) {
       plant.Step();
       while (log_due()) log_sample();
     }
   }
+  return state;
+}
+
+}  // namespace
+
+FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_params, const FlightOptions& options,
+                 std::uint64_t seed) {
+  const std::string why = options.Validate();
+  if (!why.empty()) throw Error(ErrorKind::kMalformedInput, "flight: " + why);
+  const std::unique_ptr<model::Plant> plant_ptr = model::MakePlant(plant_params);
+  model::Plant& plant = *plant_ptr;
+  Executor executor(options.executor);
+  executor.Reset(waypoints);
+
+  FlightRecord record;
+  record.time_limit_s = TimeLimit(waypoints, options);
+  const model::TetherState start = waypoints.empty() ? model::TetherState{plant_params.min_length_m, 0.0, 0.0}
+                                                     : model::ToTether(waypoints.front().position).state;
+  plant.Reset(start, seed);
+  ExecutorState state;
+  if (auto* kinematic = dynamic_cast<model::KinematicPlant*>(&plant))
+    state = RunLoop(*kinematic, executor, options, record);
+  else if (auto* dynamic = dynamic_cast<model::DynamicPlant*>(&plant))
+    state = RunLoop(*dynamic, executor, options, record);
+  else
+    state = RunLoop(plant, executor, options, record);
   record.time_s = plant.time_s();
   record.recoveries = executor.recoveries();
   switch (state) {

@@ -22,7 +22,7 @@
 
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_judgement.hpp"
 #include "tetherplan/planner/optimizer.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/planner.hpp"

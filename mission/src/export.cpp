@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/json_document.hpp"
 
 namespace tetherplan::mission {
 
@@ -286,12 +287,7 @@ std::string ExportPlan(const planner::Plan& plan, const ExportOptions& options, 
 }
 
 Mission ReadQgcPlan(const std::string& text, const std::string& source) {
-  Json doc;
-  try {
-    doc = Json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for 1e400
-    Bad(source, std::string("not JSON: ") + e.what());
-  }
+  const Json doc = model::ParseJsonDocument<Json>(text, source);
   if (!doc.is_object() || !doc.contains("fileType") || !doc["fileType"].is_string() || doc["fileType"] != "Plan")
     Bad(source, "key \"fileType\" must be \"Plan\"");
   if (!doc.contains("mission") || !doc["mission"].is_object()) Bad(source, "key \"mission\" must be an object");

@@ -5,7 +5,7 @@
 
 namespace tetherplan::model {
 
-double WrapAngle(double a) {
+double WrapAngleSlow(double a) {
   if (!std::isfinite(a)) return a;
   if (a > -kPi && a <= kPi) return a;
   double r = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/json_document.hpp"
 #include "tetherplan/model/plant_params.hpp"
 
 namespace tetherplan::model {
@@ -84,12 +85,7 @@ bool KinematicOnly(const std::string& key) {
 }  // namespace
 
 PlantParams ParsePlantParamsJson(const std::string& text, const std::string& source) {
-  Json doc;
-  try {
-    doc = Json::parse(text);
-  } catch (const Json::exception& e) {  // parse_error, and out_of_range for 1e400
-    Fail(source, std::string("invalid JSON: ") + e.what());
-  }
+  const Json doc = ParseJsonDocument<Json>(text, source);
   if (!doc.is_object()) Fail(source, "plant config must be a JSON object");
   PlantParams params;
   // The model first: which keys are allowed depends on it.

@@ -194,12 +194,21 @@ void CheckRedundant(const Json& w, const Vec3& p, const std::string& source, con
 
 }  // namespace
 
+const char* ToString(PlanningMode m) { return m == PlanningMode::kAuto ? "auto" : "off"; }
+
+bool ParsePlanningMode(const char* text, PlanningMode* out) {
+  const std::string s = text ? text : "";
+  if (s != "auto" && s != "off") return false;
+  *out = s == "auto" ? PlanningMode::kAuto : PlanningMode::kOff;
+  return true;
+}
+
 std::string PlanToJson(const Plan& plan) {
   Json doc;
   doc["format"] = "tetherplan-plan";
   doc["version"] = 1;
   doc["controller"] = control::ToString(plan.controller);
-  doc["planning"] = plan.planning;
+  doc["planning"] = ToString(plan.planning);
   doc["seed"] = plan.seed;
   if (!plan.detours.empty()) {
     Json detours = Json::array();
@@ -297,7 +306,9 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
         !control::ParseControllerKind(doc["controller"].get<std::string>().c_str(), &plan.controller))
       Bad(source, "key \"controller\" must be composite, position or velocity");
   }
-  if (doc.contains("planning") && doc["planning"].is_string()) plan.planning = doc["planning"].get<std::string>();
+  if (doc.contains("planning") &&
+      !(doc["planning"].is_string() && ParsePlanningMode(doc["planning"].get<std::string>().c_str(), &plan.planning)))
+    Bad(source, "key \"planning\" = " + doc["planning"].dump() + " must be \"auto\" or \"off\"");
   if (doc.contains("seed") && doc["seed"].is_number_unsigned()) plan.seed = doc["seed"].get<std::uint64_t>();
   if (doc.contains("detours") && doc["detours"].is_array()) {
     for (const Json& d : doc["detours"]) {

@@ -10,7 +10,9 @@
 #include <string>
 
 #include "tetherplan/campaign/flights.hpp"
+#include "tetherplan/campaign/suites.hpp"
 #include "tetherplan/campaign/summary.hpp"
+#include "tetherplan/planner/spacing.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/kinematics.hpp"
 
@@ -208,6 +210,38 @@ TEST(Summary, WilsonIntervalsAndNearestRankQuantiles) {
   EXPECT_EQ(q.p99, 10);
   EXPECT_EQ(q.max, 10);
   EXPECT_DOUBLE_EQ(q.mean, 5.5);
+}
+
+}  // namespace
+}  // namespace tetherplan::campaign
+
+namespace tetherplan::campaign {
+namespace {
+
+// The built-in campaigns `paper` and `optimizer` write their paths as campaign JSON (campaign.json
+// stays byte-stable); the suites define the same missions in C++ (suites.hpp).  They must agree.
+TEST(BuiltinCampaigns, FlyTheSuitesMissions) {
+  const Campaign paper = ParseCampaignJson(BuiltinCampaignJson("paper"), "paper", "");
+  ASSERT_EQ(paper.paths.size(), PaperPaths().size());
+  for (std::size_t i = 0; i < paper.paths.size(); ++i) {
+    EXPECT_EQ(paper.paths[i].name, PaperPaths()[i].name);
+    EXPECT_EQ(paper.paths[i].corners, PaperPaths()[i].corners) << paper.paths[i].name;
+  }
+  ASSERT_EQ(paper.spacings.size(), std::size(planner::kPaperIntervalsM));
+  for (std::size_t i = 0; i < paper.spacings.size(); ++i)
+    EXPECT_EQ(planner::ParseSpacingSpec(paper.spacings[i]).interval_m, planner::kPaperIntervalsM[i]);
+
+  const Campaign optimizer = ParseCampaignJson(BuiltinCampaignJson("optimizer"), "optimizer", "");
+  const std::vector<SuiteMission>& missions = OptimizerMissions();
+  ASSERT_EQ(optimizer.paths.size(), missions.size());
+  for (std::size_t i = 0; i < missions.size(); ++i) {
+    const CampaignPath& p = optimizer.paths[i];
+    EXPECT_EQ(p.name, missions[i].name);
+    EXPECT_EQ(p.corners, missions[i].corners) << p.name;
+    EXPECT_EQ(optimizer.PlanningOf(static_cast<int>(i)), missions[i].planning) << p.name;
+    const planner::Scene scene = p.has_scene ? p.scene : planner::Scene{};
+    EXPECT_EQ(planner::SceneToJson(scene), planner::SceneToJson(missions[i].scene)) << p.name;
+  }
 }
 
 }  // namespace

@@ -6,17 +6,18 @@
 
 #include <atomic>
 
-#include "safety_suite.hpp"
+#include "tetherplan/campaign/suites.hpp"
+#include "tetherplan/planner/planner.hpp"
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/detour.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_judgement.hpp"
 
 namespace tetherplan::cli {
 namespace {
 
 int Collisions(const planner::Plan& plan, int flights) {
-  const std::vector<SuitePlant> plants = SafetyPlants();
+  const std::vector<campaign::SuitePlant> plants = campaign::SafetyPlants();
   control::FlightOptions options;
   options.executor.controller = plan.controller;
   std::atomic<int> collided{0};
@@ -28,7 +29,7 @@ int Collisions(const planner::Plan& plan, int flights) {
   return collided;
 }
 
-planner::PlanRequest Request(const SuiteMission& m, int safety_trials) {
+planner::PlanRequest Request(const campaign::SuiteMission& m, int safety_trials) {
   planner::PlanRequest r;
   r.path = m.corners;
   r.source = m.name;
@@ -45,7 +46,7 @@ class SafetyScenes : public ::testing::TestWithParam<int> {};
 
 TEST_P(SafetyScenes, VerifiedPlanFlies200FlightsWithoutTouchingAnything) {
   planner::ConfigureOmpl(1);
-  const SuiteMission& m = SafetyMissions()[static_cast<std::size_t>(GetParam())];
+  const campaign::SuiteMission& m = campaign::SafetyMissions()[static_cast<std::size_t>(GetParam())];
   const planner::Plan unverified = planner::MakePlan(Request(m, 0)).plan;
   EXPECT_GT(Collisions(unverified, 200), 0) << m.name << ": the scene must be one that unverified plans hit";
   const planner::PlanResult verified = planner::MakePlan(Request(m, 200));
@@ -54,9 +55,9 @@ TEST_P(SafetyScenes, VerifiedPlanFlies200FlightsWithoutTouchingAnything) {
 }
 
 std::string SceneName(const ::testing::TestParamInfo<int>& scene) {
-  return SafetyMissions()[static_cast<std::size_t>(scene.param)].name;
+  return campaign::SafetyMissions()[static_cast<std::size_t>(scene.param)].name;
 }
-INSTANTIATE_TEST_SUITE_P(All, SafetyScenes, ::testing::Range(0, static_cast<int>(SafetyMissions().size())), SceneName);
+INSTANTIATE_TEST_SUITE_P(All, SafetyScenes, ::testing::Range(0, static_cast<int>(campaign::SafetyMissions().size())), SceneName);
 
 }  // namespace
 }  // namespace tetherplan::cli

@@ -1,6 +1,6 @@
 // Safe flights (issue 9): the tracking margin in the validity checks, its relief at a leg's ends,
 // the tail extrapolation behind the margins, and MakePlan's verification and its exit 4.
-#include "tetherplan/planner/safety.hpp"
+#include "tetherplan/planner/safety_verification.hpp"
 
 #include <gtest/gtest.h>
 

@@ -8,10 +8,10 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_judgement.hpp"
 #include "tetherplan/viewer/flight_files.hpp"
 #include "tetherplan/viewer/view_page.hpp"
-#include "trajectory_csv.hpp"
+#include "tetherplan/viewer/flight_files.hpp"
 
 namespace tetherplan::viewer {
 namespace {
@@ -169,7 +169,7 @@ TEST(ViewPage, InvalidOptionsAreAUsageError) {
 
 TEST(FlightFiles, TheTrajectoryCsvSimulateWritesReadsBackPerTrial) {
   std::vector<control::FlightRecord> records{Walk(1, 2.0), Walk(2, 3.0)};
-  const auto trials = ParseTrajectoryCsv(cli::TrajectoryCsv(records), "t.csv");
+  const auto trials = ParseTrajectoryCsv(TrajectoryCsv(records), "t.csv");
   ASSERT_EQ(trials.size(), 2u);
   for (int t = 0; t < 2; ++t) {
     EXPECT_EQ(trials[t].trial, t);
@@ -255,9 +255,9 @@ TEST(FlightFiles, MetricsJoinTheTrajectoryByTrialAndBadOnesNameTheKey) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };
-  expect("{", "m.json: not JSON");
+  expect("{", "m.json:1: invalid JSON");
   // Found by the fuzz corpus: a number beyond a double was an uncaught out_of_range (a crash).
-  expect(R"({"trials": [{"trial": 0, "time_s": 1e400}]})", "m.json: not JSON");
+  expect(R"({"trials": [{"trial": 0, "time_s": 1e400}]})", "m.json: invalid JSON");
   expect("{\"trials\": 3}", "\"trials\": expected an array");
   expect(R"({"trials": [{"trial": 0, "completed": true, "status": "lost"}]})", "trials[0].status");
   expect(R"({"trials": [{"trial": 0, "completed": false, "status": "completed"}]})", "completed false but status completed");

@@ -10,6 +10,8 @@
 #include <string_view>
 
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/json_document.hpp"
+#include "tetherplan/model/number_text.hpp"
 #include "tetherplan/planner/path_io.hpp"
 
 namespace tetherplan::viewer {
@@ -129,12 +131,7 @@ std::vector<TrialView> ParseTrajectoryCsv(const std::string& text, const std::st
 }
 
 std::vector<TrialView> ParseMetricsJson(const std::string& text, const std::string& source) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {  // syntax, and numbers beyond a double (1e400)
-    Fail(source + ": not JSON: " + e.what());
-  }
+  const nlohmann::json doc = model::ParseJsonDocument<nlohmann::json>(text, source);
   if (!doc.is_object() || !doc.contains("trials") || !doc["trials"].is_array())
     Fail(source + ": \"trials\": expected an array of trials (the metrics JSON of tetherplan simulate)");
   std::vector<TrialView> out;
@@ -211,5 +208,47 @@ std::vector<TrialView> JoinMetrics(std::vector<TrialView> trajectory, const std:
   std::sort(trajectory.begin(), trajectory.end(), [](const TrialView& a, const TrialView& b) { return a.trial < b.trial; });
   return trajectory;
 }
+
+using model::Fixed;
+
+std::string TrajectoryCsv(const std::vector<control::FlightRecord>& records) {
+  std::string out =
+      "trial,t,x,y,z,x_sensed,y_sensed,z_sensed,length,elevation,azimuth,mode,waypoint,"
+      "length_rate_cmd,elevation_rate_cmd,azimuth_rate_cmd\n";
+  std::size_t rows = 0;
+  for (const auto& r : records) rows += r.samples.size();
+  out.reserve(out.size() + rows * 140);
+  for (std::size_t t = 0; t < records.size(); ++t) {
+    const std::string trial = std::to_string(t);
+    for (const auto& s : records[t].samples) {
+      out += trial;
+      const double values[] = {s.t_s,
+                               s.position.x(),
+                               s.position.y(),
+                               s.position.z(),
+                               s.sensed_position.x(),
+                               s.sensed_position.y(),
+                               s.sensed_position.z(),
+                               s.tether.length,
+                               s.tether.elevation,
+                               s.tether.azimuth};
+      for (double v : values) {
+        out += ',';
+        out += Fixed(v, 6);
+      }
+      out += ',';
+      out += control::ToString(s.mode);
+      out += ',';
+      out += std::to_string(s.waypoint);
+      for (double v : {s.command.length, s.command.elevation, s.command.azimuth}) {
+        out += ',';
+        out += Fixed(v, 6);
+      }
+      out += '\n';
+    }
+  }
+  return out;
+}
+
 
 }  // namespace tetherplan::viewer

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "tetherplan/model/error.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_judgement.hpp"
 #include "tetherplan/version.hpp"
 
 namespace tetherplan::viewer {
@@ -132,7 +132,7 @@ Json PlanJson(const planner::Plan& plan) {
                      ? std::string("optimized")
                      : "uniform:" + Json(plan.spacing.interval_m).dump();
   j["selected"] = plan.selected;
-  j["planning"] = plan.planning;
+  j["planning"] = planner::ToString(plan.planning);
   Json reference = Json::array();
   for (const Vec3& p : plan.reference)
     for (int k = 0; k < 3; ++k) reference.push_back(Milli(p[k]));
@@ -151,7 +151,7 @@ Json PlanJson(const planner::Plan& plan) {
                     {"completion_rate", NumberOrNull(p.completion_rate)},
                     {"trials", p.trials}};
   j["detours"] = plan.detours.size();
-  // The plan's own verification flights (safety.hpp), where it has them.
+  // The plan's own verification flights (safety_verification.hpp), where it has them.
   j["safety_uav_clearance_min_m"] = plan.safety.has ? NumberOrNull(plan.safety.uav.min) : Json(nullptr);
   j["safety_tether_clearance_min_m"] = plan.safety.has ? NumberOrNull(plan.safety.tether.min) : Json(nullptr);
   return j;

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "optimize.hpp"
 #include "spacing_problem.hpp"
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
@@ -130,7 +129,7 @@ VerifiedCandidate Summarise(const std::string& name, const control::WaypointList
 // With `position_legs`, every leg is flown by position control (the composite's variant that
 // equals the paper's position controller away from the apex).
 std::vector<LegChoice> UniformChoices(const std::vector<LegGeometry>& legs, double interval_m,
-                                      const PlanRequest& request, bool position_legs = false) {
+                                      const OptimizerRequest& request, bool position_legs = false) {
   std::vector<LegChoice> out;
   for (const LegGeometry& leg : legs)
     out.push_back(LegChoice{static_cast<double>(UniformParts(leg.start, leg.end, interval_m)), request.speed_mps,
@@ -216,15 +215,15 @@ struct Solved {
 };
 
 Solved Solve(const PredictionModel& model, const std::vector<LegGeometry>& legs, double weight,
-             const PlanRequest& request) {
+             const OptimizerRequest& request) {
   SpacingProblem problem;
   problem.model = &model;
   problem.legs = &legs;
   problem.smoothness_weight_m_per_deg = weight;
   problem.nominal_speed_mps = request.speed_mps;
   IpoptSettings settings;
-  settings.max_cpu_time_s = request.optimizer.max_cpu_time_s;
-  settings.max_iterations = request.optimizer.max_iterations;
+  settings.max_cpu_time_s = request.options.max_cpu_time_s;
+  settings.max_iterations = request.options.max_iterations;
   Solved s;
   s.ipopt = SolveWithIpopt(problem, GridStart(problem), settings);
   if (s.ipopt.succeeded) {
@@ -244,8 +243,10 @@ std::string UniformName(double h) {
 
 }  // namespace internal
 
-Calibration CalibratePrediction(const model::Polyline& reference, const PlanRequest& request) {
-  const OptimizerOptions& opt = request.optimizer;
+Calibration CalibratePrediction(const OptimizerRequest& request) {
+  using namespace internal;
+  const model::Polyline& reference = request.reference;
+  const OptimizerOptions& opt = request.options;
   const std::string why = opt.Validate();
   if (!why.empty()) throw Error(ErrorKind::kUsage, "optimizer: " + why);
   const control::ControllerKind controller = request.controller;
@@ -304,10 +305,10 @@ Calibration CalibratePrediction(const model::Polyline& reference, const PlanRequ
   return cal;
 }
 
-namespace internal {
-
-OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequest& request) {
-  const OptimizerOptions& opt = request.optimizer;
+OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
+  using namespace internal;
+  const model::Polyline& reference = request.reference;
+  const OptimizerOptions& opt = request.options;
   OptimizedPlan out;
   OptimizerSummary& summary = out.summary;
   const double w = request.smoothness_weight_m_per_deg;
@@ -315,7 +316,7 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
 
   // 1. Calibration.
   auto t0 = Clock::now();
-  const Calibration cal = CalibratePrediction(reference, request);
+  const Calibration cal = CalibratePrediction(request);
   const std::vector<LegGeometry>& legs = cal.legs;
   const std::vector<model::PlantParams>& band = cal.band;
   const control::FlightOptions& flight = cal.flight;
@@ -358,7 +359,7 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
   std::vector<Candidate> uniform;
   bool any_velocity_leg = false;
   for (const LegGeometry& leg : legs) any_velocity_leg = any_velocity_leg || leg.velocity_allowed;
-  for (double h : {0.2, 0.5, 1.0, 1.5, 3.0}) {
+  for (double h : kPaperIntervalsM) {
     std::vector<LegChoice> c = UniformChoices(legs, h, request);
     uniform.push_back({UniformName(h), c, summary.model.Plan(legs, c, w).objective});
     // The composite may fly any leg by position control: the same density with position legs.
@@ -494,7 +495,5 @@ OptimizedPlan OptimizeReference(const model::Polyline& reference, const PlanRequ
   }
   return out;
 }
-
-}  // namespace internal
 
 }  // namespace tetherplan::planner

@@ -26,8 +26,13 @@ struct TetherState {
   double azimuth = 0.0;    // rad, from +z towards +x
 };
 
-// Wraps an angle to (-pi, pi]; idempotent; a non-finite angle is returned unchanged.
-double WrapAngle(double angle_rad);
+// Wraps an angle to (-pi, pi]; idempotent; a non-finite angle is returned unchanged.  Inline: the
+// plant wraps its azimuth every physics step, and it is almost always in range already.
+double WrapAngleSlow(double angle_rad);
+inline double WrapAngle(double angle_rad) {
+  if (angle_rad > -kPi && angle_rad <= kPi) return angle_rad;
+  return WrapAngleSlow(angle_rad);
+}
 
 // Eq. 1: x = L cos(theta) sin(phi), y = L sin(theta), z = L cos(theta) cos(phi).
 Vec3 ToCartesian(const TetherState& q);

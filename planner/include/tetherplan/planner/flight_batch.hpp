@@ -18,7 +18,7 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/plant_params.hpp"
 #include "tetherplan/model/polyline.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_judgement.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/scene.hpp"
 

@@ -16,8 +16,12 @@
 #include <string>
 #include <vector>
 
+#include "tetherplan/control/flight.hpp"
 #include "tetherplan/model/plant_band.hpp"
+#include "tetherplan/model/plant_params.hpp"
+#include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/prediction_model.hpp"
+#include "tetherplan/planner/scene.hpp"
 
 namespace tetherplan::planner {
 
@@ -83,5 +87,46 @@ struct ParetoPoint {
   double model_cross_track_error_m = 0.0, model_angular_difference_deg = 0.0;
   double cross_track_error_m = 0.0, angular_difference_deg = 0.0, completion_rate = 0.0;  // flown
 };
+
+// The optimiser's stage of MakePlan on its own: the waypoints along a reference that the stage
+// before it (reference.hpp) made valid in the scene.
+struct OptimizerRequest {
+  model::Polyline reference;
+  Scene scene;  // the verification's flights are judged against it
+  control::ControllerKind controller = control::ControllerKind::kComposite;
+  // The plant to plan for; calibration and verification fly over a band around it (options.band).
+  model::PlantParams plant;
+  control::FlightOptions flight;
+  OptimizerOptions options;
+  double smoothness_weight_m_per_deg = 0.01;
+  double speed_mps = 0.3;            // the uniform candidates' speed
+  double acceptance_radius_m = 0.4;  // and radius
+  std::uint64_t seed = 0;
+  std::vector<double> pareto_weights;  // also solve and fly the plan at each of these weights
+};
+
+// Step 1 alone: the reference's legs, the band of plants, the flight options it flies them with,
+// and the fitted prediction model.  Throws Error(kUsage) on invalid options.
+struct Calibration {
+  std::vector<LegGeometry> legs;
+  std::vector<model::PlantParams> band;
+  control::FlightOptions flight;
+  PredictionModel model;
+  std::vector<LegObservation> leg_observations;  // what the model was fitted on
+  int flights = 0, observations = 0;
+};
+Calibration CalibratePrediction(const OptimizerRequest& request);
+
+// Steps 1-3: calibrated, optimised and verified waypoints along the reference.
+struct OptimizedPlan {
+  control::WaypointList waypoints;
+  std::string selected;         // "optimized" or "uniform:H"
+  std::vector<LegRecord> legs;  // when the optimised plan was kept
+  Prediction predicted;
+  SolverSummary solver;
+  OptimizerSummary summary;
+  std::vector<ParetoPoint> pareto;
+};
+OptimizedPlan OptimizeReference(const OptimizerRequest& request);
 
 }  // namespace tetherplan::planner

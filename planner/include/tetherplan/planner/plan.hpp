@@ -56,7 +56,7 @@ struct DetourRecord {
   double time_s = 0.0;  // wall time; reported on stderr, never written (plans are byte-stable)
 };
 
-// What the safety verification (safety.hpp) flew before the plan was written.  Clearances are
+// What the safety verification (safety_verification.hpp) flew before the plan was written.  Clearances are
 // +infinity where there is nothing to clear (no obstacles), written as null.
 struct ClearanceQuantiles {
   static constexpr double kNone = std::numeric_limits<double>::infinity();
@@ -98,6 +98,14 @@ struct SafetyRecord {
   ClearanceQuantiles uav, tether, height;  // height: y - min_height
 };
 
+enum class PlanningMode {
+  kAuto,  // keep valid legs, replace invalid ones by an OMPL detour
+  kOff,   // the input as it is; only the waypoints' own limits are checked
+};
+const char* ToString(PlanningMode m);  // "auto", "off"
+// "auto" or "off"; false (and *out unchanged) for anything else.
+bool ParsePlanningMode(const char* text, PlanningMode* out);
+
 struct Plan {
   control::ControllerKind controller = control::ControllerKind::kComposite;
   model::Polyline reference;  // what the flight is measured against
@@ -109,7 +117,7 @@ struct Plan {
   double smoothness_weight_m_per_deg = 0.01;
   Prediction predicted;
   SolverSummary solver;
-  std::string planning = "off";  // "auto" or "off"
+  PlanningMode planning = PlanningMode::kOff;
   std::vector<DetourRecord> detours;
   std::uint64_t seed = 0;
   // The scene the plan was made in (limits, cone, obstacles): `simulate` judges flights against it.

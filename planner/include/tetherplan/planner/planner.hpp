@@ -1,6 +1,10 @@
-// From a Cartesian path to a plan: merge near-duplicate corners, check the waypoints' limits in
-// the scene, keep or detour each leg, space the waypoints, assign each leg its primitive, and
-// predict the flight by simulating it.
+// From a Cartesian path to a plan: merge near-duplicate corners and check their limits in the
+// scene, then three stages, each callable alone:
+//   1. the reference (reference.hpp): each leg kept or detoured round the cone and the obstacles;
+//   2. the waypoints on it (SpaceReference): uniform spacing and the paper's modes, predicted by
+//      simulating them, or the optimiser (optimizer.hpp, with its own OptimizerRequest);
+//   3. the safety verification (VerifySafety): the plan flown over a band of plants, re-planned
+//      through 1 and 2 with larger tracking margins where its flights came close (safety_verification.hpp).
 #pragma once
 
 #include <functional>
@@ -12,16 +16,11 @@
 #include "tetherplan/planner/detour.hpp"
 #include "tetherplan/planner/optimizer.hpp"
 #include "tetherplan/planner/plan.hpp"
-#include "tetherplan/planner/safety.hpp"
+#include "tetherplan/planner/reference.hpp"
+#include "tetherplan/planner/safety_verification.hpp"
 #include "tetherplan/planner/scene.hpp"
 
 namespace tetherplan::planner {
-
-enum class PlanningMode {
-  kAuto,  // keep valid legs, replace invalid ones by an OMPL detour
-  kOff,   // the input as it is; only the waypoints' own limits are checked
-};
-const char* ToString(PlanningMode m);
 
 struct PlanRequest {
   model::Polyline path;         // the input corners, reel frame
@@ -44,7 +43,7 @@ struct PlanRequest {
   OptimizerOptions optimizer;
   // Optimized spacing: also solve and fly the plan at each of these weights (`--pareto`).
   std::vector<double> pareto_weights;
-  // Every plan is flown before it is written (safety.hpp): tracking margins, verification flights
+  // Every plan is flown before it is written (safety_verification.hpp): tracking margins, verification flights
   // over optimizer.band, re-planning.
   SafetyOptions safety;
   // If set, told one line per safety round (plan --verbose prints them on stderr).
@@ -74,17 +73,20 @@ PlanResult MakePlan(const PlanRequest& request);
 void AssignModes(control::ControllerKind controller, const control::SingularityGuard& guard,
                  control::WaypointList& waypoints);
 
-// The optimiser's calibration on its own (optimizer.hpp, step 1): the reference's legs, the band
-// of plants, the flight options it flies them with, and the fitted prediction model.
-struct Calibration {
-  std::vector<LegGeometry> legs;
-  std::vector<model::PlantParams> band;
-  control::FlightOptions flight;
-  PredictionModel model;
-  std::vector<LegObservation> leg_observations;  // what the model was fitted on
-  int flights = 0, observations = 0;
-};
-Calibration CalibratePrediction(const model::Polyline& reference, const PlanRequest& request);
+// Stage 2: the waypoints on a reference, the optimiser's choice (--spacing optimized) or uniform
+// spacing with the paper's modes and a prediction from request.prediction_trials flights.  Its
+// warnings are the optimiser's fallback, if any.
+PlanResult SpaceReference(const PlanRequest& request, const Reference& reference);
+
+// Stage 3: `result`, the waypoints on `ref`, flown request.safety.trials times over the band; if a
+// leg fails, re-planned (BuildReference with larger margins, then SpaceReference) until a plan
+// passes or request.safety.max_rounds plans have been tried.  The result's warnings: the used
+// reference's, the spacing's, then the verification's.  Throws Error(kNoPlan) when none passes.
+PlanResult VerifySafety(const PlanRequest& request, const ReferenceRequest& reference, Reference ref,
+                        PlanResult result);
+
+// The optimiser's request for a reference, as MakePlan makes it from a plan request.
+OptimizerRequest OptimizerRequestOf(const PlanRequest& request, const model::Polyline& reference);
 
 // A plan read from a file is input too: every waypoint must be within the scene's limits (tether
 // length, min_height, obstacles, the straight tether to it; not the cone, which `--planning off`

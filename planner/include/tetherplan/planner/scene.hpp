@@ -33,7 +33,7 @@ struct Obstacle {
 };
 
 // Planning only, never read from or written to a scene file: the tracking margin by which the
-// planner keeps the UAV and its tether further from every obstacle than uav_radius (safety.hpp).
+// planner keeps the UAV and its tether further from every obstacle than uav_radius (safety_verification.hpp).
 // At a point p it is margin_m, reduced near each relief point r to r.margin_m + slope * |p - r.at|
 // (a leg's own ends, which must stay valid).  The tether to p is kept At(p) * s from an obstacle at the
 // fraction s of its length from the reel, as a deviation of the UAV moves a straight tether.

@@ -10,6 +10,10 @@
 
 namespace tetherplan::planner {
 
+// The paper's five waypoint intervals (Sec. IV, Fig. 8-11): its uniform densities, the optimiser's
+// uniform candidates and the suites' plans.
+inline constexpr double kPaperIntervalsM[] = {0.2, 0.5, 1.0, 1.5, 3.0};
+
 // The number of equal parts the paper's rule splits a leg a->b into for interval H.
 int UniformParts(const model::Vec3& a, const model::Vec3& b, double interval_m);
 

@@ -1,13 +1,20 @@
-// Reading back the flight files `tetherplan simulate` writes (the contract's trajectory CSV and
-// metrics JSON), for the view page.  Errors name the file, line, column and value.
+// The flight files `tetherplan simulate` writes (the contract's trajectory CSV and metrics JSON):
+// the trajectory CSV's writer, and both read back for the view page.  Errors name the file, line,
+// column and value.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "tetherplan/control/flight.hpp"
 #include "tetherplan/viewer/view_page.hpp"
 
 namespace tetherplan::viewer {
+
+// The trajectory CSV of these flights, trial t the t-th record: trial,t,x,y,z,x_sensed,y_sensed,
+// z_sensed,length,elevation,azimuth,mode,waypoint, then the commanded rates length_rate_cmd,
+// elevation_rate_cmd,azimuth_rate_cmd.
+std::string TrajectoryCsv(const std::vector<control::FlightRecord>& records);
 
 // The trajectory CSV: a header with at least trial,t,x,y,z,x_sensed,y_sensed,z_sensed,mode,waypoint
 // (in any order; other columns ignored), one row a sample, trials in any order, each trial's time

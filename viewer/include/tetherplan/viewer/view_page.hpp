@@ -10,7 +10,7 @@
 #include "tetherplan/control/flight.hpp"
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_judgement.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/scene.hpp"
 

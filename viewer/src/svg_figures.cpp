@@ -1,13 +1,15 @@
-#include "svg_figures.hpp"
+#include "tetherplan/viewer/svg_figures.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
-#include "output.hpp"
+#include "tetherplan/model/number_text.hpp"
 
-namespace tetherplan::cli {
+namespace tetherplan::viewer {
+
+using model::Fixed;
 
 namespace {
 
@@ -289,4 +291,4 @@ std::string ScatterSvg(const std::string& title, const std::string& x_label, con
   return s.str();
 }
 
-}  // namespace tetherplan::cli
+}  // namespace tetherplan::viewer

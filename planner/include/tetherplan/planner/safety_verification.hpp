@@ -1,3 +1,7 @@
+// The plan's safety verification (MakePlan's stage 3: VerifySafety in planner.hpp runs the loop
+// below; this header has its flights and their reading).  Judging one flight against its scene
+// is flight_judgement.hpp.
+//
 // Safe flights, not only safe plans.  A plan whose waypoints and legs keep uav_radius from every
 // obstacle still hits things in flight: the primitives' tracking error is 0.1-0.5 m (the paper's
 // Fig. 8 and 11) and the localisation error is of the order of the 0.4 m acceptance radius.  So

@@ -1,4 +1,4 @@
-#include "tetherplan/planner/safety.hpp"
+#include "tetherplan/planner/safety_verification.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_judgement.hpp"
 
 namespace tetherplan::planner {
 

@@ -7,7 +7,7 @@
 
 #include "tetherplan/model/polyline.hpp"
 
-namespace tetherplan::cli {
+namespace tetherplan::viewer {
 
 struct TopViewPanel {
   std::string title;
@@ -46,4 +46,4 @@ std::string GroupedBoxPlotSvg(const std::string& title, const std::string& x_lab
 std::string ScatterSvg(const std::string& title, const std::string& x_label, const std::string& y_label,
                        const std::vector<Series>& series);
 
-}  // namespace tetherplan::cli
+}  // namespace tetherplan::viewer

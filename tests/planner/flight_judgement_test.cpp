@@ -1,5 +1,5 @@
 // Flights judged against their scene on the ground truth: clearances, the collision status.
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_judgement.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "tetherplan/planner/flight_safety.hpp"
+#include "tetherplan/planner/flight_judgement.hpp"
 
 #include <algorithm>
 #include <cmath>

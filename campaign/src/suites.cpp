@@ -1,8 +1,47 @@
-#include "optimizer_suite.hpp"
+#include "tetherplan/campaign/suites.hpp"
 
-#include "paper_suite.hpp"
+#include <iterator>
 
-namespace tetherplan::cli {
+#include "tetherplan/model/plant_band.hpp"
+#include "tetherplan/planner/spacing.hpp"
+
+namespace tetherplan::campaign {
+
+const std::vector<double>& PaperIntervals() {
+  static const std::vector<double> intervals(std::begin(planner::kPaperIntervalsM), std::end(planner::kPaperIntervalsM));
+  return intervals;
+}
+
+const std::vector<PaperPath>& PaperPaths() {
+  // Reconstructions consistent with Sec. IV's words in the 4 x 4 x 2.5 m studio, reel at the
+  // centre (data/README.md).
+  static const std::vector<PaperPath> paths{
+      {"path1",
+       "a 3 m horizontal leg, a 90 deg turn, an ascending leg with a 3 m horizontal projection",
+       {{1.5, 1.0, -1.5}, {1.5, 1.0, 1.5}, {-1.5, 2.0, 1.5}},
+       {31, 13, 7, 5, 3}},
+      {"path2",
+       "a 3 m horizontal line passing directly above the reel, first to third quadrant of x-z",
+       {{1.06, 1.5, 1.06}, {-1.06, 1.5, -1.06}},
+       {16, 7, 4, 3, 2}},
+  };
+  return paths;
+}
+
+std::vector<Experiment> PaperExperiments() {
+  using control::ControllerKind;
+  std::vector<Experiment> out;
+  auto add = [&](int path, ControllerKind c, bool in_paper) {
+    for (double h : PaperIntervals()) out.push_back({path, c, h, in_paper});
+  };
+  add(0, ControllerKind::kPosition, true);
+  add(0, ControllerKind::kVelocity, true);
+  add(1, ControllerKind::kPosition, true);
+  add(1, ControllerKind::kVelocity, false);
+  add(0, ControllerKind::kComposite, false);
+  add(1, ControllerKind::kComposite, false);
+  return out;
+}
 
 const std::vector<SuiteMission>& OptimizerMissions() {
   static const std::vector<SuiteMission> missions = [] {
@@ -90,4 +129,57 @@ std::vector<SuitePlant> OptimizerPlants(const model::PlantParams& nominal) {
   return p;
 }
 
-}  // namespace tetherplan::cli
+const std::vector<SuiteMission>& SafetyMissions() {
+  static const std::vector<SuiteMission> missions = [] {
+    std::vector<SuiteMission> m;
+    planner::Scene box;
+    box.singular_cone_half_angle_deg = 12.0;
+    box.uav_radius_m = 0.2;
+    box.obstacles = {planner::Obstacle::Box({-0.4, 0.0, 0.6}, {0.4, 1.8, 1.4})};
+    m.push_back({"box_across",
+                 "issue 9's 0.8 x 1.8 x 0.8 m box 0.6 m in front of the reel, straight across the path",
+                 {{-1.5, 1, 1}, {1.5, 1, 1}},
+                 box,
+                 planner::PlanningMode::kAuto});
+    planner::Scene low;
+    low.uav_radius_m = 0.2;
+    low.obstacles = {planner::Obstacle::Box({-0.4, 0.0, 1.2}, {0.4, 1.0, 1.6})};
+    m.push_back({"tether_box",
+                 "a low box between the reel and a path 2 m up: only the tether can touch it",
+                 {{-1.5, 2, 3}, {1.5, 2, 3}},
+                 low,
+                 planner::PlanningMode::kAuto});
+    planner::Scene pillar;
+    pillar.obstacles = {planner::Obstacle::Cylinder({0.0, 0.0, 2.0}, 0.3, 3.0)};
+    m.push_back({"pillar",
+                 "a 0.3 m pillar 2 m out, straight across a path at 1.5 m",
+                 {{-2, 1.5, 2}, {2, 1.5, 2}},
+                 pillar,
+                 planner::PlanningMode::kAuto});
+    planner::Scene slot;
+    slot.uav_radius_m = 0.2;
+    slot.obstacles = {planner::Obstacle::Box({-1.0, 0.0, 2.0}, {1.0, 1.0, 2.4}), planner::Obstacle::Box({-1.0, 1.6, 2.0}, {1.0, 3.0, 2.4})};
+    m.push_back({"slot",
+                 "a path along a 0.6 m slot between two boxes (0.1 m each side of a 0.4 m UAV)",
+                 {{-2, 1.3, 2.2}, {2, 1.3, 2.2}},
+                 slot,
+                 planner::PlanningMode::kAuto});
+    return m;
+  }();
+  return missions;
+}
+
+std::vector<SuitePlant> SafetyPlants(const model::PlantParams& nominal) {
+  std::vector<SuitePlant> plants = OptimizerPlants(nominal);
+  model::PlantBandOptions band;
+  band.plants = 9;
+  band.fraction = 0.3;
+  band.seed = 0x6a75646765ull;  // "judge": not a seed the planner's band is drawn from by default
+  const std::vector<model::PlantParams> drawn = model::PlantBand(nominal, band);
+  for (std::size_t k = 1; k < drawn.size(); ++k)
+    plants.push_back(
+        {"band" + std::to_string(k), "every field within +-30 % of the nominal plant (Latin hypercube)", drawn[k]});
+  return plants;
+}
+
+}  // namespace tetherplan::campaign
