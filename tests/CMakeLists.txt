@@ -12,7 +12,7 @@ endfunction()
 
 tetherplan_test(model_tests
   SOURCES model/kinematics_test.cpp model/polyline_test.cpp model/plant_test.cpp model/dynamic_plant_test.cpp model/plant_params_test.cpp
-          model/plant_band_test.cpp model/alloc_counter.cpp
+          model/plant_band_test.cpp model/text_test.cpp model/alloc_counter.cpp
   LIBS tetherplan::model)
 tetherplan_test(control_tests
   SOURCES control/position_controller_test.cpp control/velocity_controller_test.cpp
@@ -23,7 +23,7 @@ tetherplan_test(planner_tests
   SOURCES planner/path_io_test.cpp planner/spacing_test.cpp planner/scene_test.cpp planner/plan_test.cpp
           planner/motion_validity_test.cpp planner/tether_space_test.cpp planner/detour_test.cpp
           planner/optimizer_test.cpp planner/tuning_test.cpp planner/flight_judgement_test.cpp
-          planner/apex_flight_test.cpp planner/safety_test.cpp planner/flight_batch_test.cpp
+          planner/apex_flight_test.cpp planner/safety_test.cpp planner/flight_batch_test.cpp planner/plan_stages_test.cpp
   LIBS tetherplan::planner tetherplan_ompl)
 # The OMPL adapters are private to the planner; their tests reach into planner/src/.
 target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
