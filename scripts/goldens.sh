@@ -31,6 +31,7 @@ for seed in 0 1 7; do
 done
 plan p2_opt_s1 data/paths/path2.csv --seed 1
 plan p2_dyn_s1 data/paths/path2.csv --planning off --seed 1 --spacing uniform:1 --plant data/plants/dynamic.json
+plan p1_pareto_s1 data/paths/path1.csv --seed 1 --pareto "$out/p1_pareto_front.csv"
 plan p1_dynopt_s1 data/paths/path1.csv --seed 1 --plant data/plants/dynamic.json --safety-trials 50
 
 for p in p1_opt_s1 p1_u05_s1 box_s1 p2_off_s1; do

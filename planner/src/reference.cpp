@@ -11,6 +11,22 @@ namespace tetherplan::planner {
 
 namespace {
 constexpr std::uint64_t kDetourStream = 0x64657400;  // "det"
+
+// Leg `leg_number` (1-based, named `leg`) replaced by its detour: the points, their leg, the record
+// and the warning.
+void AppendDetour(const ReferenceRequest& request, int leg_number, const std::string& leg, const std::string& reason,
+                  const DetourResult& detour, Reference& ref) {
+  ref.points.insert(ref.points.end(), detour.path.begin() + 1, detour.path.end());
+  ref.leg_of_segment.insert(ref.leg_of_segment.end(), detour.path.size() - 1, leg_number - 1);
+  ref.detours.push_back({leg_number, reason, ToString(request.detour.planner), static_cast<int>(detour.path.size()),
+                         detour.time_s});
+  std::ostringstream os;
+  os.precision(3);
+  os << request.source << ": " << leg << " is not valid (" << reason << "); replaced by a " << detour.path.size()
+     << "-point " << ToString(request.detour.planner) << " detour in " << detour.time_s * 1e3 << " ms";
+  ref.warnings.push_back(os.str());
+}
+
 }  // namespace
 
 Reference BuildReference(const ReferenceRequest& request, const std::vector<double>& margins) {
@@ -75,16 +91,7 @@ Reference BuildReference(const ReferenceRequest& request, const std::vector<doub
          << " m along it: " << failure->violation.message;
       throw Error(ErrorKind::kNoPlan, os.str());
     }
-    ref.points.insert(ref.points.end(), detour.path.begin() + 1, detour.path.end());
-    ref.leg_of_segment.insert(ref.leg_of_segment.end(), detour.path.size() - 1, static_cast<int>(i - 1));
-    ref.detours.push_back({static_cast<int>(i), reason.str(), ToString(request.detour.planner),
-                           static_cast<int>(detour.path.size()), detour.time_s});
-    std::ostringstream os;
-    os.precision(3);
-    os << request.source << ": " << leg << " is not valid (" << reason.str() << "); replaced by a "
-       << detour.path.size() << "-point " << ToString(request.detour.planner) << " detour in " << detour.time_s * 1e3
-       << " ms";
-    ref.warnings.push_back(os.str());
+    AppendDetour(request, static_cast<int>(i), leg, reason.str(), detour, ref);
   }
   // The reference that will be written, re-checked every 1 cm in the real scene: a plan that fails
   // is never written.

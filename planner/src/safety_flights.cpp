@@ -143,33 +143,13 @@ Scene InflateScene(const Scene& scene, double margin_m, const Vec3& a, const Vec
   return out;
 }
 
-SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Polyline& reference,
-                        const std::vector<int>& leg_of_segment, int legs, const Scene& scene,
-                        const std::vector<model::PlantParams>& band, const model::PlantParams& told,
-                        const control::FlightOptions& flight, int trials, double tail_probability,
-                        std::uint64_t seed) {
-  SafetyFlights out;
-  out.trials = trials;
-  out.leg_deviation_m.assign(static_cast<std::size_t>(legs), 0.0);
-  out.leg_deviation_max_m.assign(static_cast<std::size_t>(legs), 0.0);
-  out.leg_uav_clearance_m.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
-  out.leg_tether_clearance_m.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
-  out.leg_collisions.assign(static_cast<std::size_t>(legs), 0);
-  out.leg_clearance_low_m.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
-  out.corner_clearance_min_m.assign(static_cast<std::size_t>(legs) + 1, FlightSafety::kNone);
-  out.corner_clearance_low_m.assign(static_cast<std::size_t>(legs) + 1, FlightSafety::kNone);
-  if (trials <= 0 || band.empty() || reference.size() < 2) return out;
-  // The corners: the reference's first point and the end of each leg's last segment.
-  out.corners.assign(static_cast<std::size_t>(legs) + 1, reference.front());
-  for (std::size_t k = 0; k < leg_of_segment.size() && k + 1 < reference.size(); ++k) {
-    const int l = std::clamp(leg_of_segment[k], 0, legs - 1);
-    out.corners[static_cast<std::size_t>(l) + 1] = reference[k + 1];
-  }
+namespace {
 
-  // Each waypoint's reference segment: a sample flying to waypoint k lies along the reference
-  // between waypoints k - 1 and k, so only those segments (and one either side) are searched for
-  // its nearest point — linear in the samples, not in samples x segments, and never nearer than
-  // the true nearest point (a deviation can only come out larger).
+// Each waypoint's reference segment: a sample flying to waypoint k lies along the reference
+// between waypoints k - 1 and k, so only those segments (and one either side) are searched for
+// its nearest point — linear in the samples, not in samples x segments, and never nearer than
+// the true nearest point (a deviation can only come out larger).
+std::vector<std::size_t> SegmentOfWaypoints(const control::WaypointList& waypoints, const model::Polyline& reference) {
   const std::size_t segments = reference.size() - 1;
   std::vector<std::size_t> segment_of(waypoints.size(), 0);
   // Waypoints come in order along the reference: each is searched from its predecessor's segment
@@ -184,77 +164,79 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
       }
     }
   }
-  std::vector<TrialSafety> results(static_cast<std::size_t>(trials));
-  FlightBatch batch;
-  batch.plans.push_back({&waypoints, flight.executor.controller});
-  batch.plants = band;
-  batch.told = told;
-  batch.options = flight;
-  batch.flights = TrialsOverBand(0, static_cast<int>(band.size()), trials, seed, kSafetyStream);
-  // Each sample judged here rather than by AssessFlight: by leg and corner, for the margins.
-  batch.observe = [&](int t, const FlownFlight& flown) {
-    const control::FlightRecord& record = flown.record;
-    const std::size_t plant = static_cast<std::size_t>(t) % band.size();
-    TrialSafety& r = results[static_cast<std::size_t>(t)];
-    r.deviation.assign(static_cast<std::size_t>(legs), 0.0);
-    r.uav.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
-    r.tether.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
-    r.body.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
-    r.corner.assign(static_cast<std::size_t>(legs) + 1, FlightSafety::kNone);
-    for (const control::FlightSample& sample : record.samples) {
-      const Vec3& p = sample.position;
-      // The sample's leg: that of the nearest reference segment near its waypoint.
-      double best = std::numeric_limits<double>::infinity();
-      std::size_t segment = 0;
-      const std::size_t to = std::min<std::size_t>(static_cast<std::size_t>(std::max(sample.waypoint, 0)),
-                                                   waypoints.empty() ? 0 : waypoints.size() - 1);
-      const std::size_t lo_wp = to > 0 ? to - 1 : 0;
-      const std::size_t first = waypoints.empty() ? 0 : segment_of[lo_wp] > 0 ? segment_of[lo_wp] - 1 : 0;
-      const std::size_t last = waypoints.empty() ? segments - 1 : std::min(segments - 1, segment_of[to] + 1);
-      for (std::size_t k = std::min(first, last); k <= last; ++k) {
-        const double d = SegmentPointDistance(reference[k], reference[k + 1], p);
-        if (d < best) {
-          best = d;
-          segment = k;
-        }
-      }
-      const int leg = std::clamp(segment < leg_of_segment.size() ? leg_of_segment[segment] : 0, 0, legs - 1);
-      r.deviation[leg] = std::max(r.deviation[leg], best);
-      r.height_min = std::min(r.height_min, p.y() - scene.min_height_m);
-      // Every sample against the ground (a contact ends the flight), the obstacles where there are any.
-      const SampleClearance c = ClearanceAt(scene, p);
-      r.uav[leg] = std::min(r.uav[leg], c.uav_m);
-      r.tether[leg] = std::min(r.tether[leg], c.tether_m);
-      r.least.KeepLeast(c);
-      // Near one of its leg's corners the sample counts for the corner, else for the leg's body:
-      // the flight starts at the first corner, so every flight's least clearance there is that
-      // corner's own, and pooled with the leg it would hide the tail of the other end (on a
-      // tether-only box, arrivals 0.7 m off the end corner after a long detour).
-      const double nearest = std::min(c.uav_m, c.tether_m);
-      const double to_start = (p - out.corners[static_cast<std::size_t>(leg)]).norm();
-      const double to_end = (p - out.corners[static_cast<std::size_t>(leg) + 1]).norm();
-      if (std::min(to_start, to_end) < kCornerRegionM) {
-        double& corner = r.corner[static_cast<std::size_t>(leg) + (to_end < to_start ? 1 : 0)];
-        corner = std::min(corner, nearest);
-      } else {
-        r.body[leg] = std::min(r.body[leg], nearest);
-      }
-      if (c.contact()) {
-        // The flight ends at its first contact (EndAtCollision): nothing after it counts.
-        std::ostringstream os;
-        os.precision(3);
-        os << std::fixed << "trial " << t << " (plant " << plant << "): " << c.ContactBy() << " touched "
-           << ObstacleName(c.ContactObstacle()) << " at " << sample.t_s << " s, on leg " << leg + 1;
-        r.collided = true;
-        r.contact_leg = leg;
-        r.collision = os.str();
-        break;
+  return segment_of;
+}
+
+// One safety flight's samples, each by the leg of its nearest reference segment near its waypoint
+// and, within kCornerRegionM of a corner, by that corner; up to its first contact.
+TrialSafety JudgeSafetyFlight(const control::FlightRecord& record, int t, std::size_t plant,
+                            const control::WaypointList& waypoints, const model::Polyline& reference,
+                            const std::vector<std::size_t>& segment_of, const std::vector<int>& leg_of_segment,
+                            int legs, const Scene& scene, const std::vector<Vec3>& corners) {
+  const std::size_t segments = reference.size() - 1;
+  TrialSafety r;
+  r.deviation.assign(static_cast<std::size_t>(legs), 0.0);
+  r.uav.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+  r.tether.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+  r.body.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+  r.corner.assign(static_cast<std::size_t>(legs) + 1, FlightSafety::kNone);
+  for (const control::FlightSample& sample : record.samples) {
+    const Vec3& p = sample.position;
+    // The sample's leg: that of the nearest reference segment near its waypoint.
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t segment = 0;
+    const std::size_t to = std::min<std::size_t>(static_cast<std::size_t>(std::max(sample.waypoint, 0)),
+                                                 waypoints.empty() ? 0 : waypoints.size() - 1);
+    const std::size_t lo_wp = to > 0 ? to - 1 : 0;
+    const std::size_t first = waypoints.empty() ? 0 : segment_of[lo_wp] > 0 ? segment_of[lo_wp] - 1 : 0;
+    const std::size_t last = waypoints.empty() ? segments - 1 : std::min(segments - 1, segment_of[to] + 1);
+    for (std::size_t k = std::min(first, last); k <= last; ++k) {
+      const double d = SegmentPointDistance(reference[k], reference[k + 1], p);
+      if (d < best) {
+        best = d;
+        segment = k;
       }
     }
-    r.completed = record.completed() && !r.collided;
-  };
-  FlyBatch(batch);
+    const int leg = std::clamp(segment < leg_of_segment.size() ? leg_of_segment[segment] : 0, 0, legs - 1);
+    r.deviation[leg] = std::max(r.deviation[leg], best);
+    r.height_min = std::min(r.height_min, p.y() - scene.min_height_m);
+    // Every sample against the ground (a contact ends the flight), the obstacles where there are any.
+    const SampleClearance c = ClearanceAt(scene, p);
+    r.uav[leg] = std::min(r.uav[leg], c.uav_m);
+    r.tether[leg] = std::min(r.tether[leg], c.tether_m);
+    r.least.KeepLeast(c);
+    // Near one of its leg's corners the sample counts for the corner, else for the leg's body:
+    // the flight starts at the first corner, so every flight's least clearance there is that
+    // corner's own, and pooled with the leg it would hide the tail of the other end (on a
+    // tether-only box, arrivals 0.7 m off the end corner after a long detour).
+    const double nearest = std::min(c.uav_m, c.tether_m);
+    const double to_start = (p - corners[static_cast<std::size_t>(leg)]).norm();
+    const double to_end = (p - corners[static_cast<std::size_t>(leg) + 1]).norm();
+    if (std::min(to_start, to_end) < kCornerRegionM) {
+      double& corner = r.corner[static_cast<std::size_t>(leg) + (to_end < to_start ? 1 : 0)];
+      corner = std::min(corner, nearest);
+    } else {
+      r.body[leg] = std::min(r.body[leg], nearest);
+    }
+    if (c.contact()) {
+      // The flight ends at its first contact (EndAtCollision): nothing after it counts.
+      std::ostringstream os;
+      os.precision(3);
+      os << std::fixed << "trial " << t << " (plant " << plant << "): " << c.ContactBy() << " touched "
+         << ObstacleName(c.ContactObstacle()) << " at " << sample.t_s << " s, on leg " << leg + 1;
+      r.collided = true;
+      r.contact_leg = leg;
+      r.collision = os.str();
+      break;
+    }
+  }
+  r.completed = record.completed() && !r.collided;
+  return r;
+}
 
+// The flights' per-leg and per-corner figures, their tails read at `tail_probability`.
+void Tally(const std::vector<TrialSafety>& results, int legs, const Scene& scene, double tail_probability,
+           SafetyFlights& out) {
   std::vector<double> uav, tether, height;
   std::vector<std::vector<double>> deviation(static_cast<std::size_t>(legs)), clearance(static_cast<std::size_t>(legs)),
       corner(static_cast<std::size_t>(legs) + 1);
@@ -297,6 +279,49 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
     out.closest_by = by_uav ? "uav" : "tether";
   }
   out.height = Quantiles(height);
+}
+
+}  // namespace
+
+SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Polyline& reference,
+                        const std::vector<int>& leg_of_segment, int legs, const Scene& scene,
+                        const std::vector<model::PlantParams>& band, const model::PlantParams& told,
+                        const control::FlightOptions& flight, int trials, double tail_probability,
+                        std::uint64_t seed) {
+  SafetyFlights out;
+  out.trials = trials;
+  out.leg_deviation_m.assign(static_cast<std::size_t>(legs), 0.0);
+  out.leg_deviation_max_m.assign(static_cast<std::size_t>(legs), 0.0);
+  out.leg_uav_clearance_m.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+  out.leg_tether_clearance_m.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+  out.leg_collisions.assign(static_cast<std::size_t>(legs), 0);
+  out.leg_clearance_low_m.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
+  out.corner_clearance_min_m.assign(static_cast<std::size_t>(legs) + 1, FlightSafety::kNone);
+  out.corner_clearance_low_m.assign(static_cast<std::size_t>(legs) + 1, FlightSafety::kNone);
+  if (trials <= 0 || band.empty() || reference.size() < 2) return out;
+  // The corners: the reference's first point and the end of each leg's last segment.
+  out.corners.assign(static_cast<std::size_t>(legs) + 1, reference.front());
+  for (std::size_t k = 0; k < leg_of_segment.size() && k + 1 < reference.size(); ++k) {
+    const int l = std::clamp(leg_of_segment[k], 0, legs - 1);
+    out.corners[static_cast<std::size_t>(l) + 1] = reference[k + 1];
+  }
+
+  const std::vector<std::size_t> segment_of = SegmentOfWaypoints(waypoints, reference);
+  std::vector<TrialSafety> results(static_cast<std::size_t>(trials));
+  FlightBatch batch;
+  batch.plans.push_back({&waypoints, flight.executor.controller});
+  batch.plants = band;
+  batch.told = told;
+  batch.options = flight;
+  batch.flights = TrialsOverBand(0, static_cast<int>(band.size()), trials, seed, kSafetyStream);
+  // Each sample judged here rather than by AssessFlight: by leg and corner, for the margins.
+  batch.observe = [&](int t, const FlownFlight& flown) {
+    results[static_cast<std::size_t>(t)] =
+        JudgeSafetyFlight(flown.record, t, static_cast<std::size_t>(t) % band.size(), waypoints, reference,
+                          segment_of, leg_of_segment, legs, scene, out.corners);
+  };
+  FlyBatch(batch);
+  Tally(results, legs, scene, tail_probability, out);
   return out;
 }
 

@@ -153,6 +153,54 @@ bool GrowMargins(const SafetyFlights& f, const std::vector<char>& failing, const
   return grew;
 }
 
+// A plan not flown before it is written (--safety-trials 0): its safety block says so, and so do
+// its warnings.
+void Unverified(const PlanRequest& request, std::size_t legs, PlanResult& result) {
+  result.plan.safety.has = true;
+  result.plan.safety.trials = 0;
+  result.plan.safety.rounds = 1;
+  for (std::size_t l = 0; l < legs; ++l) result.plan.safety.legs.push_back(LegSafety{static_cast<int>(l + 1)});
+  result.warnings.push_back(request.source +
+                            ": the plan was not verified in flight (--safety-trials 0): nothing says it does not "
+                            "collide");
+  if (request.spacing.kind == SpacingSpec::Kind::kOptimized && result.plan.predicted.completion_rate < 1.0) {
+    std::ostringstream os;
+    os.precision(3);
+    os << request.source << ": the plan completed only " << result.plan.predicted.completion_rate * 100.0
+       << " % of the optimiser's " << result.plan.predicted.trials
+       << " verification flights (the rest ended stuck, timed out or in a collision; simulate --metrics names each)";
+    result.warnings.push_back(os.str());
+  }
+}
+
+// The reference re-planned with larger margins for a plan that failed (`failure` says how);
+// Error(kNoPlan) if it cannot be, or if the margins leave it as it was.
+Reference Regrown(const ReferenceRequest& reference, const std::vector<double>& margins, const Reference& was,
+                  const std::string& failure) {
+  Reference grown;
+  try {
+    grown = BuildReference(reference, margins);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::kNoPlan) throw;
+    throw Error(ErrorKind::kNoPlan, failure + "; with larger margins: " + e.what());
+  }
+  if (grown.points == was.points)
+    throw Error(ErrorKind::kNoPlan, failure +
+                                        "; larger margins leave the plan as it is (the flights come close where "
+                                        "the leg's own ends leave no room)");
+  return grown;
+}
+
+// A plan none of whose safety flights collided, but some of which did not complete.
+std::string IncompleteWarning(const PlanRequest& request, const SafetyFlights& verified) {
+  std::ostringstream os;
+  os.precision(3);
+  os << request.source << ": the plan completed only " << 100.0 * verified.completed / verified.trials << " % of its "
+     << verified.trials
+     << " safety flights (none collided; the rest ended stuck or timed out: simulate --metrics names each)";
+  return os.str();
+}
+
 }  // namespace
 
 PlanResult VerifySafety(const PlanRequest& request, const ReferenceRequest& reference, Reference ref,
@@ -169,22 +217,8 @@ PlanResult VerifySafety(const PlanRequest& request, const ReferenceRequest& refe
     r.warnings = std::move(all);
   };
   if (safety.trials == 0) {
-    result.plan.safety.has = true;
-    result.plan.safety.trials = 0;
-    result.plan.safety.rounds = rounds;
-    for (std::size_t l = 0; l < legs; ++l) result.plan.safety.legs.push_back(LegSafety{static_cast<int>(l + 1)});
     finish(result, ref);
-    result.warnings.push_back(request.source +
-                              ": the plan was not verified in flight (--safety-trials 0): nothing says it does not "
-                              "collide");
-    if (request.spacing.kind == SpacingSpec::Kind::kOptimized && result.plan.predicted.completion_rate < 1.0) {
-      std::ostringstream os;
-      os.precision(3);
-      os << request.source << ": the plan completed only " << result.plan.predicted.completion_rate * 100.0
-         << " % of the optimiser's " << result.plan.predicted.trials
-         << " verification flights (the rest ended stuck, timed out or in a collision; simulate --metrics names each)";
-      result.warnings.push_back(os.str());
-    }
+    Unverified(request, legs, result);
     return result;
   }
 
@@ -224,14 +258,7 @@ PlanResult VerifySafety(const PlanRequest& request, const ReferenceRequest& refe
     if (std::none_of(failing.begin(), failing.end(), [](char f) { return f != 0; })) {
       result.plan.safety = Record(verified, ref.margins, safety, band.size(), band_options.fraction, rounds);
       finish(result, ref);
-      if (verified.completed < verified.trials) {
-        std::ostringstream os;
-        os.precision(3);
-        os << request.source << ": the plan completed only " << 100.0 * verified.completed / verified.trials
-           << " % of its " << verified.trials
-           << " safety flights (none collided; the rest ended stuck or timed out: simulate --metrics names each)";
-        result.warnings.push_back(os.str());
-      }
+      if (verified.completed < verified.trials) result.warnings.push_back(IncompleteWarning(request, verified));
       return result;
     }
     if (best_margins.empty() || SaferThan(verified, best)) {
@@ -248,18 +275,7 @@ PlanResult VerifySafety(const PlanRequest& request, const ReferenceRequest& refe
     margins = ref.margins;  // as planned: a margin that left no detour was reduced
     if (!GrowMargins(verified, failing, safety, margins))
       throw Error(ErrorKind::kNoPlan, failure + " (the largest allowed)");
-    Reference grown;
-    try {
-      grown = BuildReference(reference, margins);
-    } catch (const Error& e) {
-      if (e.kind() != ErrorKind::kNoPlan) throw;
-      throw Error(ErrorKind::kNoPlan, failure + "; with larger margins: " + e.what());
-    }
-    if (grown.points == ref.points)
-      throw Error(ErrorKind::kNoPlan, failure +
-                                          "; larger margins leave the plan as it is (the flights come close where "
-                                          "the leg's own ends leave no room)");
-    ref = std::move(grown);
+    ref = Regrown(reference, margins, ref, failure);
     result = SpaceReference(request, ref);
     ++rounds;
   }

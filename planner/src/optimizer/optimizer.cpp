@@ -305,87 +305,60 @@ Calibration CalibratePrediction(const OptimizerRequest& request) {
   return cal;
 }
 
-OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
-  using namespace internal;
-  const model::Polyline& reference = request.reference;
-  const OptimizerOptions& opt = request.options;
-  OptimizedPlan out;
-  OptimizerSummary& summary = out.summary;
+namespace internal {
+namespace {
+
+// A plan the verification may keep: its per-leg choices and what the model expects of it.
+struct Candidate {
+  std::string name;
+  std::vector<LegChoice> choices;
+  double model_objective;
+};
+
+// The optimised plan first (when Ipopt succeeded), then the uniform plans the model ranks highest:
+// uniform_alternatives densities, each also with position legs for the composite.
+std::vector<Candidate> Candidates(const OptimizerRequest& request, const Calibration& cal, const Solved& solved,
+                                  bool optimised) {
   const double w = request.smoothness_weight_m_per_deg;
-  const control::ControllerKind controller = request.controller;
-
-  // 1. Calibration.
-  auto t0 = Clock::now();
-  const Calibration cal = CalibratePrediction(request);
-  const std::vector<LegGeometry>& legs = cal.legs;
-  const std::vector<model::PlantParams>& band = cal.band;
-  const control::FlightOptions& flight = cal.flight;
-  summary.legs = static_cast<int>(legs.size());
-  double nominal_duration_s = 0.0;
-  for (const auto& leg : legs) nominal_duration_s += leg.length_m / request.speed_mps;
-  summary.calibration_flights = cal.flights;
-  summary.calibration_observations = cal.observations;
-  summary.model = cal.model;
-  summary.calibration_time_s = Seconds(t0);
-
-  // 2. The solve.
-  t0 = Clock::now();
-  Solved solved;
-  const bool calibrated = cal.observations > 0;
-  if (calibrated) {
-    solved = Solve(summary.model, legs, w, request);
-  } else {
-    solved.ipopt.status = "not_run";
-    solved.ipopt.message = "no calibration flight finished a leg";
-  }
-  summary.ipopt_status = solved.ipopt.status;
-  summary.ipopt_iterations = solved.ipopt.iterations;
-  summary.relaxed_objective = solved.ipopt.objective;
-  summary.rounded_objective = solved.rounded_objective;
-  summary.solve_time_s = Seconds(t0);
-
-  // 3. Verification: the optimised plan and the uniform plans the model ranks highest.
-  t0 = Clock::now();
-  const int trials = std::clamp(static_cast<int>(opt.verification_budget_s / std::max(nominal_duration_s, 1e-3)),
-                                opt.min_verification_trials, opt.verification_trials);
-  struct Candidate {
-    std::string name;
-    std::vector<LegChoice> choices;
-    double model_objective;
-  };
   std::vector<Candidate> candidates;
-  const bool optimised = calibrated && solved.ipopt.succeeded;
   if (optimised) candidates.push_back({"optimized", solved.rounded, solved.rounded_objective});
   std::vector<Candidate> uniform;
   bool any_velocity_leg = false;
-  for (const LegGeometry& leg : legs) any_velocity_leg = any_velocity_leg || leg.velocity_allowed;
+  for (const LegGeometry& leg : cal.legs) any_velocity_leg = any_velocity_leg || leg.velocity_allowed;
   for (double h : kPaperIntervalsM) {
-    std::vector<LegChoice> c = UniformChoices(legs, h, request);
-    uniform.push_back({UniformName(h), c, summary.model.Plan(legs, c, w).objective});
+    std::vector<LegChoice> c = UniformChoices(cal.legs, h, request);
+    uniform.push_back({UniformName(h), c, cal.model.Plan(cal.legs, c, w).objective});
     // The composite may fly any leg by position control: the same density with position legs.
-    if (controller == control::ControllerKind::kComposite && any_velocity_leg) {
-      std::vector<LegChoice> p = UniformChoices(legs, h, request, true);
-      uniform.push_back({UniformName(h) + "/position", p, summary.model.Plan(legs, p, w).objective});
+    if (request.controller == control::ControllerKind::kComposite && any_velocity_leg) {
+      std::vector<LegChoice> p = UniformChoices(cal.legs, h, request, true);
+      uniform.push_back({UniformName(h) + "/position", p, cal.model.Plan(cal.legs, p, w).objective});
     }
   }
   std::stable_sort(uniform.begin(), uniform.end(),
                    [](const Candidate& a, const Candidate& b) { return a.model_objective < b.model_objective; });
   const int variants = static_cast<int>(uniform.size()) / 5;
-  for (int k = 0; k < std::min<int>(static_cast<int>(uniform.size()), opt.uniform_alternatives * variants); ++k)
+  for (int k = 0; k < std::min<int>(static_cast<int>(uniform.size()), request.options.uniform_alternatives * variants);
+       ++k)
     candidates.push_back(uniform[k]);
+  return candidates;
+}
 
-  // Successive halving: every candidate flies `trials` trials, the best few fly `2 trials` more,
-  // and the choice is made on all of a finalist's trials (fewer chances to keep a lucky plan).
-  std::vector<control::WaypointList> waypoint_lists;
+// Successive halving: every candidate flies `trials` trials, the best few fly `2 trials` more,
+// and the choice is made on all of a finalist's trials (fewer chances to keep a lucky plan).
+// Fills summary.candidates and returns the chosen index; the better of two has more trials
+// completed, then the lower mean J; the earlier wins a tie (the optimised plan comes first).
+int Verify(const OptimizerRequest& request, const Calibration& cal, const std::vector<Candidate>& candidates,
+           int trials, std::vector<control::WaypointList>& waypoint_lists, OptimizerSummary& summary) {
+  const double w = request.smoothness_weight_m_per_deg;
   std::vector<std::vector<control::TrialMetrics>> flown;
   for (const Candidate& c : candidates) {
-    waypoint_lists.push_back(
-        BuildWaypoints(legs, c.choices, controller, request.acceptance_radius_m, nullptr, flight.executor.guard));
-    flown.push_back(FlyOverBand(waypoint_lists.back(), reference, request.scene, band, flight, request.plant, trials, w, request.seed, 0));
-    summary.candidates.push_back(Summarise(c.name, waypoint_lists.back(), c.model_objective, flown.back(), band.size()));
+    waypoint_lists.push_back(BuildWaypoints(cal.legs, c.choices, request.controller, request.acceptance_radius_m,
+                                            nullptr, cal.flight.executor.guard));
+    flown.push_back(FlyOverBand(waypoint_lists.back(), request.reference, request.scene, cal.band, cal.flight,
+                                request.plant, trials, w, request.seed, 0));
+    summary.candidates.push_back(
+        Summarise(c.name, waypoint_lists.back(), c.model_objective, flown.back(), cal.band.size()));
   }
-  // The better of two: more trials completed, then the lower mean J; the earlier on a tie (the
-  // optimised plan comes first).
   auto better = [&](int a, int b) {
     const VerifiedCandidate &x = summary.candidates[a], &y = summary.candidates[b];
     if (x.completion_rate != y.completion_rate) return x.completion_rate > y.completion_rate;
@@ -395,39 +368,32 @@ OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
   std::vector<int> order(candidates.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
   std::sort(order.begin(), order.end(), better);
-  const int finalists = std::min<int>(opt.finalists, static_cast<int>(order.size()));
+  const int finalists = std::min<int>(request.options.finalists, static_cast<int>(order.size()));
   if (finalists > 1) {
     for (int f = 0; f < finalists; ++f) {
       const int k = order[f];
-      const std::vector<control::TrialMetrics> more =
-          FlyOverBand(waypoint_lists[k], reference, request.scene, band, flight, request.plant, 2 * trials, w, request.seed, trials);
+      const std::vector<control::TrialMetrics> more = FlyOverBand(
+          waypoint_lists[k], request.reference, request.scene, cal.band, cal.flight, request.plant, 2 * trials, w,
+          request.seed, trials);
       flown[k].insert(flown[k].end(), more.begin(), more.end());
       summary.candidates[k] =
-          Summarise(candidates[k].name, waypoint_lists[k], candidates[k].model_objective, flown[k], band.size());
+          Summarise(candidates[k].name, waypoint_lists[k], candidates[k].model_objective, flown[k], cal.band.size());
     }
     std::sort(order.begin(), order.begin() + finalists, better);
   }
-  const int chosen = order.front();
-  summary.chosen = chosen;
-  summary.verification_time_s = Seconds(t0);
-  if (!optimised) {
-    summary.fell_back = true;
-    summary.message = calibrated ? "Ipopt ended " + solved.ipopt.status +
-                                       (solved.ipopt.message.empty() ? "" : " (" + solved.ipopt.message + ")") +
-                                       "; kept the best verified uniform plan, " + candidates[chosen].name
-                                 : solved.ipopt.message + "; kept the best verified uniform plan, " +
-                                       candidates[chosen].name;
-  }
+  return order.front();
+}
 
-  // The plan.
-  const Candidate& best = candidates[chosen];
-  const VerifiedCandidate& verified = summary.candidates[chosen];
-  out.waypoints = waypoint_lists[chosen];
-  out.selected = best.name;
+// The kept plan's record: its legs (for the optimised plan), the verified and the model's
+// prediction, the solver's outcome and why the verification kept what it kept.
+void Record(const OptimizerRequest& request, const Calibration& cal, const Solved& solved, bool calibrated,
+            const Candidate& best, const VerifiedCandidate& verified, OptimizedPlan& out) {
+  const double w = request.smoothness_weight_m_per_deg;
+  const OptimizerSummary& summary = out.summary;
   if (best.name == "optimized") {
     std::size_t first = 1;  // the leg's first waypoint after its start corner
-    for (std::size_t i = 0; i < legs.size(); ++i) {
-      const LegObjective o = summary.model.Leg(legs[i], best.choices[i], w);
+    for (std::size_t i = 0; i < cal.legs.size(); ++i) {
+      const LegObjective o = summary.model.Leg(cal.legs[i], best.choices[i], w);
       LegRecord r;
       r.segments = static_cast<int>(best.choices[i].segments);
       r.speed_mps = best.choices[i].speed_mps;
@@ -447,13 +413,13 @@ OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
   p.trials = verified.trials;
   p.completion_rate = verified.completion_rate;
   p.has_band = true;
-  p.band_plants = static_cast<int>(band.size());
-  p.band_fraction = opt.band.fraction;
+  p.band_plants = static_cast<int>(cal.band.size());
+  p.band_fraction = request.options.band.fraction;
   p.objective_min = verified.objective_min;
   p.objective_max = verified.objective_max;
   p.completion_min = verified.completion_min;
   if (calibrated) {
-    const PredictionModel::Totals t = summary.model.Plan(legs, best.choices, w);
+    const PredictionModel::Totals t = summary.model.Plan(cal.legs, best.choices, w);
     p.has_model = true;
     p.model_cross_track_error_m = t.error_m;
     p.model_angular_difference_deg = t.angle_deg;
@@ -471,28 +437,91 @@ OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
        << summary.candidates[0].objective << ")";
     out.solver.message = os.str();
   }
+}
 
-  // The Pareto front, each point solved and flown like the plan itself.
-  if (calibrated) {
-    for (double pw : request.pareto_weights) {
-      const Solved s = Solve(summary.model, legs, pw, request);
-      ParetoPoint point;
-      point.smoothness_weight_m_per_deg = pw;
-      if (!s.ipopt.succeeded) continue;
-      const control::WaypointList wl =
-          BuildWaypoints(legs, s.rounded, controller, request.acceptance_radius_m, nullptr, flight.executor.guard);
-      const PredictionModel::Totals t = summary.model.Plan(legs, s.rounded, pw);
-      const control::AggregateMetrics a =
-          control::Aggregate(FlyOverBand(wl, reference, request.scene, band, flight, request.plant, trials, pw, request.seed, 0));
-      point.waypoints = static_cast<int>(wl.size());
-      point.model_cross_track_error_m = t.error_m;
-      point.model_angular_difference_deg = t.angle_deg;
-      point.cross_track_error_m = a.cross_track_error_mean_m;
-      point.angular_difference_deg = a.angular_difference_mean_deg;
-      point.completion_rate = a.completion_rate;
-      out.pareto.push_back(point);
-    }
+// The Pareto front, each point solved and flown like the plan itself.
+std::vector<ParetoPoint> ParetoFront(const OptimizerRequest& request, const Calibration& cal, int trials) {
+  std::vector<ParetoPoint> front;
+  for (double pw : request.pareto_weights) {
+    const Solved s = Solve(cal.model, cal.legs, pw, request);
+    ParetoPoint point;
+    point.smoothness_weight_m_per_deg = pw;
+    if (!s.ipopt.succeeded) continue;
+    const control::WaypointList wl = BuildWaypoints(cal.legs, s.rounded, request.controller,
+                                                    request.acceptance_radius_m, nullptr, cal.flight.executor.guard);
+    const PredictionModel::Totals t = cal.model.Plan(cal.legs, s.rounded, pw);
+    const control::AggregateMetrics a = control::Aggregate(FlyOverBand(
+        wl, request.reference, request.scene, cal.band, cal.flight, request.plant, trials, pw, request.seed, 0));
+    point.waypoints = static_cast<int>(wl.size());
+    point.model_cross_track_error_m = t.error_m;
+    point.model_angular_difference_deg = t.angle_deg;
+    point.cross_track_error_m = a.cross_track_error_mean_m;
+    point.angular_difference_deg = a.angular_difference_mean_deg;
+    point.completion_rate = a.completion_rate;
+    front.push_back(point);
   }
+  return front;
+}
+
+}  // namespace
+}  // namespace internal
+
+OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
+  using namespace internal;
+  const OptimizerOptions& opt = request.options;
+  OptimizedPlan out;
+  OptimizerSummary& summary = out.summary;
+
+  // 1. Calibration.
+  auto t0 = Clock::now();
+  const Calibration cal = CalibratePrediction(request);
+  summary.legs = static_cast<int>(cal.legs.size());
+  double nominal_duration_s = 0.0;
+  for (const auto& leg : cal.legs) nominal_duration_s += leg.length_m / request.speed_mps;
+  summary.calibration_flights = cal.flights;
+  summary.calibration_observations = cal.observations;
+  summary.model = cal.model;
+  summary.calibration_time_s = Seconds(t0);
+
+  // 2. The solve.
+  t0 = Clock::now();
+  Solved solved;
+  const bool calibrated = cal.observations > 0;
+  if (calibrated) {
+    solved = Solve(summary.model, cal.legs, request.smoothness_weight_m_per_deg, request);
+  } else {
+    solved.ipopt.status = "not_run";
+    solved.ipopt.message = "no calibration flight finished a leg";
+  }
+  summary.ipopt_status = solved.ipopt.status;
+  summary.ipopt_iterations = solved.ipopt.iterations;
+  summary.relaxed_objective = solved.ipopt.objective;
+  summary.rounded_objective = solved.rounded_objective;
+  summary.solve_time_s = Seconds(t0);
+
+  // 3. Verification: the optimised plan and the uniform plans the model ranks highest.
+  t0 = Clock::now();
+  const int trials = std::clamp(static_cast<int>(opt.verification_budget_s / std::max(nominal_duration_s, 1e-3)),
+                                opt.min_verification_trials, opt.verification_trials);
+  const bool optimised = calibrated && solved.ipopt.succeeded;
+  const std::vector<Candidate> candidates = Candidates(request, cal, solved, optimised);
+  std::vector<control::WaypointList> waypoint_lists;
+  const int chosen = Verify(request, cal, candidates, trials, waypoint_lists, summary);
+  summary.chosen = chosen;
+  summary.verification_time_s = Seconds(t0);
+  if (!optimised) {
+    summary.fell_back = true;
+    summary.message = (calibrated ? "Ipopt ended " + solved.ipopt.status +
+                                        (solved.ipopt.message.empty() ? "" : " (" + solved.ipopt.message + ")")
+                                  : solved.ipopt.message) +
+                      "; kept the best verified uniform plan, " + candidates[chosen].name;
+  }
+
+  // The plan.
+  out.waypoints = waypoint_lists[chosen];
+  out.selected = candidates[chosen].name;
+  Record(request, cal, solved, calibrated, candidates[chosen], summary.candidates[chosen], out);
+  if (calibrated) out.pareto = ParetoFront(request, cal, trials);
   return out;
 }
 
