@@ -17,6 +17,7 @@
 #include "tetherplan/model/kinematic_plant.hpp"
 #include "tetherplan/model/random.hpp"
 #include "optimizer/spacing_problem.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/planner.hpp"
 
 namespace tp = tetherplan;
@@ -183,8 +184,9 @@ BENCHMARK(BM_PlanOptimized)
     ->UseRealTime();
 
 
-// One flight of path 1 (composite, uniform:0.5, the default kinematic or dynamic plant) and its
-// metrics, on one thread: the hot loop every batch of flights runs (issue 20's real-time factor).
+// One flight of path 1 (composite, uniform:0.5, the default kinematic or dynamic plant), judged
+// against its scene and measured, as FlyBatch flies every flight, on one thread: the hot loop of
+// every batch of flights (issue 20's real-time factor).
 static void BM_FlyAndMeasurePath1(benchmark::State& state) {
   tp::planner::PlanRequest request;
   request.path = tp::campaign::PaperPaths()[0].corners;
@@ -195,16 +197,18 @@ static void BM_FlyAndMeasurePath1(benchmark::State& state) {
   const tp::planner::Plan plan = tp::planner::MakePlan(request).plan;
   tp::model::PlantParams plant;
   if (state.range(0) == 1) plant.model = tp::model::PlantModel::kDynamic;
-  tp::control::FlightOptions options;
-  options.executor.limits = tp::control::RateLimits::FromPlant(plant);
+  tp::planner::FlightBatch batch;
+  batch.plans.push_back({&plan.waypoints, plan.controller, &plan.reference, plan.smoothness_weight_m_per_deg, &plan.scene});
+  batch.plants = {plant};
+  batch.told = plant;
+  batch.threads = 1;
   double simulated = 0.0;
-  std::uint64_t trial = 0;
+  int trial = 0;
   for (auto _ : state) {
-    const tp::control::FlightRecord r = tp::control::Fly(plan.waypoints, plant, options, tp::model::DeriveSeed(1, trial));
-    const tp::control::TrialMetrics m = tp::control::EvaluateTrial(static_cast<int>(trial), r, plan.reference, 0.01);
-    benchmark::DoNotOptimize(m);
-    simulated += r.time_s;
-    ++trial;
+    batch.flights = tp::planner::TrialsOverBand(0, 1, 1, 1, 0, trial++);
+    const std::vector<tp::planner::FlownFlight> flown = tp::planner::FlyBatch(batch);
+    benchmark::DoNotOptimize(flown.front().metrics);
+    simulated += flown.front().record.time_s;
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
   state.SetLabel(state.range(0) == 1 ? "dynamic" : "kinematic");

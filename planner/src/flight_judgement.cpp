@@ -34,7 +34,7 @@ SampleClearance ClearanceAt(const Scene& scene, const Vec3& p) {
 FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scene) {
   FlightSafety s;
   SampleClearance least;
-  const model::SingularCone cone = scene.cone();
+  const model::ConeMembership cone(scene.cone());
   for (const control::FlightSample& sample : record.samples) {
     const Vec3& p = sample.position;
     ++s.samples;

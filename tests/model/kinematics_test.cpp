@@ -176,3 +176,43 @@ TEST(Rng, SameSeedSameStreamAndNormalMoments) {
 
 }  // namespace
 }  // namespace tetherplan::model
+
+namespace tetherplan::model {
+namespace {
+
+// ConeMembership answers exactly what SingularCone::Contains answers: over random points, points
+// within an ulp-scale band of the edge, the apex, the horizon and every half angle in [0, 90).
+TEST(ConeMembership, AgreesWithContainsEverywhere) {
+  Rng rng(17);
+  long checked = 0, inside = 0;
+  for (double half_deg : {0.0, 1e-9, 0.5, 5.0, 10.0, 12.0, 30.0, 60.0, 89.0, 89.999999}) {
+    const SingularCone cone{half_deg * kDegToRad};
+    const ConeMembership fast(cone);
+    auto check = [&](const Vec3& p) {
+      ASSERT_EQ(fast.Contains(p), cone.Contains(p)) << half_deg << " deg at " << p.transpose();
+      ++checked;
+      inside += cone.Contains(p) ? 1 : 0;
+    };
+    for (int k = 0; k < 20000; ++k) {
+      const Vec3 p(-10.0 + 20.0 * rng.Uniform01(), -2.0 + 12.0 * rng.Uniform01(), -10.0 + 20.0 * rng.Uniform01());
+      check(p);
+      // The same direction moved onto the edge, then a hair either side of it.
+      const double h = std::hypot(p.x(), p.z());
+      const double e = cone.EdgeElevation();
+      for (double d : {-1e-12, -1e-15, 0.0, 1e-15, 1e-12}) {
+        const double el = e + d;
+        check(Vec3(p.x(), h * std::tan(el), p.z()));
+      }
+    }
+    check(Vec3(0.0, 2.0, 0.0));
+    check(Vec3(0.0, 0.0, 0.0));
+    check(Vec3(1.0, 0.0, 0.0));
+    check(Vec3(1.0, -0.0, 0.0));
+    check(Vec3(std::nan(""), 1.0, 0.0));
+  }
+  EXPECT_GT(inside, 1000);
+  EXPECT_GT(checked, 1000000);
+}
+
+}  // namespace
+}  // namespace tetherplan::model

@@ -7,6 +7,8 @@
 // towards +x, wrapped to (-pi, pi].
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -92,6 +94,34 @@ struct SingularCone {
   double SignedDistance(const Vec3& p_reel) const;
   // The elevation of the cone's edge, 90 deg - kappa.
   double EdgeElevation() const { return 0.5 * kPi - half_angle_rad; }
+};
+
+// SingularCone::Contains for many points (a flight's every sample): the same answer, with the
+// trigonometry only near the edge.  Elevation > E is y / hypot(x, z) > tan E; where y^2 is below
+// half or above twice tan^2 E (x^2 + z^2) the answer is certain whatever the rounding, and only in
+// between is Contains itself asked.
+class ConeMembership {
+ public:
+  explicit ConeMembership(const SingularCone& cone) : cone_(cone) {
+    const double e = cone.EdgeElevation();
+    exact_only_ = !(e > 0.0 && e < 0.5 * kPi);
+    const double t = std::tan(e);
+    tan2_ = t * t;
+  }
+  bool Contains(const Vec3& p) const {
+    const double y = p.y();
+    // Below the horizon, a NaN, or a cone the filter does not cover: as Contains says.
+    if (exact_only_ || !(y > 0.0)) return cone_.Contains(p);
+    const double y2 = y * y, h2 = p.x() * p.x() + p.z() * p.z();
+    if (y2 < 0.5 * tan2_ * h2) return false;
+    if (y2 > 2.0 * tan2_ * h2) return true;
+    return cone_.Contains(p);
+  }
+
+ private:
+  SingularCone cone_;
+  double tan2_ = 0.0;
+  bool exact_only_ = false;
 };
 
 }  // namespace tetherplan::model
