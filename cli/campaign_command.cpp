@@ -44,14 +44,9 @@ campaign::Campaign LoadCampaign(const BenchArgs& args) {
     const std::string dir = fs::path(name).parent_path().string();
     c = campaign::ParseCampaignJson(planner::ReadTextFile(name), name, dir);
   }
-  int trials = c.trials;
-  if (args.flights > 0) {
-    // --flights N: trials per combination so that the campaign has at least N flights.
-    const std::int64_t per = (args.flights + c.Combinations() - 1) / c.Combinations();
-    if (per > 10000000) throw Error(ErrorKind::kUsage, "--flights " + std::to_string(args.flights) + " is too many");
-    trials = static_cast<int>(std::max<std::int64_t>(1, per));
-  }
-  campaign::Override(c, trials, args.seed_given ? args.seed : c.seed);
+  // --flights N: exactly N flights (docs/campaigns.md says which).
+  if (args.flights > 0) campaign::SetFlights(c, args.flights);
+  campaign::Override(c, c.trials, args.seed_given ? args.seed : c.seed);
   return c;
 }
 
@@ -105,7 +100,7 @@ void WriteOutputs(const campaign::Campaign& c, std::vector<campaign::FlightRow> 
   // Exactly the slice's flights, each once.
   std::size_t i = 0;
   for (std::int64_t f = 0; f < s.flights; ++f) {
-    if (!s.Has(f)) continue;
+    if (!s.Has(f) || !c.Kept(f)) continue;
     if (i >= rows.size() || rows[i].flight != f)
       throw Error(ErrorKind::kInternal, dir + ": flight " + std::to_string(f) + " is missing or repeated");
     ++i;
@@ -158,7 +153,7 @@ int RunCampaignBench(const BenchArgs& args, RankExchange* mpi) {
       throw Error(ErrorKind::kUsage, "--resume: tetherplan-mpi runs a campaign whole (use shards to resume)");
     if (args.threads > 0) control::SetDefaultThreads(args.threads);
     c = LoadCampaign(args);
-    s = campaign::SliceOf(args.shard, c.Flights());
+    s = campaign::SliceOf(args.shard, c.Slots());
     if (mpi == nullptr || mpi->rank == 0) PrepareOutputDirectory(args.out);
   } catch (...) {
     setup_error = std::current_exception();
@@ -278,7 +273,7 @@ int RunMerge(const MergeArgs& args) {
     std::error_code ec;
     if (!fs::exists(dir + "/flights.csv", ec))
       throw Error(ErrorKind::kCannotOpen, dir + "/flights.csv: the shard is not finished (run it again with --resume)");
-    if (holder.empty()) holder.assign(static_cast<std::size_t>(c.Flights()), std::string());
+    if (holder.empty()) holder.assign(static_cast<std::size_t>(c.Slots()), std::string());
     for (auto& r : campaign::ReadFlightsCsv(c, dir + "/flights.csv", false)) {
       std::string& h = holder[static_cast<std::size_t>(r.flight)];
       if (!h.empty())
@@ -290,7 +285,7 @@ int RunMerge(const MergeArgs& args) {
   }
   std::int64_t missing = 0, first_missing = -1;
   for (std::size_t f = 0; f < holder.size(); ++f)
-    if (holder[f].empty()) {
+    if (holder[f].empty() && c.Kept(static_cast<std::int64_t>(f))) {
       if (missing++ == 0) first_missing = static_cast<std::int64_t>(f);
     }
   if (missing > 0)
@@ -298,7 +293,7 @@ int RunMerge(const MergeArgs& args) {
                                                 std::to_string(first_missing) + ") are in no shard given");
   PrepareOutputDirectory(args.out);
   campaign::Slice whole;
-  whole.flights = c.Flights();
+  whole.flights = c.Slots();
   WriteOutputs(c, rows, whole, args.out, true);
   return 0;
 }

@@ -241,7 +241,7 @@ std::uint64_t FlightSeed(const Campaign& c, std::int64_t flight) {
 Campaign ParseCampaignJson(const std::string& text, const std::string& source, const std::string& base_dir) {
   const Json doc = model::ParseJsonDocument<Json>(text, source);
   if (!doc.is_object()) Fail(source, "a campaign must be a JSON object");
-  OnlyKeys(doc, {"name", "seed", "trials", "paths", "controllers", "spacings", "planning", "safety_trials", "plan_plant",
+  OnlyKeys(doc, {"name", "seed", "trials", "flights", "paths", "controllers", "spacings", "planning", "safety_trials", "plan_plant",
                  "plants", "metrics"},
            source, "");
   Campaign c;
@@ -455,12 +455,37 @@ Campaign ParseCampaignJson(const std::string& text, const std::string& source, c
   } catch (const Json::exception& e) {
     Fail(source, std::string("wrong type: ") + e.what());
   }
-  if (c.Flights() > 100000000LL)
-    Fail(source, "the campaign has " + std::to_string(c.Flights()) + " flights; the limit is 10^8");
+  if (c.Slots() > 100000000LL)
+    Fail(source, "the campaign has " + std::to_string(c.Slots()) + " flights; the limit is 10^8");
+  if (doc.contains("flights")) {
+    const std::int64_t n = IntegerAt(doc, "flights", 1, 100000000, source, "");
+    // "flights" trims the last trial: within (combinations x (trials - 1), combinations x trials].
+    const std::int64_t lo = c.Combinations() * (c.trials - 1) + 1, hi = c.Slots();
+    if (n < lo || n > hi)
+      Fail(source, "key \"flights\" = " + std::to_string(n) + " must be within [" + std::to_string(lo) + ", " +
+                       std::to_string(hi) + "] for its " + std::to_string(c.trials) + " trials of " +
+                       std::to_string(c.Combinations()) + " combinations");
+    c.flights_limit = n == hi ? 0 : n;
+  }
   for (auto& p : c.paths) p.name = CellSafe(p.name);
   for (auto& p : c.plants) p.name = CellSafe(p.name);
   c.canonical = canonical.dump(2) + "\n";
   return c;
+}
+
+void SetFlights(Campaign& c, std::int64_t flights) {
+  const std::int64_t combinations = c.Combinations();
+  const std::int64_t per = (flights + combinations - 1) / combinations;
+  if (flights < 1 || per > 10000000 || flights > 100000000LL)
+    throw Error(ErrorKind::kUsage, "--flights " + std::to_string(flights) + " must be within [1, 10^8]");
+  Override(c, static_cast<int>(per), c.seed);
+  c.flights_limit = flights == c.Slots() ? 0 : flights;
+  Json doc = Json::parse(c.canonical);
+  if (c.flights_limit > 0)
+    doc["flights"] = flights;
+  else
+    doc.erase("flights");
+  c.canonical = doc.dump(2) + "\n";
 }
 
 void Override(Campaign& c, int trials, std::uint64_t seed) {

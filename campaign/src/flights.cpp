@@ -160,8 +160,9 @@ FlightRow ParseFlightsCsvRow(const Campaign& c, const std::string& line, const s
   r.line = line;
   std::int64_t flight = -1;
   const auto res = std::from_chars(cells[0].data(), cells[0].data() + cells[0].size(), flight);
-  if (res.ec != std::errc() || res.ptr != cells[0].data() + cells[0].size() || flight < 0 || flight >= c.Flights())
-    return fail("flight '" + cells[0] + "' is not within [0, " + std::to_string(c.Flights()) + ")");
+  if (res.ec != std::errc() || res.ptr != cells[0].data() + cells[0].size() || !c.Kept(flight))
+    return fail("flight '" + cells[0] + "' is not one of the campaign's (within [0, " + std::to_string(c.Slots()) +
+                ")" + (c.flights_limit > 0 ? ", the " + std::to_string(c.Flights()) + " it keeps" : std::string()) + ")");
   r.flight = flight;
   r.key = KeyOf(c, flight);
   // The factors must be this flight's: a row of another campaign is not mistaken for one of this.
@@ -187,12 +188,12 @@ FlightRow ParseFlightsCsvRow(const Campaign& c, const std::string& line, const s
 }
 
 std::vector<std::string> RunFlights(const Campaign& c, const RunOptions& o) {
-  const std::int64_t total = c.Flights();
+  const std::int64_t total = c.Slots();
   const std::int64_t first = std::max<std::int64_t>(0, o.first);
   const std::int64_t last = o.last < 0 ? total : std::min(o.last, total);
   std::vector<std::int64_t> todo;
   for (std::int64_t f = first; f < last; ++f)
-    if (!o.skip || !o.skip(f)) todo.push_back(f);
+    if (c.Kept(f) && (!o.skip || !o.skip(f))) todo.push_back(f);
 
   // The plans the flights need, made once each (in parallel: Ipopt is serialised inside).
   std::vector<PlanSlot> slots(static_cast<std::size_t>(c.Plans()));
@@ -247,9 +248,12 @@ std::vector<std::string> RunFlights(const Campaign& c, const RunOptions& o) {
 }
 
 Replayed ReplayFlight(const Campaign& c, std::int64_t flight) {
-  if (flight < 0 || flight >= c.Flights())
-    throw Error(ErrorKind::kUsage, "flight " + std::to_string(flight) + " is not within [0, " +
-                                       std::to_string(c.Flights()) + ")");
+  if (!c.Kept(flight))
+    throw Error(ErrorKind::kUsage, "flight " + std::to_string(flight) + " is not one of the campaign's (within [0, " +
+                                       std::to_string(c.Slots()) + ")" +
+                                       (c.flights_limit > 0 ? ", the " + std::to_string(c.Flights()) + " it keeps"
+                                                            : std::string()) +
+                                       ")");
   const FlightKey k = KeyOf(c, flight);
   std::vector<PlanSlot> slots(static_cast<std::size_t>(c.Plans()));
   PlanSlot& slot = slots[static_cast<std::size_t>(k.Plan(c))];

@@ -87,8 +87,19 @@ bool Identical(const TetherState& a, const TetherState& b) {
 
 bool LegNearApex(const Vec3& a, const Vec3& b, const SingularityGuard& guard) {
   const int samples = 1 + static_cast<int>((b - a).norm() / 0.01);
+  // A sample clearly away from both limits (by a relative 1e-9, far beyond the few ulps by which
+  // the exact test's trigonometry can differ from this one's algebra) needs no trigonometry: the
+  // answer is the exact test's, and every executor's Reset and every plan asks it at each 1 cm.
+  const double exit_rad = guard.exit_elevation_deg * model::kDegToRad;
+  const bool filter = exit_rad > 0.0 && exit_rad < 0.5 * model::kPi && guard.exit_radius_m >= 0.0;
+  const double tan_exit = filter ? std::tan(exit_rad) * (1.0 - 1e-9) : 0.0;
+  const double radius = guard.exit_radius_m * (1.0 + 1e-9) + 1e-12;
   for (int k = 0; k <= samples; ++k) {
     const Vec3 p = a + (b - a) * (static_cast<double>(k) / samples);
+    if (filter) {
+      const double h = std::hypot(p.x(), p.z());
+      if (h > radius && p.y() < tan_exit * h) continue;
+    }
     const model::TetherState q = model::ToTether(p).state;
     if (q.elevation * model::kRadToDeg >= guard.exit_elevation_deg ||
         q.length * std::cos(q.elevation) <= guard.exit_radius_m)

@@ -246,3 +246,79 @@ TEST(BuiltinCampaigns, FlyTheSuitesMissions) {
 
 }  // namespace
 }  // namespace tetherplan::campaign
+
+namespace tetherplan::campaign {
+namespace {
+
+// bench --flights N: exactly N flights, every combination trials - 1 or trials of them, the
+// extra trial to the first combinations in canonical order; campaign.json says so and reads back.
+TEST(SetFlights, ExactlyNFlightsBalancedOverTheCombinations) {
+  for (std::int64_t n : {1, 7, 23, 24, 25, 100, 241}) {
+    Campaign c = ParseCampaignJson(kSmall, "c.json", "");
+    SetFlights(c, n);
+    const std::int64_t combos = c.Combinations();
+    EXPECT_EQ(c.trials, (n + combos - 1) / combos) << n;
+    EXPECT_EQ(c.Flights(), n);
+    std::vector<int> per_combination(static_cast<std::size_t>(combos), 0);
+    std::int64_t kept = 0;
+    for (std::int64_t f = 0; f < c.Slots(); ++f)
+      if (c.Kept(f)) {
+        ++kept;
+        ++per_combination[static_cast<std::size_t>(f / c.trials)];
+      }
+    EXPECT_EQ(kept, n);
+    EXPECT_FALSE(c.Kept(-1));
+    EXPECT_FALSE(c.Kept(c.Slots()));
+    for (std::size_t k = 0; k < per_combination.size(); ++k) {
+      EXPECT_GE(per_combination[k], c.trials - 1) << n;
+      EXPECT_LE(per_combination[k], c.trials) << n;
+      if (k > 0) {
+        EXPECT_LE(per_combination[k], per_combination[k - 1]) << "the extra trial goes to the first";
+      }
+    }
+    // campaign.json is the same campaign.
+    const Campaign back = ParseCampaignJson(c.canonical, "campaign.json", "");
+    EXPECT_EQ(back.Flights(), n);
+    EXPECT_EQ(back.canonical, c.canonical);
+    EXPECT_EQ(c.flights_limit > 0, c.canonical.find("\"flights\"") != std::string::npos) << n;
+  }
+  // A size the trials reach exactly keeps the campaign as it was (no "flights" key).
+  Campaign c = ParseCampaignJson(kSmall, "c.json", "");
+  SetFlights(c, 3 * c.Combinations());
+  EXPECT_EQ(c.flights_limit, 0);
+  EXPECT_EQ(c.trials, 3);
+  EXPECT_EQ(c.canonical.find("\"flights\""), std::string::npos);
+  Campaign bad = ParseCampaignJson(kSmall, "c.json", "");
+  EXPECT_THROW(SetFlights(bad, 0), Error);
+  EXPECT_THROW(SetFlights(bad, 100000001), Error);
+}
+
+TEST(SetFlights, TheRowsAreTheKeptFlightsAndNoOther) {
+  Campaign c = ParseCampaignJson(kSmall, "c.json", "");
+  ASSERT_EQ(c.Combinations(), 12);
+  SetFlights(c, 18);  // trials 2: the first 6 combinations fly both, the other 6 one
+  ASSERT_EQ(c.trials, 2);
+  RunOptions o;
+  o.threads = 2;
+  const std::vector<std::string> rows = RunFlights(c, o);
+  ASSERT_EQ(rows.size(), 18u);
+  std::int64_t last = -1;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const FlightRow r = ParseFlightsCsvRow(c, rows[i], "flights.csv", static_cast<long>(i + 2));
+    EXPECT_TRUE(c.Kept(r.flight));
+    EXPECT_GT(r.flight, last) << "in flight order";
+    last = r.flight;
+  }
+  // Flight 13 (combination 6, trial 1) is not one of the 18: neither its row nor its replay.
+  ASSERT_FALSE(c.Kept(13));
+  std::string row13 = rows[12];  // combination 6's trial 0 is flight 12
+  row13.replace(0, 2, "13");
+  EXPECT_THROW(ParseFlightsCsvRow(c, row13, "flights.csv", 14), Error);
+  EXPECT_THROW(ReplayFlight(c, 13), Error);
+  // "flights" in a campaign file: within (combinations x (trials - 1), combinations x trials].
+  const std::string text = std::string(kSmall).insert(1, "\"flights\": 10,");
+  EXPECT_NE(Message(text).find("key \"flights\" = 10 must be within [13, 24]"), std::string::npos) << Message(text);
+}
+
+}  // namespace
+}  // namespace tetherplan::campaign

@@ -84,9 +84,18 @@ printf '{"paths": [{"file": "missing.csv"}]}' > bad2.json
 expect 66 "a path file that is not there" -- "$bin" bench --campaign bad2.json --out nothing
 expect 64 "--trials with a campaign" -- "$bin" bench --campaign c.json --trials 3 --out nothing
 
-# --flights sets the size: 2 paths... 192 combinations x 1 trial rounds up to 64 x 3.
+# --flights sets the size exactly (issue 20): 64 combinations, 2 trials, the first 36 fly both.
 expect 0 "--flights" -- "$bin" bench --campaign c.json --flights 100 --out small --quiet
-check "--flights 100 flies 128 (2 trials x 64 combinations)" bash -c "test \$(tail -n +2 small/flights.csv | wc -l) -eq 128"
+check "--flights 100 flies 100 flights" bash -c "test \$(tail -n +2 small/flights.csv | wc -l) -eq 100"
+check "campaign.json keeps \"flights\": 100" grep -q '"flights": 100' small/campaign.json
+check "every combination flies 1 or 2 trials" bash -c "test \$(cut -d, -f8 small/flights.csv | grep -c '^1\$') -eq 36"
+expect 0 "--flights 100, shard 0/3" -- "$bin" bench --campaign c.json --flights 100 --shard 0/3 --out small0 --quiet
+expect 0 "--flights 100, shard 1/3" -- "$bin" bench --campaign c.json --flights 100 --shard 1/3 --out small1 --quiet
+expect 0 "--flights 100, shard 2/3" -- "$bin" bench --campaign c.json --flights 100 --shard 2/3 --out small2 --quiet
+expect 0 "merge the --flights 100 shards" -- "$bin" merge --out smallm small0 small1 small2
+for f in campaign.json flights.csv summary.json; do
+  check "--flights 100's shards merge to the same bytes: $f" cmp -s small/$f smallm/$f
+done
 
 if [[ -n "$mpi" ]] && ! command -v mpirun >/dev/null; then
   echo "SKIP: tetherplan-mpi built but mpirun not found (scripts/deps.sh installs openmpi-bin)"

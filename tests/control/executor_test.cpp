@@ -270,3 +270,48 @@ TEST(ExecutorOptions, DefaultsValidAndBadValuesNamed) {
 
 }  // namespace
 }  // namespace tetherplan::control
+
+namespace tetherplan::control {
+namespace {
+
+// LegNearApex as it was written before its trigonometry-free filter: every 1 cm sample through
+// Eq. 2.  The filter must never change an answer.
+bool LegNearApexByEq2(const Vec3& a, const Vec3& b, const SingularityGuard& guard) {
+  const int samples = 1 + static_cast<int>((b - a).norm() / 0.01);
+  for (int k = 0; k <= samples; ++k) {
+    const model::TetherState q = model::ToTether(a + (b - a) * (static_cast<double>(k) / samples)).state;
+    if (q.elevation * model::kRadToDeg >= guard.exit_elevation_deg ||
+        q.length * std::cos(q.elevation) <= guard.exit_radius_m)
+      return true;
+  }
+  return false;
+}
+
+TEST(LegNearApex, TheFilterNeverChangesTheAnswer) {
+  model::Rng rng(23);
+  auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); };
+  int near = 0, far = 0;
+  for (int k = 0; k < 4000; ++k) {
+    SingularityGuard guard;
+    guard.exit_elevation_deg = k % 7 == 0 ? 90.0 : u(40.0, 89.0);
+    guard.exit_radius_m = k % 11 == 0 ? 0.0 : u(0.0, 1.0);
+    const Vec3 a(u(-3, 3), u(-0.5, 4), u(-3, 3));
+    Vec3 b(u(-3, 3), u(-0.5, 4), u(-3, 3));
+    if (k % 5 == 0) {
+      // An end exactly on the elevation limit, or exactly at the radius limit.
+      const double h = std::hypot(b.x(), b.z());
+      b.y() = h * std::tan(guard.exit_elevation_deg * model::kDegToRad);
+    } else if (k % 5 == 1) {
+      const double h = std::hypot(b.x(), b.z());
+      if (h > 0.0) b = Vec3(b.x() * guard.exit_radius_m / h, b.y(), b.z() * guard.exit_radius_m / h);
+    }
+    const bool expected = LegNearApexByEq2(a, b, guard);
+    ASSERT_EQ(LegNearApex(a, b, guard), expected) << k;
+    (expected ? near : far) += 1;
+  }
+  EXPECT_GT(near, 500);
+  EXPECT_GT(far, 500);
+}
+
+}  // namespace
+}  // namespace tetherplan::control

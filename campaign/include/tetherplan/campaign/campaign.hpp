@@ -56,8 +56,20 @@ struct Campaign {
     return paths[static_cast<std::size_t>(path)].has_planning ? paths[static_cast<std::size_t>(path)].planning
                                                                 : planning;
   }
+  // "flights" (bench --flights N): the campaign keeps exactly this many of its Slots() flights,
+  // every combination trials - 1 trials and the first ones in canonical order one more
+  // (Kept); 0: all of them.
+  std::int64_t flights_limit = 0;
+
   std::int64_t Combinations() const;  // paths x controllers x spacings x plants
-  std::int64_t Flights() const { return Combinations() * trials; }
+  // The flight numbers are [0, Slots()); the campaign flies those Kept(), Flights() of them.
+  std::int64_t Slots() const { return Combinations() * trials; }
+  std::int64_t Flights() const { return flights_limit > 0 ? flights_limit : Slots(); }
+  bool Kept(std::int64_t flight) const {
+    if (flight < 0 || flight >= Slots()) return false;
+    if (flights_limit <= 0 || flight % trials < trials - 1) return true;
+    return flight / trials < flights_limit - Combinations() * (trials - 1);
+  }
   std::int64_t Plans() const { return static_cast<std::int64_t>(paths.size() * controllers.size() * spacings.size()); }
 };
 
@@ -78,9 +90,13 @@ std::uint64_t FlightSeed(const Campaign& c, std::int64_t flight);
 // invalid, Error(kCannotOpen) for a path or plant file that cannot be read.
 Campaign ParseCampaignJson(const std::string& text, const std::string& source, const std::string& base_dir);
 
-// Sets the trials per combination and the seed (bench --flights, --seed), in `canonical` too, so
-// that DIR/campaign.json replays the campaign as it ran.
+// Sets the trials per combination and the seed (bench --seed), in `canonical` too, so that
+// DIR/campaign.json replays the campaign as it ran.
 void Override(Campaign& c, int trials, std::uint64_t seed);
+// Sets the campaign's size to exactly `flights` (bench --flights N): the trials per combination
+// that reach it, and, where that is more, "flights" in the campaign (in `canonical` too).  Throws
+// Error(kUsage) beyond 10^8.
+void SetFlights(Campaign& c, std::int64_t flights);
 
 // The built-in suites that are campaigns: "robustness" (1000 generated paths, every controller,
 // optimized and uniform spacings, plants varied +-30 % over both models), "optimizer" (the
