@@ -89,9 +89,8 @@ static void BM_ControlStep(benchmark::State& state) {
 }
 BENCHMARK(BM_ControlStep)->Arg(0)->Arg(1)->Arg(2);
 
-// `tetherplan simulate` of 200 trials of path 1 (composite, 0.5 m), in parallel on all cores;
-// the counter is simulated seconds per wall-clock second.
-static void BM_Simulate200TrialsPath1(benchmark::State& state) {
+// Path 1 as the paper's composite at 0.5 m (13 waypoints), unverified: the benchmarks' flights.
+static tp::planner::Plan Path1Plan() {
   tp::planner::PlanRequest request;
   request.path = tp::campaign::PaperPaths()[0].corners;
   request.spacing = tp::planner::ParseSpacingSpec("uniform:0.5");
@@ -99,6 +98,13 @@ static void BM_Simulate200TrialsPath1(benchmark::State& state) {
   request.prediction_trials = 0;
   request.safety.trials = 0;
   const tp::planner::Plan plan = tp::planner::MakePlan(request).plan;
+  return plan;
+}
+
+// `tetherplan simulate` of 200 trials of path 1 (composite, 0.5 m), in parallel on all cores;
+// the counter is simulated seconds per wall-clock second.
+static void BM_Simulate200TrialsPath1(benchmark::State& state) {
+  const tp::planner::Plan plan = Path1Plan();
   tp::control::FlightOptions options;
   double simulated = 0.0;
   for (auto _ : state) {
@@ -188,13 +194,7 @@ BENCHMARK(BM_PlanOptimized)
 // against its scene and measured, as FlyBatch flies every flight, on one thread: the hot loop of
 // every batch of flights (issue 20's real-time factor).
 static void BM_FlyAndMeasurePath1(benchmark::State& state) {
-  tp::planner::PlanRequest request;
-  request.path = tp::campaign::PaperPaths()[0].corners;
-  request.spacing = tp::planner::ParseSpacingSpec("uniform:0.5");
-  request.planning = tp::planner::PlanningMode::kOff;
-  request.prediction_trials = 0;
-  request.safety.trials = 0;
-  const tp::planner::Plan plan = tp::planner::MakePlan(request).plan;
+  const tp::planner::Plan plan = Path1Plan();
   tp::model::PlantParams plant;
   if (state.range(0) == 1) plant.model = tp::model::PlantModel::kDynamic;
   tp::planner::FlightBatch batch;
