@@ -16,7 +16,6 @@
 #include "tetherplan/campaign/suites.hpp"
 #include "tetherplan/planner/planner.hpp"
 #include "tetherplan/control/metrics.hpp"
-#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/plan.hpp"

@@ -17,7 +17,6 @@
 #include "output.hpp"
 #include "tetherplan/campaign/suites.hpp"
 #include "tetherplan/planner/planner.hpp"
-#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/detour.hpp"

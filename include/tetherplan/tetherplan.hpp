@@ -3,6 +3,7 @@
 
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/kinematics.hpp"
+#include "tetherplan/model/number_text.hpp"
 #include "tetherplan/model/plant.hpp"
 #include "tetherplan/model/kinematic_plant.hpp"
 #include "tetherplan/model/dynamic_plant.hpp"
@@ -14,6 +15,7 @@
 #include "tetherplan/control/executor.hpp"
 #include "tetherplan/control/flight.hpp"
 #include "tetherplan/control/metrics.hpp"
+#include "tetherplan/control/metrics_json.hpp"
 #include "tetherplan/control/parallel.hpp"
 #include "tetherplan/control/position_controller.hpp"
 #include "tetherplan/control/rate_limits.hpp"
@@ -27,6 +29,8 @@
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/planner.hpp"
 #include "tetherplan/planner/prediction_model.hpp"
+#include "tetherplan/planner/reference.hpp"
+#include "tetherplan/planner/safety_verification.hpp"
 #include "tetherplan/planner/scene.hpp"
 #include "tetherplan/planner/spacing.hpp"
 #include "tetherplan/planner/tuning.hpp"
@@ -35,6 +39,7 @@
 #include "tetherplan/mission/reel_site.hpp"
 
 #include "tetherplan/viewer/flight_files.hpp"
+#include "tetherplan/viewer/svg_figures.hpp"
 #include "tetherplan/viewer/view_page.hpp"
 
 #include "tetherplan/version.hpp"
