@@ -238,6 +238,224 @@ std::uint64_t FlightSeed(const Campaign& c, std::int64_t flight) {
   return model::DeriveSeed(c.seed, static_cast<std::uint64_t>(flight));
 }
 
+namespace {
+
+// "paths": files, inline corners, generated polylines.
+void ReadPaths(const Json& doc, const std::string& source, const std::string& base_dir, Campaign& c, Json& canonical) {
+  if (!doc.contains("paths")) Fail(source, "key \"paths\" is required");
+  const Json& paths = doc["paths"];
+  if (!paths.is_array() || paths.empty()) Fail(source, "key \"paths\" must be a non-empty array");
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    const std::string where = "paths[" + std::to_string(i) + "].";
+    const Json& p = paths[i];
+    if (!p.is_object()) Fail(source, "key \"paths[" + std::to_string(i) + "]\" must be an object");
+    if (p.contains("file")) {
+      OnlyKeys(p, {"file", "name", "scene", "planning"}, source, where);
+      const std::string file = Resolve(StringAt(p, "file", source, where), base_dir);
+      canonical["paths"][i]["file"] = file;
+      CampaignPath cp;
+      cp.name = p.contains("name") ? StringAt(p, "name", source, where) : std::filesystem::path(file).stem().string();
+      cp.origin = file;
+      cp.corners = planner::ParsePathCsv(planner::ReadTextFile(file), file);
+      PathOptions(p, source, where, &cp);
+      c.paths.push_back(cp);
+    } else if (p.contains("corners")) {
+      OnlyKeys(p, {"corners", "name", "scene", "planning"}, source, where);
+      const Json& corners = p["corners"];
+      if (!corners.is_array() || corners.size() < 2) Fail(source, "key \"" + where + "corners\" must hold >= 2 points");
+      CampaignPath cp;
+      cp.name = p.contains("name") ? StringAt(p, "name", source, where) : "path" + std::to_string(i);
+      cp.origin = "inline";
+      for (const Json& q : corners) {
+        if (!q.is_array() || q.size() != 3 || !q[0].is_number() || !q[1].is_number() || !q[2].is_number())
+          Fail(source, "key \"" + where + "corners\" must hold [x, y, z] points");
+        const model::Vec3 v(q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
+        if (!v.allFinite()) Fail(source, "key \"" + where + "corners\" holds a non-finite coordinate");
+        cp.corners.push_back(v);
+      }
+      PathOptions(p, source, where, &cp);
+      c.paths.push_back(cp);
+    } else if (p.contains("generate")) {
+      OnlyKeys(p, {"generate"}, source, where);
+      const Json& g = ObjectAt(p, "generate", source, where);
+      const std::string gw = where + "generate.";
+      OnlyKeys(g, {"count", "seed", "corners", "length_m", "elevation_deg", "leg_m", "min_height_m"}, source, gw);
+      for (const char* k : {"count", "corners", "length_m", "elevation_deg", "leg_m"})
+        if (!g.contains(k)) Fail(source, "key \"" + gw + k + "\" is required");
+      const auto count = IntegerAt(g, "count", 1, 1000000, source, gw);
+      const std::uint64_t seed = g.contains("seed") ? SeedAt(g, "seed", source, gw) : c.seed;
+      for (std::int64_t k = 0; k < count; ++k) {
+        CampaignPath cp;
+        cp.name = "gen" + std::to_string(i) + "_" + std::to_string(k);
+        cp.origin = "generated";
+        cp.corners = GeneratePath(g, model::DeriveSeed(seed, static_cast<std::uint64_t>(k)), source, gw);
+        c.paths.push_back(cp);
+      }
+    } else {
+      Fail(source, "key \"paths[" + std::to_string(i) + "]\" needs \"file\", \"corners\" or \"generate\"");
+    }
+  }
+}
+
+// "controllers", "spacings", "planning".
+void ReadFactors(const Json& doc, const std::string& source, Campaign& c) {
+  if (doc.contains("controllers")) {
+    const Json& v = doc["controllers"];
+    if (!v.is_array() || v.empty()) Fail(source, "key \"controllers\" must be a non-empty array");
+    for (const Json& s : v) {
+      control::ControllerKind k;
+      if (!s.is_string() || !control::ParseControllerKind(s.get<std::string>().c_str(), &k))
+        Fail(source, "key \"controllers\": " + s.dump() + " is not position, velocity or composite");
+      c.controllers.push_back(k);
+    }
+  } else {
+    c.controllers = {control::ControllerKind::kComposite};
+  }
+  if (doc.contains("spacings")) {
+    const Json& v = doc["spacings"];
+    if (!v.is_array() || v.empty()) Fail(source, "key \"spacings\" must be a non-empty array");
+    for (const Json& s : v) {
+      if (!s.is_string()) Fail(source, "key \"spacings\" must hold strings");
+      try {
+        (void)planner::ParseSpacingSpec(s.get<std::string>());
+      } catch (const Error& e) {
+        Fail(source, std::string("key \"spacings\": ") + e.what());
+      }
+      c.spacings.push_back(s.get<std::string>());
+    }
+  } else {
+    c.spacings = {"optimized"};
+  }
+  if (doc.contains("planning")) c.planning = PlanningAt(doc, source, "");
+}
+
+// plants[i]'s "sample": `count` plants of a model, from its Latin-hypercube band and/or per-field
+// distributions.
+void SamplePlants(const Json& p, const std::string& source, const std::string& where, std::size_t i, Campaign& c) {
+  OnlyKeys(p, {"sample"}, source, where);
+  const Json& s = ObjectAt(p, "sample", source, where);
+  const std::string sw = where + "sample.";
+  OnlyKeys(s, {"model", "count", "seed", "fraction", "fields"}, source, sw);
+  if (!s.contains("count")) Fail(source, "key \"" + sw + "count\" is required");
+  const int count = static_cast<int>(IntegerAt(s, "count", 1, 999, source, sw));
+  const std::uint64_t seed = s.contains("seed") ? SeedAt(s, "seed", source, sw) : c.seed;
+  model::PlantParams nominal;
+  nominal.model = ModelAt(s, source, sw);
+  // The Latin-hypercube band of PlantBand around the model's nominal plant (element 0, the
+  // nominal itself, is not part of the sample).
+  std::vector<model::PlantParams> drawn(static_cast<std::size_t>(count), nominal);
+  if (s.contains("fraction")) {
+    model::PlantBandOptions band;
+    band.plants = count + 1;
+    band.fraction = NumberAt(s, "fraction", 0.0, 0.9, source, sw);
+    band.seed = seed;
+    const auto b = model::PlantBand(nominal, band);
+    for (int k = 0; k < count; ++k) drawn[static_cast<std::size_t>(k)] = b[static_cast<std::size_t>(k) + 1];
+  }
+  // Per-field distributions, drawn per plant from the sample's own stream, applied through
+  // the plant JSON reader so that a field name or a drawn value out of its limits is named.
+  std::vector<std::vector<std::pair<std::string, double>>> varied(static_cast<std::size_t>(count));
+  if (s.contains("fields")) {
+    const Json& fields = ObjectAt(s, "fields", source, sw);
+    model::Rng rng(model::DeriveSeed(seed, 0x6669656c64ull));  // "field"
+    for (int k = 0; k < count; ++k) {
+      Json plant_doc = nlohmann::ordered_json::parse(model::PlantParamsToJson(drawn[static_cast<std::size_t>(k)]));
+      for (const auto& [name, dist] : fields.items()) {
+        const std::string fw = sw + "fields." + name + ".";
+        if (!dist.is_object() || dist.size() != 1 || !(dist.contains("uniform") || dist.contains("normal")))
+          Fail(source, "key \"" + sw + "fields." + name + "\" must be {\"uniform\": [lo, hi]} or {\"normal\": [mean, std]}");
+        const bool uniform = dist.contains("uniform");
+        double value;
+        if (uniform) {
+          const auto ab = RangeAt(dist, "uniform", -1e9, 1e9, source, fw);
+          value = Uniform(rng, ab.first, ab.second);
+        } else {
+          const Json& n = dist["normal"];
+          if (!n.is_array() || n.size() != 2 || !n[0].is_number() || !n[1].is_number() ||
+              !std::isfinite(n[0].get<double>()) || !(n[1].get<double>() >= 0.0 && std::isfinite(n[1].get<double>())))
+            Fail(source, "key \"" + fw + "normal\" must be [mean, std] with std >= 0");
+          value = n[0].get<double>() + n[1].get<double>() * rng.StandardNormal();
+        }
+        if (!plant_doc.contains(name))
+          Fail(source, "key \"" + sw + "fields\": \"" + name + "\" is not a field of the " +
+                           model::ToString(nominal.model) + " plant");
+        plant_doc[name] = value;
+        varied[static_cast<std::size_t>(k)].push_back({name, value});
+      }
+      try {
+        drawn[static_cast<std::size_t>(k)] = model::ParsePlantParamsJson(plant_doc.dump(), source);
+      } catch (const Error& e) {
+        Fail(source, "key \"" + sw + "fields\": plant " + std::to_string(k) + " of the sample: " + e.what());
+      }
+    }
+  } else if (s.contains("fraction")) {
+    for (int k = 0; k < count; ++k) {
+      const model::PlantParams& q = drawn[static_cast<std::size_t>(k)];
+      varied[static_cast<std::size_t>(k)] = {{"gust_std_mps", q.gust_std_mps},
+                                             {"localisation_drift_std_m", q.localisation_drift_std_m},
+                                             {"max_azimuth_rate_radps", q.max_azimuth_rate_radps},
+                                             {"max_length_rate_mps", q.max_length_rate_mps}};
+    }
+  }
+  for (int k = 0; k < count; ++k) {
+    CampaignPlant cp;
+    cp.name = std::string(model::ToString(nominal.model)) + std::to_string(i) + "_" + std::to_string(k);
+    cp.params = drawn[static_cast<std::size_t>(k)];
+    cp.varied = varied[static_cast<std::size_t>(k)];
+    c.plants.push_back(cp);
+  }
+}
+
+// "plan_plant" and "plants".
+void ReadPlants(const Json& doc, const std::string& source, const std::string& base_dir, Campaign& c, Json& canonical) {
+  if (doc.contains("plan_plant")) {
+    std::string ignored;
+    Json canon = doc["plan_plant"];
+    c.plan_plant = PlantFrom(ObjectAt(doc, "plan_plant", source, ""), base_dir, source, "plan_plant.", &ignored, &canon);
+    canonical["plan_plant"] = canon;
+  }
+  if (doc.contains("plants")) {
+    const Json& plants = doc["plants"];
+    if (!plants.is_array() || plants.empty()) Fail(source, "key \"plants\" must be a non-empty array");
+    for (std::size_t i = 0; i < plants.size(); ++i) {
+      const std::string where = "plants[" + std::to_string(i) + "].";
+      if (!plants[i].is_object()) Fail(source, "key \"plants[" + std::to_string(i) + "]\" must be an object");
+      const Json& p = plants[i];
+      if (!p.contains("sample")) {
+        CampaignPlant cp;
+        Json canon = p;
+        cp.params = PlantFrom(p, base_dir, source, where, &cp.name, &canon);
+        canonical["plants"][i] = canon;
+        c.plants.push_back(cp);
+        continue;
+      }
+      SamplePlants(p, source, where, i, c);
+    }
+  } else {
+    c.plants.push_back({"default", model::PlantParams{}, {}});
+  }
+}
+
+// "metrics": the columns kept, in MetricNames() order.
+void ReadMetrics(const Json& doc, const std::string& source, Campaign& c) {
+  if (doc.contains("metrics")) {
+    const Json& v = doc["metrics"];
+    if (!v.is_array()) Fail(source, "key \"metrics\" must be an array");
+    for (const std::string& name : MetricNames())
+      for (const Json& m : v)
+        if (m.is_string() && m.get<std::string>() == name) c.metrics.push_back(name);
+    for (const Json& m : v) {
+      bool known = false;
+      for (const std::string& name : MetricNames()) known = known || (m.is_string() && m.get<std::string>() == name);
+      if (!known) Fail(source, "key \"metrics\": " + m.dump() + " is not a metric (docs/campaigns.md lists them)");
+    }
+  } else {
+    c.metrics = MetricNames();
+  }
+}
+
+}  // namespace
+
 Campaign ParseCampaignJson(const std::string& text, const std::string& source, const std::string& base_dir) {
   const Json doc = model::ParseJsonDocument<Json>(text, source);
   if (!doc.is_object()) Fail(source, "a campaign must be a JSON object");
@@ -253,205 +471,10 @@ Campaign ParseCampaignJson(const std::string& text, const std::string& source, c
     if (doc.contains("safety_trials"))
       c.safety_trials = static_cast<int>(IntegerAt(doc, "safety_trials", 0, 100000, source, ""));
 
-    // Paths.
-    if (!doc.contains("paths")) Fail(source, "key \"paths\" is required");
-    const Json& paths = doc["paths"];
-    if (!paths.is_array() || paths.empty()) Fail(source, "key \"paths\" must be a non-empty array");
-    for (std::size_t i = 0; i < paths.size(); ++i) {
-      const std::string where = "paths[" + std::to_string(i) + "].";
-      const Json& p = paths[i];
-      if (!p.is_object()) Fail(source, "key \"paths[" + std::to_string(i) + "]\" must be an object");
-      if (p.contains("file")) {
-        OnlyKeys(p, {"file", "name", "scene", "planning"}, source, where);
-        const std::string file = Resolve(StringAt(p, "file", source, where), base_dir);
-        canonical["paths"][i]["file"] = file;
-        CampaignPath cp;
-        cp.name = p.contains("name") ? StringAt(p, "name", source, where) : std::filesystem::path(file).stem().string();
-        cp.origin = file;
-        cp.corners = planner::ParsePathCsv(planner::ReadTextFile(file), file);
-        PathOptions(p, source, where, &cp);
-        c.paths.push_back(cp);
-      } else if (p.contains("corners")) {
-        OnlyKeys(p, {"corners", "name", "scene", "planning"}, source, where);
-        const Json& corners = p["corners"];
-        if (!corners.is_array() || corners.size() < 2) Fail(source, "key \"" + where + "corners\" must hold >= 2 points");
-        CampaignPath cp;
-        cp.name = p.contains("name") ? StringAt(p, "name", source, where) : "path" + std::to_string(i);
-        cp.origin = "inline";
-        for (const Json& q : corners) {
-          if (!q.is_array() || q.size() != 3 || !q[0].is_number() || !q[1].is_number() || !q[2].is_number())
-            Fail(source, "key \"" + where + "corners\" must hold [x, y, z] points");
-          const model::Vec3 v(q[0].get<double>(), q[1].get<double>(), q[2].get<double>());
-          if (!v.allFinite()) Fail(source, "key \"" + where + "corners\" holds a non-finite coordinate");
-          cp.corners.push_back(v);
-        }
-        PathOptions(p, source, where, &cp);
-        c.paths.push_back(cp);
-      } else if (p.contains("generate")) {
-        OnlyKeys(p, {"generate"}, source, where);
-        const Json& g = ObjectAt(p, "generate", source, where);
-        const std::string gw = where + "generate.";
-        OnlyKeys(g, {"count", "seed", "corners", "length_m", "elevation_deg", "leg_m", "min_height_m"}, source, gw);
-        for (const char* k : {"count", "corners", "length_m", "elevation_deg", "leg_m"})
-          if (!g.contains(k)) Fail(source, "key \"" + gw + k + "\" is required");
-        const auto count = IntegerAt(g, "count", 1, 1000000, source, gw);
-        const std::uint64_t seed = g.contains("seed") ? SeedAt(g, "seed", source, gw) : c.seed;
-        for (std::int64_t k = 0; k < count; ++k) {
-          CampaignPath cp;
-          cp.name = "gen" + std::to_string(i) + "_" + std::to_string(k);
-          cp.origin = "generated";
-          cp.corners = GeneratePath(g, model::DeriveSeed(seed, static_cast<std::uint64_t>(k)), source, gw);
-          c.paths.push_back(cp);
-        }
-      } else {
-        Fail(source, "key \"paths[" + std::to_string(i) + "]\" needs \"file\", \"corners\" or \"generate\"");
-      }
-    }
-
-    // Controllers, spacings, planning.
-    if (doc.contains("controllers")) {
-      const Json& v = doc["controllers"];
-      if (!v.is_array() || v.empty()) Fail(source, "key \"controllers\" must be a non-empty array");
-      for (const Json& s : v) {
-        control::ControllerKind k;
-        if (!s.is_string() || !control::ParseControllerKind(s.get<std::string>().c_str(), &k))
-          Fail(source, "key \"controllers\": " + s.dump() + " is not position, velocity or composite");
-        c.controllers.push_back(k);
-      }
-    } else {
-      c.controllers = {control::ControllerKind::kComposite};
-    }
-    if (doc.contains("spacings")) {
-      const Json& v = doc["spacings"];
-      if (!v.is_array() || v.empty()) Fail(source, "key \"spacings\" must be a non-empty array");
-      for (const Json& s : v) {
-        if (!s.is_string()) Fail(source, "key \"spacings\" must hold strings");
-        try {
-          (void)planner::ParseSpacingSpec(s.get<std::string>());
-        } catch (const Error& e) {
-          Fail(source, std::string("key \"spacings\": ") + e.what());
-        }
-        c.spacings.push_back(s.get<std::string>());
-      }
-    } else {
-      c.spacings = {"optimized"};
-    }
-    if (doc.contains("planning")) c.planning = PlanningAt(doc, source, "");
-
-    // Plants.
-    if (doc.contains("plan_plant")) {
-      std::string ignored;
-      Json canon = doc["plan_plant"];
-      c.plan_plant = PlantFrom(ObjectAt(doc, "plan_plant", source, ""), base_dir, source, "plan_plant.", &ignored, &canon);
-      canonical["plan_plant"] = canon;
-    }
-    if (doc.contains("plants")) {
-      const Json& plants = doc["plants"];
-      if (!plants.is_array() || plants.empty()) Fail(source, "key \"plants\" must be a non-empty array");
-      for (std::size_t i = 0; i < plants.size(); ++i) {
-        const std::string where = "plants[" + std::to_string(i) + "].";
-        if (!plants[i].is_object()) Fail(source, "key \"plants[" + std::to_string(i) + "]\" must be an object");
-        const Json& p = plants[i];
-        if (!p.contains("sample")) {
-          CampaignPlant cp;
-          Json canon = p;
-          cp.params = PlantFrom(p, base_dir, source, where, &cp.name, &canon);
-          canonical["plants"][i] = canon;
-          c.plants.push_back(cp);
-          continue;
-        }
-        OnlyKeys(p, {"sample"}, source, where);
-        const Json& s = ObjectAt(p, "sample", source, where);
-        const std::string sw = where + "sample.";
-        OnlyKeys(s, {"model", "count", "seed", "fraction", "fields"}, source, sw);
-        if (!s.contains("count")) Fail(source, "key \"" + sw + "count\" is required");
-        const int count = static_cast<int>(IntegerAt(s, "count", 1, 999, source, sw));
-        const std::uint64_t seed = s.contains("seed") ? SeedAt(s, "seed", source, sw) : c.seed;
-        model::PlantParams nominal;
-        nominal.model = ModelAt(s, source, sw);
-        // The Latin-hypercube band of PlantBand around the model's nominal plant (element 0, the
-        // nominal itself, is not part of the sample).
-        std::vector<model::PlantParams> drawn(static_cast<std::size_t>(count), nominal);
-        if (s.contains("fraction")) {
-          model::PlantBandOptions band;
-          band.plants = count + 1;
-          band.fraction = NumberAt(s, "fraction", 0.0, 0.9, source, sw);
-          band.seed = seed;
-          const auto b = model::PlantBand(nominal, band);
-          for (int k = 0; k < count; ++k) drawn[static_cast<std::size_t>(k)] = b[static_cast<std::size_t>(k) + 1];
-        }
-        // Per-field distributions, drawn per plant from the sample's own stream, applied through
-        // the plant JSON reader so that a field name or a drawn value out of its limits is named.
-        std::vector<std::vector<std::pair<std::string, double>>> varied(static_cast<std::size_t>(count));
-        if (s.contains("fields")) {
-          const Json& fields = ObjectAt(s, "fields", source, sw);
-          model::Rng rng(model::DeriveSeed(seed, 0x6669656c64ull));  // "field"
-          for (int k = 0; k < count; ++k) {
-            Json plant_doc = nlohmann::ordered_json::parse(model::PlantParamsToJson(drawn[static_cast<std::size_t>(k)]));
-            for (const auto& [name, dist] : fields.items()) {
-              const std::string fw = sw + "fields." + name + ".";
-              if (!dist.is_object() || dist.size() != 1 || !(dist.contains("uniform") || dist.contains("normal")))
-                Fail(source, "key \"" + sw + "fields." + name + "\" must be {\"uniform\": [lo, hi]} or {\"normal\": [mean, std]}");
-              const bool uniform = dist.contains("uniform");
-              double value;
-              if (uniform) {
-                const auto ab = RangeAt(dist, "uniform", -1e9, 1e9, source, fw);
-                value = Uniform(rng, ab.first, ab.second);
-              } else {
-                const Json& n = dist["normal"];
-                if (!n.is_array() || n.size() != 2 || !n[0].is_number() || !n[1].is_number() ||
-                    !std::isfinite(n[0].get<double>()) || !(n[1].get<double>() >= 0.0 && std::isfinite(n[1].get<double>())))
-                  Fail(source, "key \"" + fw + "normal\" must be [mean, std] with std >= 0");
-                value = n[0].get<double>() + n[1].get<double>() * rng.StandardNormal();
-              }
-              if (!plant_doc.contains(name))
-                Fail(source, "key \"" + sw + "fields\": \"" + name + "\" is not a field of the " +
-                                 model::ToString(nominal.model) + " plant");
-              plant_doc[name] = value;
-              varied[static_cast<std::size_t>(k)].push_back({name, value});
-            }
-            try {
-              drawn[static_cast<std::size_t>(k)] = model::ParsePlantParamsJson(plant_doc.dump(), source);
-            } catch (const Error& e) {
-              Fail(source, "key \"" + sw + "fields\": plant " + std::to_string(k) + " of the sample: " + e.what());
-            }
-          }
-        } else if (s.contains("fraction")) {
-          for (int k = 0; k < count; ++k) {
-            const model::PlantParams& q = drawn[static_cast<std::size_t>(k)];
-            varied[static_cast<std::size_t>(k)] = {{"gust_std_mps", q.gust_std_mps},
-                                                   {"localisation_drift_std_m", q.localisation_drift_std_m},
-                                                   {"max_azimuth_rate_radps", q.max_azimuth_rate_radps},
-                                                   {"max_length_rate_mps", q.max_length_rate_mps}};
-          }
-        }
-        for (int k = 0; k < count; ++k) {
-          CampaignPlant cp;
-          cp.name = std::string(model::ToString(nominal.model)) + std::to_string(i) + "_" + std::to_string(k);
-          cp.params = drawn[static_cast<std::size_t>(k)];
-          cp.varied = varied[static_cast<std::size_t>(k)];
-          c.plants.push_back(cp);
-        }
-      }
-    } else {
-      c.plants.push_back({"default", model::PlantParams{}, {}});
-    }
-
-    // Metrics kept.
-    if (doc.contains("metrics")) {
-      const Json& v = doc["metrics"];
-      if (!v.is_array()) Fail(source, "key \"metrics\" must be an array");
-      for (const std::string& name : MetricNames())
-        for (const Json& m : v)
-          if (m.is_string() && m.get<std::string>() == name) c.metrics.push_back(name);
-      for (const Json& m : v) {
-        bool known = false;
-        for (const std::string& name : MetricNames()) known = known || (m.is_string() && m.get<std::string>() == name);
-        if (!known) Fail(source, "key \"metrics\": " + m.dump() + " is not a metric (docs/campaigns.md lists them)");
-      }
-    } else {
-      c.metrics = MetricNames();
-    }
+    ReadPaths(doc, source, base_dir, c, canonical);
+    ReadFactors(doc, source, c);
+    ReadPlants(doc, source, base_dir, c, canonical);
+    ReadMetrics(doc, source, c);
   } catch (const Json::exception& e) {
     Fail(source, std::string("wrong type: ") + e.what());
   }

@@ -49,6 +49,80 @@ bool SegmentEntersCone(const Scene& scene, const Vec3& a, const Vec3& b) {
   return false;
 }
 
+namespace {
+
+// The cone's and the ground's tracking margins along a -> b, by sphere tracing (the margin is
+// Lipschitz with its slope: the steps are scaled by step_scale).
+std::optional<Violation> CheckTrackingMargins(const Scene& scene, const Vec3& a, const Vec3& b, double step_scale) {
+  const Vec3 d = b - a;
+  const double length = d.norm();
+  const TrackingMargin& tracking = scene.tracking;
+  // The cone's tracking margin: sphere tracing on the exact distance to the cone, less the margin.
+  for (double s = 0.0;;) {
+    const Vec3 p = a + d * (s / length);
+    const double gap = scene.cone().SignedDistance(p) - tracking.At(p);
+    if (gap < kContactToleranceM)
+      return Violation{Violation::Kind::kSingularCone,
+                       "the motion comes within " + Num(std::max(0.0, gap + tracking.At(p))) +
+                           " m of the singular cone < tracking margin " + Num(tracking.At(p)) + " m"};
+    if (s >= length) break;
+    s = std::min(length, s + step_scale * gap);
+  }
+  // The ground's: the sphere kept uav_radius + margin above y = 0 (sphere tracing on the height).
+  for (double s = 0.0;;) {
+    const Vec3 p = a + d * (s / length);
+    const double gap = p.y() - scene.uav_radius_m - tracking.At(p);
+    if (gap < kContactToleranceM)
+      return Violation{Violation::Kind::kMinHeight, "the motion comes within " + Num(std::max(0.0, p.y())) +
+                                                        " m of the ground < uav_radius " + Num(scene.uav_radius_m) +
+                                                        " m + tracking margin " + Num(tracking.At(p)) + " m"};
+    if (s >= length) break;
+    s = std::min(length, s + step_scale * gap);
+  }
+  return std::nullopt;
+}
+
+// One obstacle against the motion a -> b: the UAV's sphere along the segment, the tether's sweep.
+std::optional<Violation> CheckObstacle(const Scene& scene, const Obstacle& o, int index, const Vec3& a, const Vec3& b,
+                                       double step_scale) {
+  const Vec3 d = b - a;
+  const double length = d.norm();
+  const TrackingMargin& tracking = scene.tracking;
+  const std::string name = "obstacles[" + std::to_string(index) + "]";
+  // The UAV's sphere: sphere tracing on the exact (1-Lipschitz) distance to the obstacle, less
+  // the tracking margin (Lipschitz with its slope: the step is scaled down when it is active).
+  if (length > 0.0) {
+    double s = 0.0;
+    while (true) {
+      const Vec3 p = a + d * (s / length);
+      const double margin = tracking.active() ? tracking.At(p) : 0.0;
+      const double clearance = o.Distance(p) - scene.uav_radius_m - margin;
+      if (clearance < kContactToleranceM)
+        return Violation{Violation::Kind::kObstacle,
+                         "the motion brings the UAV within " +
+                             Num(std::max(0.0, clearance + scene.uav_radius_m + margin)) + " m of " + name +
+                             " < uav_radius " + Num(scene.uav_radius_m) + " m" +
+                             (margin > 0.0 ? " + tracking margin " + Num(margin) + " m" : std::string())};
+      if (s >= length) break;
+      s = std::min(length, s + step_scale * clearance);
+    }
+  }
+  // The tether's sweep: a fan of tethers, tips at most kTetherSweepResolutionM apart, against
+  // the obstacle grown by half that (every point of the triangle is that close to a fan line),
+  // and by the tracking margin at the tip.
+  const Obstacle grown = o.Grown(0.5 * kTetherSweepResolutionM);
+  const int fans = 1 + static_cast<int>(std::ceil(length / kTetherSweepResolutionM));
+  for (int k = 0; k <= fans; ++k) {
+    const Vec3 tip = a + d * (static_cast<double>(k) / fans);
+    if (TetherTouches(grown, tip, tracking.active() ? tracking.At(tip) : 0.0))
+      return Violation{Violation::Kind::kTether, "the tether sweeps through " + name + " during the motion" +
+                                                     (tracking.active() ? " (with the tracking margin)" : "")};
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Vec3& b) {
   // The ends carry every point-wise limit, the tether to each end included.
   if (auto v = CheckPoint(scene, a)) return v;
@@ -71,30 +145,8 @@ std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Ve
   const double length = std::sqrt(len2);
   const TrackingMargin& tracking = scene.tracking;
   const double step_scale = tracking.active() ? 1.0 / (1.0 + std::max(0.0, tracking.slope)) : 1.0;
-  if (tracking.active() && length > 0.0) {
-    // The cone's tracking margin: sphere tracing on the exact distance to the cone, less the margin.
-    for (double s = 0.0;;) {
-      const Vec3 p = a + d * (s / length);
-      const double gap = scene.cone().SignedDistance(p) - tracking.At(p);
-      if (gap < kContactToleranceM)
-        return Violation{Violation::Kind::kSingularCone,
-                         "the motion comes within " + Num(std::max(0.0, gap + tracking.At(p))) +
-                             " m of the singular cone < tracking margin " + Num(tracking.At(p)) + " m"};
-      if (s >= length) break;
-      s = std::min(length, s + step_scale * gap);
-    }
-    // The ground's: the sphere kept uav_radius + margin above y = 0 (sphere tracing on the height).
-    for (double s = 0.0;;) {
-      const Vec3 p = a + d * (s / length);
-      const double gap = p.y() - scene.uav_radius_m - tracking.At(p);
-      if (gap < kContactToleranceM)
-        return Violation{Violation::Kind::kMinHeight, "the motion comes within " + Num(std::max(0.0, p.y())) +
-                                                          " m of the ground < uav_radius " + Num(scene.uav_radius_m) +
-                                                          " m + tracking margin " + Num(tracking.At(p)) + " m"};
-      if (s >= length) break;
-      s = std::min(length, s + step_scale * gap);
-    }
-  }
+  if (tracking.active() && length > 0.0)
+    if (auto v = CheckTrackingMargins(scene, a, b, step_scale)) return v;
   // A quick reject per obstacle: the triangle (reel, a, b) holds the UAV's segment and every
   // tether of the motion; if its bounding box stays farther from the obstacle's than anything the
   // checks below can ask for, the obstacle cannot fail them.
@@ -112,36 +164,7 @@ std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Ve
       o_hi = o.base + Vec3(o.radius, o.height, o.radius);
     }
     if (((lo.array() - o_hi.array() > reach) || (o_lo.array() - hi.array() > reach)).any()) continue;
-    const std::string name = "obstacles[" + std::to_string(i) + "]";
-    // The UAV's sphere: sphere tracing on the exact (1-Lipschitz) distance to the obstacle, less
-    // the tracking margin (Lipschitz with its slope: the step is scaled down when it is active).
-    if (length > 0.0) {
-      double s = 0.0;
-      while (true) {
-        const Vec3 p = a + d * (s / length);
-        const double margin = tracking.active() ? tracking.At(p) : 0.0;
-        const double clearance = o.Distance(p) - scene.uav_radius_m - margin;
-        if (clearance < kContactToleranceM)
-          return Violation{Violation::Kind::kObstacle,
-                           "the motion brings the UAV within " +
-                               Num(std::max(0.0, clearance + scene.uav_radius_m + margin)) + " m of " + name +
-                               " < uav_radius " + Num(scene.uav_radius_m) + " m" +
-                               (margin > 0.0 ? " + tracking margin " + Num(margin) + " m" : std::string())};
-        if (s >= length) break;
-        s = std::min(length, s + step_scale * clearance);
-      }
-    }
-    // The tether's sweep: a fan of tethers, tips at most kTetherSweepResolutionM apart, against
-    // the obstacle grown by half that (every point of the triangle is that close to a fan line),
-    // and by the tracking margin at the tip.
-    const Obstacle grown = o.Grown(0.5 * kTetherSweepResolutionM);
-    const int fans = 1 + static_cast<int>(std::ceil(length / kTetherSweepResolutionM));
-    for (int k = 0; k <= fans; ++k) {
-      const Vec3 tip = a + d * (static_cast<double>(k) / fans);
-      if (TetherTouches(grown, tip, tracking.active() ? tracking.At(tip) : 0.0))
-        return Violation{Violation::Kind::kTether, "the tether sweeps through " + name + " during the motion" +
-                                                       (tracking.active() ? " (with the tracking margin)" : "")};
-    }
+    if (auto v = CheckObstacle(scene, o, static_cast<int>(i), a, b, step_scale)) return v;
   }
   return std::nullopt;
 }

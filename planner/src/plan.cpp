@@ -203,6 +203,49 @@ bool ParsePlanningMode(const char* text, PlanningMode* out) {
   return true;
 }
 
+namespace {
+
+// Each waypoint with its tether coordinates (Eq. 2), mode, acceptance radius and speed.
+Json WaypointsJson(const control::WaypointList& list) {
+  Json waypoints = Json::array();
+  for (const auto& w : list) {
+    const model::TetherState q = model::ToTether(w.position).state;
+    Json j;
+    j["x"] = w.position.x();
+    j["y"] = w.position.y();
+    j["z"] = w.position.z();
+    j["length"] = q.length;
+    j["elevation"] = q.elevation;
+    j["azimuth"] = q.azimuth;
+    j["mode"] = control::ToString(w.mode);
+    j["acceptance_radius"] = w.acceptance_radius_m;
+    j["speed"] = w.speed_mps;
+    waypoints.push_back(j);
+  }
+  return waypoints;
+}
+
+Json PredictionJson(const Prediction& pr) {
+  Json predicted = {{"cross_track_error_m", pr.cross_track_error_m},
+                    {"angular_difference_deg", pr.angular_difference_deg},
+                    {"objective", pr.objective},
+                    {"trials", pr.trials},
+                    {"completion_rate", pr.completion_rate}};
+  if (pr.has_band)
+    predicted["band"] = {{"plants", pr.band_plants},
+                         {"fraction", pr.band_fraction},
+                         {"objective_min", pr.objective_min},
+                         {"objective_max", pr.objective_max},
+                         {"completion_min", pr.completion_min}};
+  if (pr.has_model)
+    predicted["model"] = {{"cross_track_error_m", pr.model_cross_track_error_m},
+                          {"angular_difference_deg", pr.model_angular_difference_deg},
+                          {"objective", pr.model_objective}};
+  return predicted;
+}
+
+}  // namespace
+
 std::string PlanToJson(const Plan& plan) {
   Json doc;
   doc["format"] = "tetherplan-plan";
@@ -219,22 +262,7 @@ std::string PlanToJson(const Plan& plan) {
   Json reference = Json::array();
   for (const auto& p : plan.reference) reference.push_back({p.x(), p.y(), p.z()});
   doc["reference"] = reference;
-  Json waypoints = Json::array();
-  for (const auto& w : plan.waypoints) {
-    const model::TetherState q = model::ToTether(w.position).state;
-    Json j;
-    j["x"] = w.position.x();
-    j["y"] = w.position.y();
-    j["z"] = w.position.z();
-    j["length"] = q.length;
-    j["elevation"] = q.elevation;
-    j["azimuth"] = q.azimuth;
-    j["mode"] = control::ToString(w.mode);
-    j["acceptance_radius"] = w.acceptance_radius_m;
-    j["speed"] = w.speed_mps;
-    waypoints.push_back(j);
-  }
-  doc["waypoints"] = waypoints;
+  doc["waypoints"] = WaypointsJson(plan.waypoints);
   Json spacing;
   if (plan.spacing.kind == SpacingSpec::Kind::kUniform) {
     spacing["kind"] = "uniform";
@@ -259,23 +287,7 @@ std::string PlanToJson(const Plan& plan) {
     doc["legs"] = legs;
   }
   doc["objective"] = {{"smoothness_weight_m_per_deg", plan.smoothness_weight_m_per_deg}};
-  const Prediction& pr = plan.predicted;
-  Json predicted = {{"cross_track_error_m", pr.cross_track_error_m},
-                    {"angular_difference_deg", pr.angular_difference_deg},
-                    {"objective", pr.objective},
-                    {"trials", pr.trials},
-                    {"completion_rate", pr.completion_rate}};
-  if (pr.has_band)
-    predicted["band"] = {{"plants", pr.band_plants},
-                         {"fraction", pr.band_fraction},
-                         {"objective_min", pr.objective_min},
-                         {"objective_max", pr.objective_max},
-                         {"completion_min", pr.completion_min}};
-  if (pr.has_model)
-    predicted["model"] = {{"cross_track_error_m", pr.model_cross_track_error_m},
-                          {"angular_difference_deg", pr.model_angular_difference_deg},
-                          {"objective", pr.model_objective}};
-  doc["predicted"] = predicted;
+  doc["predicted"] = PredictionJson(plan.predicted);
   Json solver = {{"status", plan.solver.status},
                  {"iterations", plan.solver.iterations},
                  {"objective", plan.solver.objective},
@@ -287,29 +299,10 @@ std::string PlanToJson(const Plan& plan) {
   return doc.dump(2) + "\n";
 }
 
-Plan ParsePlanJson(const std::string& text, const std::string& source) {
-  const Json doc = internal::ParseJsonDocument<Json>(text, source);
-  if (!doc.is_object()) Bad(source, "a plan must be a JSON object");
-  const Json& format = Need(doc, "format", source, "");
-  if (!format.is_string() || format.get<std::string>() != "tetherplan-plan")
-    Bad(source, "key \"format\" must be \"tetherplan-plan\"");
-  const Json& version = Need(doc, "version", source, "");
-  if (!version.is_number_integer() || version.get<int>() != 1)
-    Bad(source, "key \"version\" = " + version.dump() + " is not supported (expected 1)");
-  OnlyKeys(doc,
-           {"format", "version", "controller", "planning", "seed", "detours", "reference", "waypoints", "spacing",
-            "legs", "objective", "predicted", "solver", "safety", "scene"},
-           source, "");
-  Plan plan;
-  if (doc.contains("controller")) {
-    if (!doc["controller"].is_string() ||
-        !control::ParseControllerKind(doc["controller"].get<std::string>().c_str(), &plan.controller))
-      Bad(source, "key \"controller\" must be composite, position or velocity");
-  }
-  if (doc.contains("planning") &&
-      !(doc["planning"].is_string() && ParsePlanningMode(doc["planning"].get<std::string>().c_str(), &plan.planning)))
-    Bad(source, "key \"planning\" = " + doc["planning"].dump() + " must be \"auto\" or \"off\"");
-  if (doc.contains("seed") && doc["seed"].is_number_unsigned()) plan.seed = doc["seed"].get<std::uint64_t>();
+namespace {
+
+// The detours the plan records (written by plan; read leniently, they only inform).
+void ReadDetours(const Json& doc, Plan& plan) {
   if (doc.contains("detours") && doc["detours"].is_array()) {
     for (const Json& d : doc["detours"]) {
       if (!d.is_object()) continue;
@@ -321,7 +314,11 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
       plan.detours.push_back(r);
     }
   }
+}
 
+// The waypoints: at least 2, each x, y, z (and any tether coordinates agreeing with them), its
+// mode (else the controller's), acceptance radius and speed within their limits.
+void ReadWaypoints(const Json& doc, const std::string& source, Plan& plan) {
   const Json& wps = Need(doc, "waypoints", source, "");
   if (!wps.is_array()) Bad(source, "key \"waypoints\" must be an array");
   if (wps.size() < 2) Bad(source, "need at least 2 waypoints, found " + std::to_string(wps.size()));
@@ -354,26 +351,10 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
     }
     plan.waypoints.push_back(wp);
   }
-  if (doc.contains("reference")) {
-    const Json& ref = doc["reference"];
-    if (!ref.is_array()) Bad(source, "key \"reference\" must be an array of [x, y, z]");
-    for (std::size_t i = 0; i < ref.size(); ++i) {
-      const std::string key = "reference[" + std::to_string(i) + "]";
-      if (!ref[i].is_array() || ref[i].size() != 3) Bad(source, "key \"" + key + "\" must be [x, y, z]");
-      plan.reference.push_back(
-          {Finite(ref[i][0], source, key), Finite(ref[i][1], source, key), Finite(ref[i][2], source, key)});
-    }
-  }
-  if (plan.reference.size() < 2)
-    for (const auto& w : plan.waypoints) plan.reference.push_back(w.position);
-  if (doc.contains("spacing") && doc["spacing"].is_object()) {
-    const Json& s = doc["spacing"];
-    if (s.contains("kind") && s["kind"] == "uniform") {
-      plan.spacing.kind = SpacingSpec::Kind::kUniform;
-      if (s.contains("interval_m")) plan.spacing.interval_m = Finite(s["interval_m"], source, "spacing.interval_m");
-    }
-    if (s.contains("selected") && s["selected"].is_string()) plan.selected = s["selected"].get<std::string>();
-  }
+}
+
+// The optimised plan's legs.
+void ReadLegs(const Json& doc, const std::string& source, Plan& plan) {
   if (doc.contains("legs")) {
     const Json& legs = doc["legs"];
     if (!legs.is_array()) Bad(source, "key \"legs\" must be an array");
@@ -404,61 +385,121 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
       plan.legs.push_back(r);
     }
   }
+}
+
+// The prediction: the verified figures, the band's, the model's.
+void ReadPredicted(const Json& doc, const std::string& source, Prediction& predicted) {
+  if (doc.contains("predicted") && doc["predicted"].is_object()) {
+    const Json& p = doc["predicted"];
+    if (p.contains("cross_track_error_m"))
+      predicted.cross_track_error_m = Finite(p["cross_track_error_m"], source, "predicted.cross_track_error_m");
+    if (p.contains("angular_difference_deg"))
+      predicted.angular_difference_deg =
+          Finite(p["angular_difference_deg"], source, "predicted.angular_difference_deg");
+    if (p.contains("objective")) predicted.objective = Finite(p["objective"], source, "predicted.objective");
+    if (p.contains("trials") && p["trials"].is_number_integer()) predicted.trials = p["trials"].get<int>();
+    if (p.contains("completion_rate"))
+      predicted.completion_rate = Finite(p["completion_rate"], source, "predicted.completion_rate");
+    if (p.contains("band") && p["band"].is_object()) {
+      const Json& b = p["band"];
+      predicted.has_band = true;
+      if (b.contains("plants") && b["plants"].is_number_integer()) predicted.band_plants = b["plants"].get<int>();
+      if (b.contains("fraction"))
+        predicted.band_fraction = Finite(b["fraction"], source, "predicted.band.fraction");
+      if (b.contains("objective_min"))
+        predicted.objective_min = Finite(b["objective_min"], source, "predicted.band.objective_min");
+      if (b.contains("objective_max"))
+        predicted.objective_max = Finite(b["objective_max"], source, "predicted.band.objective_max");
+      if (b.contains("completion_min"))
+        predicted.completion_min = Finite(b["completion_min"], source, "predicted.band.completion_min");
+    }
+    if (p.contains("model") && p["model"].is_object()) {
+      const Json& m = p["model"];
+      predicted.has_model = true;
+      if (m.contains("cross_track_error_m"))
+        predicted.model_cross_track_error_m =
+            Finite(m["cross_track_error_m"], source, "predicted.model.cross_track_error_m");
+      if (m.contains("angular_difference_deg"))
+        predicted.model_angular_difference_deg =
+            Finite(m["angular_difference_deg"], source, "predicted.model.angular_difference_deg");
+      if (m.contains("objective"))
+        predicted.model_objective = Finite(m["objective"], source, "predicted.model.objective");
+    }
+  }
+}
+
+// What the optimiser's solver did.
+void ReadSolver(const Json& doc, const std::string& source, SolverSummary& solver) {
+  if (doc.contains("solver") && doc["solver"].is_object()) {
+    const Json& s = doc["solver"];
+    if (s.contains("status") && s["status"].is_string()) solver.status = s["status"].get<std::string>();
+    if (s.contains("iterations") && s["iterations"].is_number_integer())
+      solver.iterations = s["iterations"].get<int>();
+    if (s.contains("objective")) solver.objective = Finite(s["objective"], source, "solver.objective");
+    if (s.contains("time_s")) solver.time_s = Finite(s["time_s"], source, "solver.time_s");
+    if (s.contains("message") && s["message"].is_string()) solver.message = s["message"].get<std::string>();
+  }
+}
+
+}  // namespace
+
+Plan ParsePlanJson(const std::string& text, const std::string& source) {
+  const Json doc = internal::ParseJsonDocument<Json>(text, source);
+  if (!doc.is_object()) Bad(source, "a plan must be a JSON object");
+  const Json& format = Need(doc, "format", source, "");
+  if (!format.is_string() || format.get<std::string>() != "tetherplan-plan")
+    Bad(source, "key \"format\" must be \"tetherplan-plan\"");
+  const Json& version = Need(doc, "version", source, "");
+  if (!version.is_number_integer() || version.get<int>() != 1)
+    Bad(source, "key \"version\" = " + version.dump() + " is not supported (expected 1)");
+  OnlyKeys(doc,
+           {"format", "version", "controller", "planning", "seed", "detours", "reference", "waypoints", "spacing",
+            "legs", "objective", "predicted", "solver", "safety", "scene"},
+           source, "");
+  Plan plan;
+  if (doc.contains("controller")) {
+    if (!doc["controller"].is_string() ||
+        !control::ParseControllerKind(doc["controller"].get<std::string>().c_str(), &plan.controller))
+      Bad(source, "key \"controller\" must be composite, position or velocity");
+  }
+  if (doc.contains("planning") &&
+      !(doc["planning"].is_string() && ParsePlanningMode(doc["planning"].get<std::string>().c_str(), &plan.planning)))
+    Bad(source, "key \"planning\" = " + doc["planning"].dump() + " must be \"auto\" or \"off\"");
+  if (doc.contains("seed") && doc["seed"].is_number_unsigned()) plan.seed = doc["seed"].get<std::uint64_t>();
+  ReadDetours(doc, plan);
+  ReadWaypoints(doc, source, plan);
+  if (doc.contains("reference")) {
+    const Json& ref = doc["reference"];
+    if (!ref.is_array()) Bad(source, "key \"reference\" must be an array of [x, y, z]");
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      const std::string key = "reference[" + std::to_string(i) + "]";
+      if (!ref[i].is_array() || ref[i].size() != 3) Bad(source, "key \"" + key + "\" must be [x, y, z]");
+      plan.reference.push_back(
+          {Finite(ref[i][0], source, key), Finite(ref[i][1], source, key), Finite(ref[i][2], source, key)});
+    }
+  }
+  if (plan.reference.size() < 2)
+    for (const auto& w : plan.waypoints) plan.reference.push_back(w.position);
+  if (doc.contains("spacing") && doc["spacing"].is_object()) {
+    const Json& s = doc["spacing"];
+    if (s.contains("kind") && s["kind"] == "uniform") {
+      plan.spacing.kind = SpacingSpec::Kind::kUniform;
+      if (s.contains("interval_m")) plan.spacing.interval_m = Finite(s["interval_m"], source, "spacing.interval_m");
+    }
+    if (s.contains("selected") && s["selected"].is_string()) plan.selected = s["selected"].get<std::string>();
+  }
+  ReadLegs(doc, source, plan);
   if (doc.contains("objective") && doc["objective"].is_object() &&
       doc["objective"].contains("smoothness_weight_m_per_deg"))
     plan.smoothness_weight_m_per_deg =
         Finite(doc["objective"]["smoothness_weight_m_per_deg"], source, "objective.smoothness_weight_m_per_deg");
-  if (doc.contains("predicted") && doc["predicted"].is_object()) {
-    const Json& p = doc["predicted"];
-    if (p.contains("cross_track_error_m"))
-      plan.predicted.cross_track_error_m = Finite(p["cross_track_error_m"], source, "predicted.cross_track_error_m");
-    if (p.contains("angular_difference_deg"))
-      plan.predicted.angular_difference_deg =
-          Finite(p["angular_difference_deg"], source, "predicted.angular_difference_deg");
-    if (p.contains("objective")) plan.predicted.objective = Finite(p["objective"], source, "predicted.objective");
-    if (p.contains("trials") && p["trials"].is_number_integer()) plan.predicted.trials = p["trials"].get<int>();
-    if (p.contains("completion_rate"))
-      plan.predicted.completion_rate = Finite(p["completion_rate"], source, "predicted.completion_rate");
-    if (p.contains("band") && p["band"].is_object()) {
-      const Json& b = p["band"];
-      plan.predicted.has_band = true;
-      if (b.contains("plants") && b["plants"].is_number_integer()) plan.predicted.band_plants = b["plants"].get<int>();
-      if (b.contains("fraction"))
-        plan.predicted.band_fraction = Finite(b["fraction"], source, "predicted.band.fraction");
-      if (b.contains("objective_min"))
-        plan.predicted.objective_min = Finite(b["objective_min"], source, "predicted.band.objective_min");
-      if (b.contains("objective_max"))
-        plan.predicted.objective_max = Finite(b["objective_max"], source, "predicted.band.objective_max");
-      if (b.contains("completion_min"))
-        plan.predicted.completion_min = Finite(b["completion_min"], source, "predicted.band.completion_min");
-    }
-    if (p.contains("model") && p["model"].is_object()) {
-      const Json& m = p["model"];
-      plan.predicted.has_model = true;
-      if (m.contains("cross_track_error_m"))
-        plan.predicted.model_cross_track_error_m =
-            Finite(m["cross_track_error_m"], source, "predicted.model.cross_track_error_m");
-      if (m.contains("angular_difference_deg"))
-        plan.predicted.model_angular_difference_deg =
-            Finite(m["angular_difference_deg"], source, "predicted.model.angular_difference_deg");
-      if (m.contains("objective"))
-        plan.predicted.model_objective = Finite(m["objective"], source, "predicted.model.objective");
-    }
-  }
+  ReadPredicted(doc, source, plan.predicted);
   if (doc.contains("safety")) plan.safety = ReadSafety(doc["safety"], source);
   if (doc.contains("scene")) {
     plan.scene = ParseSceneJson(doc["scene"].dump(), source + ": key \"scene\"");
     plan.has_scene = true;
   }
-  if (doc.contains("solver") && doc["solver"].is_object()) {
-    const Json& s = doc["solver"];
-    if (s.contains("status") && s["status"].is_string()) plan.solver.status = s["status"].get<std::string>();
-    if (s.contains("iterations") && s["iterations"].is_number_integer())
-      plan.solver.iterations = s["iterations"].get<int>();
-    if (s.contains("objective")) plan.solver.objective = Finite(s["objective"], source, "solver.objective");
-    if (s.contains("time_s")) plan.solver.time_s = Finite(s["time_s"], source, "solver.time_s");
-    if (s.contains("message") && s["message"].is_string()) plan.solver.message = s["message"].get<std::string>();
-  }
+  ReadSolver(doc, source, plan.solver);
   return plan;
 }
 
