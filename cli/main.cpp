@@ -18,18 +18,8 @@ int Fail(const std::string& message, int code) {
   return code;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using tetherplan::cli::BenchArgs;
-  using tetherplan::cli::PlanArgs;
-  using tetherplan::cli::SimulateArgs;
-
-  CLI::App app{"tetherplan: plans and executes paths for tethered UAVs"};
-  app.set_version_flag("--version", std::string("tetherplan ") + tetherplan::kVersion);
-  app.require_subcommand(1);
-
-  PlanArgs plan;
+// tetherplan plan's options; *max_speed is --max-speed (given or not).
+CLI::App* AddPlan(CLI::App& app, tetherplan::cli::PlanArgs& plan, CLI::Option** max_speed_out) {
   CLI::App* plan_cmd = app.add_subcommand("plan", "a Cartesian path in, an optimised waypoint plan out");
   plan_cmd->add_option("INPUT", plan.input, "path file (CSV x,y,z or JSON)")->required();
   plan_cmd->add_option("-o,--output", plan.output, "plan file (default: stdout)");
@@ -55,8 +45,11 @@ int main(int argc, char** argv) {
                        "flights of the finished plan over the plant band before it is written (0: none)")
       ->capture_default_str();
   plan_cmd->add_flag("--verbose", plan.verbose, "the optimiser's report and wall times on stderr");
+  *max_speed_out = max_speed;
+  return plan_cmd;
+}
 
-  SimulateArgs sim;
+CLI::App* AddSimulate(CLI::App& app, tetherplan::cli::SimulateArgs& sim) {
   CLI::App* sim_cmd = app.add_subcommand("simulate", "fly a plan in the simulated tether plant");
   sim_cmd->add_option("PLAN", sim.plan, "plan JSON written by tetherplan plan")->required();
   sim_cmd->add_option("--trials", sim.trials, "number of trials")->capture_default_str();
@@ -70,8 +63,10 @@ int main(int argc, char** argv) {
                    "paper (Eq. 10 exactly) | dls (damped least squares near the apex)")
       ->capture_default_str();
   sim_cmd->add_option("--view", sim.view, "write the 3-D page of the plan and these flights (HTML)");
+  return sim_cmd;
+}
 
-  tetherplan::cli::TuneArgs tune;
+CLI::App* AddTune(CLI::App& app, tetherplan::cli::TuneArgs& tune) {
   CLI::App* tune_cmd = app.add_subcommand("tune", "tune the controllers' parameters on simulated flights (NLopt)");
   tune_cmd->add_option("--controller", tune.controller, "composite|position|velocity")->capture_default_str();
   tune_cmd->add_option("--evaluations", tune.evaluations, "NLopt's budget of objective evaluations")
@@ -83,8 +78,10 @@ int main(int argc, char** argv) {
   tune_cmd->add_option("--plant", tune.plant, "plant parameters JSON");
   tune_cmd->add_option("-o,--output", tune.output, "tuning record JSON (default: stdout)");
   tune_cmd->add_flag("--gains-only", tune.gains_only, "tune the gains only (speed 0.3 m/s, radius 0.4 m kept)");
+  return tune_cmd;
+}
 
-  tetherplan::cli::ExportArgs exp;
+CLI::App* AddExport(CLI::App& app, tetherplan::cli::ExportArgs& exp) {
   CLI::App* export_cmd =
       app.add_subcommand("export", "write a plan for ground stations and autopilots (QGroundControl, MAVLink)");
   export_cmd->add_option("PLAN", exp.plan, "plan JSON written by tetherplan plan")->required();
@@ -97,6 +94,29 @@ int main(int argc, char** argv) {
                    "compass direction of the reel frame's +z, degrees clockwise from north")
       ->capture_default_str();
   export_cmd->add_option("-o,--output", exp.output, "output file (default: stdout)");
+  return export_cmd;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using tetherplan::cli::BenchArgs;
+  using tetherplan::cli::PlanArgs;
+  using tetherplan::cli::SimulateArgs;
+
+  CLI::App app{"tetherplan: plans and executes paths for tethered UAVs"};
+  app.set_version_flag("--version", std::string("tetherplan ") + tetherplan::kVersion);
+  app.require_subcommand(1);
+
+  PlanArgs plan;
+  CLI::Option* max_speed = nullptr;
+  CLI::App* plan_cmd = AddPlan(app, plan, &max_speed);
+  SimulateArgs sim;
+  CLI::App* sim_cmd = AddSimulate(app, sim);
+  tetherplan::cli::TuneArgs tune;
+  CLI::App* tune_cmd = AddTune(app, tune);
+  tetherplan::cli::ExportArgs exp;
+  CLI::App* export_cmd = AddExport(app, exp);
 
   BenchArgs bench;
   CLI::App* bench_cmd =

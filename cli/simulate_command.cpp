@@ -53,6 +53,59 @@ nlohmann::ordered_json TrialJson(const control::TrialMetrics& m, const control::
     j["collision"] = {{"time_s", s.collision_time_s}, {"obstacle", s.collision_obstacle}, {"by", s.collision_by}};
   return j;
 }
+// The metrics JSON (the contract's): every trial, then the aggregate.
+std::string MetricsJson(const SimulateArgs& args, const planner::JudgedFlights& flights) {
+  const control::AggregateMetrics agg = control::Aggregate(flights.metrics);
+  const planner::FlightSafety& worst = flights.worst;
+  nlohmann::ordered_json doc;
+  doc["plan"] = args.plan;
+  doc["seed"] = args.seed;
+  doc["trials"] = nlohmann::ordered_json::array();
+  for (std::size_t t = 0; t < flights.records.size(); ++t)
+    doc["trials"].push_back(TrialJson(flights.metrics[t], flights.records[t], flights.safety[t]));
+  nlohmann::ordered_json& a = doc["aggregate"];
+  a["trials"] = agg.trials;
+  a["completed"] = agg.completion_rate;
+  control::PutMetrics(a, agg);
+  a["collisions"] = flights.collisions;
+  a["uav_clearance_min_m"] = NumberOrNull(worst.uav_clearance_m);
+  a["tether_clearance_min_m"] = NumberOrNull(worst.tether_clearance_m);
+  a["ground_clearance_min_m"] = NumberOrNull(worst.ground_clearance_m);
+  a["height_margin_min_m"] = NumberOrNull(worst.height_margin_m);
+  a["length_margin_min_m"] = NumberOrNull(worst.length_margin_m);
+  a["cone_samples"] = worst.cone_samples;
+  return doc.dump(2) + "\n";
+}
+
+// The summary line, and a line per trial that did not complete.
+std::string Summary(const SimulateArgs& args, const planner::Plan& plan, const planner::Scene& scene,
+                    const planner::JudgedFlights& flights) {
+  const std::vector<control::TrialMetrics>& metrics = flights.metrics;
+  const control::AggregateMetrics agg = control::Aggregate(metrics);
+  const planner::FlightSafety& worst = flights.worst;
+  const int collisions = flights.collisions;
+  std::ostringstream summary;
+  int completed = 0;
+  for (const auto& m : metrics) completed += m.completed ? 1 : 0;
+  summary << "simulated " << args.trials << " trial(s) of " << args.plan << " (" << control::ToString(plan.controller)
+          << ", " << plan.waypoints.size() << " waypoints): " << completed << " completed; cross-track error mean "
+          << Fixed(agg.cross_track_error_mean_m, 3) << " m, max " << Fixed(agg.cross_track_error_max_m, 3)
+          << " m; angular difference " << Fixed(agg.angular_difference_mean_deg, 2) << " deg; J "
+          << Fixed(agg.objective, 4) << "; time "
+          << Fixed(agg.time_s, 2) << " s";
+  if (!scene.obstacles.empty())
+    summary << "; " << collisions << " collided; clearance min UAV " << Fixed(worst.uav_clearance_m, 3) << " m, tether "
+            << Fixed(worst.tether_clearance_m, 3) << " m, ground " << Fixed(worst.ground_clearance_m, 3) << " m";
+  else if (collisions > 0)  // the ground: there is always one
+    summary << "; " << collisions << " collided; clearance min ground " << Fixed(worst.ground_clearance_m, 3) << " m";
+  summary << "\n";
+  for (std::size_t t = 0; t < metrics.size(); ++t)
+    if (!metrics[t].completed)
+      summary << "  trial " << metrics[t].trial << ": " << metrics[t].status << " at " << Fixed(metrics[t].time_s, 2)
+              << " s" << (flights.records[t].fault.empty() ? "" : " (" + flights.records[t].fault + ")") << "\n";
+  return summary.str();
+}
+
 }  // namespace
 
 int RunSimulate(const SimulateArgs& args) {
@@ -84,34 +137,8 @@ int RunSimulate(const SimulateArgs& args) {
   const planner::JudgedFlights flights =
       planner::FlyJudged(plan, scene, plant, options, args.trials, args.seed,
                          !args.trajectory.empty() || !args.view.empty());
-  const std::vector<control::FlightRecord>& records = flights.records;
-  const std::vector<control::TrialMetrics>& metrics = flights.metrics;
-  const std::vector<planner::FlightSafety>& safety = flights.safety;
-  const control::AggregateMetrics agg = control::Aggregate(metrics);
-  const planner::FlightSafety& worst = flights.worst;
-  const int collisions = flights.collisions;
-
-  if (!args.trajectory.empty()) WriteFileAtomically(args.trajectory, viewer::TrajectoryCsv(records), inputs);
-  if (!args.metrics.empty()) {
-    nlohmann::ordered_json doc;
-    doc["plan"] = args.plan;
-    doc["seed"] = args.seed;
-    doc["trials"] = nlohmann::ordered_json::array();
-    for (std::size_t t = 0; t < records.size(); ++t)
-      doc["trials"].push_back(TrialJson(metrics[t], records[t], safety[t]));
-    nlohmann::ordered_json& a = doc["aggregate"];
-    a["trials"] = agg.trials;
-    a["completed"] = agg.completion_rate;
-    control::PutMetrics(a, agg);
-    a["collisions"] = collisions;
-    a["uav_clearance_min_m"] = NumberOrNull(worst.uav_clearance_m);
-    a["tether_clearance_min_m"] = NumberOrNull(worst.tether_clearance_m);
-    a["ground_clearance_min_m"] = NumberOrNull(worst.ground_clearance_m);
-    a["height_margin_min_m"] = NumberOrNull(worst.height_margin_m);
-    a["length_margin_min_m"] = NumberOrNull(worst.length_margin_m);
-    a["cone_samples"] = worst.cone_samples;
-    WriteFileAtomically(args.metrics, doc.dump(2) + "\n", inputs);
-  }
+  if (!args.trajectory.empty()) WriteFileAtomically(args.trajectory, viewer::TrajectoryCsv(flights.records), inputs);
+  if (!args.metrics.empty()) WriteFileAtomically(args.metrics, MetricsJson(args, flights), inputs);
   if (!args.view.empty()) {
     viewer::ViewInput view;
     view.title = std::filesystem::path(args.plan).filename().string();
@@ -125,29 +152,11 @@ int RunSimulate(const SimulateArgs& args) {
     view.measured_source = "tetherplan simulate";
     WriteViewPage(args.view, std::move(view), inputs);
   }
-  std::ostringstream summary;
-  int completed = 0;
-  for (const auto& m : metrics) completed += m.completed ? 1 : 0;
-  summary << "simulated " << args.trials << " trial(s) of " << args.plan << " (" << control::ToString(plan.controller)
-          << ", " << plan.waypoints.size() << " waypoints): " << completed << " completed; cross-track error mean "
-          << Fixed(agg.cross_track_error_mean_m, 3) << " m, max " << Fixed(agg.cross_track_error_max_m, 3)
-          << " m; angular difference " << Fixed(agg.angular_difference_mean_deg, 2) << " deg; J "
-          << Fixed(agg.objective, 4) << "; time "
-          << Fixed(agg.time_s, 2) << " s";
-  if (!scene.obstacles.empty())
-    summary << "; " << collisions << " collided; clearance min UAV " << Fixed(worst.uav_clearance_m, 3) << " m, tether "
-            << Fixed(worst.tether_clearance_m, 3) << " m, ground " << Fixed(worst.ground_clearance_m, 3) << " m";
-  else if (collisions > 0)  // the ground: there is always one
-    summary << "; " << collisions << " collided; clearance min ground " << Fixed(worst.ground_clearance_m, 3) << " m";
-  summary << "\n";
-  for (std::size_t t = 0; t < metrics.size(); ++t)
-    if (!metrics[t].completed)
-      summary << "  trial " << metrics[t].trial << ": " << metrics[t].status << " at " << Fixed(metrics[t].time_s, 2)
-              << " s" << (records[t].fault.empty() ? "" : " (" + records[t].fault + ")") << "\n";
+  const std::string summary = Summary(args, plan, scene, flights);
   if (args.trajectory.empty() && args.metrics.empty() && args.view.empty())
-    WriteStdout(summary.str());
+    WriteStdout(summary);
   else
-    std::cerr << summary.str();
+    std::cerr << summary;
   return 0;
 }
 
