@@ -141,6 +141,64 @@ std::function<void(std::int64_t, std::int64_t)> CampaignProgress(const char* wha
   };
 }
 
+// tetherplan-mpi: rank r flies its own interleaved part of the slice; rank 0 gathers the rows and
+// writes the outputs.
+int FlyOnRanks(const campaign::Campaign& c, const campaign::Slice& s, const BenchArgs& args, RankExchange& mpi) {
+  // Rank r flies its own interleaved part of the slice; rank 0 gathers the rows and writes.
+  campaign::Slice rank_slice;
+  rank_slice.k = mpi.rank;
+  rank_slice.n = mpi.ranks;
+  rank_slice.flights = s.flights;
+  rank_slice.chunk = std::max<std::int64_t>(1, s.flights / (static_cast<std::int64_t>(mpi.ranks) * 256));
+  campaign::RunOptions o;
+  o.skip = [&](std::int64_t f) { return !s.Has(f) || !rank_slice.Has(f); };
+  if (mpi.rank == 0) {
+    o.progress = CampaignProgress("flights");
+    o.plan_progress = CampaignProgress("plans");
+  }
+  std::string text;
+  for (const std::string& row : campaign::RunFlights(c, o)) text += row + "\n";
+  const std::string all = mpi.gather(text);
+  if (mpi.rank != 0) return 0;
+  std::vector<campaign::FlightRow> rows;
+  // The ranks' rows arrive rank after rank; WriteOutputs puts them in flight order.
+  std::istringstream in(all);
+  std::string line;
+  long number = 0;
+  while (std::getline(in, line)) rows.push_back(campaign::ParseFlightsCsvRow(c, line, "gathered rows", ++number));
+  WriteOutputs(c, rows, s, args.out, args.quiet);
+  return 0;
+}
+
+// --resume: the rows an interrupted run finished (true: the run had finished, and its outputs are
+// rewritten from its rows); without it, the directory's old outputs removed.
+bool FinishedOrKept(const campaign::Campaign& c, const campaign::Slice& s, const BenchArgs& args,
+                    const std::string& manifest, std::vector<campaign::FlightRow>& kept) {
+  const std::string& dir = args.out;
+  const std::string partial = dir + "/flights.partial.csv";
+  std::error_code ec;
+  if (args.resume) {
+    std::ifstream m(dir + "/manifest.json");
+    if (m) {
+      std::string text((std::istreambuf_iterator<char>(m)), std::istreambuf_iterator<char>());
+      if (text != manifest)
+        throw Error(ErrorKind::kMalformedInput,
+                    dir + "/manifest.json: not this campaign's slice (another campaign, seed, size or shard); "
+                          "resume with the same arguments, or run without --resume");
+      if (fs::exists(dir + "/flights.csv", ec) && !fs::exists(partial, ec)) {
+        // Finished already: nothing is flown again, the outputs are rewritten from the rows.
+        WriteOutputs(c, campaign::ReadFlightsCsv(c, dir + "/flights.csv", false), s, dir, args.quiet);
+        return true;
+      }
+      for (auto& r : campaign::ReadFlightsCsv(c, partial, true))
+        if (s.Has(r.flight)) kept.push_back(std::move(r));
+    }
+  } else {
+    for (const char* f : {"/flights.partial.csv", "/flights.csv", "/summary.json", "/summary.md"}) fs::remove(dir + f, ec);
+  }
+  return false;
+}
+
 }  // namespace
 
 int RunCampaignBench(const BenchArgs& args, RankExchange* mpi) {
@@ -168,54 +226,10 @@ int RunCampaignBench(const BenchArgs& args, RankExchange* mpi) {
   const std::string partial = dir + "/flights.partial.csv";
   const std::string manifest = campaign::ManifestJson(c, s);
 
-  if (mpi != nullptr) {
-    // Rank r flies its own interleaved part of the slice; rank 0 gathers the rows and writes.
-    campaign::Slice rank_slice;
-    rank_slice.k = mpi->rank;
-    rank_slice.n = mpi->ranks;
-    rank_slice.flights = s.flights;
-    rank_slice.chunk = std::max<std::int64_t>(1, s.flights / (static_cast<std::int64_t>(mpi->ranks) * 256));
-    campaign::RunOptions o;
-    o.skip = [&](std::int64_t f) { return !s.Has(f) || !rank_slice.Has(f); };
-    if (mpi->rank == 0) {
-      o.progress = CampaignProgress("flights");
-      o.plan_progress = CampaignProgress("plans");
-    }
-    std::string text;
-    for (const std::string& row : campaign::RunFlights(c, o)) text += row + "\n";
-    const std::string all = mpi->gather(text);
-    if (mpi->rank != 0) return 0;
-    std::vector<campaign::FlightRow> rows;
-    // The ranks' rows arrive rank after rank; WriteOutputs puts them in flight order.
-    std::istringstream in(all);
-    std::string line;
-    long number = 0;
-    while (std::getline(in, line)) rows.push_back(campaign::ParseFlightsCsvRow(c, line, "gathered rows", ++number));
-    WriteOutputs(c, rows, s, dir, args.quiet);
-    return 0;
-  }
+  if (mpi != nullptr) return FlyOnRanks(c, s, args, *mpi);
 
   std::vector<campaign::FlightRow> kept;
-  std::error_code ec;
-  if (args.resume) {
-    std::ifstream m(dir + "/manifest.json");
-    if (m) {
-      std::string text((std::istreambuf_iterator<char>(m)), std::istreambuf_iterator<char>());
-      if (text != manifest)
-        throw Error(ErrorKind::kMalformedInput,
-                    dir + "/manifest.json: not this campaign's slice (another campaign, seed, size or shard); "
-                          "resume with the same arguments, or run without --resume");
-      if (fs::exists(dir + "/flights.csv", ec) && !fs::exists(partial, ec)) {
-        // Finished already: nothing is flown again, the outputs are rewritten from the rows.
-        WriteOutputs(c, campaign::ReadFlightsCsv(c, dir + "/flights.csv", false), s, dir, args.quiet);
-        return 0;
-      }
-      for (auto& r : campaign::ReadFlightsCsv(c, partial, true))
-        if (s.Has(r.flight)) kept.push_back(std::move(r));
-    }
-  } else {
-    for (const char* f : {"/flights.partial.csv", "/flights.csv", "/summary.json", "/summary.md"}) fs::remove(dir + f, ec);
-  }
+  if (FinishedOrKept(c, s, args, manifest, kept)) return 0;
   WriteFileAtomically(dir + "/manifest.json", manifest);
   WriteFileAtomically(dir + "/campaign.json", c.canonical);
   // Rewrite the partial file with the rows kept (a line cut short is gone), then append.

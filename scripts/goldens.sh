@@ -3,7 +3,7 @@
 # leave behaviour byte for byte as it was:
 #   scripts/goldens.sh BIN OUT_DIR      # then: diff -r before/ after/
 # Plans (the paper's paths, the box scene; seeds 0, 1, 7; optimised and uniform; both plants),
-# simulate --metrics, bench --suite paper, a campaign's rows, tune.  Timings and the "in N ms"
+# simulate --metrics, bench --suite paper (both plants), optimizer and safety, a campaign's rows, tune.  Timings and the "in N ms"
 # figures of --verbose are not recorded (they are the only bytes that may differ).
 set -euo pipefail
 bin=${1:?usage: goldens.sh BIN OUT_DIR}
@@ -45,6 +45,8 @@ done
 "$bin" bench --suite paper --trials 1 --seed 1 --plant data/plants/dynamic.json --out "$out/bench_paper_dyn" \
   >"$out/bench_paper_dyn.stdout"
 "$bin" bench --campaign paper --flights 3000 --out "$out/camp_paper" >"$out/camp_paper.stdout"
+"$bin" bench --suite optimizer --trials 2 --out "$out/bench_opt" --quiet 2>/dev/null
+"$bin" bench --suite safety --trials 2 --out "$out/bench_saf" --quiet 2>/dev/null
 "$bin" tune -o "$out/tune.json" --evaluations 6 >"$out/tune.stdout" 2>&1 || true
 find "$out" -name '*.json' -o -name '*.csv' -o -name '*.md' -o -name '*.stdout' | sort >/dev/null
 echo "goldens in $out"
