@@ -38,60 +38,58 @@ std::string CandidateName(control::ControllerKind c, double h) {
   return std::string(control::ToString(c)) + "/" + Fixed(h, 1);
 }
 
-}  // namespace
-
-int RunOptimizerBench(const BenchArgs& args, const model::PlantParams& plant) {
-  planner::ConfigureOmpl(args.seed);  // the obstacle mission's detour: before any OMPL use
-  const int trials = args.trials;
-  const std::string out = PrepareOutputDirectory(args.out);
-  const auto& missions = campaign::OptimizerMissions();
-  const std::vector<campaign::SuitePlant> plants = campaign::OptimizerPlants(plant);
-
-  // The plans: for every mission, the fifteen uniform ones and the optimised one.
-  std::vector<std::vector<Candidate>> plans(missions.size());
-  for (std::size_t m = 0; m < missions.size(); ++m) {
-    planner::PlanRequest base;
-    base.path = missions[m].corners;
-    base.source = missions[m].name;
-    base.scene = missions[m].scene;
-    base.planning = missions[m].planning;
-    base.seed = args.seed;
-    base.prediction_trials = 0;
-    // One reference for all sixteen plans: OMPL's generator is seeded once per process and moves
-    // on with every detour, so planning each plan's detour anew would compare different paths.
-    {
-      planner::PlanRequest r = base;
-      r.spacing.kind = planner::SpacingSpec::Kind::kUniform;
-      r.spacing.interval_m = 1.0;
-      base.path = planner::MakePlan(r).plan.reference;
-      base.planning = planner::PlanningMode::kOff;  // the reference is already valid in the scene
-    }
-    // The reference was planned with its tracking margins and verified in flight (safety_verification.hpp); the
-    // sixteen plans on it are compared on the judging flights, not re-verified one by one.
-    base.safety.trials = 0;
-    for (control::ControllerKind c :
-         {control::ControllerKind::kPosition, control::ControllerKind::kVelocity, control::ControllerKind::kComposite})
-      for (double h : campaign::PaperIntervals()) {
-        planner::PlanRequest r = base;
-        r.controller = c;
-        r.spacing.kind = planner::SpacingSpec::Kind::kUniform;
-        r.spacing.interval_m = h;
-        plans[m].push_back({CandidateName(c, h), planner::MakePlan(r).plan, {}});
-      }
+// The sixteen plans of a mission: the fifteen uniform ones on one reference (OMPL's generator is
+// seeded once per process and moves on with every detour, so planning each plan's detour anew
+// would compare different paths) and the optimised one.
+std::vector<Candidate> MissionCandidates(const campaign::SuiteMission& m, std::uint64_t seed) {
+  std::vector<Candidate> out;
+  planner::PlanRequest base;
+  base.path = m.corners;
+  base.source = m.name;
+  base.scene = m.scene;
+  base.planning = m.planning;
+  base.seed = seed;
+  base.prediction_trials = 0;
+  // One reference for all sixteen plans: OMPL's generator is seeded once per process and moves
+  // on with every detour, so planning each plan's detour anew would compare different paths.
+  {
     planner::PlanRequest r = base;
-    r.controller = control::ControllerKind::kComposite;
-    const planner::PlanResult optimized = planner::MakePlan(r);
-    plans[m].push_back({"optimized", optimized.plan, optimized.optimizer});
-    std::cerr << "tetherplan: " << missions[m].name << ": optimised (" << optimized.plan.selected << ", "
-              << optimized.plan.waypoints.size() << " waypoints)\n";
+    r.spacing.kind = planner::SpacingSpec::Kind::kUniform;
+    r.spacing.interval_m = 1.0;
+    base.path = planner::MakePlan(r).plan.reference;
+    base.planning = planner::PlanningMode::kOff;  // the reference is already valid in the scene
   }
-  const int per_mission = static_cast<int>(plans.front().size());
-  const int optimized_index = per_mission - 1;
+  // The reference was planned with its tracking margins and verified in flight (safety_verification.hpp); the
+  // sixteen plans on it are compared on the judging flights, not re-verified one by one.
+  base.safety.trials = 0;
+  for (control::ControllerKind c :
+       {control::ControllerKind::kPosition, control::ControllerKind::kVelocity, control::ControllerKind::kComposite})
+    for (double h : campaign::PaperIntervals()) {
+      planner::PlanRequest r = base;
+      r.controller = c;
+      r.spacing.kind = planner::SpacingSpec::Kind::kUniform;
+      r.spacing.interval_m = h;
+      out.push_back({CandidateName(c, h), planner::MakePlan(r).plan, {}});
+    }
+  planner::PlanRequest r = base;
+  r.controller = control::ControllerKind::kComposite;
+  const planner::PlanResult optimized = planner::MakePlan(r);
+  out.push_back({"optimized", optimized.plan, optimized.optimizer});
+  std::cerr << "tetherplan: " << m.name << ": optimised (" << optimized.plan.selected << ", "
+            << optimized.plan.waypoints.size() << " waypoints)\n";
+  return out;
+}
 
-  // Every flight: mission x plant x candidate x (selection + evaluation) trials, in fixed slots.
+// Every flight: mission x plant x candidate x (selection + evaluation) trials, in fixed slots.
+std::vector<control::TrialMetrics> FlyCandidates(const std::vector<campaign::SuiteMission>& missions,
+                                                 const std::vector<campaign::SuitePlant>& plants,
+                                                 const std::vector<std::vector<Candidate>>& plans, int trials,
+                                                 std::uint64_t base_seed) {
+  const int per_mission = static_cast<int>(plans.front().size());
   const int sets = 2;
   const int jobs = static_cast<int>(missions.size() * plants.size()) * per_mission * sets * trials;
-  const std::uint64_t selection_seed = model::DeriveSeed(args.seed, 0x73656c), evaluation_seed = model::DeriveSeed(args.seed, 0x6576616c);
+  const std::uint64_t selection_seed = model::DeriveSeed(base_seed, 0x73656c),
+                      evaluation_seed = model::DeriveSeed(base_seed, 0x6576616c);
   planner::FlightBatch batch;  // the executor configured for the default plant
   // Judged against the mission's scene as `simulate` judges it: a contact ends the trial.
   for (std::size_t m = 0; m < missions.size(); ++m)
@@ -117,7 +115,99 @@ int RunOptimizerBench(const BenchArgs& args, const model::PlantParams& plant) {
     batch.flights.push_back({m * per_mission + k, p, t, seed});
   }
   batch.progress = ProgressBar();
-  const std::vector<control::TrialMetrics> metrics = planner::MetricsOf(planner::FlyBatch(batch));
+  return planner::MetricsOf(planner::FlyBatch(batch));
+
+}
+
+// The report's tally over every mission and plant.
+struct Tally {
+  int within = 0, under_median = 0, complete = 0, cells = 0, beats = 0;
+  double ratio_sum = 0.0;
+};
+
+// One mission in one plant: the optimised plan against the hindsight best of the fifteen (chosen
+// on the selection trials), the median and the best on the evaluation seeds; a markdown row, a
+// JSON result, a CSV line per plan.  Returns optimised / hindsight best.
+double ReportMission(const std::string& mission, const std::string& plant_name, const std::vector<Candidate>& candidates,
+                     const std::vector<Cell>& c, Tally& t, std::ostringstream& md, nlohmann::ordered_json& doc,
+                     std::string& csv) {
+  using Json = nlohmann::ordered_json;
+  const int per_mission = static_cast<int>(candidates.size());
+  const int optimized_index = per_mission - 1;
+  int hindsight = 0;
+  for (int k = 1; k < optimized_index; ++k) {
+    const auto &a = c[k].selection, &b = c[hindsight].selection;
+    if (a.completion_rate > b.completion_rate ||
+        (a.completion_rate == b.completion_rate && a.objective < b.objective))
+      hindsight = k;
+  }
+  std::vector<double> eval;
+  int oracle = 0;
+  for (int k = 0; k < optimized_index; ++k) {
+    eval.push_back(c[k].evaluation.objective);
+    if (c[k].evaluation.objective < c[oracle].evaluation.objective) oracle = k;
+  }
+  std::sort(eval.begin(), eval.end());
+  const double median = eval[eval.size() / 2];
+  const control::AggregateMetrics& o = c[optimized_index].evaluation;
+  const double hb = c[hindsight].evaluation.objective;
+  const double ratio = o.objective / hb;
+  ++t.cells;
+  t.within += ratio <= 1.05 ? 1 : 0;
+  t.beats += ratio < 1.0 ? 1 : 0;
+  t.under_median += o.objective <= median ? 1 : 0;
+  t.complete += o.completion_rate == 1.0 ? 1 : 0;
+  t.ratio_sum += ratio;
+  const Candidate& opt = candidates[optimized_index];
+  md << "| " << mission << " | " << opt.plan.selected << " | " << opt.plan.waypoints.size() << " | "
+     << Fixed(o.objective, 4) << " | " << Fixed(o.cross_track_error_mean_m, 3) << " | "
+     << Fixed(o.angular_difference_mean_deg, 2) << " | " << Fixed(o.completion_rate * 100.0, 0) << " % | "
+     << candidates[hindsight].name << " | " << Fixed(hb, 4) << " | " << Fixed(ratio, 3) << " | " << Fixed(median, 4)
+     << " | " << candidates[oracle].name << " " << Fixed(c[oracle].evaluation.objective, 4) << " | "
+     << Fixed(opt.plan.predicted.objective, 4) << " (" << Fixed(opt.plan.predicted.objective_min, 3) << "-"
+     << Fixed(opt.plan.predicted.objective_max, 3) << ") |\n";
+  Json r;
+  r["mission"] = mission;
+  r["plant"] = plant_name;
+  r["optimized"] = {{"selected", opt.plan.selected},
+                    {"waypoints", opt.plan.waypoints.size()},
+                    {"objective", o.objective},
+                    {"cross_track_error_m", o.cross_track_error_mean_m},
+                    {"angular_difference_deg", o.angular_difference_mean_deg},
+                    {"completion", o.completion_rate},
+                    {"predicted_objective", opt.plan.predicted.objective},
+                    {"model_objective", opt.plan.predicted.model_objective}};
+  r["hindsight_best"] = {{"plan", candidates[hindsight].name}, {"objective", hb}};
+  r["ratio"] = ratio;
+  r["median"] = median;
+  r["best_on_evaluation_seeds"] = {{"plan", candidates[oracle].name},
+                                   {"objective", c[oracle].evaluation.objective}};
+  doc["results"].push_back(r);
+  for (int k = 0; k < per_mission; ++k)
+    csv += mission + "," + plant_name + "," + candidates[k].name + "," +
+           std::to_string(candidates[k].plan.waypoints.size()) + "," + Fixed(c[k].selection.objective, 5) + "," +
+           Fixed(c[k].selection.completion_rate, 3) + "," + Fixed(c[k].evaluation.objective, 5) + "," +
+           Fixed(c[k].evaluation.cross_track_error_mean_m, 5) + "," +
+           Fixed(c[k].evaluation.angular_difference_mean_deg, 4) + "," + Fixed(c[k].evaluation.completion_rate, 3) +
+           "\n";
+  return ratio;
+}
+
+}  // namespace
+
+int RunOptimizerBench(const BenchArgs& args, const model::PlantParams& plant) {
+  planner::ConfigureOmpl(args.seed);  // the obstacle mission's detour: before any OMPL use
+  const int trials = args.trials;
+  const std::string out = PrepareOutputDirectory(args.out);
+  const auto& missions = campaign::OptimizerMissions();
+  const std::vector<campaign::SuitePlant> plants = campaign::OptimizerPlants(plant);
+
+  // The plans: for every mission, the fifteen uniform ones and the optimised one.
+  std::vector<std::vector<Candidate>> plans;
+  for (const campaign::SuiteMission& m : missions) plans.push_back(MissionCandidates(m, args.seed));
+  const int per_mission = static_cast<int>(plans.front().size());
+  const int sets = 2;
+  const std::vector<control::TrialMetrics> metrics = FlyCandidates(missions, plants, plans, trials, args.seed);
 
   auto cell = [&](std::size_t m, std::size_t p, int k) {
     Cell c;
@@ -149,8 +239,7 @@ int RunOptimizerBench(const BenchArgs& args, const model::PlantParams& plant) {
   std::string csv =
       "mission,plant,plan,waypoints,selection_objective,selection_completion,objective,cross_track_error_m,"
       "angular_difference_deg,completion\n";
-  int within = 0, under_median = 0, complete = 0, cells = 0, beats = 0;
-  double ratio_sum = 0.0;
+  Tally tally;
   for (std::size_t p = 0; p < plants.size(); ++p) {
     md << "\n## Plant `" << plants[p].name << "`: " << plants[p].description << "\n\n"
        << "| mission | optimised: kept | waypoints | J | CTE (m) | angle (deg) | done | hindsight best | its J | "
@@ -160,79 +249,23 @@ int RunOptimizerBench(const BenchArgs& args, const model::PlantParams& plant) {
     for (std::size_t m = 0; m < missions.size(); ++m) {
       std::vector<Cell> c;
       for (int k = 0; k < per_mission; ++k) c.push_back(cell(m, p, k));
-      int hindsight = 0;
-      for (int k = 1; k < optimized_index; ++k) {
-        const auto &a = c[k].selection, &b = c[hindsight].selection;
-        if (a.completion_rate > b.completion_rate ||
-            (a.completion_rate == b.completion_rate && a.objective < b.objective))
-          hindsight = k;
-      }
-      std::vector<double> eval;
-      int oracle = 0;
-      for (int k = 0; k < optimized_index; ++k) {
-        eval.push_back(c[k].evaluation.objective);
-        if (c[k].evaluation.objective < c[oracle].evaluation.objective) oracle = k;
-      }
-      std::sort(eval.begin(), eval.end());
-      const double median = eval[eval.size() / 2];
-      const control::AggregateMetrics& o = c[optimized_index].evaluation;
-      const double hb = c[hindsight].evaluation.objective;
-      const double ratio = o.objective / hb;
-      ++cells;
-      within += ratio <= 1.05 ? 1 : 0;
-      beats += ratio < 1.0 ? 1 : 0;
-      under_median += o.objective <= median ? 1 : 0;
-      complete += o.completion_rate == 1.0 ? 1 : 0;
-      ratio_sum += ratio;
-      plant_ratio += ratio;
-      const Candidate& opt = plans[m][optimized_index];
-      md << "| " << missions[m].name << " | " << opt.plan.selected << " | " << opt.plan.waypoints.size() << " | "
-         << Fixed(o.objective, 4) << " | " << Fixed(o.cross_track_error_mean_m, 3) << " | "
-         << Fixed(o.angular_difference_mean_deg, 2) << " | " << Fixed(o.completion_rate * 100.0, 0) << " % | "
-         << plans[m][hindsight].name << " | " << Fixed(hb, 4) << " | " << Fixed(ratio, 3) << " | " << Fixed(median, 4)
-         << " | " << plans[m][oracle].name << " " << Fixed(c[oracle].evaluation.objective, 4) << " | "
-         << Fixed(opt.plan.predicted.objective, 4) << " (" << Fixed(opt.plan.predicted.objective_min, 3) << "-"
-         << Fixed(opt.plan.predicted.objective_max, 3) << ") |\n";
-      Json r;
-      r["mission"] = missions[m].name;
-      r["plant"] = plants[p].name;
-      r["optimized"] = {{"selected", opt.plan.selected},
-                        {"waypoints", opt.plan.waypoints.size()},
-                        {"objective", o.objective},
-                        {"cross_track_error_m", o.cross_track_error_mean_m},
-                        {"angular_difference_deg", o.angular_difference_mean_deg},
-                        {"completion", o.completion_rate},
-                        {"predicted_objective", opt.plan.predicted.objective},
-                        {"model_objective", opt.plan.predicted.model_objective}};
-      r["hindsight_best"] = {{"plan", plans[m][hindsight].name}, {"objective", hb}};
-      r["ratio"] = ratio;
-      r["median"] = median;
-      r["best_on_evaluation_seeds"] = {{"plan", plans[m][oracle].name},
-                                       {"objective", c[oracle].evaluation.objective}};
-      doc["results"].push_back(r);
-      for (int k = 0; k < per_mission; ++k)
-        csv += missions[m].name + "," + plants[p].name + "," + plans[m][k].name + "," +
-               std::to_string(plans[m][k].plan.waypoints.size()) + "," + Fixed(c[k].selection.objective, 5) + "," +
-               Fixed(c[k].selection.completion_rate, 3) + "," + Fixed(c[k].evaluation.objective, 5) + "," +
-               Fixed(c[k].evaluation.cross_track_error_mean_m, 5) + "," +
-               Fixed(c[k].evaluation.angular_difference_mean_deg, 4) + "," + Fixed(c[k].evaluation.completion_rate, 3) +
-               "\n";
+      plant_ratio += ReportMission(missions[m].name, plants[p].name, plans[m], c, tally, md, doc, csv);
     }
     md << "\nMean optimised / hindsight best in `" << plants[p].name << "`: "
        << Fixed(plant_ratio / static_cast<double>(missions.size()), 3) << "\n";
   }
   md << "\n## Summary\n\n"
-     << "- within 5 % of the hindsight best: " << within << " of " << cells << "\n"
-     << "- better than the hindsight best: " << beats << " of " << cells << "\n"
-     << "- no worse than the median of the fifteen: " << under_median << " of " << cells << "\n"
-     << "- completed every evaluation trial: " << complete << " of " << cells << "\n"
-     << "- mean optimised / hindsight best: " << Fixed(ratio_sum / cells, 3) << "\n";
-  doc["summary"] = {{"cells", cells},
-                    {"within_5_percent", within},
-                    {"better_than_hindsight", beats},
-                    {"no_worse_than_median", under_median},
-                    {"completed_every_trial", complete},
-                    {"mean_ratio", ratio_sum / cells}};
+     << "- within 5 % of the hindsight best: " << tally.within << " of " << tally.cells << "\n"
+     << "- better than the hindsight best: " << tally.beats << " of " << tally.cells << "\n"
+     << "- no worse than the median of the fifteen: " << tally.under_median << " of " << tally.cells << "\n"
+     << "- completed every evaluation trial: " << tally.complete << " of " << tally.cells << "\n"
+     << "- mean optimised / hindsight best: " << Fixed(tally.ratio_sum / tally.cells, 3) << "\n";
+  doc["summary"] = {{"cells", tally.cells},
+                    {"within_5_percent", tally.within},
+                    {"better_than_hindsight", tally.beats},
+                    {"no_worse_than_median", tally.under_median},
+                    {"completed_every_trial", tally.complete},
+                    {"mean_ratio", tally.ratio_sum / tally.cells}};
   WriteSuiteResults(out, csv, doc.dump(2) + "\n", md.str(), args.quiet);
   return 0;
 }
