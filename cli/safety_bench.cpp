@@ -88,14 +88,10 @@ Tally Fly(const Case& c, const model::PlantParams& plant, int trials, std::uint6
 
 std::string Percent(int part, int whole) { return whole > 0 ? Fixed(100.0 * part / whole, 2) : std::string("-"); }
 
-}  // namespace
-
-int RunSafetyBench(const BenchArgs& args, const model::PlantParams& plant) {
-  planner::ConfigureOmpl(args.seed);  // before any OMPL use: the detours are reproducible
-  const std::string out = PrepareOutputDirectory(args.out);
-  const std::vector<campaign::SuitePlant> plants = campaign::SafetyPlants(plant);
-
-  // The plans, made as `tetherplan plan` makes them (default plant, its band, 200 safety flights).
+// The plans, made as `tetherplan plan` makes them (default plant, its band, 200 safety flights):
+// every safety mission optimised and at 0.5 m, and the obstacle-free missions optimised (path 2 also
+// with planning auto).
+std::vector<Case> SafetyCases(std::uint64_t seed) {
   std::vector<Case> cases;
   auto add = [&](const campaign::SuiteMission& m, const std::string& spacing, bool obstacles) {
     Case c;
@@ -107,7 +103,7 @@ int RunSafetyBench(const BenchArgs& args, const model::PlantParams& plant) {
     r.source = m.name;
     r.scene = m.scene;
     r.planning = m.planning;
-    r.seed = args.seed;
+    r.seed = seed;
     r.prediction_trials = 0;
     r.spacing = planner::ParseSpacingSpec(spacing);
     try {
@@ -131,6 +127,112 @@ int RunSafetyBench(const BenchArgs& args, const model::PlantParams& plant) {
       add(automatic, "optimized", false);
     }
   }
+  return cases;
+}
+
+// A plan's flights in the plants off the default one, summed.
+Tally OffPlants(const std::vector<Tally>& tallies, const std::vector<campaign::SuitePlant>& plants) {
+  Tally off;
+  off.uav_min = off.tether_min = std::numeric_limits<double>::infinity();
+  for (std::size_t p = 1; p < plants.size(); ++p) {
+    const Tally& t = tallies[p];
+    off.flights += t.flights;
+    off.completed += t.completed;
+    off.collisions += t.collisions;
+    off.stuck += t.stuck;
+    off.timeout += t.timeout;
+    off.fault += t.fault;
+    off.uav_min = std::min(off.uav_min, t.uav_min);
+    off.tether_min = std::min(off.tether_min, t.tether_min);
+    if (off.first_collision.empty() && !t.first_collision.empty())
+      off.first_collision = plants[p].name + " " + t.first_collision;
+  }
+  return off;
+}
+
+// One plan's result: what was planned, its flights in the default plant and off it.
+Json CaseJson(const Case& c, const Tally& def, const Tally& off, double uav, double tether) {
+  Json r;
+  r["mission"] = c.mission;
+  r["spacing"] = c.spacing;
+  r["obstacles"] = c.obstacles;
+  r["planned"] = c.planned;
+  if (!c.planned) r["refusal"] = c.refusal;
+  if (c.planned) {
+    r["waypoints"] = c.plan.waypoints.size();
+    r["safety_rounds"] = c.plan.safety.rounds;
+    Json m = Json::array();
+    for (const planner::LegSafety& l : c.plan.safety.legs) m.push_back(l.margin_m);
+    r["margins_m"] = m;
+  }
+  r["default"] = {{"flights", def.flights},
+                  {"completed", def.completed},
+                  {"collisions", def.collisions},
+                  {"stuck", def.stuck},
+                  {"timeout", def.timeout}};
+  r["off_plants"] = {{"flights", off.flights},
+                     {"completed", off.completed},
+                     {"collisions", off.collisions},
+                     {"stuck", off.stuck},
+                     {"timeout", off.timeout}};
+  r["uav_clearance_min_m"] = NumberOrNull(uav);
+  r["tether_clearance_min_m"] = NumberOrNull(tether);
+  if (!def.first_collision.empty() || !off.first_collision.empty())
+    r["first_collision"] = def.first_collision.empty() ? off.first_collision : "default " + def.first_collision;
+  return r;
+}
+
+// One plan's CSV lines, a plant each.
+std::string CaseCsv(const Case& c, const std::vector<Tally>& tallies, const std::vector<campaign::SuitePlant>& plants) {
+  std::string csv;
+  for (std::size_t p = 0; p < plants.size(); ++p) {
+    const Tally& t = tallies[p];
+    csv += c.mission + "," + c.spacing + "," + plants[p].name + "," + (c.planned ? "true" : "false") + "," +
+           std::to_string(t.flights) + "," + std::to_string(t.completed) + "," + std::to_string(t.collisions) + "," +
+           std::to_string(t.stuck) + "," + std::to_string(t.timeout) + "," + std::to_string(t.fault) + "," +
+           (std::isfinite(t.uav_min) ? Fixed(t.uav_min, 4) : "") + "," +
+           (std::isfinite(t.tether_min) ? Fixed(t.tether_min, 4) : "") + "\n";
+  }
+  return csv;
+}
+
+// The summary: the flights of the obstacle scenes and of the obstacle-free missions, in the
+// default plant and off it, and the plans refused.
+void WriteSummary(const Tally& obstacle_default, const Tally& obstacle_off, const Tally& paths_default,
+                  const Tally& paths_off, int refused, std::size_t cases, std::ostringstream& md, Json& doc) {
+  auto line = [&](const char* what, const Tally& t) {
+    md << "- " << what << ": " << t.flights << " flights, " << t.collisions << " collisions, " << t.completed
+       << " completed (" << Percent(t.completed, t.flights) << " %), " << t.stuck << " stuck, " << t.timeout
+       << " timed out\n";
+  };
+  md << "\n## Summary\n\n";
+  line("obstacle scenes, default plant", obstacle_default);
+  line("obstacle scenes, plants off by up to 30 %", obstacle_off);
+  line("obstacle-free missions, default plant", paths_default);
+  line("obstacle-free missions, plants off by up to 30 %", paths_off);
+  md << "- plans refused (exit 4: none passed its verification): " << refused << " of " << cases << "\n";
+  auto summary = [](const Tally& t) {
+    return Json{{"flights", t.flights},
+                {"completed", t.completed},
+                {"collisions", t.collisions},
+                {"stuck", t.stuck},
+                {"timeout", t.timeout}};
+  };
+  doc["summary"] = {{"obstacle_default", summary(obstacle_default)},
+                    {"obstacle_off_plants", summary(obstacle_off)},
+                    {"paths_default", summary(paths_default)},
+                    {"paths_off_plants", summary(paths_off)},
+                    {"refused", refused}};
+}
+
+}  // namespace
+
+int RunSafetyBench(const BenchArgs& args, const model::PlantParams& plant) {
+  planner::ConfigureOmpl(args.seed);  // before any OMPL use: the detours are reproducible
+  const std::string out = PrepareOutputDirectory(args.out);
+  const std::vector<campaign::SuitePlant> plants = campaign::SafetyPlants(plant);
+
+  const std::vector<Case> cases = SafetyCases(args.seed);
 
   // Every plan in every plant.
   std::vector<std::vector<Tally>> tallies(cases.size(), std::vector<Tally>(plants.size()));
@@ -169,29 +271,8 @@ int RunSafetyBench(const BenchArgs& args, const model::PlantParams& plant) {
   int refused = 0;
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];
-    Tally def = tallies[k][0], off;
-    off.uav_min = off.tether_min = std::numeric_limits<double>::infinity();
-    for (std::size_t p = 1; p < plants.size(); ++p) {
-      const Tally& t = tallies[k][p];
-      off.flights += t.flights;
-      off.completed += t.completed;
-      off.collisions += t.collisions;
-      off.stuck += t.stuck;
-      off.timeout += t.timeout;
-      off.fault += t.fault;
-      off.uav_min = std::min(off.uav_min, t.uav_min);
-      off.tether_min = std::min(off.tether_min, t.tether_min);
-      if (off.first_collision.empty() && !t.first_collision.empty())
-        off.first_collision = plants[p].name + " " + t.first_collision;
-    }
-    for (std::size_t p = 0; p < plants.size(); ++p) {
-      const Tally& t = tallies[k][p];
-      csv += c.mission + "," + c.spacing + "," + plants[p].name + "," + (c.planned ? "true" : "false") + "," +
-             std::to_string(t.flights) + "," + std::to_string(t.completed) + "," + std::to_string(t.collisions) + "," +
-             std::to_string(t.stuck) + "," + std::to_string(t.timeout) + "," + std::to_string(t.fault) + "," +
-             (std::isfinite(t.uav_min) ? Fixed(t.uav_min, 4) : "") + "," +
-             (std::isfinite(t.tether_min) ? Fixed(t.tether_min, 4) : "") + "\n";
-    }
+    const Tally def = tallies[k][0], off = OffPlants(tallies[k], plants);
+    csv += CaseCsv(c, tallies[k], plants);
     Tally& sum_def = c.obstacles ? obstacle_default : paths_default;
     Tally& sum_off = c.obstacles ? obstacle_off : paths_off;
     for (auto [sum, t] : {std::pair<Tally*, const Tally*>{&sum_def, &def}, {&sum_off, &off}}) {
@@ -214,58 +295,9 @@ int RunSafetyBench(const BenchArgs& args, const model::PlantParams& plant) {
        << " | " << margins << " | " << Percent(def.completed, def.flights) << " % / " << def.collisions << " | "
        << Percent(off.completed, off.flights) << " % / " << off.collisions << " | "
        << (std::isfinite(uav) ? Fixed(uav, 3) + " / " + Fixed(tether, 3) : std::string("-")) << " |\n";
-    Json r;
-    r["mission"] = c.mission;
-    r["spacing"] = c.spacing;
-    r["obstacles"] = c.obstacles;
-    r["planned"] = c.planned;
-    if (!c.planned) r["refusal"] = c.refusal;
-    if (c.planned) {
-      r["waypoints"] = c.plan.waypoints.size();
-      r["safety_rounds"] = c.plan.safety.rounds;
-      Json m = Json::array();
-      for (const planner::LegSafety& l : c.plan.safety.legs) m.push_back(l.margin_m);
-      r["margins_m"] = m;
-    }
-    r["default"] = {{"flights", def.flights},
-                    {"completed", def.completed},
-                    {"collisions", def.collisions},
-                    {"stuck", def.stuck},
-                    {"timeout", def.timeout}};
-    r["off_plants"] = {{"flights", off.flights},
-                       {"completed", off.completed},
-                       {"collisions", off.collisions},
-                       {"stuck", off.stuck},
-                       {"timeout", off.timeout}};
-    r["uav_clearance_min_m"] = NumberOrNull(uav);
-    r["tether_clearance_min_m"] = NumberOrNull(tether);
-    if (!def.first_collision.empty() || !off.first_collision.empty())
-      r["first_collision"] = def.first_collision.empty() ? off.first_collision : "default " + def.first_collision;
-    doc["results"].push_back(r);
+    doc["results"].push_back(CaseJson(c, def, off, uav, tether));
   }
-  auto line = [&](const char* what, const Tally& t) {
-    md << "- " << what << ": " << t.flights << " flights, " << t.collisions << " collisions, " << t.completed
-       << " completed (" << Percent(t.completed, t.flights) << " %), " << t.stuck << " stuck, " << t.timeout
-       << " timed out\n";
-  };
-  md << "\n## Summary\n\n";
-  line("obstacle scenes, default plant", obstacle_default);
-  line("obstacle scenes, plants off by up to 30 %", obstacle_off);
-  line("obstacle-free missions, default plant", paths_default);
-  line("obstacle-free missions, plants off by up to 30 %", paths_off);
-  md << "- plans refused (exit 4: none passed its verification): " << refused << " of " << cases.size() << "\n";
-  auto summary = [](const Tally& t) {
-    return Json{{"flights", t.flights},
-                {"completed", t.completed},
-                {"collisions", t.collisions},
-                {"stuck", t.stuck},
-                {"timeout", t.timeout}};
-  };
-  doc["summary"] = {{"obstacle_default", summary(obstacle_default)},
-                    {"obstacle_off_plants", summary(obstacle_off)},
-                    {"paths_default", summary(paths_default)},
-                    {"paths_off_plants", summary(paths_off)},
-                    {"refused", refused}};
+  WriteSummary(obstacle_default, obstacle_off, paths_default, paths_off, refused, cases.size(), md, doc);
   WriteSuiteResults(out, csv, doc.dump(2) + "\n", md.str(), args.quiet);
   return 0;
 }

@@ -63,6 +63,10 @@ set_tests_properties(viewer.browser PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 # The three.js the pages inline is the pinned package's, byte for byte (scripts/vendor_three.sh).
 add_test(NAME viewer.vendored_three COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/vendor_three.sh --check)
 
+# Issue 20: no function over 80 lines in planner/, campaign/ and cli/ (the file names each one).
+add_test(NAME lint.function_length COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/long_functions.py
+         ${PROJECT_SOURCE_DIR}/planner ${PROJECT_SOURCE_DIR}/campaign ${PROJECT_SOURCE_DIR}/cli)
+
 # The installed CMake package, consumed by a tiny project (find_package(tetherplan)).
 add_test(NAME install.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consume.sh
   ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/install)
