@@ -297,8 +297,9 @@ TEST(LegNearApex, TheFilterNeverChangesTheAnswer) {
     guard.exit_radius_m = k % 11 == 0 ? 0.0 : u(0.0, 1.0);
     const Vec3 a(u(-3, 3), u(-0.5, 4), u(-3, 3));
     Vec3 b(u(-3, 3), u(-0.5, 4), u(-3, 3));
-    if (k % 5 == 0) {
-      // An end exactly on the elevation limit, or exactly at the radius limit.
+    if (k % 5 == 0 && guard.exit_elevation_deg < 89.0) {
+      // An end exactly on the elevation limit (short of the vertical: a leg stays within the
+      // tether's tens of metres), or exactly at the radius limit.
       const double h = std::hypot(b.x(), b.z());
       b.y() = h * std::tan(guard.exit_elevation_deg * model::kDegToRad);
     } else if (k % 5 == 1) {
