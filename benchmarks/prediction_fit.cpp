@@ -52,14 +52,9 @@ int main(int argc, char** argv) {
   std::vector<tp::model::Polyline> references;
   std::vector<tp::planner::PlanRequest> requests;
   for (const auto& m : missions) {
-    tp::planner::PlanRequest r;
-    r.path = m.corners;
-    r.scene = m.scene;
-    r.planning = m.planning;
-    r.seed = 1;
+    tp::planner::PlanRequest r = tp::campaign::MissionRequest(m, 1);
     r.spacing.kind = tp::planner::SpacingSpec::Kind::kUniform;
     r.spacing.interval_m = 1.0;
-    r.prediction_trials = 0;
     r.safety.trials = 0;
     references.push_back(tp::planner::MakePlan(r).plan.reference);
     r.spacing.kind = tp::planner::SpacingSpec::Kind::kOptimized;

@@ -43,13 +43,7 @@ std::string CandidateName(control::ControllerKind c, double h) {
 // would compare different paths) and the optimised one.
 std::vector<Candidate> MissionCandidates(const campaign::SuiteMission& m, std::uint64_t seed) {
   std::vector<Candidate> out;
-  planner::PlanRequest base;
-  base.path = m.corners;
-  base.source = m.name;
-  base.scene = m.scene;
-  base.planning = m.planning;
-  base.seed = seed;
-  base.prediction_trials = 0;
+  planner::PlanRequest base = campaign::MissionRequest(m, seed);
   // One reference for all sixteen plans: OMPL's generator is seeded once per process and moves
   // on with every detour, so planning each plan's detour anew would compare different paths.
   {

@@ -98,13 +98,7 @@ std::vector<Case> SafetyCases(std::uint64_t seed) {
     c.mission = m.name;
     c.spacing = spacing;
     c.obstacles = obstacles;
-    planner::PlanRequest r;
-    r.path = m.corners;
-    r.source = m.name;
-    r.scene = m.scene;
-    r.planning = m.planning;
-    r.seed = seed;
-    r.prediction_trials = 0;
+    planner::PlanRequest r = campaign::MissionRequest(m, seed);
     r.spacing = planner::ParseSpacingSpec(spacing);
     try {
       c.plan = planner::MakePlan(r).plan;

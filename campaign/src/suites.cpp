@@ -182,4 +182,15 @@ std::vector<SuitePlant> SafetyPlants(const model::PlantParams& nominal) {
   return plants;
 }
 
+planner::PlanRequest MissionRequest(const SuiteMission& m, std::uint64_t seed) {
+  planner::PlanRequest r;
+  r.path = m.corners;
+  r.source = m.name;
+  r.scene = m.scene;
+  r.planning = m.planning;
+  r.seed = seed;
+  r.prediction_trials = 0;
+  return r;
+}
+
 }  // namespace tetherplan::campaign

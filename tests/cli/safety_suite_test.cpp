@@ -30,14 +30,8 @@ int Collisions(const planner::Plan& plan, int flights) {
 }
 
 planner::PlanRequest Request(const campaign::SuiteMission& m, int safety_trials) {
-  planner::PlanRequest r;
-  r.path = m.corners;
-  r.source = m.name;
-  r.scene = m.scene;
-  r.planning = m.planning;
+  planner::PlanRequest r = campaign::MissionRequest(m, 1);
   r.spacing = planner::ParseSpacingSpec("uniform:0.5");
-  r.prediction_trials = 0;
-  r.seed = 1;
   r.safety.trials = safety_trials;
   return r;
 }

@@ -25,6 +25,7 @@
 #include "tetherplan/model/plant_params.hpp"
 #include "tetherplan/model/polyline.hpp"
 #include "tetherplan/planner/plan.hpp"
+#include "tetherplan/planner/planner.hpp"
 #include "tetherplan/planner/scene.hpp"
 
 namespace tetherplan::campaign {
@@ -79,5 +80,10 @@ const std::vector<SuiteMission>& SafetyMissions();
 // drawn within +-30 % per field (model::PlantBand) on a seed of their own, apart from the band the
 // planner verified over.
 std::vector<SuitePlant> SafetyPlants(const model::PlantParams& nominal = model::PlantParams{});
+
+// A mission as the suites plan it: its corners, name, scene and planning mode, the seed, and no
+// prediction flights (the suites fly their own); spacing, controller and safety trials are the
+// caller's.
+planner::PlanRequest MissionRequest(const SuiteMission& m, std::uint64_t seed);
 
 }  // namespace tetherplan::campaign

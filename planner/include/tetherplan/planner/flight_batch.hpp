@@ -24,6 +24,8 @@
 
 namespace tetherplan::planner {
 
+struct FlownFlight;
+
 // What a batch flies: a waypoint list, flown by `controller`, measured against `reference` and
 // judged against `scene`.  The pointers are the caller's and outlive the call.
 struct BatchPlan {
@@ -62,7 +64,7 @@ struct FlightBatch {
   // observe(i, flown) in the worker that flew flight i, after its metrics and judgement and before
   // its samples are dropped: for callers that read more from the samples than the metrics, or
   // that stream results out.  Calls come from several threads at once.
-  std::function<void(int, const struct FlownFlight&)> observe;
+  std::function<void(int, const FlownFlight&)> observe;
 };
 
 struct FlownFlight {
