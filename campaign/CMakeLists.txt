@@ -6,6 +6,12 @@ tetherplan_add_module(campaign SOURCES
   src/flights.cpp
   src/summary.cpp
   src/suites.cpp
-  src/shards.cpp)
-target_link_libraries(tetherplan_campaign PUBLIC tetherplan_planner PRIVATE nlohmann_json::nlohmann_json)
+  src/shards.cpp
+  src/campaign_directory.cpp
+  src/campaign_figures.cpp
+  src/suite_report.cpp
+  src/paper_suite.cpp
+  src/optimizer_suite.cpp
+  src/safety_suite.cpp)
+target_link_libraries(tetherplan_campaign PUBLIC tetherplan_planner PRIVATE tetherplan_viewer nlohmann_json::nlohmann_json)
 target_include_directories(tetherplan_campaign PRIVATE ${PROJECT_BINARY_DIR}/include)  # version.hpp (the manifest)

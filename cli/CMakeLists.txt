@@ -4,8 +4,6 @@ add_library(tetherplan_cli_core STATIC
   plan_command.cpp
   simulate_command.cpp
   bench_command.cpp
-  optimizer_bench.cpp
-  safety_bench.cpp
   tune_command.cpp
   export_command.cpp
   campaign_command.cpp

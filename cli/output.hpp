@@ -1,5 +1,5 @@
-// Output the contract's way: a file is written whole (temporary file, then rename) or not at
-// all, never over an input; numbers are formatted without the locale.
+// Output the contract's way: files whole or not at all (model/file_output.hpp), stdout at once,
+// numbers formatted without the locale.
 #pragma once
 
 #include <cmath>
@@ -7,17 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "tetherplan/model/file_output.hpp"
 #include "tetherplan/model/number_text.hpp"
 
 namespace tetherplan::cli {
 
-// Throws Error(kCannotWrite) if `path` is a directory, is one of `inputs`, or cannot be written.
-void WriteFileAtomically(const std::string& path, const std::string& content,
-                         const std::vector<std::string>& inputs = {});
-
-// Checks up front that `path` could be written (not a directory, not an input, parent exists),
-// so that a long run does not fail at its end.  Throws Error(kCannotWrite).
-void CheckWritable(const std::string& path, const std::vector<std::string>& inputs = {});
+// Whole or not at all, never over an input (model/file_output.hpp).
+using model::CheckWritable;
+using model::PrepareOutputDirectory;
+using model::WriteFileAtomically;
 
 // Writes everything to stdout at once; throws Error(kCannotWrite) if stdout fails.
 void WriteStdout(const std::string& content);

@@ -10,5 +10,6 @@ tetherplan_add_module(model SOURCES
   src/tether_sensor.cpp
   src/kinematic_plant.cpp
   src/dynamic_plant.cpp
-  src/plant_band.cpp)
+  src/plant_band.cpp
+  src/file_output.cpp)
 target_link_libraries(tetherplan_model PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

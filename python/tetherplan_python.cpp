@@ -12,9 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "tetherplan/campaign/campaign_directory.hpp"
 #include "tetherplan/control/flight.hpp"
+#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/file_output.hpp"
 #include "tetherplan/model/kinematics.hpp"
 #include "tetherplan/model/plant_params.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
@@ -74,6 +77,16 @@ Array Rows(const py::object& object, const std::string& what, const std::string&
   for (model::Vec3& r : rows) r = f(r);
   Array out = Points(rows);
   return one ? Array(out.reshape({3})) : out;
+}
+
+py::dict DirectoryDict(const campaign::DirectoryResult& r, const std::string& dir) {
+  py::dict d;
+  d["flights"] = r.flights;
+  d["resumed"] = r.resumed;
+  d["already_finished"] = r.already_finished;
+  d["summary"] = r.summary_markdown;
+  d["directory"] = dir;
+  return d;
 }
 
 model::PlantParams Plant(const std::optional<std::string>& file) {
@@ -154,9 +167,7 @@ PYBIND11_MODULE(tetherplan, m) {
            "the plan file's JSON, byte for byte what `tetherplan plan` writes")
       .def("save",
            [](const PyPlan& p, const std::string& path) {
-             std::ofstream out(path, std::ios::binary);
-             out << planner::PlanToJson(p.plan);
-             if (!out) throw Error(ErrorKind::kCannotWrite, path + ": cannot be written");
+             model::WriteFileAtomically(path, planner::PlanToJson(p.plan));
            })
       .def_static(
           "from_json",
@@ -300,6 +311,73 @@ PYBIND11_MODULE(tetherplan, m) {
       py::arg("trajectory"), py::arg("reference"), py::arg("smoothness_weight") = 0.01,
       "metrics(trajectory, reference, smoothness_weight=0.01): the contract's metrics (docs/metrics.md) of an "
       "N x 3 trajectory against an M x 3 reference");
+
+  // Campaigns as the command line runs them (bench --campaign, --shard, --resume; merge; replay):
+  // the same directory, the same bytes (docs/campaigns.md).
+  m.def(
+      "run_campaign",
+      [](const std::string& campaign, const std::string& out, const std::string& shard, bool resume,
+         std::int64_t flights, const std::optional<std::uint64_t>& seed, unsigned threads) {
+        if (flights < 0) throw Error(ErrorKind::kUsage, "flights " + std::to_string(flights) + " must be >= 0");
+        if (threads > 4096) throw Error(ErrorKind::kUsage, "threads " + std::to_string(threads) + " must be <= 4096");
+        campaign::DirectoryResult r;
+        {
+          py::gil_scoped_release release;
+          if (threads > 0) control::SetDefaultThreads(threads);
+          const campaign::Campaign c = campaign::LoadCampaign(campaign, flights, seed);
+          campaign::DirectoryRun run;
+          run.dir = out;
+          run.shard = shard;
+          run.resume = resume;
+          r = campaign::RunCampaignDirectory(c, run);
+        }
+        return DirectoryDict(r, out);
+      },
+      py::arg("campaign"), py::arg("out"), py::kw_only(), py::arg("shard") = "", py::arg("resume") = false,
+      py::arg("flights") = 0, py::arg("seed") = py::none(), py::arg("threads") = 0,
+      "run_campaign(campaign, out, *, shard='', resume=False, flights=0, seed=None, threads=0) -> dict with "
+      "'flights', 'resumed', 'already_finished', 'summary' (summary.md) and 'directory'.  `campaign`: a campaign "
+      "JSON file or a built-in one ('paper', 'optimizer', 'robustness'); `shard` 'K/N'; as `tetherplan bench "
+      "--campaign FILE --out OUT`.");
+  m.def(
+      "merge_campaign",
+      [](const std::vector<std::string>& shards, const std::string& out) {
+        campaign::DirectoryResult r;
+        {
+          py::gil_scoped_release release;
+          r = campaign::MergeCampaignShards(shards, out);
+        }
+        return DirectoryDict(r, out);
+      },
+      py::arg("shards"), py::arg("out"),
+      "merge_campaign(shards, out) -> dict as run_campaign's: finished shard directories merged into `out`, the "
+      "bytes one run writes; as `tetherplan merge`.");
+  m.def(
+      "replay_flight",
+      [](const std::string& flights_csv, std::int64_t flight) {
+        campaign::RecordedReplay r;
+        {
+          py::gil_scoped_release release;
+          r = campaign::ReplayRecordedFlight(flights_csv, flight);
+        }
+        py::dict d;
+        d["row"] = r.row.line;
+        d["status"] = r.row.status;
+        d["planned"] = r.replayed.planned;
+        const auto& s = r.replayed.record.samples;
+        Array a({static_cast<py::ssize_t>(s.size()), static_cast<py::ssize_t>(4)});
+        auto av = a.mutable_unchecked<2>();
+        for (std::size_t i = 0; i < s.size(); ++i) {
+          av(static_cast<py::ssize_t>(i), 0) = s[i].t_s;
+          for (int c = 0; c < 3; ++c) av(static_cast<py::ssize_t>(i), c + 1) = s[i].position[c];
+        }
+        d["trajectory"] = a;
+        if (r.replayed.planned) d["plan"] = PyPlan{r.replayed.plan, {}};
+        return d;
+      },
+      py::arg("flights_csv"), py::arg("flight"),
+      "replay_flight(flights_csv, flight) -> dict with 'row' (checked to be the recorded one), 'status', "
+      "'planned', 'trajectory' (T x 4: t, x, y, z, ground truth) and 'plan'; as `tetherplan replay`.");
 
   // The kinematics take what numpy users hold: one row (3,) or N rows (N, 3), and give back the
   // same shape, so that to_cartesian(to_tether(p)) is p.  The three-float forms stay.

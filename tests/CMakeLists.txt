@@ -31,14 +31,12 @@ tetherplan_test(mission_tests
   SOURCES mission/export_test.cpp
   LIBS tetherplan::mission nlohmann_json::nlohmann_json)
 tetherplan_test(campaign_tests
-  SOURCES campaign/campaign_test.cpp
+  SOURCES campaign/campaign_test.cpp campaign/campaign_directory_test.cpp campaign/paper_suite_test.cpp
+          campaign/safety_suite_test.cpp
   LIBS tetherplan::campaign)
 tetherplan_test(viewer_tests
   SOURCES viewer/view_page_test.cpp
   LIBS tetherplan::viewer tetherplan_cli_core nlohmann_json::nlohmann_json)
-tetherplan_test(cli_tests
-  SOURCES cli/paper_suite_test.cpp cli/safety_suite_test.cpp
-  LIBS tetherplan_cli_core)
 
 # The command line as a user meets it: exit codes, error lines, no partial output, determinism.
 add_test(NAME cli.contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/contract_test.sh

@@ -157,3 +157,40 @@ def test_the_gil_is_released_while_flying():
     done.set()
     t.join()
     assert len(ticks) > 5  # the other thread ran while the flights did
+
+
+def test_campaigns_shard_resume_merge_and_replay_to_the_command_lines_bytes(tmp_path):
+    whole = tmp_path / "cli"
+    subprocess.run([BIN, "bench", "--campaign", "paper", "--flights", "30", "--out", str(whole), "--quiet"],
+                   check=True, capture_output=True)
+    a = tetherplan.run_campaign("paper", str(tmp_path / "s0"), shard="0/2", flights=30)
+    b = tetherplan.run_campaign("paper", str(tmp_path / "s1"), shard="1/2", flights=30)
+    assert a["flights"] + b["flights"] == 30 and a["resumed"] == 0
+    merged = tetherplan.merge_campaign([str(tmp_path / "s0"), str(tmp_path / "s1")], str(tmp_path / "m"))
+    assert merged["flights"] == 30
+    for f in ["campaign.json", "manifest.json", "flights.csv", "summary.json", "summary.md"]:
+        assert (tmp_path / "m" / f).read_bytes() == (whole / f).read_bytes(), f
+    assert merged["summary"] == (whole / "summary.md").read_text()
+    # A shard interrupted after four rows (and a line cut short) resumes to its bytes.
+    done = (tmp_path / "s0" / "flights.csv").read_text().splitlines(keepends=True)
+    cut = tmp_path / "cut"
+    cut.mkdir()
+    (cut / "manifest.json").write_bytes((tmp_path / "s0" / "manifest.json").read_bytes())
+    (cut / "flights.partial.csv").write_text("".join(done[1:5]) + done[5][:9])
+    r = tetherplan.run_campaign("paper", str(cut), shard="0/2", flights=30, resume=True)
+    assert r["resumed"] == 4 and not r["already_finished"]
+    assert (cut / "flights.csv").read_bytes() == (tmp_path / "s0" / "flights.csv").read_bytes()
+    assert tetherplan.run_campaign("paper", str(cut), shard="0/2", flights=30, resume=True)["already_finished"]
+    # The recorded flight flown again.
+    replayed = tetherplan.replay_flight(str(whole / "flights.csv"), 3)
+    assert replayed["row"] + "\n" in (whole / "flights.csv").read_text()
+    assert replayed["planned"] and replayed["trajectory"].shape[1] == 4 and len(replayed["plan"]) > 1
+    with pytest.raises(tetherplan.Error) as e:
+        tetherplan.run_campaign("paper", str(tmp_path / "x"), shard="2/2")
+    assert e.value.exit_code == 64
+    with pytest.raises(tetherplan.Error) as e:
+        tetherplan.run_campaign("paper", str(cut), shard="1/2", flights=30, resume=True)
+    assert e.value.exit_code == 65 and "manifest.json" in str(e.value)
+    with pytest.raises(tetherplan.Error) as e:
+        tetherplan.merge_campaign([str(tmp_path / "s0")], str(tmp_path / "y"))
+    assert e.value.exit_code == 65

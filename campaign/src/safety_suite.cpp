@@ -3,26 +3,24 @@
 // the default plant and in eleven plants off it by up to 30 % per field, on seeds the planner never
 // saw, and judged on the ground truth: collisions over the obstacle scenes, completion over the
 // paper's paths and ours.
+#include "tetherplan/campaign/safety_suite.hpp"
+
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <iostream>
 #include <limits>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "bench_common.hpp"
-#include "commands.hpp"
-#include "output.hpp"
 #include "tetherplan/campaign/suites.hpp"
-#include "tetherplan/planner/planner.hpp"
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/number_text.hpp"
 #include "tetherplan/model/random.hpp"
-#include "tetherplan/planner/detour.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
+#include "tetherplan/planner/planner.hpp"
 
-namespace tetherplan::cli {
+namespace tetherplan::campaign {
+
+using model::Fixed;
 
 namespace {
 
@@ -86,6 +84,9 @@ Tally Fly(const Case& c, const model::PlantParams& plant, int trials, std::uint6
   return tally;
 }
 
+// A finite number, or null: a clearance where there was nothing to clear.
+Json NumberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
 std::string Percent(int part, int whole) { return whole > 0 ? Fixed(100.0 * part / whole, 2) : std::string("-"); }
 
 // The plans, made as `tetherplan plan` makes them (default plant, its band, 200 safety flights):
@@ -93,12 +94,12 @@ std::string Percent(int part, int whole) { return whole > 0 ? Fixed(100.0 * part
 // with planning auto).
 std::vector<Case> SafetyCases(std::uint64_t seed) {
   std::vector<Case> cases;
-  auto add = [&](const campaign::SuiteMission& m, const std::string& spacing, bool obstacles) {
+  auto add = [&](const SuiteMission& m, const std::string& spacing, bool obstacles) {
     Case c;
     c.mission = m.name;
     c.spacing = spacing;
     c.obstacles = obstacles;
-    planner::PlanRequest r = campaign::MissionRequest(m, seed);
+    planner::PlanRequest r = MissionRequest(m, seed);
     r.spacing = planner::ParseSpacingSpec(spacing);
     try {
       c.plan = planner::MakePlan(r).plan;
@@ -109,13 +110,13 @@ std::vector<Case> SafetyCases(std::uint64_t seed) {
     }
     cases.push_back(std::move(c));
   };
-  for (const campaign::SuiteMission& m : campaign::SafetyMissions())
+  for (const SuiteMission& m : SafetyMissions())
     for (const char* spacing : {"optimized", "uniform:0.5"}) add(m, spacing, true);
-  for (const campaign::SuiteMission& m : campaign::OptimizerMissions()) {
+  for (const SuiteMission& m : OptimizerMissions()) {
     if (!m.scene.obstacles.empty()) continue;  // the box is the first safety mission
     add(m, "optimized", false);
     if (m.name == "path2") {  // the paper's path 2 also as `plan` makes it by default
-      campaign::SuiteMission automatic = m;
+      SuiteMission automatic = m;
       automatic.name = "path2_auto";
       automatic.planning = planner::PlanningMode::kAuto;
       add(automatic, "optimized", false);
@@ -125,7 +126,7 @@ std::vector<Case> SafetyCases(std::uint64_t seed) {
 }
 
 // A plan's flights in the plants off the default one, summed.
-Tally OffPlants(const std::vector<Tally>& tallies, const std::vector<campaign::SuitePlant>& plants) {
+Tally OffPlants(const std::vector<Tally>& tallies, const std::vector<SuitePlant>& plants) {
   Tally off;
   off.uav_min = off.tether_min = std::numeric_limits<double>::infinity();
   for (std::size_t p = 1; p < plants.size(); ++p) {
@@ -177,7 +178,7 @@ Json CaseJson(const Case& c, const Tally& def, const Tally& off, double uav, dou
 }
 
 // One plan's CSV lines, a plant each.
-std::string CaseCsv(const Case& c, const std::vector<Tally>& tallies, const std::vector<campaign::SuitePlant>& plants) {
+std::string CaseCsv(const Case& c, const std::vector<Tally>& tallies, const std::vector<SuitePlant>& plants) {
   std::string csv;
   for (std::size_t p = 0; p < plants.size(); ++p) {
     const Tally& t = tallies[p];
@@ -221,42 +222,42 @@ void WriteSummary(const Tally& obstacle_default, const Tally& obstacle_off, cons
 
 }  // namespace
 
-int RunSafetyBench(const BenchArgs& args, const model::PlantParams& plant) {
-  planner::ConfigureOmpl(args.seed);  // before any OMPL use: the detours are reproducible
-  const std::string out = PrepareOutputDirectory(args.out);
-  const std::vector<campaign::SuitePlant> plants = campaign::SafetyPlants(plant);
+SuiteReport RunSafetySuite(const SuiteOptions& o) {
+  o.Validate();
+  planner::ConfigureOmpl(o.seed);  // before any OMPL use: the detours are reproducible
+  const std::vector<SuitePlant> plants = SafetyPlants(o.plant);
 
-  const std::vector<Case> cases = SafetyCases(args.seed);
+  const std::vector<Case> cases = SafetyCases(o.seed);
 
   // Every plan in every plant.
   std::vector<std::vector<Tally>> tallies(cases.size(), std::vector<Tally>(plants.size()));
-  auto progress = ProgressBar();
+  const auto& progress = o.progress;
   const int jobs = static_cast<int>(cases.size() * plants.size());
   int done = 0;
   for (std::size_t k = 0; k < cases.size(); ++k)
     for (std::size_t p = 0; p < plants.size(); ++p) {
       if (cases[k].planned)
-        tallies[k][p] = Fly(cases[k], plants[p].params, args.trials, model::DeriveSeed(args.seed, 1000 * k + p));
+        tallies[k][p] = Fly(cases[k], plants[p].params, o.trials, model::DeriveSeed(o.seed, 1000 * k + p));
       if (progress) progress(++done, jobs);
     }
 
   Json doc;
   doc["suite"] = "safety";
-  doc["flights_per_plan_and_plant"] = args.trials;
-  doc["seed"] = args.seed;
-  if (!args.plant.empty()) doc["plant"] = {{"file", args.plant}, {"model", model::ToString(plant.model)}};
+  doc["flights_per_plan_and_plant"] = o.trials;
+  doc["seed"] = o.seed;
+  if (!o.plant_file.empty()) doc["plant"] = {{"file", o.plant_file}, {"model", model::ToString(o.plant.model)}};
   doc["plants"] = Json::array();
-  for (const campaign::SuitePlant& p : plants) doc["plants"].push_back({{"name", p.name}, {"description", p.description}});
+  for (const SuitePlant& p : plants) doc["plants"].push_back({{"name", p.name}, {"description", p.description}});
   doc["results"] = Json::array();
   std::string csv =
       "mission,spacing,plant,planned,flights,completed,collisions,stuck,timeout,fault,uav_clearance_min_m,"
       "tether_clearance_min_m\n";
   std::ostringstream md;
   md << "# tetherplan bench --suite safety\n\n"
-     << args.trials << " flights per plan and plant, seed " << args.seed
+     << o.trials << " flights per plan and plant, seed " << o.seed
      << "; each plan made by `plan` for the default plant (verified by its own 200 flights over its band), then "
         "judged on the ground truth in "
-     << (args.plant.empty() ? std::string("the default plant") : "the judging plant " + BenchPlantName(args, plant))
+     << (o.plant_file.empty() ? std::string("the default plant") : "the judging plant " + PlantLabel(o))
      << " (the `default` column) and in " << plants.size() - 1
      << " plants off it by up to 30 % per field, on seeds the planner never saw.\n\n"
      << "| mission | spacing | plan | safety margins (m) | default: done / collided | off plants: done / collided | "
@@ -292,8 +293,11 @@ int RunSafetyBench(const BenchArgs& args, const model::PlantParams& plant) {
     doc["results"].push_back(CaseJson(c, def, off, uav, tether));
   }
   WriteSummary(obstacle_default, obstacle_off, paths_default, paths_off, refused, cases.size(), md, doc);
-  WriteSuiteResults(out, csv, doc.dump(2) + "\n", md.str(), args.quiet);
-  return 0;
+  SuiteReport report;
+  report.csv = csv;
+  report.json = doc.dump(2) + "\n";
+  report.markdown = md.str();
+  return report;
 }
 
-}  // namespace tetherplan::cli
+}  // namespace tetherplan::campaign

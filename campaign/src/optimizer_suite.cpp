@@ -3,24 +3,24 @@
 // control), on eight missions and in four plants.  The fifteen are chosen in hindsight in the
 // judging plant on selection seeds and measured with the optimised plan on evaluation seeds; the
 // optimiser itself only ever saw the default plant and its band.
+#include "tetherplan/campaign/optimizer_suite.hpp"
+
 #include <algorithm>
-#include <iostream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "bench_common.hpp"
-#include "commands.hpp"
 #include "tetherplan/campaign/suites.hpp"
-#include "tetherplan/planner/planner.hpp"
-#include "output.hpp"
-#include "tetherplan/campaign/suites.hpp"
-#include "tetherplan/planner/planner.hpp"
 #include "tetherplan/control/metrics.hpp"
+#include "tetherplan/model/number_text.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/plan.hpp"
+#include "tetherplan/planner/planner.hpp"
 
-namespace tetherplan::cli {
+namespace tetherplan::campaign {
+
+using model::Fixed;
 
 namespace {
 
@@ -41,9 +41,10 @@ std::string CandidateName(control::ControllerKind c, double h) {
 // The sixteen plans of a mission: the fifteen uniform ones on one reference (OMPL's generator is
 // seeded once per process and moves on with every detour, so planning each plan's detour anew
 // would compare different paths) and the optimised one.
-std::vector<Candidate> MissionCandidates(const campaign::SuiteMission& m, std::uint64_t seed) {
+std::vector<Candidate> MissionCandidates(const SuiteMission& m, std::uint64_t seed,
+                                         const std::function<void(const std::string&)>& log) {
   std::vector<Candidate> out;
-  planner::PlanRequest base = campaign::MissionRequest(m, seed);
+  planner::PlanRequest base = MissionRequest(m, seed);
   // One reference for all sixteen plans: OMPL's generator is seeded once per process and moves
   // on with every detour, so planning each plan's detour anew would compare different paths.
   {
@@ -58,7 +59,7 @@ std::vector<Candidate> MissionCandidates(const campaign::SuiteMission& m, std::u
   base.safety.trials = 0;
   for (control::ControllerKind c :
        {control::ControllerKind::kPosition, control::ControllerKind::kVelocity, control::ControllerKind::kComposite})
-    for (double h : campaign::PaperIntervals()) {
+    for (double h : PaperIntervals()) {
       planner::PlanRequest r = base;
       r.controller = c;
       r.spacing.kind = planner::SpacingSpec::Kind::kUniform;
@@ -69,16 +70,15 @@ std::vector<Candidate> MissionCandidates(const campaign::SuiteMission& m, std::u
   r.controller = control::ControllerKind::kComposite;
   const planner::PlanResult optimized = planner::MakePlan(r);
   out.push_back({"optimized", optimized.plan, optimized.optimizer});
-  std::cerr << "tetherplan: " << m.name << ": optimised (" << optimized.plan.selected << ", "
-            << optimized.plan.waypoints.size() << " waypoints)\n";
+  if (log) log(m.name + ": optimised (" + optimized.plan.selected + ", " + std::to_string(optimized.plan.waypoints.size()) + " waypoints)");
   return out;
 }
 
 // Every flight: mission x plant x candidate x (selection + evaluation) trials, in fixed slots.
-std::vector<control::TrialMetrics> FlyCandidates(const std::vector<campaign::SuiteMission>& missions,
-                                                 const std::vector<campaign::SuitePlant>& plants,
+std::vector<control::TrialMetrics> FlyCandidates(const std::vector<SuiteMission>& missions,
+                                                 const std::vector<SuitePlant>& plants,
                                                  const std::vector<std::vector<Candidate>>& plans, int trials,
-                                                 std::uint64_t base_seed) {
+                                                 std::uint64_t base_seed, const std::function<void(int, int)>& progress) {
   const int per_mission = static_cast<int>(plans.front().size());
   const int sets = 2;
   const int jobs = static_cast<int>(missions.size() * plants.size()) * per_mission * sets * trials;
@@ -108,9 +108,8 @@ std::vector<control::TrialMetrics> FlyCandidates(const std::vector<campaign::Sui
                                                  static_cast<std::uint64_t>(m * 1000 + p * 100000 + t));
     batch.flights.push_back({m * per_mission + k, p, t, seed});
   }
-  batch.progress = ProgressBar();
+  batch.progress = progress;
   return planner::MetricsOf(planner::FlyBatch(batch));
-
 }
 
 // The report's tally over every mission and plant.
@@ -189,19 +188,19 @@ double ReportMission(const std::string& mission, const std::string& plant_name, 
 
 }  // namespace
 
-int RunOptimizerBench(const BenchArgs& args, const model::PlantParams& plant) {
-  planner::ConfigureOmpl(args.seed);  // the obstacle mission's detour: before any OMPL use
-  const int trials = args.trials;
-  const std::string out = PrepareOutputDirectory(args.out);
-  const auto& missions = campaign::OptimizerMissions();
-  const std::vector<campaign::SuitePlant> plants = campaign::OptimizerPlants(plant);
+SuiteReport RunOptimizerSuite(const SuiteOptions& o) {
+  o.Validate();
+  planner::ConfigureOmpl(o.seed);  // the obstacle mission's detour: before any OMPL use
+  const int trials = o.trials;
+  const auto& missions = OptimizerMissions();
+  const std::vector<SuitePlant> plants = OptimizerPlants(o.plant);
 
   // The plans: for every mission, the fifteen uniform ones and the optimised one.
   std::vector<std::vector<Candidate>> plans;
-  for (const campaign::SuiteMission& m : missions) plans.push_back(MissionCandidates(m, args.seed));
+  for (const SuiteMission& m : missions) plans.push_back(MissionCandidates(m, o.seed, o.log));
   const int per_mission = static_cast<int>(plans.front().size());
   const int sets = 2;
-  const std::vector<control::TrialMetrics> metrics = FlyCandidates(missions, plants, plans, trials, args.seed);
+  const std::vector<control::TrialMetrics> metrics = FlyCandidates(missions, plants, plans, trials, o.seed, o.progress);
 
   auto cell = [&](std::size_t m, std::size_t p, int k) {
     Cell c;
@@ -219,16 +218,16 @@ int RunOptimizerBench(const BenchArgs& args, const model::PlantParams& plant) {
   Json doc;
   doc["suite"] = "optimizer";
   doc["trials"] = trials;
-  doc["seed"] = args.seed;
-  if (!args.plant.empty()) doc["plant"] = {{"file", args.plant}, {"model", model::ToString(plant.model)}};
+  doc["seed"] = o.seed;
+  if (!o.plant_file.empty()) doc["plant"] = {{"file", o.plant_file}, {"model", model::ToString(o.plant.model)}};
   doc["results"] = Json::array();
   std::ostringstream md;
   md << "# tetherplan bench --suite optimizer\n\n"
-     << trials << " selection and " << trials << " evaluation trials per plan and plant, seed " << args.seed
+     << trials << " selection and " << trials << " evaluation trials per plan and plant, seed " << o.seed
      << ". J = CTE + 0.01 m/deg x angle, means over the evaluation trials. The optimised plan (composite) was "
         "planned for the default plant and its band only; the hindsight best of the fifteen uniform plans was "
         "chosen on the selection trials in the judging plant itself."
-     << (args.plant.empty() ? std::string() : " The judging plants derive from " + BenchPlantName(args, plant) + ".")
+     << (o.plant_file.empty() ? std::string() : " The judging plants derive from " + PlantLabel(o) + ".")
      << "\n";
   std::string csv =
       "mission,plant,plan,waypoints,selection_objective,selection_completion,objective,cross_track_error_m,"
@@ -260,8 +259,11 @@ int RunOptimizerBench(const BenchArgs& args, const model::PlantParams& plant) {
                     {"no_worse_than_median", tally.under_median},
                     {"completed_every_trial", tally.complete},
                     {"mean_ratio", tally.ratio_sum / tally.cells}};
-  WriteSuiteResults(out, csv, doc.dump(2) + "\n", md.str(), args.quiet);
-  return 0;
+  SuiteReport report;
+  report.csv = csv;
+  report.json = doc.dump(2) + "\n";
+  report.markdown = md.str();
+  return report;
 }
 
-}  // namespace tetherplan::cli
+}  // namespace tetherplan::campaign

@@ -13,7 +13,7 @@
 #include "tetherplan/planner/detour.hpp"
 #include "tetherplan/planner/flight_judgement.hpp"
 
-namespace tetherplan::cli {
+namespace tetherplan::campaign {
 namespace {
 
 int Collisions(const planner::Plan& plan, int flights) {
@@ -54,4 +54,4 @@ std::string SceneName(const ::testing::TestParamInfo<int>& scene) {
 INSTANTIATE_TEST_SUITE_P(All, SafetyScenes, ::testing::Range(0, static_cast<int>(campaign::SafetyMissions().size())), SceneName);
 
 }  // namespace
-}  // namespace tetherplan::cli
+}  // namespace tetherplan::campaign

@@ -8,7 +8,7 @@
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/spacing.hpp"
 
-namespace tetherplan::cli {
+namespace tetherplan::campaign {
 namespace {
 
 TEST(PaperSuite, EmbeddedPathsMatchTheDataFiles) {
@@ -48,4 +48,4 @@ TEST(PaperSuite, Path1GeometryAsThePaperDescribesIt) {
 }
 
 }  // namespace
-}  // namespace tetherplan::cli
+}  // namespace tetherplan::campaign
