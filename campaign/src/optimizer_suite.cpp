@@ -259,11 +259,7 @@ SuiteReport RunOptimizerSuite(const SuiteOptions& o) {
                     {"no_worse_than_median", tally.under_median},
                     {"completed_every_trial", tally.complete},
                     {"mean_ratio", tally.ratio_sum / tally.cells}};
-  SuiteReport report;
-  report.csv = csv;
-  report.json = doc.dump(2) + "\n";
-  report.markdown = md.str();
-  return report;
+  return SuiteReport{csv, doc.dump(2) + "\n", md.str(), {}, ""};
 }
 
 }  // namespace tetherplan::campaign

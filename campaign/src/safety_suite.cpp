@@ -293,11 +293,7 @@ SuiteReport RunSafetySuite(const SuiteOptions& o) {
     doc["results"].push_back(CaseJson(c, def, off, uav, tether));
   }
   WriteSummary(obstacle_default, obstacle_off, paths_default, paths_off, refused, cases.size(), md, doc);
-  SuiteReport report;
-  report.csv = csv;
-  report.json = doc.dump(2) + "\n";
-  report.markdown = md.str();
-  return report;
+  return SuiteReport{csv, doc.dump(2) + "\n", md.str(), {}, ""};
 }
 
 }  // namespace tetherplan::campaign
