@@ -12,7 +12,7 @@
 //
 // `bench --suite safety`: the obstacle scenes every plan must fly without touching anything, and
 // the plants it is judged in.  Embedded, so that the suite needs no data files; the tests fly the
-// same scenes (tests/cli/safety_suite_test.cpp).
+// same scenes (tests/campaign/safety_suite_test.cpp).
 //
 // The built-in campaigns `paper` and `optimizer` (campaign.hpp) fly the same paths, written there as
 // campaign JSON so that their campaign.json stays byte-stable; a test checks that the two agree.
