@@ -2,12 +2,12 @@
 // numbers formatted without the locale.
 #pragma once
 
-#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "tetherplan/model/file_output.hpp"
+#include "tetherplan/model/json_document.hpp"
 #include "tetherplan/model/number_text.hpp"
 
 namespace tetherplan::cli {
@@ -20,10 +20,7 @@ using model::WriteFileAtomically;
 // Writes everything to stdout at once; throws Error(kCannotWrite) if stdout fails.
 void WriteStdout(const std::string& content);
 
-// A finite number, or null: a clearance where there was nothing to clear.
-inline nlohmann::ordered_json NumberOrNull(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
-}
+using model::NumberOrNull;  // a finite number, or null (model/json_document.hpp)
 
 using model::Fixed;  // fixed-point with `decimals` digits, locale-independent, "-0" printed as "0"
 

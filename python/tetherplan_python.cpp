@@ -7,7 +7,6 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
-#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -77,6 +76,20 @@ Array Rows(const py::object& object, const std::string& what, const std::string&
   for (model::Vec3& r : rows) r = f(r);
   Array out = Points(rows);
   return one ? Array(out.reshape({3})) : out;
+}
+
+// A flight's log as a T x 4 array (t, x, y, z): the ground truth, or what the UAV sensed.
+Array Trajectory(const control::FlightRecord& record, bool sensed) {
+  const auto& s = record.samples;
+  Array a({static_cast<py::ssize_t>(s.size()), static_cast<py::ssize_t>(4)});
+  auto v = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto k = static_cast<py::ssize_t>(i);
+    const model::Vec3& p = sensed ? s[i].sensed_position : s[i].position;
+    v(k, 0) = s[i].t_s;
+    for (int c = 0; c < 3; ++c) v(k, c + 1) = p[c];
+  }
+  return a;
 }
 
 py::dict DirectoryDict(const campaign::DirectoryResult& r, const std::string& dir) {
@@ -263,21 +276,8 @@ PYBIND11_MODULE(tetherplan, m) {
           d["ground_clearance_min_m"] = Clearance(safety[t].ground_clearance_m);
           per_trial.append(d);
           if (!trajectories) continue;
-          const auto& s = records[t].samples;
-          Array a({static_cast<py::ssize_t>(s.size()), static_cast<py::ssize_t>(4)});
-          Array b({static_cast<py::ssize_t>(s.size()), static_cast<py::ssize_t>(4)});
-          auto av = a.mutable_unchecked<2>();
-          auto bv = b.mutable_unchecked<2>();
-          for (std::size_t i = 0; i < s.size(); ++i) {
-            const auto k = static_cast<py::ssize_t>(i);
-            av(k, 0) = bv(k, 0) = s[i].t_s;
-            for (int c = 0; c < 3; ++c) {
-              av(k, c + 1) = s[i].position[c];
-              bv(k, c + 1) = s[i].sensed_position[c];
-            }
-          }
-          truth.append(a);
-          sensed.append(b);
+          truth.append(Trajectory(records[t], false));
+          sensed.append(Trajectory(records[t], true));
         }
         py::dict out;
         out["trials"] = per_trial;
@@ -364,14 +364,7 @@ PYBIND11_MODULE(tetherplan, m) {
         d["row"] = r.row.line;
         d["status"] = r.row.status;
         d["planned"] = r.replayed.planned;
-        const auto& s = r.replayed.record.samples;
-        Array a({static_cast<py::ssize_t>(s.size()), static_cast<py::ssize_t>(4)});
-        auto av = a.mutable_unchecked<2>();
-        for (std::size_t i = 0; i < s.size(); ++i) {
-          av(static_cast<py::ssize_t>(i), 0) = s[i].t_s;
-          for (int c = 0; c < 3; ++c) av(static_cast<py::ssize_t>(i), c + 1) = s[i].position[c];
-        }
-        d["trajectory"] = a;
+        d["trajectory"] = Trajectory(r.replayed.record, false);
         if (r.replayed.planned) d["plan"] = PyPlan{r.replayed.plan, {}};
         return d;
       },

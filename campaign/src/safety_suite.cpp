@@ -13,6 +13,7 @@
 
 #include "tetherplan/campaign/suites.hpp"
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/json_document.hpp"
 #include "tetherplan/model/number_text.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
@@ -83,9 +84,6 @@ Tally Fly(const Case& c, const model::PlantParams& plant, int trials, std::uint6
   }
   return tally;
 }
-
-// A finite number, or null: a clearance where there was nothing to clear.
-Json NumberOrNull(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 std::string Percent(int part, int whole) { return whole > 0 ? Fixed(100.0 * part / whole, 2) : std::string("-"); }
 
@@ -170,8 +168,8 @@ Json CaseJson(const Case& c, const Tally& def, const Tally& off, double uav, dou
                      {"collisions", off.collisions},
                      {"stuck", off.stuck},
                      {"timeout", off.timeout}};
-  r["uav_clearance_min_m"] = NumberOrNull(uav);
-  r["tether_clearance_min_m"] = NumberOrNull(tether);
+  r["uav_clearance_min_m"] = model::NumberOrNull(uav);
+  r["tether_clearance_min_m"] = model::NumberOrNull(tether);
   if (!def.first_collision.empty() || !off.first_collision.empty())
     r["first_collision"] = def.first_collision.empty() ? off.first_collision : "default " + def.first_collision;
   return r;

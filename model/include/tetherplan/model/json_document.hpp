@@ -1,9 +1,11 @@
 // Strict JSON reading for every file the project takes (plant, path, scene, plan, campaign,
 // metrics, QGroundControl plans): one error naming the file and the line, and no key outside the
 // ones a reader knows.  It lives in the lowest layer because the plant parameters are read here.
+// And the one writing rule the files share: JSON has no NaN or infinity.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -41,6 +43,11 @@ void OnlyKeys(const JsonT& obj, std::initializer_list<const char*> keys, const s
     for (const char* k : keys) ok = ok || item.key() == k;
     if (!ok) throw Error(ErrorKind::kMalformedInput, source + ": unknown key \"" + prefix + item.key() + "\"");
   }
+}
+
+// A finite number, or null: a clearance where there was nothing to clear.
+inline nlohmann::ordered_json NumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
 }  // namespace tetherplan::model
