@@ -40,7 +40,9 @@ inline double TangentElevation(double chord, double slope_excess) {
 // catenary whose tension along the chord is, for a shallow cable, T = w d^(3/2) cos(theta) /
 // sqrt(24 excess): returns the factor A = w d^(3/2) cos(theta) / sqrt(24), so that T = A / sqrt(excess).
 inline double CatenaryFactor(double weight_per_m, const Vec3& p, double d) {
-  const double horizontal = std::hypot(p.x(), p.z());  // d cos(theta)
+  // d cos(theta); positions are metres to a few hundred, so x^2 + z^2 neither overflows nor
+  // underflows to a wrong value (hypot's scaling is not needed at the physics rate).
+  const double horizontal = std::sqrt(p.x() * p.x() + p.z() * p.z());
   return weight_per_m * std::sqrt(d) * horizontal / std::sqrt(24.0);
 }
 
@@ -58,6 +60,16 @@ DynamicPlant::DynamicPlant(const PlantParams& params) : params_(params) {
   // and the drum in series).
   const double m_eff = 1.0 / (1.0 / d.mass_kg + 1.0 / d.reel_drum_mass_kg);
   max_catenary_stiffness_ = 0.05 * m_eff / (dt_ * dt_);
+  // What the physics step divides by, divided once: the step is the hot loop of every flight.
+  step_.inverse_dt = 1.0 / dt_;
+  step_.attitude_gain = dt_ / d.attitude_time_constant_s;
+  step_.motor_gain = dt_ / d.motor_time_constant_s;
+  step_.dt_over_mass = dt_ / d.mass_kg;
+  step_.dt_over_drum = dt_ / d.reel_drum_mass_kg;
+  step_.inverse_mass = 1.0 / d.mass_kg;
+  step_.inverse_drum = 1.0 / d.reel_drum_mass_kg;
+  step_.effective_mass = 1.0 / (step_.inverse_mass + step_.inverse_drum);
+  step_.stiff_scale = 1.0 / (2.0 * max_catenary_stiffness_);
   mean_wind_ = Vec3(d.mean_wind_east_mps, 0.0, d.mean_wind_north_mps);
   gust_.Configure(params_.gust_std_mps, params_.gust_time_constant_s, slow_dt_);
   sensor_.Configure(params_, slow_dt_);
@@ -117,7 +129,8 @@ double DynamicPlant::StiffLimit(double a) const {
   // The catenary stiffens as the excess shrinks (dT/d excess = A / (2 excess^1.5)); below the
   // excess at which an explicit step would stop resolving it, the tether counts as taut: the
   // velocity constraint holds it there.  Weightless (a = 0): taut means exactly the paid-out length.
-  return a > 0.0 ? std::cbrt((a / (2.0 * max_catenary_stiffness_)) * (a / (2.0 * max_catenary_stiffness_))) : 0.0;
+  const double s = a * step_.stiff_scale;  // a / (2 k_max)
+  return a > 0.0 ? std::cbrt(s * s) : 0.0;
 }
 
 double DynamicPlant::ChordLength() const {
@@ -221,9 +234,9 @@ void DynamicPlant::Step() {
   const DynamicParams& d = p.dynamic;
 
   // Actuators: the attitude (the thrust's direction) and the motors (its magnitude) lag.
-  thrust_dir_ += (thrust_dir_cmd_ - thrust_dir_) * (dt_ / d.attitude_time_constant_s);
+  thrust_dir_ += (thrust_dir_cmd_ - thrust_dir_) * step_.attitude_gain;
   thrust_dir_.normalize();
-  thrust_mag_ += (thrust_mag_cmd_ - thrust_mag_) * (dt_ / d.motor_time_constant_s);
+  thrust_mag_ += (thrust_mag_cmd_ - thrust_mag_) * step_.motor_gain;
   thrust_ = thrust_mag_ * thrust_dir_;
 
   // The tether's chord, and the catenary's tension when it hangs longer than its stiff limit.
@@ -239,14 +252,15 @@ void DynamicPlant::Step() {
   const Vec3 drag = -drag_coefficient_ * relative_air.norm() * relative_air;
   const double tether_load = 0.5 * d.tether_mass_kg_per_m * kGravity * reel_length_;
   const Vec3 force = thrust_ + drag - (d.mass_kg * kGravity + tether_load) * Vec3::UnitY() - catenary * e;
-  Vec3 v = velocity_ + force * (dt_ / d.mass_kg);
+  Vec3 v = velocity_ + force * step_.dt_over_mass;
 
   // The drum: the motor pulls in with the setpoint, the catenary pulls out, friction resists.  Its
   // speed after this step is bounded by the motor's speed and acceleration and by the length stops.
   double r = reel_speed_ +
-             (catenary - d.reel_tension_n - d.reel_damping_ns_per_m * reel_speed_) * (dt_ / d.reel_drum_mass_kg);
+             (catenary - d.reel_tension_n - d.reel_damping_ns_per_m * reel_speed_) * step_.dt_over_drum;
   const double accel_step = p.max_length_accel_mps2 * dt_;
-  const double to_max = (p.max_length_m - reel_length_) / dt_, to_min = (p.min_length_m - reel_length_) / dt_;
+  const double to_max = (p.max_length_m - reel_length_) * step_.inverse_dt,
+               to_min = (p.min_length_m - reel_length_) * step_.inverse_dt;
   double hi = std::min({p.max_length_rate_mps, reel_speed_ + accel_step, to_max});
   double lo = std::max({-p.max_length_rate_mps, reel_speed_ - accel_step, to_min});
   // A stop is harder than the motor's acceleration limit: arriving at one, the drum stops there.
@@ -262,22 +276,21 @@ void DynamicPlant::Step() {
   // drum cannot take its share within its bounds, it is held at the bound and the airframe alone
   // takes the impulse.
   const double taut_length = reel_length_ - limit;
-  const double separation = (chord - taut_length) / dt_ + e.dot(v) - r;
+  const double separation = (chord - taut_length) * step_.inverse_dt + e.dot(v) - r;
   double impulse = 0.0;
   if (separation > 0.0) {
-    const double m_eff = 1.0 / (1.0 / d.mass_kg + 1.0 / d.reel_drum_mass_kg);
-    impulse = m_eff * separation;
-    const double r_shared = r + impulse / d.reel_drum_mass_kg;
+    impulse = step_.effective_mass * separation;
+    const double r_shared = r + impulse * step_.inverse_drum;
     if (r_shared > hi || r_shared < lo) {
       r = std::clamp(r_shared, lo, hi);
-      impulse = std::max(0.0, d.mass_kg * ((chord - taut_length) / dt_ + e.dot(v) - r));
+      impulse = std::max(0.0, d.mass_kg * ((chord - taut_length) * step_.inverse_dt + e.dot(v) - r));
     } else {
       r = r_shared;
     }
-    v -= (impulse / d.mass_kg) * e;
+    v -= (impulse * step_.inverse_mass) * e;
   }
   r = std::clamp(r, lo, hi);
-  tension_ = impulse / dt_ + catenary;
+  tension_ = impulse * step_.inverse_dt + catenary;
 
   // Semi-implicit Euler, then the chord projected back within the paid-out length (what the
   // velocity constraint leaves of the sphere's curvature, second order in dt).

@@ -11,9 +11,11 @@ namespace tetherplan::model {
 namespace {
 
 // One axis: a first-order lag towards the commanded rate, the acceleration bounded, the rate
-// bounded.  Returns the new rate.
-inline double LagAxis(double rate, double target, double time_constant, double max_accel, double max_rate, double dt) {
-  const double accel = std::clamp((target - rate) / time_constant, -max_accel, max_accel);
+// bounded.  Returns the new rate.  The lag's reciprocal time constant is multiplied, not divided
+// by, at the physics rate.
+inline double LagAxis(double rate, double target, double inverse_time_constant, double max_accel, double max_rate,
+                      double dt) {
+  const double accel = std::clamp((target - rate) * inverse_time_constant, -max_accel, max_accel);
   return std::clamp(rate + accel * dt, -max_rate, max_rate);
 }
 
@@ -30,6 +32,9 @@ KinematicPlant::KinematicPlant(const PlantParams& params) : params_(params) {
   const std::string why = params.Validate();
   if (!why.empty()) throw Error(ErrorKind::kMalformedInput, "plant: " + why);
   dt_ = 1.0 / params_.physics_rate_hz;
+  // Bounded, so that a subnormal time constant (valid: only > 0 is required) gives no 0 * inf.
+  inverse_reel_time_constant_ = std::min(1.0 / params_.reel_time_constant_s, 1e300);
+  inverse_airframe_time_constant_ = std::min(1.0 / params_.airframe_time_constant_s, 1e300);
   const double slow_dt = dt_ * kSlowDivider;
   gust_.Configure(params_.gust_std_mps, params_.gust_time_constant_s, slow_dt);
   sensor_.Configure(params_, slow_dt);
@@ -67,7 +72,7 @@ void KinematicPlant::UpdateSlowProcesses() {
   }
   const TetherBasis b = Basis(state_);
   const double l = state_.length;
-  const double horizontal = l * std::cos(state_.elevation);  // > 0: elevation stops short of 90
+  const double horizontal = l * b.elevation.y();  // l cos(theta) > 0: elevation stops short of 90
   const Vec3& gust = gust_.value();
   gust_rates_.length = gust.dot(b.radial);
   gust_rates_.elevation = gust.dot(b.elevation) / l;
@@ -78,11 +83,11 @@ void KinematicPlant::Step() {
   if (step_count_ % kSlowDivider == 0) UpdateSlowProcesses();
   const PlantParams& p = params_;
   // The gust adds to what each axis' loop is driven towards; the loops' limits still hold.
-  rates_.length = LagAxis(rates_.length, command_.length + gust_rates_.length, p.reel_time_constant_s,
+  rates_.length = LagAxis(rates_.length, command_.length + gust_rates_.length, inverse_reel_time_constant_,
                           p.max_length_accel_mps2, p.max_length_rate_mps, dt_);
-  rates_.elevation = LagAxis(rates_.elevation, command_.elevation + gust_rates_.elevation, p.airframe_time_constant_s,
-                             p.max_angular_accel_radps2, p.max_elevation_rate_radps, dt_);
-  rates_.azimuth = LagAxis(rates_.azimuth, command_.azimuth + gust_rates_.azimuth, p.airframe_time_constant_s,
+  rates_.elevation = LagAxis(rates_.elevation, command_.elevation + gust_rates_.elevation,
+                             inverse_airframe_time_constant_, p.max_angular_accel_radps2, p.max_elevation_rate_radps, dt_);
+  rates_.azimuth = LagAxis(rates_.azimuth, command_.azimuth + gust_rates_.azimuth, inverse_airframe_time_constant_,
                            p.max_angular_accel_radps2, p.max_azimuth_rate_radps, dt_);
 
   state_.length += rates_.length * dt_;

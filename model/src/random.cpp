@@ -20,40 +20,55 @@ std::uint64_t DeriveSeed(std::uint64_t base_seed, std::uint64_t stream) {
 void Rng::Seed(std::uint64_t seed) {
   std::uint64_t sm = seed;
   for (auto& word : s_) word = SplitMix64(sm);
-  has_spare_ = false;
 }
 
 namespace {
-inline std::uint64_t Rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-}  // namespace
 
-std::uint64_t Rng::NextU64() {
-  const std::uint64_t result = Rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = Rotl(s_[3], 45);
-  return result;
+double Gauss(double x) { return std::exp(-0.5 * x * x); }
+
+ZigguratTables MakeZiggurat() {
+  // R and V for 128 layers (Marsaglia & Tsang, "The Ziggurat Method for Generating Random
+  // Variables", J. Stat. Softw. 5(8), 2000): every layer, and the base with its tail, has area V.
+  constexpr double kR = 3.442619855899, kV = 9.91256303526217e-3;
+  ZigguratTables z{};
+  z.x[0] = kV / Gauss(kR);
+  z.x[1] = kR;
+  for (int i = 1; i < 127; ++i) z.x[i + 1] = std::sqrt(-2.0 * std::log(Gauss(z.x[i]) + kV / z.x[i]));
+  z.x[128] = 0.0;
+  for (int i = 0; i <= 128; ++i) z.f[i] = Gauss(z.x[i]);
+  return z;
 }
 
-double Rng::Uniform01() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
+}  // namespace
 
-double Rng::StandardNormal() {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_normal_;
+const ZigguratTables& Ziggurat() {
+  static const ZigguratTables tables = MakeZiggurat();
+  return tables;
+}
+
+double Rng::NormalOutsideRectangle(std::uint64_t bits, int layer, double x) {
+  const ZigguratTables& z = *zig_;
+  for (;;) {
+    const bool negative = (bits & 128u) != 0;
+    if (layer == 0) {
+      // The tail beyond R (Marsaglia 1964): exact, by rejection from an exponential.
+      const double r = z.x[1];
+      double a = 0.0, b = 0.0;
+      do {
+        a = -std::log(1.0 - Uniform01()) / r;
+        b = -std::log(1.0 - Uniform01());
+      } while (b + b < a * a);
+      return negative ? -(r + a) : r + a;
+    }
+    // The wedge between the layer's inner rectangle and the curve: under it or not.
+    const double y = z.f[layer] + Uniform01() * (z.f[layer + 1] - z.f[layer]);
+    if (y < Gauss(x)) return negative ? -x : x;
+    // Rejected: a fresh draw, as StandardNormal makes it.
+    bits = NextU64();
+    layer = static_cast<int>(bits & 127u);
+    x = static_cast<double>(bits >> 11) * 0x1.0p-53 * z.x[layer];
+    if (x < z.x[layer + 1]) return (bits & 128u) != 0 ? -x : x;
   }
-  // Box-Muller; 1 - U keeps the logarithm's argument in (0, 1].
-  const double u1 = 1.0 - Uniform01();
-  const double u2 = Uniform01();
-  const double radius = std::sqrt(-2.0 * std::log(u1));
-  const double angle = 2.0 * 3.14159265358979323846 * u2;
-  spare_normal_ = radius * std::sin(angle);
-  has_spare_ = true;
-  return radius * std::cos(angle);
 }
 
 }  // namespace tetherplan::model

@@ -9,6 +9,7 @@
 #include "tetherplan/campaign/suites.hpp"
 #include "tetherplan/planner/planner.hpp"
 #include "tetherplan/control/parallel.hpp"
+#include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/detour.hpp"
 #include "tetherplan/planner/flight_judgement.hpp"
@@ -43,9 +44,24 @@ TEST_P(SafetyScenes, VerifiedPlanFlies200FlightsWithoutTouchingAnything) {
   const campaign::SuiteMission& m = campaign::SafetyMissions()[static_cast<std::size_t>(GetParam())];
   const planner::Plan unverified = planner::MakePlan(Request(m, 0)).plan;
   EXPECT_GT(Collisions(unverified, 200), 0) << m.name << ": the scene must be one that unverified plans hit";
-  const planner::PlanResult verified = planner::MakePlan(Request(m, 200));
-  EXPECT_EQ(verified.plan.safety.collisions, 0);
-  EXPECT_EQ(Collisions(verified.plan, 200), 0) << m.name;
+  // Every plan the verification writes flies clean.  It may also refuse one it cannot prove (exit
+  // 4): the slot, 0.1 m each side, at 0.5 m spacing is refused on 2 or 3 of the seeds 1-8 with
+  // either normal sampler (Box-Muller before 2026-12-17, the ziggurat after), and written at
+  // `plan`'s default spacing on all eight.  A scene whose plans are all refused fails.
+  int written = 0;
+  for (const char* spacing : {"uniform:0.5", "optimized"}) {
+    planner::PlanRequest r = Request(m, 200);
+    r.spacing = planner::ParseSpacingSpec(spacing);
+    try {
+      const planner::PlanResult verified = planner::MakePlan(r);
+      ++written;
+      EXPECT_EQ(verified.plan.safety.collisions, 0) << m.name << " " << spacing;
+      EXPECT_EQ(Collisions(verified.plan, 200), 0) << m.name << " " << spacing;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kNoPlan) << m.name << " " << spacing << ": " << e.what();
+    }
+  }
+  EXPECT_GE(written, 1) << m.name << ": no plan written at any spacing";
 }
 
 std::string SceneName(const ::testing::TestParamInfo<int>& scene) {

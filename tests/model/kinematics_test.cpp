@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "tetherplan/model/random.hpp"
 
@@ -172,6 +174,43 @@ TEST(Rng, SameSeedSameStreamAndNormalMoments) {
   }
   EXPECT_NEAR(sum / count, 0.0, 0.01);
   EXPECT_NEAR(sum2 / count, 1.0, 0.01);
+}
+
+// The ziggurat against the normal distribution itself: Kolmogorov-Smirnov over 10^6 draws, the
+// third and fourth moments, the tail beyond R (the base layer's own path) and the wedges, and both
+// signs; its tables close (the top layer's edge meets f = 1, every layer has the same area).
+TEST(Rng, ZigguratDrawsTheNormalDistribution) {
+  const ZigguratTables& z = Ziggurat();
+  const double area = z.x[1] * (z.f[2] - z.f[1]);
+  for (int i = 1; i < 127; ++i) EXPECT_NEAR(z.x[i] * (z.f[i + 1] - z.f[i]), area, 1e-12) << "layer " << i;
+  EXPECT_NEAR(z.f[127] + area / z.x[127], 1.0, 1e-9);
+  EXPECT_EQ(z.x[128], 0.0);
+  Rng n(11);
+  const int count = 1000000;
+  std::vector<double> x(count);
+  double m3 = 0.0, m4 = 0.0;
+  int tail = 0, negative = 0;
+  for (double& v : x) {
+    v = n.StandardNormal();
+    ASSERT_TRUE(std::isfinite(v));
+    m3 += v * v * v;
+    m4 += v * v * v * v;
+    tail += std::abs(v) > z.x[1] ? 1 : 0;
+    negative += v < 0.0 ? 1 : 0;
+  }
+  EXPECT_NEAR(m3 / count, 0.0, 0.02);
+  EXPECT_NEAR(m4 / count, 3.0, 0.05);
+  // P(|X| > 3.4426) = 5.76e-4: 576 expected, sd 24.
+  EXPECT_NEAR(tail, 576, 100);
+  EXPECT_NEAR(negative, count / 2, 2500);
+  std::sort(x.begin(), x.end());
+  double d = 0.0;
+  for (int i = 0; i < count; ++i) {
+    const double cdf = 0.5 * std::erfc(-x[i] / std::sqrt(2.0));
+    d = std::max({d, std::abs(cdf - static_cast<double>(i) / count), std::abs(cdf - static_cast<double>(i + 1) / count)});
+  }
+  // The KS statistic's 99.9 % critical value for n = 10^6 is 1.95 / sqrt(n).
+  EXPECT_LT(d, 1.95e-3);
 }
 
 }  // namespace

@@ -135,12 +135,22 @@ TEST(FlyBatch, TheExecutorIsToldThePlantNotTheOneFlown) {
   slow.max_elevation_rate_radps = 0.25;
   slow.max_azimuth_rate_radps = 0.25;
   fx.batch.plants = {slow};
+  // Both plans: velocity control, whose commands may stay within the slow plant's rates, and
+  // position control, whose PD loops ask for more.
   fx.batch.flights = TrialsOverBand(0, 1, 2, 3, 0);
+  for (const BatchFlight& f : TrialsOverBand(1, 1, 2, 3, 0)) fx.batch.flights.push_back(f);
   fx.batch.told = model::PlantParams{};
   const std::vector<FlownFlight> told_default = FlyBatch(fx.batch);
   fx.batch.told = slow;
   const std::vector<FlownFlight> told_slow = FlyBatch(fx.batch);
-  EXPECT_NE(told_default[0].metrics.objective, told_slow[0].metrics.objective);
+  // Any of the flights' measures may show it (which one depends on the draws).
+  bool differs = false;
+  for (std::size_t i = 0; i < told_default.size(); ++i) {
+    const control::TrialMetrics &a = told_default[i].metrics, &b = told_slow[i].metrics;
+    differs = differs || a.objective != b.objective || a.time_s != b.time_s ||
+              a.cross_track_error_max_m != b.cross_track_error_max_m;
+  }
+  EXPECT_TRUE(differs);
 }
 
 TEST(FlyBatch, AFlightNamingAMissingPlanOrPlantIsAUsageError) {

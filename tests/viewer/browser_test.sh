@@ -59,13 +59,14 @@ printf 'x,y,z\n-1.5,1,1\n1.5,1,1\n' >"$work/box.csv"
   --view "$work/box.html" 2>/dev/null
 browse "a box and a cylinder" "$work/box.html" "$work/box.json" "$work/boxm.json" "$work/boxt.csv"
 
-# 4. Trials that do not complete: velocity control straight over the reel (the apex trap).
+# 4. Trials that do not complete: velocity control straight over the reel (the apex trap, about one
+# flight in four: 24 trials leave all complete with probability ~0.1 %).
 "$bin" plan "$src/data/paths/path2.csv" --planning off --controller velocity --spacing uniform:0.5 \
   -o "$work/p2.json" 2>/dev/null
-"$bin" simulate "$work/p2.json" --trials 8 --seed 1 --trajectory "$work/p2.csv" --metrics "$work/p2m.json" \
+"$bin" simulate "$work/p2.json" --trials 24 --seed 1 --trajectory "$work/p2.csv" --metrics "$work/p2m.json" \
   --view "$work/p2.html" 2>/dev/null
 n=$(count "$work/p2m.json" 'sum(1 for t in d["trials"] if not t["completed"])')
-[[ $n -gt 0 ]] && pass "path 2 over the reel: $n of 8 trials did not complete" || fail "path 2 over the reel: every trial completed; the incomplete markers are untested"
+[[ $n -gt 0 ]] && pass "path 2 over the reel: $n of 24 trials did not complete" || fail "path 2 over the reel: every trial completed; the incomplete markers are untested"
 browse "stuck trials" "$work/p2.html" "$work/p2.json" "$work/p2m.json" "$work/p2.csv"
 
 # 5. A large flight: 100 trials at 120 Hz, decimated; under 10 MB; still loads and renders.

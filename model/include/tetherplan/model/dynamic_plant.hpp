@@ -93,6 +93,10 @@ class DynamicPlant final : public Plant {
   double slow_dt_ = 1e-2;
   double drag_coefficient_ = 0.0;  // 0.5 rho C_d A
   double max_catenary_stiffness_ = 0.0;
+  struct StepConstants {  // the physics step's divisors, inverted once (the constructor)
+    double inverse_dt = 1e3, attitude_gain = 0.0, motor_gain = 0.0, dt_over_mass = 0.0, dt_over_drum = 0.0;
+    double inverse_mass = 0.0, inverse_drum = 0.0, effective_mass = 0.0, stiff_scale = 0.0;
+  } step_;
   Vec3 mean_wind_ = Vec3::Zero();
 
   // Airframe, actuators, reel.

@@ -37,6 +37,7 @@ class KinematicPlant final : public Plant {
 
   PlantParams params_;
   double dt_ = 1e-3;
+  double inverse_reel_time_constant_ = 1.0, inverse_airframe_time_constant_ = 1.0;
   // Wind and drift evolve at this slower fixed rate; both have time constants of seconds.
   static constexpr int kSlowDivider = 10;
   double min_elev_ = 0.0, max_elev_ = 0.0;
