@@ -64,4 +64,30 @@ std::vector<PlantParams> PlantBand(const PlantParams& nominal, const PlantBandOp
   return band;
 }
 
+PlantParams StressedCorner(const PlantParams& nominal, double fraction) {
+  if (!(std::isfinite(fraction) && fraction >= 0.0 && fraction <= 0.9)) {
+    std::ostringstream os;
+    os << "plant band fraction " << fraction << " must be within [0, 0.9]";
+    throw Error(ErrorKind::kUsage, os.str());
+  }
+  const double longer = 1.0 + fraction, lower = 1.0 - fraction;
+  PlantParams p = nominal;
+  for (double PlantParams::*lag : {&PlantParams::reel_time_constant_s, &PlantParams::airframe_time_constant_s})
+    p.*lag *= longer;
+  for (double PlantParams::*limit :
+       {&PlantParams::max_length_rate_mps, &PlantParams::max_elevation_rate_radps, &PlantParams::max_azimuth_rate_radps,
+        &PlantParams::max_length_accel_mps2, &PlantParams::max_angular_accel_radps2})
+    p.*limit *= lower;
+  for (double PlantParams::*disturbance : {&PlantParams::gust_std_mps, &PlantParams::localisation_drift_std_m,
+                                           &PlantParams::direction_noise_std_deg, &PlantParams::length_noise_std_m})
+    p.*disturbance *= longer;
+  p.gust_time_constant_s *= lower;
+  p.localisation_drift_time_constant_s *= lower;
+  for (double DynamicParams::*lag : {&DynamicParams::mass_kg, &DynamicParams::attitude_time_constant_s,
+                                     &DynamicParams::motor_time_constant_s})
+    p.dynamic.*lag *= longer;
+  p.dynamic.max_speed_mps *= lower;
+  return p;
+}
+
 }  // namespace tetherplan::model

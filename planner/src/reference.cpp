@@ -1,5 +1,6 @@
 #include "tetherplan/planner/reference.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include "tetherplan/model/error.hpp"
@@ -29,7 +30,8 @@ void AppendDetour(const ReferenceRequest& request, int leg_number, const std::st
 
 }  // namespace
 
-Reference BuildReference(const ReferenceRequest& request, const std::vector<double>& margins) {
+Reference BuildReference(const ReferenceRequest& request, const std::vector<double>& margins,
+                         const std::vector<double>& floors) {
   const model::Polyline& corners = request.corners;
   const bool planning = request.planning;
   Reference ref;
@@ -60,12 +62,13 @@ Reference BuildReference(const ReferenceRequest& request, const std::vector<doub
     DetourOptions detour_options = request.detour;
     detour_options.seed = model::DeriveSeed(request.seed, kDetourStream + 8 * (i - 1));
     DetourResult detour = PlanDetour(scene, a, b, detour_options);
-    // A margin that leaves no detour within the time limit is halved, twice, then dropped: the
-    // verification flights judge what the smaller margin costs.  If the smaller margin makes the
-    // straight leg valid, it is kept.
+    // A margin that leaves no detour within the time limit is brought halfway to its floor, twice,
+    // then to the floor, then dropped: the verification flights judge what the smaller margin
+    // costs.  If the smaller margin makes the straight leg valid, it is kept.
+    const double floor = i - 1 < floors.size() ? std::clamp(floors[i - 1], 0.0, margin) : 0.0;
     bool straight = false;
     for (int halvings = 0; detour.status != DetourStatus::kFound && margin > 0.0 && !straight; ++halvings) {
-      margin = halvings < 2 ? 0.5 * margin : 0.0;
+      margin = halvings < 2 ? floor + 0.5 * (margin - floor) : halvings == 2 && floor > 0.0 ? floor : 0.0;
       scene = margin > 0.0 ? InflateScene(request.scene, margin, a, b) : request.scene;
       straight = !CheckMotion(scene, a, b);
       detour_options.seed = model::DeriveSeed(request.seed, kDetourStream + 8 * (i - 1) + halvings + 1);

@@ -46,7 +46,7 @@ struct TrialSafety {
 
 }  // namespace
 
-double TailExtrapolation(std::vector<double> values, double probability, bool upper) {
+double TailExtrapolation(std::vector<double> values, double probability, bool upper, double slope_bound) {
   if (values.empty()) return std::numeric_limits<double>::infinity();
   if (upper)
     for (double& v : values) v = -v;
@@ -73,7 +73,13 @@ double TailExtrapolation(std::vector<double> values, double probability, bool up
     if (denominator > 0.0) {
       const double slope = std::max(0.0, (md * sxv - sx * sv) / denominator);
       const double intercept = (sv - slope * sx) / md;
-      out = std::min(values.front(), intercept + slope * std::log(probability));
+      // Read with the slope's one-sided 95 % upper bound, not the fitted slope: m points of an
+      // exponential tail estimate its scale to about 1/sqrt(m), and the reading is four decades
+      // beyond the sample.  With the fitted slope, a slot plan read +0.045 m at one flight in
+      // 33 333 and touched the wall once in 1000 flights of a plant with drift +30 %.
+      const double bounded = slope * (1.0 + slope_bound / std::sqrt(md));
+      const double pivot = std::log(md / (2.0 * static_cast<double>(n)));  // the fitted points' middle
+      out = std::min(values.front(), intercept + slope * pivot + bounded * (std::log(probability) - pivot));
     }
   }
   return upper ? -out : out;
@@ -106,6 +112,8 @@ std::string SafetyOptions::Validate() const {
     os << "safety max_margin_m " << max_margin_m << " must be within [0, 50]";
   else if (!(max_rounds >= 1 && max_rounds <= 50))
     os << "safety max_rounds " << max_rounds << " must be within [1, 50]";
+  else if (!(resolve_factor >= 1 && resolve_factor <= 100))
+    os << "safety resolve_factor " << resolve_factor << " must be within [1, 100]";
   return os.str();
 }
 
@@ -264,13 +272,20 @@ void Tally(const std::vector<TrialSafety>& results, int legs, const Scene& scene
     least.KeepLeast(r.least);
   }
   for (int l = 0; l < legs; ++l) {
-    out.leg_deviation_m[l] = TailExtrapolation(deviation[l], tail_probability, true);
+    // The margin is a first guess that the verification judges: read as fitted (a bounded
+    // slope would detour every leg further than its flights call for).
+    out.leg_deviation_m[l] = TailExtrapolation(deviation[l], tail_probability, true, 0.0);
     out.leg_deviation_max_m[l] =
         deviation[l].empty() ? 0.0 : *std::max_element(deviation[l].begin(), deviation[l].end());
-    if (!clearance[l].empty()) out.leg_clearance_low_m[l] = TailExtrapolation(clearance[l], tail_probability, false);
+    if (clearance[l].empty()) continue;
+    out.leg_clearance_low_m[l] = TailExtrapolation(clearance[l], tail_probability, false);
+    out.least_fitted_m = std::min(out.least_fitted_m, TailExtrapolation(clearance[l], tail_probability, false, 0.0));
   }
-  for (std::size_t c = 0; c < corner.size(); ++c)
-    if (!corner[c].empty()) out.corner_clearance_low_m[c] = TailExtrapolation(corner[c], tail_probability, false);
+  for (std::size_t c = 0; c < corner.size(); ++c) {
+    if (corner[c].empty()) continue;
+    out.corner_clearance_low_m[c] = TailExtrapolation(corner[c], tail_probability, false);
+    out.least_fitted_m = std::min(out.least_fitted_m, TailExtrapolation(corner[c], tail_probability, false, 0.0));
+  }
   if (!scene.obstacles.empty()) {
     out.uav = Quantiles(uav);
     out.tether = Quantiles(tether);

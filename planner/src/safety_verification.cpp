@@ -137,6 +137,13 @@ std::vector<char> FailingLegs(const SafetyFlights& f) {
   return failing;
 }
 
+// A verification its flights cannot decide: no contact, some tail below zero at its slope's upper
+// bound, every tail at or above zero as fitted.
+bool Undecided(const SafetyFlights& f, const std::vector<char>& failing, const SafetyOptions& options) {
+  return options.resolve_factor > 1 && f.collisions == 0 && f.least_fitted_m >= 0.0 &&
+         std::any_of(failing.begin(), failing.end(), [](char x) { return x != 0; });
+}
+
 // Larger margins on the failing legs: by growth_m at least, to the flights' deviation at least.
 // False when none could grow (all at max_margin_m).
 bool GrowMargins(const SafetyFlights& f, const std::vector<char>& failing, const SafetyOptions& options,
@@ -179,7 +186,7 @@ Reference Regrown(const ReferenceRequest& reference, const std::vector<double>& 
                   const std::string& failure) {
   Reference grown;
   try {
-    grown = BuildReference(reference, margins);
+    grown = BuildReference(reference, margins, was.margins);
   } catch (const Error& e) {
     if (e.kind() != ErrorKind::kNoPlan) throw;
     throw Error(ErrorKind::kNoPlan, failure + "; with larger margins: " + e.what());
@@ -199,6 +206,17 @@ std::string IncompleteWarning(const PlanRequest& request, const SafetyFlights& v
      << verified.trials
      << " safety flights (none collided; the rest ended stuck or timed out: simulate --metrics names each)";
   return os.str();
+}
+
+// The safety flights' plants: the optimiser's band (seeded by the request) and its slow, disturbed
+// corner (model::StressedCorner) — the plants a plan meets are often off in every field at once,
+// which the band's Latin hypercube almost never draws.
+std::vector<model::PlantParams> SafetyBand(const PlanRequest& request) {
+  model::PlantBandOptions options = request.optimizer.band;
+  options.seed = request.seed;
+  std::vector<model::PlantParams> band = model::PlantBand(request.plant, options);
+  if (band.size() > 1 && options.fraction > 0.0) band.push_back(model::StressedCorner(request.plant, options.fraction));
+  return band;
 }
 
 }  // namespace
@@ -222,10 +240,8 @@ PlanResult VerifySafety(const PlanRequest& request, const ReferenceRequest& refe
     return result;
   }
 
-  // The safety flights: over the optimiser's band of plants, with the executor told the nominal one.
-  model::PlantBandOptions band_options = request.optimizer.band;
-  band_options.seed = request.seed;
-  const std::vector<model::PlantParams> band = model::PlantBand(request.plant, band_options);
+  // The safety flights: over the band, with the executor told the nominal plant.
+  const std::vector<model::PlantParams> band = SafetyBand(request);
   control::FlightOptions flight = request.flight;
   flight.executor.controller = request.controller;
   const int legs_n = static_cast<int>(legs);
@@ -252,11 +268,17 @@ PlanResult VerifySafety(const PlanRequest& request, const ReferenceRequest& refe
   SafetyFlights best;
   std::vector<double> best_margins;
   for (;;) {
-    const SafetyFlights verified = fly(result, ref, safety.trials, request.seed);
-    const std::vector<char> failing = FailingLegs(verified);
+    SafetyFlights verified = fly(result, ref, safety.trials, request.seed);
+    std::vector<char> failing = FailingLegs(verified);
+    if (Undecided(verified, failing, safety)) {
+      // The tails pass as fitted and fail at their bound: more flights (the same ones first) decide.
+      if (request.log) request.log(RoundReport(rounds, result.plan, ref.margins, verified) + "; undecided, flown again");
+      verified = fly(result, ref, safety.trials * safety.resolve_factor, request.seed);
+      failing = FailingLegs(verified);
+    }
     if (request.log) request.log(RoundReport(rounds, result.plan, ref.margins, verified));
     if (std::none_of(failing.begin(), failing.end(), [](char f) { return f != 0; })) {
-      result.plan.safety = Record(verified, ref.margins, safety, band.size(), band_options.fraction, rounds);
+      result.plan.safety = Record(verified, ref.margins, safety, band.size(), request.optimizer.band.fraction, rounds);
       finish(result, ref);
       if (verified.completed < verified.trials) result.warnings.push_back(IncompleteWarning(request, verified));
       return result;

@@ -77,5 +77,34 @@ TEST(PlantBand, ZeroFractionIsTheNominalPlantAndBadOptionsAreUsageErrors) {
   EXPECT_NE(o.Validate().find("plant band size 0"), std::string::npos);
 }
 
+// The safety verification's stressed corner: every field at the band's slow, disturbed end at once
+// (the Latin hypercube's plants almost never are), and within the band's own ranges.
+TEST(StressedCorner, EveryFieldAtTheSlowDisturbedEndAndValid) {
+  PlantParams nominal;
+  nominal.model = PlantModel::kDynamic;
+  const PlantParams c = StressedCorner(nominal, 0.3);
+  EXPECT_TRUE(c.IsValid());
+  EXPECT_DOUBLE_EQ(c.reel_time_constant_s, 1.3 * nominal.reel_time_constant_s);
+  EXPECT_DOUBLE_EQ(c.airframe_time_constant_s, 1.3 * nominal.airframe_time_constant_s);
+  for (double PlantParams::*limit :
+       {&PlantParams::max_length_rate_mps, &PlantParams::max_elevation_rate_radps, &PlantParams::max_azimuth_rate_radps,
+        &PlantParams::max_length_accel_mps2, &PlantParams::max_angular_accel_radps2})
+    EXPECT_DOUBLE_EQ(c.*limit, 0.7 * (nominal.*limit));
+  for (double PlantParams::*d : {&PlantParams::gust_std_mps, &PlantParams::localisation_drift_std_m,
+                                 &PlantParams::direction_noise_std_deg, &PlantParams::length_noise_std_m})
+    EXPECT_DOUBLE_EQ(c.*d, 1.3 * (nominal.*d));
+  EXPECT_DOUBLE_EQ(c.gust_time_constant_s, 0.7 * nominal.gust_time_constant_s);
+  EXPECT_DOUBLE_EQ(c.localisation_drift_time_constant_s, 0.7 * nominal.localisation_drift_time_constant_s);
+  EXPECT_DOUBLE_EQ(c.dynamic.mass_kg, 1.3 * nominal.dynamic.mass_kg);
+  EXPECT_DOUBLE_EQ(c.dynamic.attitude_time_constant_s, 1.3 * nominal.dynamic.attitude_time_constant_s);
+  EXPECT_DOUBLE_EQ(c.dynamic.max_speed_mps, 0.7 * nominal.dynamic.max_speed_mps);
+  EXPECT_EQ(c.max_elevation_deg, nominal.max_elevation_deg);  // geometry is not perturbed
+  // No fraction, the nominal plant; a fraction outside the band's limits, a usage error.
+  EXPECT_EQ(StressedCorner(nominal, 0.0).gust_std_mps, nominal.gust_std_mps);
+  EXPECT_NO_THROW(StressedCorner(nominal, 0.9));
+  EXPECT_THROW(StressedCorner(nominal, 0.9000001), Error);
+  EXPECT_THROW(StressedCorner(nominal, -1e-9), Error);
+}
+
 }  // namespace
 }  // namespace tetherplan::model

@@ -9,6 +9,8 @@
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/detour.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
+#include "tetherplan/model/plant_band.hpp"
 #include "tetherplan/planner/motion_validity.hpp"
 #include "tetherplan/planner/planner.hpp"
 
@@ -141,21 +143,29 @@ TEST(TailExtrapolation, ReadsAnExponentialTailAndIsNeverInsideTheSample) {
   // An exponential lower tail: v = 1 + 0.1 ln(u), u uniform; the 1e-4 quantile is 1 + 0.1 ln(1e-4).
   const double truth = 1.0 + 0.1 * std::log(1e-4);
   double error = 0.0, bias = 0.0;
+  int optimistic = 0;
   for (int rep = 0; rep < 20; ++rep) {
     std::vector<double> v;
     for (int i = 0; i < 200; ++i) v.push_back(1.0 + 0.1 * std::log(1.0 - rng.Uniform01()));
     const double low = TailExtrapolation(v, 1e-4, false);
+    const double fitted = TailExtrapolation(v, 1e-4, false, 0.0);
     EXPECT_LE(low, *std::min_element(v.begin(), v.end()));
-    error += std::abs(low - truth) / 20.0;
-    bias += (low - truth) / 20.0;
+    EXPECT_LE(low, fitted);  // the bound only ever reads further out
+    error += std::abs(fitted - truth) / 20.0;
+    bias += (fitted - truth) / 20.0;
+    optimistic += low > truth ? 1 : 0;
     std::vector<double> negated;
     for (double x : v) negated.push_back(-x);
     EXPECT_DOUBLE_EQ(TailExtrapolation(negated, 1e-4, true), -low);  // the upper tail, mirrored
   }
-  // The truth is 0.92 below the distribution's top and 0.3 beyond the sample's least value: read
-  // within 0.2 of it, and not on the optimistic side by more than 0.05 on average.
+  // The truth is 0.92 below the distribution's top and 0.3 beyond the sample's least value: the
+  // fit reads it within 0.2, and not on the optimistic side by more than 0.05 on average.
   EXPECT_LT(error, 0.2);
   EXPECT_LT(bias, 0.05);
+  // Read with the slope's 95 % upper bound: on the safe side of the truth in most samples (with
+  // the fitted slope, about half of them read above it — a slot plan read +0.045 m and touched
+  // its wall once in 1000 flights).
+  EXPECT_LE(optimistic, 3) << "of 20";
   // A normal sample: the exponential reading is the cautious side of its true quantile.
   std::vector<double> normal;
   for (int i = 0; i < 200; ++i) normal.push_back(1.0 + 0.1 * rng.StandardNormal());
@@ -231,8 +241,9 @@ TEST(MakePlan, SafetyBlockRecordsTheMarginsAndTheFlights) {
   const PlanResult result = MakePlan(r);
   const SafetyRecord& s = result.plan.safety;
   ASSERT_TRUE(s.has);
-  EXPECT_EQ(s.trials, 200);
-  EXPECT_EQ(s.plants, 8);
+  // 200 flights, or 1000 when the 200 could not decide (the tail passing as fitted, not at its bound).
+  EXPECT_TRUE(s.trials == 200 || s.trials == 200 * r.safety.resolve_factor) << s.trials;
+  EXPECT_EQ(s.plants, 9);  // the band of 8 and its stressed corner (model::StressedCorner)
   EXPECT_EQ(s.collisions, 0);
   EXPECT_GE(s.rounds, 2);  // the probe's plan, then the plan with margins
   ASSERT_EQ(s.legs.size(), 1u);
@@ -329,6 +340,31 @@ TEST(MakePlan, APathTooLowForItsFlightsIsRefusedNamingTheGround) {
   // Flown as it is, the same: exit 4, never a plan whose flights hit the ground.
   r.planning = PlanningMode::kOff;
   EXPECT_NE(NoPlanMessage(r).find("touched the ground"), std::string::npos);
+}
+
+// Regression: the slot scene of the safety suite (seed 1, the default spacing) was written with a
+// 0.58 m margin, its least clearance read +0.045 m at one flight in 33 333 with the tail's fitted
+// slope, and it touched the wall twice in 2000 flights of a plant at the band's slow, noisy end.  The
+// verification now flies that corner and reads the slope's upper bound: no contact there.
+TEST(MakePlan, TheSlotPlanDoesNotTouchItsWallsInTheBandsStressedCorner) {
+  ConfigureOmpl(1);
+  PlanRequest r;
+  r.path = {{-2.0, 1.3, 2.2}, {2.0, 1.3, 2.2}};
+  r.seed = 1;
+  r.scene.uav_radius_m = 0.2;
+  r.scene.obstacles = {Box({-1.0, 0.0, 2.0}, {1.0, 1.0, 2.4}), Box({-1.0, 1.6, 2.0}, {1.0, 3.0, 2.4})};
+  const PlanResult result = MakePlan(r);
+  EXPECT_EQ(result.plan.safety.plants, 9);
+  EXPECT_GT(result.plan.safety.legs.at(0).clearance_low_m, 0.0);
+  // data/plants/slow_noisy.json: the corner without its quicker gusts and drift (`simulate
+  // --plant data/plants/slow_noisy.json --trials 2000 --seed 5` of the old plan: 2 contacts).
+  model::PlantParams slow_noisy = model::StressedCorner(model::PlantParams{}, 0.3);
+  slow_noisy.gust_time_constant_s = model::PlantParams{}.gust_time_constant_s;
+  slow_noisy.localisation_drift_time_constant_s = model::PlantParams{}.localisation_drift_time_constant_s;
+  control::FlightOptions flight = r.flight;
+  flight.executor.controller = result.plan.controller;
+  const JudgedFlights judged = FlyJudged(result.plan, r.scene, slow_noisy, flight, 2000, 5, false);
+  EXPECT_EQ(judged.collisions, 0) << "least clearance UAV " << judged.worst.uav_clearance_m << " m";
 }
 
 }  // namespace

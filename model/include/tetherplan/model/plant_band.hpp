@@ -27,4 +27,11 @@ struct PlantBandOptions {
 // Throws Error(kUsage) for invalid options.
 std::vector<PlantParams> PlantBand(const PlantParams& nominal, const PlantBandOptions& options);
 
+// The band's slow, disturbed corner: every lag (and the dynamic airframe's mass) `fraction` longer,
+// every rate, acceleration and speed limit `fraction` lower, every gust, drift and noise std
+// `fraction` larger, and the gusts and the drift `fraction` quicker.  A Latin hypercube spans each
+// field's range but almost never all of them at once, and the plants a plan meets do (a crew's
+// sluggish airframe on a gusty day): the safety verification flies this corner beside the band.
+PlantParams StressedCorner(const PlantParams& nominal, double fraction);
+
 }  // namespace tetherplan::model

@@ -34,9 +34,13 @@ struct Reference {
 };
 
 // The reference for one set of per-leg margins (one per input leg).  A margin that leaves no
-// detour within the time limit is halved, twice, then dropped (`margins` of the result says what
-// each leg was planned with).  Throws Error(kNoPlan) when a leg has no detour, or when a detour or
-// the reference fails the dense re-check.
-Reference BuildReference(const ReferenceRequest& request, const std::vector<double>& margins);
+// detour within the time limit is brought halfway down to its floor (`floors`, per leg; none: 0),
+// twice, then to the floor, then dropped (`margins` of the result says what each leg was planned
+// with).  The safety stage's floors are the margins the plan it grows was made with: a larger
+// margin that leaves no detour must not fall below what was already flown and found too small.
+// Throws Error(kNoPlan) when a leg has no detour, or when a detour or the reference fails the
+// dense re-check.
+Reference BuildReference(const ReferenceRequest& request, const std::vector<double>& margins,
+                         const std::vector<double>& floors = {});
 
 }  // namespace tetherplan::planner

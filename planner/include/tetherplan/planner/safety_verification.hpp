@@ -16,10 +16,12 @@
 //      flights (only when the scene has obstacles: elsewhere a margin has nothing to
 //      keep off);
 //   2. plan with those margins (InflateScene per leg: detours around the grown obstacles, straight
-//      legs that come within the margin detoured too) and verify: `trials` flights over the band,
-//      judged on the ground truth against the real scene (AssessFlight);
+//      legs that come within the margin detoured too) and verify: `trials` flights over the band
+//      and its stressed corner (model::StressedCorner), judged on the ground truth against the
+//      real scene (AssessFlight);
 //   3. any collision, or a leg (or a corner) whose flights' least clearance, extrapolated the same
-//      way into its lower tail, is below zero (a collision waiting for more flights): those legs
+//      way into its lower tail but with the slope's 95 % upper bound, is below zero (a collision waiting for more flights; when it is below zero only at
+//      the bound, resolve_factor times the flights decide): those legs
 //      get a larger margin (by growth_m at least, to the new flights' deviation at least), and the
 //      plan is made again, up to max_rounds plans; if none passes, Error(kNoPlan), exit 4, naming
 //      the obstacle and the best clearance reached.  The corners are judged apart from the legs'
@@ -30,6 +32,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,6 +51,9 @@ struct SafetyOptions {
   double growth_m = 0.1;          // a leg whose flights touched an obstacle: its margin grows by at least this
   double max_margin_m = 2.0;
   int max_rounds = 6;  // plans made and verified (the probe's plan is the first)
+  // A plan whose tails pass with their fitted slope and fail with its upper bound is flown again,
+  // this many times `trials` (the same flights and more), and judged on all of them.
+  int resolve_factor = 5;
 
   // Empty when valid, else the field, its value and its limit.
   std::string Validate() const;
@@ -77,6 +83,10 @@ struct SafetyFlights {
   // one flight in 3*10^4 falls below.  A leg with this below zero fails the verification as a
   // collision does (+inf: no obstacles, or no sample away from the corners).
   std::vector<double> leg_clearance_low_m;
+  // The least of the legs' and corners' clearance tails read with the fitted slope itself
+  // (slope_bound 0): above zero while a bounded reading is below it, the flights cannot tell, and
+  // the verification flies resolve_factor times as many before it decides.
+  double least_fitted_m = std::numeric_limits<double>::infinity();
   // Per corner of the input (legs + 1; the reference's first point and each leg's end): the
   // per-flight least clearance within 1 m of it, the least and its lower tail.  A corner's tail
   // below zero fails the legs that meet there: the corner itself is the user's and cannot move,
@@ -100,10 +110,16 @@ SafetyFlights FlySafety(const control::WaypointList& waypoints, const model::Pol
                         const control::FlightOptions& flight, int trials, double tail_probability,
                         std::uint64_t seed);
 
+// The standard normal's one-sided 95 % point: how far the tail's slope is read beyond its fit.
+constexpr double kTailSlopeBound = 1.645;
+
 // The value that a fraction `probability` of draws falls below (upper: exceeds), extrapolated from
-// the sample's outer tenth as an exponential tail (the value linear in the log of the plotting
-// position), and never less extreme than the sample's own extreme.  +inf if empty.
-double TailExtrapolation(std::vector<double> values, double probability, bool upper);
+// the sample's outer tenth (m points, at least 5) as an exponential tail (the value linear in the
+// log of the plotting position), with the slope raised by `slope_bound` / sqrt(m) of itself beyond
+// the fitted points (its one-sided upper confidence bound; 0 reads the fit itself), and never less
+// extreme than the sample's own extreme.  +inf if empty.
+double TailExtrapolation(std::vector<double> values, double probability, bool upper,
+                         double slope_bound = kTailSlopeBound);
 
 // The q-quantile (linear interpolation between order statistics) of `values`; +inf if empty.
 double Quantile(std::vector<double> values, double q);
