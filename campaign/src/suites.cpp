@@ -89,31 +89,10 @@ std::vector<SuitePlant> OptimizerPlants(const model::PlantParams& nominal) {
   const model::PlantParams& d = nominal;
   const bool dynamic = d.model == model::PlantModel::kDynamic;
   p.push_back({"default", dynamic ? "the dynamic plant given (docs/model.md)" : "the model's plant (docs/model.md)", d});
-  // Every lag, every rate and acceleration limit, and every disturbance scaled by one factor each
-  // (the dynamic model's lags are its attitude and motor time constants, its limits include its
-  // flight controller's speed).
-  auto scaled = [&](double lags, double limits, double disturbances) {
-    model::PlantParams q = d;
-    q.reel_time_constant_s *= lags;
-    q.airframe_time_constant_s *= lags;
-    q.dynamic.attitude_time_constant_s *= lags;
-    q.dynamic.motor_time_constant_s *= lags;
-    for (double model::PlantParams::*f :
-         {&model::PlantParams::max_length_rate_mps, &model::PlantParams::max_elevation_rate_radps,
-          &model::PlantParams::max_azimuth_rate_radps, &model::PlantParams::max_length_accel_mps2,
-          &model::PlantParams::max_angular_accel_radps2})
-      q.*f *= limits;
-    q.dynamic.max_speed_mps *= limits;
-    for (double model::PlantParams::*f :
-         {&model::PlantParams::gust_std_mps, &model::PlantParams::localisation_drift_std_m,
-          &model::PlantParams::direction_noise_std_deg, &model::PlantParams::length_noise_std_m})
-      q.*f *= disturbances;
-    return q;
-  };
   p.push_back({"sluggish", "lags +30 %, rate and acceleration limits -25 %, gusts, drift and noise +30 %",
-               scaled(1.3, 0.75, 1.3)});
+               model::ScaledPlant(d, 1.3, 0.75, 1.3)});
   p.push_back({"nimble", "lags -30 %, rate and acceleration limits +30 %, gusts, drift and noise -30 %",
-               scaled(0.7, 1.3, 0.7)});
+               model::ScaledPlant(d, 0.7, 1.3, 0.7)});
   model::PlantParams g = d;
   g.gust_std_mps *= 1.3;
   g.gust_time_constant_s *= 0.7;

@@ -64,29 +64,33 @@ std::vector<PlantParams> PlantBand(const PlantParams& nominal, const PlantBandOp
   return band;
 }
 
-PlantParams StressedCorner(const PlantParams& nominal, double fraction) {
-  if (!(std::isfinite(fraction) && fraction >= 0.0 && fraction <= 0.9)) {
-    std::ostringstream os;
-    os << "plant band fraction " << fraction << " must be within [0, 0.9]";
-    throw Error(ErrorKind::kUsage, os.str());
-  }
-  const double longer = 1.0 + fraction, lower = 1.0 - fraction;
+PlantParams ScaledPlant(const PlantParams& nominal, double lags, double limits, double disturbances) {
   PlantParams p = nominal;
   for (double PlantParams::*lag : {&PlantParams::reel_time_constant_s, &PlantParams::airframe_time_constant_s})
-    p.*lag *= longer;
+    p.*lag *= lags;
+  p.dynamic.attitude_time_constant_s *= lags;
+  p.dynamic.motor_time_constant_s *= lags;
   for (double PlantParams::*limit :
        {&PlantParams::max_length_rate_mps, &PlantParams::max_elevation_rate_radps, &PlantParams::max_azimuth_rate_radps,
         &PlantParams::max_length_accel_mps2, &PlantParams::max_angular_accel_radps2})
-    p.*limit *= lower;
+    p.*limit *= limits;
+  p.dynamic.max_speed_mps *= limits;
   for (double PlantParams::*disturbance : {&PlantParams::gust_std_mps, &PlantParams::localisation_drift_std_m,
                                            &PlantParams::direction_noise_std_deg, &PlantParams::length_noise_std_m})
-    p.*disturbance *= longer;
-  p.gust_time_constant_s *= lower;
-  p.localisation_drift_time_constant_s *= lower;
-  for (double DynamicParams::*lag : {&DynamicParams::mass_kg, &DynamicParams::attitude_time_constant_s,
-                                     &DynamicParams::motor_time_constant_s})
-    p.dynamic.*lag *= longer;
-  p.dynamic.max_speed_mps *= lower;
+    p.*disturbance *= disturbances;
+  return p;
+}
+
+PlantParams StressedCorner(const PlantParams& nominal, double fraction) {
+  PlantBandOptions band;  // the band's own limits on its fraction, and its message
+  band.fraction = fraction;
+  const std::string why = band.Validate();
+  if (!why.empty()) throw Error(ErrorKind::kUsage, why);
+  PlantParams p = ScaledPlant(nominal, 1.0 + fraction, 1.0 - fraction, 1.0 + fraction);
+  // Beyond the scaled groups: a heavier dynamic airframe, and quicker gusts and drift.
+  p.dynamic.mass_kg *= 1.0 + fraction;
+  p.gust_time_constant_s *= 1.0 - fraction;
+  p.localisation_drift_time_constant_s *= 1.0 - fraction;
   return p;
 }
 

@@ -27,6 +27,12 @@ struct PlantBandOptions {
 // Throws Error(kUsage) for invalid options.
 std::vector<PlantParams> PlantBand(const PlantParams& nominal, const PlantBandOptions& options);
 
+// `nominal` with every lag (the reel's and the airframe's time constants; the dynamic model's
+// attitude and motor time constants) scaled by `lags`, every rate and acceleration limit (and the
+// dynamic flight controller's speed) by `limits`, and every gust, drift and noise std by
+// `disturbances`: the optimiser suite's `sluggish` and `nimble`.
+PlantParams ScaledPlant(const PlantParams& nominal, double lags, double limits, double disturbances);
+
 // The band's slow, disturbed corner: every lag (and the dynamic airframe's mass) `fraction` longer,
 // every rate, acceleration and speed limit `fraction` lower, every gust, drift and noise std
 // `fraction` larger, and the gusts and the drift `fraction` quicker.  A Latin hypercube spans each
