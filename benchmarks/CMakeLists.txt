@@ -14,4 +14,5 @@ tetherplan_warnings(tetherplan_planner_benchmark)
 # The prediction model against flights it was not fitted on (docs/optimizer.md).
 add_executable(tetherplan_prediction_fit prediction_fit.cpp)
 target_link_libraries(tetherplan_prediction_fit PRIVATE tetherplan_cli_core)
+target_include_directories(tetherplan_prediction_fit PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
 tetherplan_warnings(tetherplan_prediction_fit)

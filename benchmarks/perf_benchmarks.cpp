@@ -147,7 +147,8 @@ static void BM_IpoptSolve100Legs(benchmark::State& state) {
   request.planning = tp::planner::PlanningMode::kOff;
   const tp::planner::Calibration cal = tp::planner::CalibratePrediction(tp::planner::OptimizerRequestOf(request, request.path));
   tp::planner::internal::SpacingProblem problem;
-  problem.model = &cal.model;
+  problem.model.per_plan = &cal.model;
+  problem.model.controller = cal.model.controller;
   problem.legs = &cal.legs;
   const std::vector<tp::planner::LegChoice> start(cal.legs.size(), tp::planner::LegChoice{3, 0.3, 0.4, 0.5});
   int iterations = 0;

@@ -1,25 +1,39 @@
-// How well the optimiser's prediction model predicts plans it was not fitted on: for each mission
-// of `bench --suite optimizer`, the ten uniform plans a composite user could pick (the paper's five
-// densities, with velocity legs or position legs), predicted by the model calibrated on that
-// mission's own randomised flights ("own") and by a model fitted on the other seven missions'
-// flights ("others": paths it was never fitted on), against their flown J over the band of plants.
-// Usage: tetherplan_prediction_fit [TRIALS]   (default 32 flights per plan)
+// Whether the plant-aware prediction model ranks the plans a user would fly (issue 21,
+// docs/optimizer.md): on the optimiser suite's eight missions and on generated paths held out of
+// every calibration campaign, in the kinematic and the dynamic plant, the fifteen uniform plans
+// (the paper's five densities with position, velocity or composite control) and the composite's
+// five with position legs, each predicted over the plan's band of plants and flown over it.
+// Prints per mission the mean |predicted - flown| / flown, the worst plan and Spearman's rank
+// correlation of predicted and flown J, and the totals.
+//
+// Usage: tetherplan_prediction_fit [--trials N] [--held-out K] [--kinematic MODEL.json]
+//                                  [--dynamic MODEL.json] [--physics kinematic|dynamic|both]
+// (default: 48 flights per plan, 8 held-out paths, the shipped models, both physics).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <numeric>
+#include <string>
 
+#include "tetherplan/campaign/calibration.hpp"
 #include "tetherplan/campaign/suites.hpp"
 #include "tetherplan/control/metrics.hpp"
-#include "tetherplan/control/parallel.hpp"
-#include "tetherplan/model/random.hpp"
+#include "tetherplan/model/plant_band.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
+#include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/planner.hpp"
+#include "tetherplan/planner/plant_aware_model.hpp"
 #include "tetherplan/planner/spacing.hpp"
 
 namespace tp = tetherplan;
 
 namespace {
+
+// The flown J of a plan that did not complete every flight, for its rank: as the prediction
+// counts an unfinished leg (planner::kUnfinishedPenaltyM per unfinished flight).
+constexpr double kUnfinishedPenalty = tp::planner::kUnfinishedPenaltyM;
 
 double Pearson(const std::vector<double>& a, const std::vector<double>& b) {
   const double n = static_cast<double>(a.size());
@@ -30,7 +44,7 @@ double Pearson(const std::vector<double>& a, const std::vector<double>& b) {
     saa += (a[i] - ma) * (a[i] - ma);
     sbb += (b[i] - mb) * (b[i] - mb);
   }
-  return sab / std::sqrt(saa * sbb);
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
 }
 
 std::vector<double> Ranks(const std::vector<double>& v) {
@@ -42,86 +56,178 @@ std::vector<double> Ranks(const std::vector<double>& v) {
   return r;
 }
 
+struct Mission {
+  std::string name;
+  tp::model::Polyline reference;
+};
+
+struct Totals {
+  double rel_sum = 0, worst = 0, spearman_sum = 0;
+  int plans = 0, missions = 0;
+  std::string worst_name;
+};
+
+void Evaluate(const char* physics, const tp::planner::PlantAwareModel& model, const std::vector<Mission>& missions,
+              int trials, Totals& t, const char* group) {
+  tp::model::PlantParams nominal;
+  nominal.model = model.plant_model;
+  tp::model::PlantBandOptions band_options;
+  band_options.seed = 1;
+  const std::vector<tp::model::PlantParams> band = tp::model::PlantBand(nominal, band_options);
+  const tp::control::SingularityGuard guard;
+  for (const Mission& m : missions) {
+    struct Candidate {
+      std::string name;
+      tp::control::ControllerKind controller;
+      std::vector<tp::planner::LegChoice> choices;
+      std::vector<tp::planner::LegGeometry> legs;
+      tp::control::WaypointList waypoints;
+      std::vector<int> first;
+    };
+    std::vector<Candidate> plans;
+    for (auto controller : {tp::control::ControllerKind::kPosition, tp::control::ControllerKind::kVelocity,
+                            tp::control::ControllerKind::kComposite})
+      for (int position_legs = 0; position_legs < (controller == tp::control::ControllerKind::kComposite ? 2 : 1);
+           ++position_legs)
+        for (double h : tp::planner::kPaperIntervalsM) {
+          Candidate c;
+          c.controller = controller;
+          char h_text[16];
+          std::snprintf(h_text, sizeof h_text, "%g", h);
+          c.name = std::string(tp::control::ToString(controller)) + " uniform:" + h_text +
+                   (position_legs ? "/position" : "");
+          c.legs = tp::planner::DescribeLegs(m.reference, controller, guard, nominal, tp::planner::LegBounds{});
+          for (const auto& leg : c.legs)
+            c.choices.push_back({static_cast<double>(tp::planner::UniformParts(leg.start, leg.end, h)), 0.3, 0.4,
+                                 leg.velocity_allowed && !position_legs ? 1.0 : 0.0});
+          c.waypoints = tp::planner::BuildWaypoints(c.legs, c.choices, controller, 0.4, &c.first, guard);
+          plans.push_back(std::move(c));
+        }
+    tp::planner::FlightBatch batch;
+    for (const Candidate& c : plans) batch.plans.push_back({&c.waypoints, c.controller, &m.reference, 0.01, nullptr});
+    batch.plants = band;
+    batch.told = nominal;
+    for (int p = 0; p < static_cast<int>(plans.size()); ++p) {
+      const auto f = tp::planner::TrialsOverBand(p, static_cast<int>(band.size()), trials, 77, 0);
+      batch.flights.insert(batch.flights.end(), f.begin(), f.end());
+    }
+    // What the legs measured (planner::ObserveLegs, as the calibration measures them), to tell the
+    // model's error from the error of summing a plan's J over its legs.
+    std::vector<double> legs_j(batch.flights.size(), 0.0);
+    batch.observe = [&](int i, const tp::planner::FlownFlight& f) {
+      const Candidate& c = plans[static_cast<std::size_t>(batch.flights[static_cast<std::size_t>(i)].plan)];
+      double sum = 0, length = 0;
+      for (const auto& o : tp::planner::ObserveLegs(f.record, m.reference, c.legs, c.choices, c.first)) {
+        sum += c.legs[static_cast<std::size_t>(o.leg)].length_m * (o.error_m + 0.01 * o.angle_deg);
+        length += c.legs[static_cast<std::size_t>(o.leg)].length_m;
+      }
+      legs_j[static_cast<std::size_t>(i)] = length > 0 ? sum / length : 0.0;
+    };
+    const auto flown = tp::planner::FlyBatch(batch);
+    // A plan that does not complete every flight ranks below every one that does (the
+    // verification's order); its J, over the flights that completed, is not compared.
+    std::vector<double> flown_j, predicted_j;
+    double rel_sum = 0, worst = 0;
+    int compared = 0;
+    std::string worst_name;
+    for (std::size_t p = 0; p < plans.size(); ++p) {
+      const auto metrics = tp::planner::MetricsOf(flown, p * static_cast<std::size_t>(trials), trials);
+      const tp::control::AggregateMetrics a = tp::control::Aggregate(metrics);
+      const Candidate& c = plans[p];
+      // The leg's primitive as flown: the controller's, or for the composite the waypoints' own.
+      double sum = 0, length = 0;
+      for (std::size_t i = 0; i < c.legs.size(); ++i) {
+        tp::planner::LegChoice choice = c.choices[i];
+        tp::planner::LegGeometry leg = c.legs[i];
+        leg.velocity_allowed = true;
+        if (c.controller == tp::control::ControllerKind::kPosition) choice.velocity_share = 0.0;
+        if (c.controller == tp::control::ControllerKind::kVelocity) choice.velocity_share = 1.0;
+        sum += leg.length_m * model.Leg(leg, choice, band, c.controller, 0.01).value;
+        length += leg.length_m;
+      }
+      const double predicted = sum / length;
+      double legs_mean = 0;
+      for (int k = 0; k < trials; ++k) legs_mean += legs_j[p * static_cast<std::size_t>(trials) + k] / trials;
+      const bool complete = a.completion_rate >= 1.0;
+      flown_j.push_back(a.objective + (complete ? 0.0 : kUnfinishedPenalty * (1.0 - a.completion_rate)));
+      predicted_j.push_back(predicted);
+      const double rel = complete ? std::abs(predicted - a.objective) / a.objective : 0.0;
+      rel_sum += rel;
+      compared += complete ? 1 : 0;
+      if (rel > worst) {
+        worst = rel;
+        worst_name = c.name;
+      }
+      if (rel > t.worst) {
+        t.worst = rel;
+        t.worst_name = std::string(physics) + " " + m.name + " " + c.name;
+      }
+      std::fprintf(stderr, "  %-9s %-12s %-34s flown %.4f (legs %.4f, completed %3.0f %%) predicted %.4f (%+5.1f %%)\n",
+                   physics, m.name.c_str(), c.name.c_str(), a.objective, legs_mean, 100.0 * a.completion_rate,
+                   predicted, 100.0 * (predicted - a.objective) / a.objective);
+    }
+    const double rho = Pearson(Ranks(flown_j), Ranks(predicted_j));
+    std::printf("| %s | %s | %s | %d | %.1f %% | %.1f %% (%s) | %.2f |\n", physics, group, m.name.c_str(), compared,
+                100.0 * rel_sum / std::max(compared, 1), 100.0 * worst, worst_name.c_str(), rho);
+    std::fflush(stdout);
+    t.rel_sum += rel_sum;
+    t.plans += compared;
+    t.spearman_sum += rho;
+    ++t.missions;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int trials = argc > 1 ? std::atoi(argv[1]) : 32;
+  int trials = 48, held_out = 8;
+  std::string kinematic_file, dynamic_file, physics = "both";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--trials")) trials = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--held-out")) held_out = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--kinematic")) kinematic_file = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--dynamic")) dynamic_file = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--physics")) physics = argv[i + 1];
+  }
   tp::planner::ConfigureOmpl(1);
-  const auto& missions = tp::campaign::OptimizerMissions();
-  std::vector<tp::planner::Calibration> cal;
-  std::vector<tp::model::Polyline> references;
-  std::vector<tp::planner::PlanRequest> requests;
-  for (const auto& m : missions) {
+  std::vector<Mission> suite, generated;
+  for (const auto& m : tp::campaign::OptimizerMissions()) {
     tp::planner::PlanRequest r = tp::campaign::MissionRequest(m, 1);
     r.spacing.kind = tp::planner::SpacingSpec::Kind::kUniform;
     r.spacing.interval_m = 1.0;
     r.safety.trials = 0;
-    references.push_back(tp::planner::MakePlan(r).plan.reference);
-    r.spacing.kind = tp::planner::SpacingSpec::Kind::kOptimized;
-    requests.push_back(r);
-    cal.push_back(tp::planner::CalibratePrediction(tp::planner::OptimizerRequestOf(r, references.back())));
+    suite.push_back({m.name, tp::planner::MakePlan(r).plan.reference});
   }
-  std::printf("| mission | plan | flown J | own model | others' model |\n|---|---|---|---|---|\n");
-  std::vector<double> all_flown, all_own, all_other;
-  double own_abs = 0, other_abs = 0;
-  int n = 0;
-  double own_rank_sum = 0, other_rank_sum = 0;
-  for (std::size_t m = 0; m < missions.size(); ++m) {
-    // The pooled model of the other missions: their legs and observations, re-indexed.
-    std::vector<tp::planner::LegGeometry> legs;
-    std::vector<tp::planner::LegObservation> obs;
-    for (std::size_t o = 0; o < missions.size(); ++o) {
-      if (o == m) continue;
-      const int offset = static_cast<int>(legs.size());
-      legs.insert(legs.end(), cal[o].legs.begin(), cal[o].legs.end());
-      for (auto ob : cal[o].leg_observations) {
-        ob.leg += offset;
-        obs.push_back(ob);
-      }
+  // Held out of every campaign: drawn by the campaign's generator on a seed no campaign uses.
+  tp::campaign::CalibrationCampaign held;
+  held.seed = 0x686f6c64;  // "hold"
+  for (int k = 0; k < held_out; ++k)
+    generated.push_back({"gen" + std::to_string(k), tp::campaign::DrawCalibrationFlight(held, k).reference});
+
+  std::printf(
+      "| physics | missions | mission | plans complete | mean error | worst plan | Spearman |\n"
+      "|---|---|---|---|---|---|---|\n");
+  for (const char* kind : {"kinematic", "dynamic"}) {
+    if (physics != "both" && physics != kind) continue;
+    const bool dynamic = std::string(kind) == "dynamic";
+    const std::string& file = dynamic ? dynamic_file : kinematic_file;
+    tp::planner::PlantAwareModel model;
+    if (!file.empty())
+      model = tp::planner::ParsePlantAwareModelJson(tp::planner::ReadTextFile(file, 1u << 26), file);
+    else
+      model = tp::planner::ShippedModel(dynamic ? tp::model::PlantModel::kDynamic : tp::model::PlantModel::kKinematic);
+    if (model.empty()) {
+      std::printf("| %s | no model | | | | |\n", kind);
+      continue;
     }
-    const tp::planner::PredictionModel others =
-        tp::planner::FitPredictionModel(tp::control::ControllerKind::kComposite, legs, obs);
-    std::vector<double> flown, own, other;
-    for (double h : {0.2, 0.5, 1.0, 1.5, 3.0})
-      for (int position = 0; position < 2; ++position) {
-        std::vector<tp::planner::LegChoice> choices;
-        bool any_velocity = false;
-        for (const auto& leg : cal[m].legs) {
-          any_velocity = any_velocity || leg.velocity_allowed;
-          choices.push_back({static_cast<double>(tp::planner::UniformParts(leg.start, leg.end, h)), 0.3, 0.4,
-                             leg.velocity_allowed && position == 0 ? 1.0 : 0.0});
-        }
-        if (position == 1 && !any_velocity) continue;
-        const auto waypoints = tp::planner::BuildWaypoints(cal[m].legs, choices, tp::control::ControllerKind::kComposite, 0.4);
-        std::vector<tp::control::TrialMetrics> metrics(static_cast<std::size_t>(trials));
-        tp::control::ParallelFor(trials, [&](int t) {
-          const auto rec = tp::control::Fly(waypoints, cal[m].band[t % cal[m].band.size()], cal[m].flight,
-                                            tp::model::DeriveSeed(77, static_cast<std::uint64_t>(t)));
-          metrics[t] = tp::control::EvaluateTrial(t, rec, references[m], 0.01);
-        });
-        const double j = tp::control::Aggregate(metrics).objective;
-        const double po = cal[m].model.Plan(cal[m].legs, choices, 0.01).objective;
-        const double px = others.Plan(cal[m].legs, choices, 0.01).objective;
-        flown.push_back(j);
-        own.push_back(po);
-        other.push_back(px);
-        own_abs += std::abs(po - j);
-        other_abs += std::abs(px - j);
-        ++n;
-        std::printf("| %s | uniform:%g%s | %.4f | %.4f | %.4f |\n", missions[m].name.c_str(), h,
-                    position ? "/position" : "", j, po, px);
-      }
-    own_rank_sum += Pearson(Ranks(flown), Ranks(own));
-    other_rank_sum += Pearson(Ranks(flown), Ranks(other));
-    all_flown.insert(all_flown.end(), flown.begin(), flown.end());
-    all_own.insert(all_own.end(), own.begin(), own.end());
-    all_other.insert(all_other.end(), other.begin(), other.end());
+    Totals suite_t, gen_t;
+    Evaluate(kind, model, suite, trials, suite_t, "suite");
+    Evaluate(kind, model, generated, trials, gen_t, "held-out");
+    for (const auto* t : {&suite_t, &gen_t})
+      std::printf("%s %s: %d plans over %d missions, %d flights each: mean |predicted - flown| / flown %.1f %%, "
+                  "worst %.1f %% (%s), Spearman within a mission %.2f (mean)\n",
+                  kind, t == &suite_t ? "suite" : "held-out paths", t->plans, t->missions, trials,
+                  100.0 * t->rel_sum / t->plans, 100.0 * t->worst, t->worst_name.c_str(), t->spearman_sum / t->missions);
   }
-  const double k = static_cast<double>(missions.size());
-  std::printf("\n%d plans, %d flights each over the band.\n", n, trials);
-  std::printf("own model:     mean |predicted - flown| %.4f, Pearson r %.3f over all plans, Spearman within a mission %.3f (mean)\n",
-              own_abs / n, Pearson(all_own, all_flown), own_rank_sum / k);
-  std::printf("others' model: mean |predicted - flown| %.4f, Pearson r %.3f over all plans, Spearman within a mission %.3f (mean)\n",
-              other_abs / n, Pearson(all_other, all_flown), other_rank_sum / k);
   return 0;
 }

@@ -12,6 +12,7 @@ tetherplan_add_module(campaign SOURCES
   src/suite_report.cpp
   src/paper_suite.cpp
   src/optimizer_suite.cpp
-  src/safety_suite.cpp)
+  src/safety_suite.cpp
+  src/calibration.cpp)
 target_link_libraries(tetherplan_campaign PUBLIC tetherplan_planner PRIVATE tetherplan_viewer nlohmann_json::nlohmann_json)
 target_include_directories(tetherplan_campaign PRIVATE ${PROJECT_BINARY_DIR}/include)  # version.hpp (the manifest)

@@ -7,7 +7,8 @@ add_library(tetherplan_cli_core STATIC
   tune_command.cpp
   export_command.cpp
   campaign_command.cpp
-  view_command.cpp)
+  view_command.cpp
+  calibrate_command.cpp)
 target_include_directories(tetherplan_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tetherplan_cli_core PUBLIC tetherplan_all CLI11::CLI11 Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json)

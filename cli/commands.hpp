@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace tetherplan::cli {
 
@@ -19,6 +20,7 @@ struct PlanArgs {
   std::string planner = "rrtconnect";
   double planning_time_s = 1.0;
   std::string plant;   // the plant to optimise for (default: the model's)
+  std::string model;   // the plant-aware prediction model (default: the shipped one)
   std::string pareto;  // CSV of the Pareto front over the smoothness weight (an SVG beside it)
   double max_speed = 0.0;          // used when max_speed_given; else what the plant can follow
   bool max_speed_given = false;
@@ -91,5 +93,14 @@ struct ExportArgs {
   double reel_lat = 0.0, reel_lon = 0.0, reel_alt = 0.0, reel_heading = 0.0;
 };
 int RunExport(const ExportArgs& args);
+
+struct CalibrateArgs {
+  std::string campaign;
+  std::string output;                // the model (or, with --shard, the shard's outcomes CSV)
+  std::string shard;                 // K/N: fly this slice and write its outcomes
+  std::vector<std::string> merge;    // outcome files of every shard: fit the model on them
+  long flights = 0;                  // > 0: this many flights instead of the campaign's
+};
+int RunCalibrate(const CalibrateArgs& args);
 
 }  // namespace tetherplan::cli

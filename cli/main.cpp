@@ -37,6 +37,8 @@ CLI::App* AddPlan(CLI::App& app, tetherplan::cli::PlanArgs& plan, CLI::Option** 
   plan_cmd->add_option("--pareto", plan.pareto, "write the Pareto front over the smoothness weight (CSV, SVG beside)");
   CLI::Option* max_speed =
       plan_cmd->add_option("--max-speed", plan.max_speed, "highest speed a leg may be given (m/s; default: the reel's)");
+  plan_cmd->add_option("--model", plan.model,
+                       "plant-aware prediction model JSON, made by tetherplan calibrate (default: the shipped one)");
   plan_cmd->add_option("--plant-band", plan.plant_band, "optimise over plants off --plant by up to this fraction")
       ->capture_default_str();
   plan_cmd->add_option("--verify-trials", plan.verification_trials, "simulated trials per verified candidate")
@@ -97,6 +99,29 @@ CLI::App* AddExport(CLI::App& app, tetherplan::cli::ExportArgs& exp) {
   return export_cmd;
 }
 
+CLI::App* AddView(CLI::App& app, tetherplan::cli::ViewArgs& view) {
+  CLI::App* view_cmd =
+      app.add_subcommand("view", "a self-contained 3-D page of a plan, its scene and its flights (HTML)");
+  view_cmd->add_option("PLAN", view.plan, "plan JSON written by tetherplan plan")->required();
+  view_cmd->add_option("--trajectory", view.trajectory, "trajectory CSV written by tetherplan simulate");
+  view_cmd->add_option("--scene", view.scene, "scene JSON (default: the plan's own)");
+  view_cmd->add_option("--metrics", view.metrics, "metrics JSON written by tetherplan simulate");
+  view_cmd->add_option("-o,--output", view.output, "the page to write (HTML)")->required();
+  return view_cmd;
+}
+
+CLI::App* AddCalibrate(CLI::App& app, tetherplan::cli::CalibrateArgs& calibrate) {
+  CLI::App* calibrate_cmd = app.add_subcommand(
+      "calibrate", "make the plant-aware prediction model from a calibration campaign (docs/optimizer.md)");
+  calibrate_cmd->add_option("CAMPAIGN", calibrate.campaign, "calibration campaign JSON")->required();
+  calibrate_cmd->add_option("-o,--output", calibrate.output, "the model JSON (with --shard: the shard's outcomes CSV)")
+      ->required();
+  calibrate_cmd->add_option("--shard", calibrate.shard, "K/N: fly this slice and write its leg outcomes");
+  calibrate_cmd->add_option("--merge", calibrate.merge, "the shards' outcome files: fit the model on them");
+  calibrate_cmd->add_option("--flights", calibrate.flights, "fly this many flights instead of the campaign's");
+  return calibrate_cmd;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -129,13 +154,7 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("SHARD_DIR", merge.shards, "the shards' output directories")->required();
 
   tetherplan::cli::ViewArgs view;
-  CLI::App* view_cmd =
-      app.add_subcommand("view", "a self-contained 3-D page of a plan, its scene and its flights (HTML)");
-  view_cmd->add_option("PLAN", view.plan, "plan JSON written by tetherplan plan")->required();
-  view_cmd->add_option("--trajectory", view.trajectory, "trajectory CSV written by tetherplan simulate");
-  view_cmd->add_option("--scene", view.scene, "scene JSON (default: the plan's own)");
-  view_cmd->add_option("--metrics", view.metrics, "metrics JSON written by tetherplan simulate");
-  view_cmd->add_option("-o,--output", view.output, "the page to write (HTML)")->required();
+  CLI::App* view_cmd = AddView(app, view);
 
   tetherplan::cli::ReplayArgs replay;
   CLI::App* replay_cmd = app.add_subcommand("replay", "fly one flight of a campaign again, from its row");
@@ -144,6 +163,9 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--trajectory", replay.trajectory, "trajectory CSV to write");
   replay_cmd->add_option("--plan", replay.plan, "the plan the flight flew (JSON) to write");
   replay_cmd->add_option("--view", replay.view, "the flight's 3-D page (HTML) to write");
+
+  tetherplan::cli::CalibrateArgs calibrate;
+  CLI::App* calibrate_cmd = AddCalibrate(app, calibrate);
 
   try {
     app.parse(argc, argv);
@@ -168,6 +190,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand(tune_cmd)) return tetherplan::cli::RunTune(tune);
     if (app.got_subcommand(export_cmd)) return tetherplan::cli::RunExport(exp);
     if (app.got_subcommand(view_cmd)) return tetherplan::cli::RunView(view);
+    if (app.got_subcommand(calibrate_cmd)) return tetherplan::cli::RunCalibrate(calibrate);
   } catch (const tetherplan::Error& e) {
     const std::string hint = e.kind() == tetherplan::ErrorKind::kUsage ? " (run 'tetherplan --help')" : "";
     return Fail(e.what() + hint, tetherplan::ExitCode(e.kind()));

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "tetherplan/planner/plant_aware_model.hpp"
 #include "output.hpp"
 #include "tetherplan/viewer/svg_figures.hpp"
 #include "tetherplan/model/error.hpp"
@@ -114,7 +115,7 @@ int RunPlan(const PlanArgs& args) {
     const std::string why = request.Validate();
     if (!why.empty()) throw Error(ErrorKind::kUsage, why);
   }
-  const std::vector<std::string> inputs{args.input, args.scene, args.plant};
+  const std::vector<std::string> inputs{args.input, args.scene, args.plant, args.model};
   if (!args.output.empty()) CheckWritable(args.output, inputs);
   if (!args.pareto.empty()) {
     CheckWritable(args.pareto, inputs);
@@ -128,6 +129,15 @@ int RunPlan(const PlanArgs& args) {
     request.plant = model::ParsePlantParamsJson(planner::ReadTextFile(args.plant), args.plant);
     // The default top speed is what the plant's reel can follow.
     if (!args.max_speed_given) request.optimizer.bounds.max_speed_mps = request.plant.max_length_rate_mps;
+  }
+
+  planner::PlantAwareModel model;
+  if (!args.model.empty()) {
+    model = planner::ParsePlantAwareModelJson(planner::ReadTextFile(args.model), args.model);
+    if (model.plant_model != request.plant.model)
+      throw Error(ErrorKind::kMalformedInput, args.model + ": a " + model::ToString(model.plant_model) +
+                                                  " model, but the plant is " + model::ToString(request.plant.model));
+    request.optimizer.model = &model;
   }
 
   if (args.verbose) request.log = [](const std::string& line) { std::cerr << line << "\n"; };

@@ -24,6 +24,7 @@ tetherplan_test(planner_tests
           planner/motion_validity_test.cpp planner/tether_space_test.cpp planner/detour_test.cpp
           planner/optimizer_test.cpp planner/tuning_test.cpp planner/flight_judgement_test.cpp
           planner/apex_flight_test.cpp planner/safety_test.cpp planner/flight_batch_test.cpp planner/plan_stages_test.cpp
+          planner/plant_aware_model_test.cpp
   LIBS tetherplan::planner tetherplan_ompl)
 # The OMPL adapters are private to the planner; their tests reach into planner/src/.
 target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
@@ -32,7 +33,7 @@ tetherplan_test(mission_tests
   LIBS tetherplan::mission nlohmann_json::nlohmann_json)
 tetherplan_test(campaign_tests
   SOURCES campaign/campaign_test.cpp campaign/campaign_directory_test.cpp campaign/paper_suite_test.cpp
-          campaign/safety_suite_test.cpp
+          campaign/safety_suite_test.cpp campaign/calibration_test.cpp
   LIBS tetherplan::campaign)
 tetherplan_test(viewer_tests
   SOURCES viewer/view_page_test.cpp

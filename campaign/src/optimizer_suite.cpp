@@ -2,7 +2,8 @@
 // plans a user could pick (the paper's five densities with position, velocity or composite
 // control), on eight missions and in four plants.  The fifteen are chosen in hindsight in the
 // judging plant on selection seeds and measured with the optimised plan on evaluation seeds; the
-// optimiser itself only ever saw the default plant and its band.
+// optimiser itself only ever saw the suite's plant (`default`: bench --plant, or the model's) and
+// its band, and planned for it as `plan --plant` does.
 #include "tetherplan/campaign/optimizer_suite.hpp"
 
 #include <algorithm>
@@ -41,10 +42,13 @@ std::string CandidateName(control::ControllerKind c, double h) {
 // The sixteen plans of a mission: the fifteen uniform ones on one reference (OMPL's generator is
 // seeded once per process and moves on with every detour, so planning each plan's detour anew
 // would compare different paths) and the optimised one.
-std::vector<Candidate> MissionCandidates(const SuiteMission& m, std::uint64_t seed,
+std::vector<Candidate> MissionCandidates(const SuiteMission& m, const model::PlantParams& plant, std::uint64_t seed,
                                          const std::function<void(const std::string&)>& log) {
   std::vector<Candidate> out;
   planner::PlanRequest base = MissionRequest(m, seed);
+  // Planned for the suite's plant (its `default`), as `plan --plant` plans: its band, its limits.
+  base.plant = plant;
+  base.optimizer.bounds.max_speed_mps = plant.max_length_rate_mps;
   // One reference for all sixteen plans: OMPL's generator is seeded once per process and moves
   // on with every detour, so planning each plan's detour anew would compare different paths.
   {
@@ -75,7 +79,8 @@ std::vector<Candidate> MissionCandidates(const SuiteMission& m, std::uint64_t se
 }
 
 // Every flight: mission x plant x candidate x (selection + evaluation) trials, in fixed slots.
-std::vector<control::TrialMetrics> FlyCandidates(const std::vector<SuiteMission>& missions,
+std::vector<control::TrialMetrics> FlyCandidates(const model::PlantParams& told,
+                                                 const std::vector<SuiteMission>& missions,
                                                  const std::vector<SuitePlant>& plants,
                                                  const std::vector<std::vector<Candidate>>& plans, int trials,
                                                  std::uint64_t base_seed, const std::function<void(int, int)>& progress) {
@@ -84,7 +89,8 @@ std::vector<control::TrialMetrics> FlyCandidates(const std::vector<SuiteMission>
   const int jobs = static_cast<int>(missions.size() * plants.size()) * per_mission * sets * trials;
   const std::uint64_t selection_seed = model::DeriveSeed(base_seed, 0x73656c),
                       evaluation_seed = model::DeriveSeed(base_seed, 0x6576616c);
-  planner::FlightBatch batch;  // the executor configured for the default plant
+  planner::FlightBatch batch;  // the executor configured for the suite's plant (its `default`)
+  batch.told = told;
   // Judged against the mission's scene as `simulate` judges it: a contact ends the trial.
   for (std::size_t m = 0; m < missions.size(); ++m)
     for (const auto& candidate : plans[m]) {
@@ -197,10 +203,10 @@ SuiteReport RunOptimizerSuite(const SuiteOptions& o) {
 
   // The plans: for every mission, the fifteen uniform ones and the optimised one.
   std::vector<std::vector<Candidate>> plans;
-  for (const SuiteMission& m : missions) plans.push_back(MissionCandidates(m, o.seed, o.log));
+  for (const SuiteMission& m : missions) plans.push_back(MissionCandidates(m, o.plant, o.seed, o.log));
   const int per_mission = static_cast<int>(plans.front().size());
   const int sets = 2;
-  const std::vector<control::TrialMetrics> metrics = FlyCandidates(missions, plants, plans, trials, o.seed, o.progress);
+  const std::vector<control::TrialMetrics> metrics = FlyCandidates(o.plant, missions, plants, plans, trials, o.seed, o.progress);
 
   auto cell = [&](std::size_t m, std::size_t p, int k) {
     Cell c;

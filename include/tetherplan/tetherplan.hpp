@@ -28,6 +28,8 @@
 #include "tetherplan/planner/optimizer.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/planner.hpp"
+#include "tetherplan/planner/leg_network.hpp"
+#include "tetherplan/planner/plant_aware_model.hpp"
 #include "tetherplan/planner/prediction_model.hpp"
 #include "tetherplan/planner/reference.hpp"
 #include "tetherplan/planner/safety_verification.hpp"

@@ -19,7 +19,7 @@ std::vector<FlownFlight> FlyBatch(const FlightBatch& batch) {
   std::vector<control::FlightOptions> options(batch.plans.size(), batch.options);
   for (std::size_t p = 0; p < options.size(); ++p) {
     options[p].executor.controller = batch.plans[p].controller;
-    options[p].executor.limits = control::RateLimits::FromPlant(batch.told);
+    options[p].executor.limits = control::RateLimits::FromPlant(batch.plans[p].told ? *batch.plans[p].told : batch.told);
   }
   std::vector<FlownFlight> out(batch.flights.size());
   control::ParallelFor(

@@ -134,6 +134,8 @@ PlanResult SpaceReference(const PlanRequest& request, const Reference& ref) {
     plan.solver = optimized.solver;
     result.optimizer = std::move(optimized.summary);
     result.pareto = std::move(optimized.pareto);
+    if (!result.optimizer.model_note.empty())
+      result.warnings.push_back(request.source + ": " + result.optimizer.model_note);
     if (result.optimizer.fell_back) result.warnings.push_back(request.source + ": " + result.optimizer.message);
     return result;
   }

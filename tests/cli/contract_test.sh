@@ -298,5 +298,29 @@ check "dynamic bench flies other flights" bash -c "! cmp -s b1/results.csv bd/re
 expect 65 "bench with a bad plant" -- "$bin" bench --suite paper --plant bad_plant.json --out bbad
 check "nothing written for a bad plant" test ! -e bbad
 
+# The calibration campaign (the plant-aware prediction model): shards merged give the bytes of
+# one run; its errors are the contract's.
+printf '{"calibration": "kinematic", "flights": 40, "seed": 5, "network": {"hidden": 4, "epochs": 2}}' > cal.json
+expect 0 "calibrate" -- "$bin" calibrate cal.json -o model.json
+check "the model records its campaign and command" python3 -c "
+import json; m = json.load(open('model.json'))
+assert m['made_by']['campaign']['flights'] == 40 and m['made_by']['command'] == 'tetherplan calibrate cal.json'"
+expect 0 "calibrate shard 0/2" -- "$bin" calibrate cal.json --shard 0/2 -o s0.csv
+expect 0 "calibrate shard 1/2" -- "$bin" calibrate cal.json --shard 1/2 -o s1.csv
+expect 0 "calibrate --merge" -- "$bin" calibrate cal.json --merge s1.csv s0.csv -o merged.json
+check "merged shards give the model of one run" cmp -s model.json merged.json
+expect 0 "plan with a given model" -- "$bin" plan p1.csv --model model.json --planning off --safety-trials 20 -o pm.json --verbose
+check "the given model predicted" grep -q "predicted by the plant-aware model (given, kinematic)" err.txt
+expect 65 "plan with a model of the other physics" -- "$bin" plan p1.csv --model model.json --plant dyn.json --planning off
+check "the model's physics named" grep -q "a kinematic model, but the plant is dynamic" err.txt
+printf '{"calibration": "kinematic", "flights": 40, "sed": 5}' > cal_typo.json
+expect 65 "calibrate: unknown key" -- "$bin" calibrate cal_typo.json -o cm2.json
+check "no model for a bad campaign" test ! -e cm2.json
+expect 66 "calibrate: missing campaign" -- "$bin" calibrate nope.json -o m3.json
+expect 64 "calibrate: bad shard" -- "$bin" calibrate cal.json --shard 2/2 -o m4.csv
+expect 64 "calibrate without -o" -- "$bin" calibrate cal.json
+expect 65 "calibrate: a shard merged twice" -- "$bin" calibrate cal.json --merge s0.csv s0.csv -o m5.json
+expect 73 "calibrate over its own campaign" -- "$bin" calibrate cal.json -o cal.json
+
 echo "$passed passed, $failed failed"
 [[ $failed -eq 0 ]]

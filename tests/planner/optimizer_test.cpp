@@ -49,7 +49,8 @@ std::vector<LegGeometry> Legs(const model::Polyline& reference,
 struct Path1Problem {
   explicit Path1Problem(std::uint64_t seed) : rng(seed), legs(Legs(kPath1)),
       model(RandomModel(rng, control::ControllerKind::kComposite)) {
-    problem.model = &model;
+    problem.model.per_plan = &model;
+    problem.model.controller = model.controller;
     problem.legs = &legs;
   }
   Path1Problem(const Path1Problem&) = delete;  // the problem points into its own members
@@ -171,7 +172,8 @@ TEST_P(IpoptAgainstNlopt, ReachTheSameOptimum) {
   const auto legs = Legs(path, controller);
   const PredictionModel m = RandomModel(rng, controller);
   internal::SpacingProblem p;
-  p.model = &m;
+  p.model.per_plan = &m;
+  p.model.controller = m.controller;
   p.legs = &legs;
   p.smoothness_weight_m_per_deg = 0.005 + 0.02 * rng.Uniform01();
   std::vector<LegChoice> start(legs.size(), LegChoice{2, 0.3, 0.4, 1.0});

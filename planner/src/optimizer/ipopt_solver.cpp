@@ -190,7 +190,7 @@ IpoptOutcome SolveWithIpopt(const SpacingProblem& problem, const std::vector<Leg
     const std::vector<double>& x = nlp->solution();
     if (static_cast<int>(x.size()) == problem.variables() && AllFinite(x.data(), problem.variables())) {
       out.choices = SpacingProblem::Unpack(x.data(), legs);
-      out.objective = problem.model->Plan(*problem.legs, out.choices, problem.smoothness_weight_m_per_deg).objective;
+      out.objective = problem.model.Plan(*problem.legs, out.choices, problem.smoothness_weight_m_per_deg).objective;
     } else {
       out.succeeded = false;
       if (out.message.empty()) out.message = "Ipopt returned no finite solution";

@@ -56,7 +56,7 @@ GlobalOutcome SolveGloballyWithNlopt(const SpacingProblem& problem, int max_eval
   if (c.free.empty()) {
     out.succeeded = true;
     out.choices = SpacingProblem::Unpack(c.full.data(), legs);
-    out.objective = problem.model->Plan(*problem.legs, out.choices, problem.smoothness_weight_m_per_deg).objective;
+    out.objective = problem.model.Plan(*problem.legs, out.choices, problem.smoothness_weight_m_per_deg).objective;
     return out;
   }
   const unsigned n = static_cast<unsigned>(c.free.size());
@@ -94,7 +94,7 @@ GlobalOutcome SolveGloballyWithNlopt(const SpacingProblem& problem, int max_eval
   out.succeeded = true;
   out.evaluations = c.evaluations;
   out.choices = SpacingProblem::Unpack(c.full.data(), legs);
-  out.objective = problem.model->Plan(*problem.legs, out.choices, problem.smoothness_weight_m_per_deg).objective;
+  out.objective = problem.model.Plan(*problem.legs, out.choices, problem.smoothness_weight_m_per_deg).objective;
   return out;
 }
 

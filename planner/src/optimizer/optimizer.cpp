@@ -44,11 +44,16 @@ std::string OptimizerOptions::Validate() const {
 std::string OptimizerSummary::BriefReport() const {
   std::ostringstream os;
   os.precision(4);
+  if (!model_note.empty()) os << "optimizer: " << model_note << "\n";
+  if (calibration_flights == 0 && !model_source.empty()) {
+    os << "optimizer: " << legs << " legs; predicted by the " << model_source << "\n";
+  } else {
   os << "optimizer: " << legs << " legs; calibrated on " << calibration_flights << " flights ("
      << calibration_observations << " leg observations; velocity fit " << model.velocity.observations
      << " obs, rms " << model.velocity.error_rms_residual_m << " m / " << model.velocity.angle_rms_residual_deg
      << " deg; position fit " << model.position.observations << " obs, rms " << model.position.error_rms_residual_m
      << " m / " << model.position.angle_rms_residual_deg << " deg) in " << calibration_time_s * 1e3 << " ms\n";
+  }
   os << "optimizer: Ipopt " << ipopt_status << " after " << ipopt_iterations << " iterations, model J "
      << relaxed_objective << " relaxed, " << rounded_objective << " rounded, in " << solve_time_s * 1e3 << " ms\n";
   for (std::size_t i = 0; i < candidates.size(); ++i) {
@@ -151,7 +156,7 @@ struct BestChoice {
   LegChoice best;
   double value = 1e300;
   void Offer(const LegChoice& c) {
-    const double v = problem.model->Leg(leg, c, problem.smoothness_weight_m_per_deg).value;
+    const double v = problem.model.Leg(leg, c, problem.smoothness_weight_m_per_deg, false).value;
     if (v < value) {
       value = v;
       best = c;
@@ -174,7 +179,7 @@ std::vector<LegChoice> GridStart(const SpacingProblem& problem) {
       const double x = std::round(std::exp(std::log(hi[0]) * a / (kCounts - 1)));
       for (int b = 0; b < kSpeeds; ++b)
         for (int c = 0; c < kRadii; ++c)
-          for (double share : Shares(leg, problem.model->controller))
+          for (double share : Shares(leg, problem.model.controller))
             grid.Offer({std::clamp(x, lo[0], hi[0]), lo[1] + (hi[1] - lo[1]) * b / (kSpeeds - 1),
                         lo[2] + (hi[2] - lo[2]) * c / (kRadii - 1), share});
     }
@@ -197,7 +202,7 @@ std::vector<LegChoice> Round(const SpacingProblem& problem, const std::vector<Le
     const double lo = std::clamp(std::floor(relaxed[i].segments), 1.0, leg.max_segments);
     const double hi = std::clamp(std::ceil(relaxed[i].segments), 1.0, leg.max_segments);
     for (double x : {lo, hi})
-      for (double share : Shares(leg, problem.model->controller)) {
+      for (double share : Shares(leg, problem.model.controller)) {
         LegChoice c = base;
         c.segments = x;
         c.velocity_share = share;
@@ -214,10 +219,10 @@ struct Solved {
   double rounded_objective = 0.0;
 };
 
-Solved Solve(const PredictionModel& model, const std::vector<LegGeometry>& legs, double weight,
+Solved Solve(const Predictor& model, const std::vector<LegGeometry>& legs, double weight,
              const OptimizerRequest& request) {
   SpacingProblem problem;
-  problem.model = &model;
+  problem.model = model;
   problem.legs = &legs;
   problem.smoothness_weight_m_per_deg = weight;
   problem.nominal_speed_mps = request.speed_mps;
@@ -261,6 +266,24 @@ Calibration CalibratePrediction(const OptimizerRequest& request) {
   cal.flight.executor.limits = control::RateLimits::FromPlant(request.plant);
   cal.legs = DescribeLegs(reference, controller, cal.flight.executor.guard, request.plant, opt.bounds);
   const int legs = static_cast<int>(cal.legs.size());
+  cal.model.controller = controller;
+
+  // The plant-aware model, when the whole band lies inside what it was trained on.
+  const PlantAwareModel* pooled =
+      opt.model ? opt.model : (opt.use_shipped_model ? &ShippedModel(request.plant.model) : nullptr);
+  if (pooled && !pooled->empty()) {
+    std::string outside = pooled->OutsideBand(request.plant);
+    for (std::size_t k = 0; k < cal.band.size() && outside.empty(); ++k) outside = pooled->OutsideBand(cal.band[k]);
+    if (outside.empty()) {
+      cal.plant_aware = pooled;
+      cal.model_source = std::string("plant-aware model (") + (opt.model ? "given" : "shipped") + ", " +
+                         model::ToString(pooled->plant_model) + ")";
+      return cal;
+    }
+    cal.model_note = "the band of plants leaves the " + std::string(opt.model ? "given" : "shipped") +
+                     " model's trained band (" + outside + "): calibrated on this plan's flights instead";
+  }
+  cal.model_source = "calibrated on this plan's flights";
 
   // Every flight draws a random choice per leg (a randomised design within each flight).
   const int primitives = controller == control::ControllerKind::kComposite ? 2 : 1;
@@ -313,25 +336,26 @@ struct Candidate {
   std::string name;
   std::vector<LegChoice> choices;
   double model_objective;
+  const std::vector<LegGeometry>* legs;  // the legs the choices are for
 };
 
 // The optimised plan first (when Ipopt succeeded), then the uniform plans the model ranks highest:
 // uniform_alternatives densities, each also with position legs for the composite.
-std::vector<Candidate> Candidates(const OptimizerRequest& request, const Calibration& cal, const Solved& solved,
-                                  bool optimised) {
+std::vector<Candidate> Candidates(const OptimizerRequest& request, const Calibration& cal, const Predictor& predictor,
+                                  const std::vector<LegGeometry>& optimised_legs, const Solved& solved, bool optimised) {
   const double w = request.smoothness_weight_m_per_deg;
   std::vector<Candidate> candidates;
-  if (optimised) candidates.push_back({"optimized", solved.rounded, solved.rounded_objective});
+  if (optimised) candidates.push_back({"optimized", solved.rounded, solved.rounded_objective, &optimised_legs});
   std::vector<Candidate> uniform;
   bool any_velocity_leg = false;
   for (const LegGeometry& leg : cal.legs) any_velocity_leg = any_velocity_leg || leg.velocity_allowed;
   for (double h : kPaperIntervalsM) {
     std::vector<LegChoice> c = UniformChoices(cal.legs, h, request);
-    uniform.push_back({UniformName(h), c, cal.model.Plan(cal.legs, c, w).objective});
+    uniform.push_back({UniformName(h), c, predictor.Plan(cal.legs, c, w).objective, &cal.legs});
     // The composite may fly any leg by position control: the same density with position legs.
     if (request.controller == control::ControllerKind::kComposite && any_velocity_leg) {
       std::vector<LegChoice> p = UniformChoices(cal.legs, h, request, true);
-      uniform.push_back({UniformName(h) + "/position", p, cal.model.Plan(cal.legs, p, w).objective});
+      uniform.push_back({UniformName(h) + "/position", p, predictor.Plan(cal.legs, p, w).objective, &cal.legs});
     }
   }
   std::stable_sort(uniform.begin(), uniform.end(),
@@ -352,7 +376,7 @@ int Verify(const OptimizerRequest& request, const Calibration& cal, const std::v
   const double w = request.smoothness_weight_m_per_deg;
   std::vector<std::vector<control::TrialMetrics>> flown;
   for (const Candidate& c : candidates) {
-    waypoint_lists.push_back(BuildWaypoints(cal.legs, c.choices, request.controller, request.acceptance_radius_m,
+    waypoint_lists.push_back(BuildWaypoints(*c.legs, c.choices, request.controller, request.acceptance_radius_m,
                                             nullptr, cal.flight.executor.guard));
     flown.push_back(FlyOverBand(waypoint_lists.back(), request.reference, request.scene, cal.band, cal.flight,
                                 request.plant, trials, w, request.seed, 0));
@@ -386,14 +410,15 @@ int Verify(const OptimizerRequest& request, const Calibration& cal, const std::v
 
 // The kept plan's record: its legs (for the optimised plan), the verified and the model's
 // prediction, the solver's outcome and why the verification kept what it kept.
-void Record(const OptimizerRequest& request, const Calibration& cal, const Solved& solved, bool calibrated,
-            const Candidate& best, const VerifiedCandidate& verified, OptimizedPlan& out) {
+void Record(const OptimizerRequest& request, const Calibration& cal, const Predictor& predictor, const Solved& solved,
+            bool calibrated, const Candidate& best, const VerifiedCandidate& verified, OptimizedPlan& out) {
   const double w = request.smoothness_weight_m_per_deg;
   const OptimizerSummary& summary = out.summary;
+  const std::vector<LegGeometry>& legs = *best.legs;
   if (best.name == "optimized") {
     std::size_t first = 1;  // the leg's first waypoint after its start corner
-    for (std::size_t i = 0; i < cal.legs.size(); ++i) {
-      const LegObjective o = summary.model.Leg(cal.legs[i], best.choices[i], w);
+    for (std::size_t i = 0; i < legs.size(); ++i) {
+      const LegObjective o = predictor.Leg(legs[i], best.choices[i], w);
       LegRecord r;
       r.segments = static_cast<int>(best.choices[i].segments);
       r.speed_mps = best.choices[i].speed_mps;
@@ -419,7 +444,7 @@ void Record(const OptimizerRequest& request, const Calibration& cal, const Solve
   p.objective_max = verified.objective_max;
   p.completion_min = verified.completion_min;
   if (calibrated) {
-    const PredictionModel::Totals t = summary.model.Plan(cal.legs, best.choices, w);
+    const PredictionModel::Totals t = predictor.Plan(legs, best.choices, w);
     p.has_model = true;
     p.model_cross_track_error_m = t.error_m;
     p.model_angular_difference_deg = t.angle_deg;
@@ -440,16 +465,17 @@ void Record(const OptimizerRequest& request, const Calibration& cal, const Solve
 }
 
 // The Pareto front, each point solved and flown like the plan itself.
-std::vector<ParetoPoint> ParetoFront(const OptimizerRequest& request, const Calibration& cal, int trials) {
+std::vector<ParetoPoint> ParetoFront(const OptimizerRequest& request, const Calibration& cal, const Predictor& predictor,
+                                     const std::vector<LegGeometry>& legs, int trials) {
   std::vector<ParetoPoint> front;
   for (double pw : request.pareto_weights) {
-    const Solved s = Solve(cal.model, cal.legs, pw, request);
+    const Solved s = Solve(predictor, legs, pw, request);
     ParetoPoint point;
     point.smoothness_weight_m_per_deg = pw;
     if (!s.ipopt.succeeded) continue;
-    const control::WaypointList wl = BuildWaypoints(cal.legs, s.rounded, request.controller,
+    const control::WaypointList wl = BuildWaypoints(legs, s.rounded, request.controller,
                                                     request.acceptance_radius_m, nullptr, cal.flight.executor.guard);
-    const PredictionModel::Totals t = cal.model.Plan(cal.legs, s.rounded, pw);
+    const PredictionModel::Totals t = predictor.Plan(legs, s.rounded, pw);
     const control::AggregateMetrics a = control::Aggregate(FlyOverBand(
         wl, request.reference, request.scene, cal.band, cal.flight, request.plant, trials, pw, request.seed, 0));
     point.waypoints = static_cast<int>(wl.size());
@@ -481,14 +507,31 @@ OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
   summary.calibration_flights = cal.flights;
   summary.calibration_observations = cal.observations;
   summary.model = cal.model;
+  summary.model_source = cal.model_source;
+  summary.model_note = cal.model_note;
   summary.calibration_time_s = Seconds(t0);
+  Predictor predictor;
+  predictor.controller = request.controller;
+  if (cal.plant_aware) {
+    predictor.plant_aware = cal.plant_aware;
+    predictor.band = &cal.band;
+  } else {
+    predictor.per_plan = &summary.model;
+  }
+  // With the plant-aware model the composite may fly any leg by either primitive: the model says
+  // what the apex costs in this plant (the kinematic plant's trap, or none), not a fixed rule.
+  std::vector<LegGeometry> optimised_legs = cal.legs;
+  if (cal.plant_aware && request.controller == control::ControllerKind::kComposite)
+    for (LegGeometry& leg : optimised_legs) leg.velocity_allowed = true;
+  predictor.Prepare(cal.legs);
+  predictor.Prepare(optimised_legs);
 
   // 2. The solve.
   t0 = Clock::now();
   Solved solved;
-  const bool calibrated = cal.observations > 0;
+  const bool calibrated = cal.plant_aware || cal.observations > 0;
   if (calibrated) {
-    solved = Solve(summary.model, cal.legs, request.smoothness_weight_m_per_deg, request);
+    solved = Solve(predictor, optimised_legs, request.smoothness_weight_m_per_deg, request);
   } else {
     solved.ipopt.status = "not_run";
     solved.ipopt.message = "no calibration flight finished a leg";
@@ -504,7 +547,7 @@ OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
   const int trials = std::clamp(static_cast<int>(opt.verification_budget_s / std::max(nominal_duration_s, 1e-3)),
                                 opt.min_verification_trials, opt.verification_trials);
   const bool optimised = calibrated && solved.ipopt.succeeded;
-  const std::vector<Candidate> candidates = Candidates(request, cal, solved, optimised);
+  const std::vector<Candidate> candidates = Candidates(request, cal, predictor, optimised_legs, solved, optimised);
   std::vector<control::WaypointList> waypoint_lists;
   const int chosen = Verify(request, cal, candidates, trials, waypoint_lists, summary);
   summary.chosen = chosen;
@@ -520,8 +563,8 @@ OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
   // The plan.
   out.waypoints = waypoint_lists[chosen];
   out.selected = candidates[chosen].name;
-  Record(request, cal, solved, calibrated, candidates[chosen], summary.candidates[chosen], out);
-  if (calibrated) out.pareto = ParetoFront(request, cal, trials);
+  Record(request, cal, predictor, solved, calibrated, candidates[chosen], summary.candidates[chosen], out);
+  if (calibrated) out.pareto = ParetoFront(request, cal, predictor, optimised_legs, trials);
   return out;
 }
 

@@ -205,15 +205,27 @@ std::vector<LegGeometry> DescribeLegs(const model::Polyline& reference, control:
       const Vec3 prev = reference[i - 1] - reference[i - 2];
       leg.start_turn_rad = std::atan2(prev.cross(d).norm(), prev.dot(d));
     }
+    leg.first = i == 1;
+    if (i + 1 < reference.size()) {
+      const Vec3 next = reference[i + 1] - reference[i];
+      leg.end_turn_rad = std::atan2(d.cross(next).norm(), d.dot(next));
+    }
     // The guard's thresholds (AssignModes' rule), and what the plant can follow along the leg.
     const bool near_apex = control::LegNearApex(leg.start, leg.end, guard);
-    double min_length = 1e300, min_radius = 1e300;
+    double min_length = 1e300, min_radius = 1e300, max_elevation = -1e300;
     constexpr int kSamples = 32;
     for (int k = 0; k <= kSamples; ++k) {
       const model::TetherState q = model::ToTether(leg.start + d * (static_cast<double>(k) / kSamples)).state;
       min_length = std::min(min_length, q.length);
       min_radius = std::min(min_radius, q.length * std::cos(q.elevation));
+      max_elevation = std::max(max_elevation, q.elevation);
     }
+    leg.start_state = model::ToTether(leg.start).state;
+    leg.end_state = model::ToTether(leg.end).state;
+    leg.azimuth_sweep_rad = std::abs(model::WrapAngle(leg.end_state.azimuth - leg.start_state.azimuth));
+    leg.min_length_m = min_length;
+    leg.min_axis_radius_m = min_radius;
+    leg.max_elevation_rad = max_elevation;
     switch (controller) {
       case control::ControllerKind::kComposite:
         leg.velocity_allowed = !near_apex;

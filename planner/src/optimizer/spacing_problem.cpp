@@ -5,6 +5,25 @@
 
 namespace tetherplan::planner::internal {
 
+PredictionModel::Totals Predictor::Plan(const std::vector<LegGeometry>& legs, const std::vector<LegChoice>& choices,
+                                        double w) const {
+  PredictionModel::Totals t;
+  double total_length = 0.0;
+  for (std::size_t i = 0; i < legs.size(); ++i) {
+    const LegObjective o = Leg(legs[i], choices[i], w, false);
+    t.objective += legs[i].length_m * o.value;
+    t.error_m += legs[i].length_m * o.error_m;
+    t.angle_deg += legs[i].length_m * o.angle_deg;
+    total_length += legs[i].length_m;
+  }
+  if (total_length > 0.0) {
+    t.objective /= total_length;
+    t.error_m /= total_length;
+    t.angle_deg /= total_length;
+  }
+  return t;
+}
+
 void SpacingProblem::Bounds(std::vector<double>& lower, std::vector<double>& upper) const {
   const int n = variables();
   lower.assign(n, 0.0);
@@ -17,8 +36,8 @@ void SpacingProblem::Bounds(std::vector<double>& lower, std::vector<double>& upp
     hi[0] = leg.max_segments;
     lo[2] = leg.min_acceptance_radius_m;
     hi[2] = leg.max_acceptance_radius_m;
-    const bool has_velocity = leg.velocity_allowed && model->controller != control::ControllerKind::kPosition;
-    const bool has_position = model->controller != control::ControllerKind::kVelocity;
+    const bool has_velocity = leg.velocity_allowed && model.controller != control::ControllerKind::kPosition;
+    const bool has_position = model.controller != control::ControllerKind::kVelocity;
     lo[3] = has_position ? 0.0 : 1.0;
     hi[3] = has_velocity ? 1.0 : 0.0;
     if (has_velocity) {
@@ -66,7 +85,7 @@ double SpacingProblem::Evaluate(const double* x, double* gradient, double* hessi
     const LegGeometry& leg = (*legs)[i];
     const double* xi = x + kVariablesPerLeg * i;
     const LegChoice choice{xi[0], xi[1], xi[2], xi[3]};
-    const LegObjective o = model->Leg(leg, choice, smoothness_weight_m_per_deg);
+    const LegObjective o = model.Leg(leg, choice, smoothness_weight_m_per_deg);
     const double weight = leg.length_m / total_length;
     const double dv = (xi[1] - nominal_speed_mps) / nominal_speed_mps;
     value += weight * o.value + speed_regularisation * dv * dv;

@@ -5,17 +5,48 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "tetherplan/planner/plant_aware_model.hpp"
 #include "tetherplan/planner/prediction_model.hpp"
 
 namespace tetherplan::planner::internal {
 
 inline constexpr int kVariablesPerLeg = 4;  // segments, speed, radius, velocity share
 
+// What the optimiser predicts with: the shipped plant-aware model over the plan's band of plants
+// (plant_aware_model.hpp), or the model calibrated on this plan's own flights.
+struct Predictor {
+  const PredictionModel* per_plan = nullptr;
+  const PlantAwareModel* plant_aware = nullptr;
+  const std::vector<model::PlantParams>* band = nullptr;  // with plant_aware
+  control::ControllerKind controller = control::ControllerKind::kComposite;
+
+  // Legs prepared for the plant-aware model, by address (Prepare): the legs the optimiser asks
+  // about many times over.  Others are evaluated from scratch.
+  std::map<const LegGeometry*, PreparedLeg> prepared;
+  void Prepare(const std::vector<LegGeometry>& legs) {
+    if (plant_aware)
+      for (const LegGeometry& leg : legs) prepared[&leg] = plant_aware->Prepare(leg, *band, controller);
+  }
+
+  // The leg's J with its derivatives, or (derivatives false) its value, error and angle only.
+  LegObjective Leg(const LegGeometry& leg, const LegChoice& choice, double weight_m_per_deg,
+                   bool derivatives = true) const {
+    if (!plant_aware) return per_plan->Leg(leg, choice, weight_m_per_deg);
+    const auto it = prepared.find(&leg);
+    return it != prepared.end() ? plant_aware->Leg(leg, it->second, choice, *band, weight_m_per_deg, derivatives)
+                                : plant_aware->Leg(leg, choice, *band, controller, weight_m_per_deg);
+  }
+  // The plan's J, cross-track error and angle: length-weighted means over the legs.
+  PredictionModel::Totals Plan(const std::vector<LegGeometry>& legs, const std::vector<LegChoice>& choices,
+                               double weight_m_per_deg) const;
+};
+
 struct SpacingProblem {
-  const PredictionModel* model = nullptr;
+  Predictor model;
   const std::vector<LegGeometry>* legs = nullptr;
   double smoothness_weight_m_per_deg = 0.01;
   // A tiny pull towards the nominal speed, so that a leg whose J does not depend on its speed

@@ -19,11 +19,14 @@ int main() {
   site.site = {47.397742, 8.545594, 488.0, 0.0};
   const tp::mission::Mission mission =
       tp::mission::ReadQgcPlan(tp::mission::ExportPlan(plan, site, tp::mission::ExportFormat::kQgc), "mission.plan");
-  std::printf("%zu waypoints (%s, Ipopt %s), predicted J %.3f, %s, %zu exported\n", plan.waypoints.size(),
-              plan.selected.c_str(), plan.solver.status.c_str(), plan.predicted.objective,
-              tp::control::ToString(r.status), mission.waypoints.size());
+  // The shipped prediction models come with the library (no data directory needed).
+  const bool models = !tp::planner::ShippedModel(tp::model::PlantModel::kKinematic).empty() &&
+                      !tp::planner::ShippedModel(tp::model::PlantModel::kDynamic).empty();
+  std::printf("%zu waypoints (%s, Ipopt %s, %s), predicted J %.3f, %s, %zu exported\n", plan.waypoints.size(),
+              plan.selected.c_str(), plan.solver.status.c_str(), result.optimizer.model_source.c_str(),
+              plan.predicted.objective, tp::control::ToString(r.status), mission.waypoints.size());
   return r.completed() && plan.solver.status == "Solve_Succeeded" && std::isfinite(plan.predicted.objective) &&
-                 mission.waypoints.size() == plan.waypoints.size()
+                 models && mission.waypoints.size() == plan.waypoints.size()
              ? 0
              : 1;
 }

@@ -37,6 +37,9 @@ struct BatchPlan {
   // The scene the flight is judged against on the ground truth (null: not judged); a flight that
   // touches an obstacle ends there, `collision`, as `simulate` ends it.
   const Scene* scene = nullptr;
+  // The plant this plan's executor is told it flies (null: the batch's `told`): the calibration
+  // campaign flies every flight in its own plant, each told its own nominal.
+  const model::PlantParams* told = nullptr;
 };
 
 // One flight: which plan, in which plant (an index into FlightBatch::plants), on which seed; the

@@ -20,6 +20,7 @@
 #include "tetherplan/model/plant_band.hpp"
 #include "tetherplan/model/plant_params.hpp"
 #include "tetherplan/planner/plan.hpp"
+#include "tetherplan/planner/plant_aware_model.hpp"
 #include "tetherplan/planner/prediction_model.hpp"
 #include "tetherplan/planner/scene.hpp"
 
@@ -42,6 +43,12 @@ struct OptimizerOptions {
   int uniform_alternatives = 5;
   // The best few after the first round fly twice as many trials again before the choice.
   int finalists = 3;
+  // The prediction: the plant-aware model calibrated offline (plant_aware_model.hpp) when the
+  // plan's band of plants lies inside its trained band; else (or with use_shipped_model false)
+  // calibrated on this plan's own flights.  `model` overrides the shipped one (the caller's,
+  // outliving the call).
+  bool use_shipped_model = true;
+  const PlantAwareModel* model = nullptr;
   double max_cpu_time_s = 1.0;   // Ipopt's limit
   int max_iterations = 200;      // Ipopt's limit
 
@@ -63,6 +70,9 @@ struct VerifiedCandidate {
 // What the optimiser did, in the style of Ceres' Solver::Summary.
 struct OptimizerSummary {
   int legs = 0;
+  // "plant-aware model (shipped, kinematic)", or "calibrated on this plan's flights"; and why a
+  // shipped model was not used, when there is one.
+  std::string model_source, model_note;
   int calibration_flights = 0, calibration_observations = 0;
   PredictionModel model;
   std::string ipopt_status = "not_run";
@@ -114,6 +124,9 @@ struct Calibration {
   PredictionModel model;
   std::vector<LegObservation> leg_observations;  // what the model was fitted on
   int flights = 0, observations = 0;
+  // Set when the plant-aware model predicts (no flights were flown; `model` is empty).
+  const PlantAwareModel* plant_aware = nullptr;
+  std::string model_source, model_note;
 };
 Calibration CalibratePrediction(const OptimizerRequest& request);
 

@@ -20,6 +20,7 @@
 
 #include "tetherplan/control/executor.hpp"
 #include "tetherplan/control/flight.hpp"
+#include "tetherplan/model/kinematics.hpp"
 #include "tetherplan/model/plant_params.hpp"
 #include "tetherplan/model/polyline.hpp"
 
@@ -34,7 +35,17 @@ struct LegGeometry {
   // The reference's turn at the leg's start corner (0 for the first leg): the UAV makes that turn
   // while flying towards this leg's first waypoint, so its error and its angles fall in this leg.
   double start_turn_rad = 0.0;
-  bool last = false;
+  // The turn at its end corner (0 for the last leg): the UAV starts it within the acceptance
+  // radius of that corner, so its cut falls partly in this leg.
+  double end_turn_rad = 0.0;
+  bool first = false, last = false;
+  // Where the leg lies in tether coordinates (the plant-aware model's geometry): the tether
+  // states at its ends, the azimuth it sweeps (the short way), and over its length the least
+  // tether length, the least horizontal radius L cos(theta) (how close it passes to the reel's
+  // axis, the singularity) and the greatest elevation (how close it comes to the apex).
+  model::TetherState start_state, end_state;
+  double azimuth_sweep_rad = 0.0;
+  double min_length_m = 0.0, min_axis_radius_m = 0.0, max_elevation_rad = 0.0;
   // Composite: false when the leg comes within the singularity guard's thresholds, where the leg
   // is flown by position control (planner::AssignModes' rule).
   bool velocity_allowed = true;

@@ -1,0 +1,231 @@
+// The plant-aware prediction model's pieces: the network's exact derivatives, its training, the
+// model's leg objective against finite differences, its file round trip, its trained band.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/leg_network.hpp"
+#include "tetherplan/planner/plant_aware_model.hpp"
+
+namespace tetherplan::planner {
+namespace {
+
+LegNetwork RandomNetwork(int inputs, int hidden, int outputs, model::Rng& rng) {
+  LegNetwork n;
+  n.in_mean = Eigen::VectorXd::Zero(inputs);
+  n.in_scale = Eigen::VectorXd::Ones(inputs);
+  n.out_mean = Eigen::VectorXd::Zero(outputs);
+  n.out_scale = Eigen::VectorXd::Ones(outputs);
+  n.w1 = Eigen::MatrixXd(hidden, inputs);
+  n.b1 = Eigen::VectorXd(hidden);
+  n.w2 = Eigen::MatrixXd(outputs, hidden);
+  n.b2 = Eigen::VectorXd(outputs);
+  for (int i = 0; i < inputs; ++i) {
+    n.in_mean[i] = rng.StandardNormal();
+    n.in_scale[i] = 0.5 + rng.Uniform01();
+  }
+  for (int o = 0; o < outputs; ++o) {
+    n.out_mean[o] = rng.StandardNormal();
+    n.out_scale[o] = 0.1 + rng.Uniform01();
+    n.b2[o] = rng.StandardNormal();
+  }
+  for (int j = 0; j < hidden; ++j) {
+    n.b1[j] = rng.StandardNormal();
+    for (int i = 0; i < inputs; ++i) n.w1(j, i) = 0.4 * rng.StandardNormal();
+    for (int o = 0; o < outputs; ++o) n.w2(o, j) = rng.StandardNormal();
+  }
+  return n;
+}
+
+// Inputs that read the variables through smooth maps (as LegModelInputs' do).
+std::vector<NetworkInput> Inputs(const std::array<double, 3>& q, int n) {
+  std::vector<NetworkInput> in;
+  for (int i = 0; i < n; ++i) {
+    const int var = i % 4 == 3 ? -1 : i % 4;
+    if (var < 0) {
+      in.push_back({0.3 * i, 0.0, 0.0, -1});
+    } else if (i % 2 == 0) {
+      in.push_back({std::log(q[var]), 1.0 / q[var], -1.0 / (q[var] * q[var]), var});
+    } else {
+      in.push_back({q[var] * q[var], 2.0 * q[var], 2.0, var});
+    }
+  }
+  return in;
+}
+
+TEST(LegNetwork, GradientAndHessianMatchFiniteDifferences) {
+  model::Rng rng(7);
+  for (int trial = 0; trial < 50; ++trial) {
+    const LegNetwork net = RandomNetwork(11, 9, 3, rng);
+    const std::array<double, 3> q{1.0 + 5.0 * rng.Uniform01(), 0.2 + rng.Uniform01(), 0.2 + rng.Uniform01()};
+    const NetworkOutput y = net.EvaluateWithDerivatives(Inputs(q, 11));
+    for (int j = 0; j < 3; ++j) {
+      const double h = 1e-5 * q[j];
+      std::array<double, 3> up = q, down = q;
+      up[j] += h;
+      down[j] -= h;
+      const NetworkOutput yu = net.EvaluateWithDerivatives(Inputs(up, 11));
+      const NetworkOutput yd = net.EvaluateWithDerivatives(Inputs(down, 11));
+      for (int o = 0; o < 3; ++o) {
+        const double fd = (yu.value[o] - yd.value[o]) / (2 * h);
+        EXPECT_NEAR(y.gradient[o][j], fd, 1e-6 * (1 + std::abs(fd))) << "trial " << trial << " o " << o << " j " << j;
+        for (int k = 0; k < 3; ++k) {
+          const double fd2 = (yu.gradient[o][k] - yd.gradient[o][k]) / (2 * h);
+          EXPECT_NEAR(y.hessian[o][j][k], fd2, 1e-5 * (1 + std::abs(fd2)));
+        }
+      }
+    }
+    // The plain evaluation agrees with the one with derivatives.
+    std::vector<double> raw;
+    for (const auto& in : Inputs(q, 11)) raw.push_back(in.value);
+    double plain[3];
+    net.Evaluate(raw.data(), plain);
+    for (int o = 0; o < 3; ++o) EXPECT_NEAR(plain[o], y.value[o], 1e-12 * (1 + std::abs(plain[o])));
+  }
+}
+
+TEST(LegNetwork, LearnsASmoothFunctionAndIsDeterministic) {
+  // y0 = sin(x0) + x1^2, y1 = x0 x1; y1 missing on a third of the rows.
+  TrainingSet set;
+  set.inputs = 2;
+  set.outputs = 2;
+  model::Rng rng(3);
+  for (int r = 0; r < 4000; ++r) {
+    const double a = -2 + 4 * rng.Uniform01(), b = -1 + 2 * rng.Uniform01();
+    set.x.insert(set.x.end(), {a, b});
+    set.y.insert(set.y.end(), {std::sin(a) + b * b, a * b});
+    set.mask.insert(set.mask.end(), {1, static_cast<unsigned char>(r % 3 != 0)});
+    set.weight.push_back(1.0);
+    set.held_out.push_back(r % 10 == 9);
+  }
+  TrainingOptions options;
+  options.hidden = 16;
+  options.epochs = 40;
+  options.batch = 32;
+  TrainingSummary summary;
+  const LegNetwork net = TrainLegNetwork(set, options, &summary);
+  EXPECT_LT(summary.held_out_rms[0], 0.08);
+  EXPECT_LT(summary.held_out_rms[1], 0.08);
+  const LegNetwork again = TrainLegNetwork(set, options);
+  EXPECT_EQ(net.w1, again.w1);
+  EXPECT_EQ(net.w2, again.w2);
+  options.hidden = 0;
+  EXPECT_THROW(TrainLegNetwork(set, options), Error);
+  set.x[5] = std::nan("");
+  options.hidden = 4;
+  EXPECT_THROW(TrainLegNetwork(set, options), Error);
+}
+
+PlantAwareModel RandomModel(model::Rng& rng) {
+  PlantAwareModel m;
+  const int n = static_cast<int>(LegModelInputNames().size());
+  m.velocity = RandomNetwork(n, 6, kLegModelOutputs, rng);
+  m.position = RandomNetwork(n, 6, kLegModelOutputs, rng);
+  // Inputs are logarithms and small ratios: keep the random network's normalisation near them.
+  for (LegNetwork* net : {&m.velocity, &m.position}) {
+    net->in_mean.setZero();
+    net->in_scale.setConstant(0.3);
+    net->out_mean << 0.2, 5.0, 0.0;
+    net->out_scale << 0.05, 1.0, 0.05;
+  }
+  m.trained_band["gust_std_mps"] = {0.02, 0.08};
+  return m;
+}
+
+TEST(PlantAwareModel, LegGradientAndHessianMatchFiniteDifferences) {
+  model::Rng rng(11);
+  const std::vector<model::PlantParams> plants(2);
+  int checked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const PlantAwareModel m = RandomModel(rng);
+    const model::Polyline ref{{1.5, 1.0, -1.5}, {1.5, 1.0 + rng.Uniform01(), 1.5}, {-1.5, 2.0, 1.5}};
+    const std::vector<LegGeometry> legs =
+        DescribeLegs(ref, control::ControllerKind::kComposite, control::SingularityGuard{}, plants[0], LegBounds{});
+    const LegGeometry& leg = legs[trial % 2];
+    const LegChoice c{1.0 + 8.0 * rng.Uniform01(), 0.2 + 0.3 * rng.Uniform01(), 0.25 + 0.5 * rng.Uniform01(),
+                      rng.Uniform01()};
+    const LegObjective o = m.Leg(leg, c, plants, control::ControllerKind::kComposite, 0.01);
+    auto at = [&](int var, double delta) {
+      LegChoice d = c;
+      double* v[] = {&d.segments, &d.speed_mps, &d.acceptance_radius_m, &d.velocity_share};
+      *v[var] += delta;
+      return m.Leg(leg, d, plants, control::ControllerKind::kComposite, 0.01);
+    };
+    for (int j = 0; j < 4; ++j) {
+      const double h = 1e-6;
+      const LegObjective up = at(j, h), down = at(j, -h);
+      EXPECT_NEAR(o.gradient[j], (up.value - down.value) / (2 * h), 1e-5 * (1 + std::abs(o.gradient[j])));
+      for (int k = 0; k < 4; ++k)
+        EXPECT_NEAR(o.hessian[j][k], (up.gradient[k] - down.gradient[k]) / (2 * h),
+                    1e-4 * (1 + std::abs(o.hessian[j][k])));
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 160);
+}
+
+TEST(PlantAwareModel, APreparedLegGivesTheSameValueAndDerivatives) {
+  model::Rng rng(13);
+  std::vector<model::PlantParams> plants(3);
+  plants[1].gust_std_mps = 0.06;
+  plants[2].max_azimuth_rate_radps = 0.6;
+  const PlantAwareModel m = RandomModel(rng);
+  const model::Polyline ref{{1.5, 1.0, -1.5}, {1.5, 1.0, 1.5}, {-1.5, 2.0, 1.5}};
+  for (auto controller : {control::ControllerKind::kComposite, control::ControllerKind::kPosition}) {
+    const auto legs = DescribeLegs(ref, controller, control::SingularityGuard{}, plants[0], LegBounds{});
+    for (const LegGeometry& leg : legs) {
+      const PreparedLeg prepared = m.Prepare(leg, plants, controller);
+      for (int k = 0; k < 20; ++k) {
+        const LegChoice c{1.0 + 10.0 * rng.Uniform01(), 0.15 + 0.4 * rng.Uniform01(), 0.2 + 0.6 * rng.Uniform01(),
+                          rng.Uniform01()};
+        const LegObjective slow = m.Leg(leg, c, plants, controller, 0.01);
+        const LegObjective fast = m.Leg(leg, prepared, c, plants, 0.01, true);
+        const LegObjective value = m.Leg(leg, prepared, c, plants, 0.01, false);
+        EXPECT_NEAR(fast.value, slow.value, 1e-12);
+        EXPECT_NEAR(value.value, slow.value, 1e-12);
+        EXPECT_NEAR(value.error_m, slow.error_m, 1e-12);
+        for (int i = 0; i < 4; ++i) {
+          EXPECT_NEAR(fast.gradient[i], slow.gradient[i], 1e-10);
+          for (int j = 0; j < 4; ++j) EXPECT_NEAR(fast.hessian[i][j], slow.hessian[i][j], 1e-9);
+        }
+      }
+    }
+  }
+}
+
+TEST(PlantAwareModel, FileRoundTripsByteForByteAndRefusesAnotherBuildsInputs) {
+  model::Rng rng(5);
+  PlantAwareModel m = RandomModel(rng);
+  m.command = "tetherplan calibrate c.json -o m.json";
+  m.seed = 9;
+  const std::string text = PlantAwareModelToJson(m);
+  const PlantAwareModel back = ParsePlantAwareModelJson(text, "m.json");
+  EXPECT_EQ(PlantAwareModelToJson(back), text);
+  std::string other = text;
+  other.replace(other.find("log_segments"), 12, "log_segmentz");
+  try {
+    ParsePlantAwareModelJson(other, "m.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kMalformedInput);
+    EXPECT_NE(std::string(e.what()).find("m.json: its inputs are not this build's"), std::string::npos);
+  }
+  EXPECT_THROW(ParsePlantAwareModelJson("{\"tetherplan_model\": 1, \"oops\": 2}", "m.json"), Error);
+}
+
+TEST(PlantAwareModel, SaysWhenAPlantIsOutsideItsTrainedBand) {
+  model::Rng rng(5);
+  const PlantAwareModel m = RandomModel(rng);
+  model::PlantParams p;
+  p.gust_std_mps = 0.08;  // the band's own end is inside it
+  EXPECT_EQ(m.OutsideBand(p), "");
+  p.gust_std_mps = 0.0801;
+  EXPECT_EQ(m.OutsideBand(p), "gust_std_mps 0.0801 is outside the model's trained band [0.02, 0.08]");
+  p.model = model::PlantModel::kDynamic;
+  EXPECT_EQ(m.OutsideBand(p), "the plant is dynamic, the model kinematic");
+}
+
+}  // namespace
+}  // namespace tetherplan::planner
