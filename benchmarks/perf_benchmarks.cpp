@@ -140,15 +140,26 @@ static tp::model::Polyline HundredCorners() {
   return path;
 }
 
-// The Ipopt solve alone on a 100-leg path, with the model calibrated once outside the timing.
+// The Ipopt solve alone on a 100-leg path: range(0) 1 with the shipped plant-aware model over the
+// band (legs prepared outside the timing, as the optimiser prepares them), 0 with a model
+// calibrated on the path's own flights (the fallback), calibrated outside the timing.
 static void BM_IpoptSolve100Legs(benchmark::State& state) {
   tp::planner::PlanRequest request;
   request.path = HundredCorners();
   request.planning = tp::planner::PlanningMode::kOff;
-  const tp::planner::Calibration cal = tp::planner::CalibratePrediction(tp::planner::OptimizerRequestOf(request, request.path));
+  tp::planner::OptimizerRequest o = tp::planner::OptimizerRequestOf(request, request.path);
+  o.options.use_shipped_model = state.range(0) == 1;
+  const tp::planner::Calibration cal = tp::planner::CalibratePrediction(o);
   tp::planner::internal::SpacingProblem problem;
-  problem.model.per_plan = &cal.model;
   problem.model.controller = cal.model.controller;
+  if (cal.plant_aware) {
+    problem.model.plant_aware = cal.plant_aware;
+    problem.model.band = &cal.band;
+    problem.model.Prepare(cal.legs);
+  } else {
+    problem.model.per_plan = &cal.model;
+  }
+  state.SetLabel(cal.plant_aware ? "plant-aware model, 8 plants" : "calibrated per plan");
   problem.legs = &cal.legs;
   const std::vector<tp::planner::LegChoice> start(cal.legs.size(), tp::planner::LegChoice{3, 0.3, 0.4, 0.5});
   int iterations = 0;
@@ -160,7 +171,7 @@ static void BM_IpoptSolve100Legs(benchmark::State& state) {
   state.counters["legs"] = static_cast<double>(cal.legs.size());
   state.counters["ipopt_iterations"] = iterations;
 }
-BENCHMARK(BM_IpoptSolve100Legs)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IpoptSolve100Legs)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 // `plan` with the optimiser (calibration, Ipopt, verification in flight) and its safety
 // verification (200 flights over the band), as MakePlan runs it; range(1) = 0 skips the safety

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "tetherplan/control/executor.hpp"
+#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/json_document.hpp"
 #include "tetherplan/model/kinematics.hpp"
@@ -276,23 +277,23 @@ std::vector<LegOutcome> FlyCalibration(const CalibrationCampaign& c, const std::
   for (std::int64_t f = 0; f < c.flights; ++f)
     if (!has || has(f)) mine.push_back(f);
   std::vector<LegOutcome> out;
-  constexpr std::size_t kBlock = 2000;  // flights per batch: bounded memory, progress between
+  // Flights per batch: bounded memory and progress between batches; large, so that the few
+  // flights that run to their timeout (a trapped apex) do not leave a core idle for long.
+  constexpr std::size_t kBlock = 8000;
   std::int64_t done = 0;
   for (std::size_t start = 0; start < mine.size(); start += kBlock) {
     const std::size_t end = std::min(mine.size(), start + kBlock);
-    std::vector<CalibrationFlight> drawn;
-    std::vector<control::WaypointList> waypoints;
-    std::vector<std::vector<int>> first;
-    drawn.reserve(end - start);
-    waypoints.reserve(end - start);
-    first.reserve(end - start);
+    const int count = static_cast<int>(end - start);
+    std::vector<CalibrationFlight> drawn(end - start);
+    std::vector<control::WaypointList> waypoints(end - start);
+    std::vector<std::vector<int>> first(end - start);
+    // Each flight drawn from its own seed: the draws run in parallel and are the same in any order.
+    control::ParallelFor(count, [&](int i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      drawn[k] = DrawCalibrationFlight(c, mine[start + k]);
+      waypoints[k] = planner::BuildWaypoints(drawn[k].legs, drawn[k].choices, drawn[k].controller, 0.4, &first[k]);
+    });
     planner::FlightBatch batch;
-    for (std::size_t i = start; i < end; ++i) {
-      drawn.push_back(DrawCalibrationFlight(c, mine[i]));
-      first.emplace_back();
-      waypoints.push_back(planner::BuildWaypoints(drawn.back().legs, drawn.back().choices, drawn.back().controller, 0.4,
-                                                  &first.back()));
-    }
     for (std::size_t i = 0; i < drawn.size(); ++i) {
       batch.plans.push_back({&waypoints[i], drawn[i].controller, nullptr, 0.0, nullptr, &drawn[i].told});
       batch.plants.push_back(drawn[i].plant);

@@ -233,7 +233,7 @@ Primitive Executor::ChooseMode(const TetherState& sensed, const Vec3& p_sensed, 
   } else if (elevation_deg >= g.enter_elevation_deg || radius <= g.enter_radius_m) {
     guard_active_ = true;
   }
-  return guard_active_ ? Primitive::kPosition : waypoints_[k].mode;
+  return guard_active_ && waypoints_[k].guarded ? Primitive::kPosition : waypoints_[k].mode;
 }
 
 ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput& out) {
@@ -297,8 +297,9 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
   }
   // Each recovery attempt has stuck_time_s to make progress; the first starts after after_s.
   const double stalled_s = now - last_progress_time_s_;
+  // An unguarded composite leg flies as the paper's velocity control: no recovery either.
   const bool may_recover = rec.enabled && options_.controller != ControllerKind::kVelocity &&
-                           attempts_ < rec.max_attempts && NearApex(sensed);
+                           waypoints_[current_].guarded && attempts_ < rec.max_attempts && NearApex(sensed);
   if (may_recover && stalled_s >= (recovering_ ? options_.stuck_time_s : rec.after_s)) {
     recovering_ = true;
     ++attempts_;

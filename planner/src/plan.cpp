@@ -220,6 +220,7 @@ Json WaypointsJson(const control::WaypointList& list) {
     j["mode"] = control::ToString(w.mode);
     j["acceptance_radius"] = w.acceptance_radius_m;
     j["speed"] = w.speed_mps;
+    if (!w.guarded) j["guard"] = false;  // written only when off: guarded plans keep their bytes
     waypoints.push_back(j);
   }
   return waypoints;
@@ -276,13 +277,15 @@ std::string PlanToJson(const Plan& plan) {
     Json legs = Json::array();
     for (std::size_t i = 0; i < plan.legs.size(); ++i) {
       const LegRecord& l = plan.legs[i];
-      legs.push_back({{"leg", i + 1},
-                      {"segments", l.segments},
-                      {"mode", control::ToString(l.mode)},
-                      {"speed", l.speed_mps},
-                      {"acceptance_radius", l.acceptance_radius_m},
-                      {"predicted_cross_track_error_m", l.predicted_cross_track_error_m},
-                      {"predicted_angular_difference_deg", l.predicted_angular_difference_deg}});
+      Json leg = {{"leg", i + 1},
+                  {"segments", l.segments},
+                  {"mode", control::ToString(l.mode)},
+                  {"speed", l.speed_mps},
+                  {"acceptance_radius", l.acceptance_radius_m},
+                  {"predicted_cross_track_error_m", l.predicted_cross_track_error_m},
+                  {"predicted_angular_difference_deg", l.predicted_angular_difference_deg}};
+      if (!l.guarded) leg["guard"] = false;
+      legs.push_back(leg);
     }
     doc["legs"] = legs;
   }
@@ -326,7 +329,8 @@ void ReadWaypoints(const Json& doc, const std::string& source, Plan& plan) {
     const std::string where = "waypoints[" + std::to_string(i) + "].";
     const Json& w = wps[i];
     if (!w.is_object()) Bad(source, "key \"waypoints[" + std::to_string(i) + "]\" must be an object");
-    OnlyKeys(w, {"x", "y", "z", "length", "elevation", "azimuth", "mode", "acceptance_radius", "speed"}, source, where);
+    OnlyKeys(w, {"x", "y", "z", "length", "elevation", "azimuth", "mode", "acceptance_radius", "speed", "guard"}, source,
+             where);
     control::Waypoint wp;
     wp.position = {Finite(Need(w, "x", source, where), source, where + "x"),
                    Finite(Need(w, "y", source, where), source, where + "y"),
@@ -338,6 +342,10 @@ void ReadWaypoints(const Json& doc, const std::string& source, Plan& plan) {
     } else {
       wp.mode = plan.controller == control::ControllerKind::kPosition ? control::Primitive::kPosition
                                                                       : control::Primitive::kVelocity;
+    }
+    if (w.contains("guard")) {
+      if (!w["guard"].is_boolean()) Bad(source, "key \"" + where + "guard\" must be true or false");
+      wp.guarded = w["guard"].get<bool>();
     }
     if (w.contains("acceptance_radius")) {
       wp.acceptance_radius_m = Finite(w["acceptance_radius"], source, where + "acceptance_radius");
@@ -364,7 +372,7 @@ void ReadLegs(const Json& doc, const std::string& source, Plan& plan) {
       if (!l.is_object()) Bad(source, "key \"legs[" + std::to_string(i) + "]\" must be an object");
       OnlyKeys(l,
                {"leg", "segments", "mode", "speed", "acceptance_radius", "predicted_cross_track_error_m",
-                "predicted_angular_difference_deg"},
+                "predicted_angular_difference_deg", "guard"},
                source, where);
       LegRecord r;
       const Json& segments = Need(l, "segments", source, where);
@@ -375,6 +383,10 @@ void ReadLegs(const Json& doc, const std::string& source, Plan& plan) {
       if (!mode.is_string() || !control::ParsePrimitive(mode.get<std::string>().c_str(), &r.mode))
         Bad(source, "key \"" + where + "mode\" must be position or velocity");
       r.speed_mps = Finite(Need(l, "speed", source, where), source, where + "speed");
+      if (l.contains("guard")) {
+        if (!l["guard"].is_boolean()) Bad(source, "key \"" + where + "guard\" must be true or false");
+        r.guarded = l["guard"].get<bool>();
+      }
       r.acceptance_radius_m = Finite(Need(l, "acceptance_radius", source, where), source, where + "acceptance_radius");
       if (l.contains("predicted_cross_track_error_m"))
         r.predicted_cross_track_error_m =

@@ -143,6 +143,29 @@ TEST(Executor, CompositeSwitchesWithHysteresisAndDoesNotChatter) {
   EXPECT_EQ(out.mode, Primitive::kVelocity);
 }
 
+// Issue 21: a composite velocity leg the plan marks unguarded is flown by velocity control through
+// the apex, as the paper's velocity control flies it; the next, guarded leg has the guard again.
+TEST(Executor, AnUnguardedCompositeLegKeepsVelocityControlAtTheApex) {
+  ExecutorOptions o;
+  o.controller = ControllerKind::kComposite;
+  o.recovery.enabled = false;
+  Executor ex(o);
+  WaypointList plan = Line({2.0, 1.0, 0.0}, {-2.0, 1.0, 0.0});
+  for (Waypoint& w : plan) w.guarded = false;
+  ex.Reset(plan);
+  ExecutorOutput out;
+  for (int k = 0; k < 50; ++k) {
+    ex.Step(Reading(0.02 * k, {3.0, (k < 10 ? 40.0 : 80.0) * kDegToRad, 1.0 + 0.001 * k}), out);
+    ASSERT_EQ(out.mode, Primitive::kVelocity) << k;
+    EXPECT_FALSE(out.switched);
+  }
+  for (Waypoint& w : plan) w.guarded = true;
+  ex.Reset(plan);
+  ex.Step(Reading(0.0, {3.0, 40.0 * kDegToRad, 1.0}), out);
+  ex.Step(Reading(0.02, {3.0, 80.0 * kDegToRad, 1.0}), out);
+  EXPECT_EQ(out.mode, Primitive::kPosition);
+}
+
 // Issue 9: held near the apex without progress, position control aims at the escape point (the
 // waypoint's azimuth, at most escape_elevation_deg) for max_attempts attempts before `stuck`.
 TEST(Executor, ApexRecoveryAimsAtTheEscapePointBeforeStuck) {

@@ -16,6 +16,7 @@
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/detour.hpp"
 #include "tetherplan/planner/plan.hpp"
+#include "tetherplan/planner/plant_aware_model.hpp"
 #include "tetherplan/planner/planner.hpp"
 #include "tetherplan/planner/spacing.hpp"
 
@@ -377,6 +378,44 @@ TEST(MakePlan, IpoptFailureFallsBackToTheBestVerifiedUniformPlan) {
   EXPECT_TRUE(result.plan.legs.empty());
   EXPECT_TRUE(std::isfinite(result.plan.predicted.objective));
   EXPECT_GE(result.plan.waypoints.size(), 3u);
+}
+
+// Issue 21: with the shipped plant-aware model the composite may fly path 2 over the reel as one
+// velocity leg without the apex guard where the plant has no trap (the dynamic plant), never
+// where it has (the kinematic plant); the flag survives the plan file; a plant outside the
+// model's band is calibrated per plan, and says so.
+TEST(MakePlan, TheShippedModelUnguardsTheApexOnlyWhereThePlantHasNoTrap) {
+  ASSERT_FALSE(ShippedModel(model::PlantModel::kKinematic).empty());
+  ASSERT_FALSE(ShippedModel(model::PlantModel::kDynamic).empty());
+  PlanRequest r;
+  r.path = {{1.06, 1.5, 1.06}, {-1.06, 1.5, -1.06}};
+  r.planning = PlanningMode::kOff;
+  r.safety.trials = 40;
+  auto unguarded = [](const Plan& p) {
+    int n = 0;
+    for (const auto& w : p.waypoints) n += w.guarded ? 0 : 1;
+    return n;
+  };
+  const PlanResult kinematic = MakePlan(r);
+  EXPECT_EQ(kinematic.optimizer.calibration_flights, 0);
+  EXPECT_NE(kinematic.optimizer.model_source.find("plant-aware model (shipped, kinematic)"), std::string::npos);
+  EXPECT_EQ(unguarded(kinematic.plan), 0);
+  r.plant.model = model::PlantModel::kDynamic;
+  const PlanResult dynamic = MakePlan(r);
+  ASSERT_EQ(dynamic.plan.selected, "optimized");
+  EXPECT_GT(unguarded(dynamic.plan), 0);
+  EXPECT_EQ(dynamic.plan.predicted.completion_rate, 1.0);
+  const Plan back = ParsePlanJson(PlanToJson(dynamic.plan), "p.json");
+  EXPECT_EQ(unguarded(back), unguarded(dynamic.plan));
+  EXPECT_EQ(PlanToJson(back), PlanToJson(dynamic.plan));
+  // Twice the trained band's gusts: calibrated on the plan's own flights, with the reason.
+  r.plant = model::PlantParams{};
+  r.plant.gust_std_mps = 0.2;
+  const PlanResult outside = MakePlan(r);
+  EXPECT_GT(outside.optimizer.calibration_flights, 0);
+  ASSERT_FALSE(outside.warnings.empty());
+  EXPECT_NE(outside.warnings.front().find("gust_std_mps 0.2 is outside the model's trained band"), std::string::npos)
+      << outside.warnings.front();
 }
 
 TEST(MakePlan, SmoothnessWeightOutsideItsLimitsIsAUsageError) {

@@ -105,8 +105,11 @@ class SpacingTnlp : public Ipopt::TNLP {
     return std::isfinite(obj_value);  // false makes Ipopt cut the step rather than take a NaN
   }
 
+  // The gradient and the Hessian come from one evaluation (a plant-aware leg costs the same
+  // either way): the Hessian is kept for the eval_h at the same point that follows.
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
-    problem_.Evaluate(x, grad_f, nullptr);
+    problem_.Evaluate(x, grad_f, hessian_.data());
+    hessian_x_.assign(x, x + n);
     return AllFinite(grad_f, n);
   }
 
@@ -119,7 +122,10 @@ class SpacingTnlp : public Ipopt::TNLP {
       SpacingProblem::HessianStructure(legs_, iRow, jCol);
       return true;
     }
-    problem_.Evaluate(x, nullptr, hessian_.data());
+    if (!std::equal(hessian_x_.begin(), hessian_x_.end(), x) || hessian_x_.empty()) {
+      problem_.Evaluate(x, nullptr, hessian_.data());
+      hessian_x_.clear();
+    }
     for (Index k = 0; k < nele_hess; ++k) values[k] = obj_factor * hessian_[k];
     return AllFinite(values, nele_hess);
   }
@@ -133,6 +139,7 @@ class SpacingTnlp : public Ipopt::TNLP {
   const std::vector<double>& solution() const { return solution_; }
 
  private:
+  std::vector<double> hessian_x_;  // where hessian_ was last evaluated (empty: nowhere)
   const SpacingProblem& problem_;
   int legs_;
   std::vector<double> start_, lower_, upper_, hessian_, solution_;

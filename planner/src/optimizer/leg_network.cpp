@@ -32,9 +32,6 @@ NetworkOutput LegNetwork::EvaluateWithDerivatives(const std::vector<NetworkInput
   constexpr int V = kNetworkVariables;
   const int n = inputs(), m = hidden(), k = outputs();
   NetworkOutput out;
-  out.value.assign(k, 0.0);
-  out.gradient.assign(k, {});
-  out.hessian.assign(k, {});
   for (int o = 0; o < k; ++o) out.value[o] = b2[o];
   for (int j = 0; j < m; ++j) {
     // a = W1 z + b1 and its derivatives over the variables (each input reads one variable).
@@ -87,11 +84,6 @@ NetworkOutput LegNetwork::EvaluateFrom(const double* preactivation, const Networ
   constexpr int V = kNetworkVariables;
   const int m = hidden(), k = outputs();
   NetworkOutput out;
-  out.value.assign(k, 0.0);
-  if (derivatives) {
-    out.gradient.assign(k, {});
-    out.hessian.assign(k, {});
-  }
   for (int o = 0; o < k; ++o) out.value[o] = b2[o];
   for (int j = 0; j < m; ++j) {
     double a = preactivation[j];
@@ -167,7 +159,7 @@ namespace {
 void CheckTrainingSet(const TrainingSet& set) {
   const int n = set.inputs, k = set.outputs;
   const std::size_t rows = set.rows();
-  if (n < 1 || n > 128 || k < 1 || rows == 0 || set.x.size() != rows * n || set.y.size() != rows * k ||
+  if (n < 1 || n > 128 || k < 1 || k > kMaxNetworkOutputs || rows == 0 || set.x.size() != rows * n || set.y.size() != rows * k ||
       set.mask.size() != rows * k || set.held_out.size() != rows)
     throw Error(ErrorKind::kMalformedInput, "training: an empty or inconsistent training set");
   for (double v : set.x)

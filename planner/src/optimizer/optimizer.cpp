@@ -164,16 +164,26 @@ struct BestChoice {
   }
 };
 
-// The best point of a coarse grid, leg by leg (J is a sum over the legs): Ipopt's start.
+// The best point of a coarse grid, leg by leg (J is a sum over the legs): Ipopt's start.  With the
+// plant-aware model the grid is judged in the band's first plant (the one the plan is for) alone:
+// a start, not the answer, at an eighth of the cost (500 points a leg).
 std::vector<LegChoice> GridStart(const SpacingProblem& problem) {
   std::vector<double> lower, upper;
   problem.Bounds(lower, upper);
+  SpacingProblem judged = problem;
+  std::vector<model::PlantParams> nominal;
+  if (problem.model.plant_aware && problem.model.band->size() > 1) {
+    nominal.push_back(problem.model.band->front());
+    judged.model.band = &nominal;
+    judged.model.prepared.clear();
+    judged.model.Prepare(*problem.legs);
+  }
   std::vector<LegChoice> out;
   for (std::size_t i = 0; i < problem.legs->size(); ++i) {
     const LegGeometry& leg = (*problem.legs)[i];
     const double* lo = &lower[kVariablesPerLeg * i];
     const double* hi = &upper[kVariablesPerLeg * i];
-    BestChoice grid{problem, leg, LegChoice{}};
+    BestChoice grid{judged, leg, LegChoice{}};
     constexpr int kCounts = 10, kSpeeds = 5, kRadii = 5;
     for (int a = 0; a < kCounts; ++a) {
       const double x = std::round(std::exp(std::log(hi[0]) * a / (kCounts - 1)));
@@ -201,13 +211,23 @@ std::vector<LegChoice> Round(const SpacingProblem& problem, const std::vector<Le
     BestChoice rounded{problem, leg, base};
     const double lo = std::clamp(std::floor(relaxed[i].segments), 1.0, leg.max_segments);
     const double hi = std::clamp(std::ceil(relaxed[i].segments), 1.0, leg.max_segments);
-    for (double x : {lo, hi})
+    for (double x : {lo, hi}) {
       for (double share : Shares(leg, problem.model.controller)) {
         LegChoice c = base;
         c.segments = x;
         c.velocity_share = share;
         rounded.Offer(c);
       }
+      // With the plant-aware model the composite may also fly a velocity leg through the apex
+      // without its guard, where the model says the plant lets it (no trap: the dynamic plant).
+      if (problem.model.plant_aware && problem.model.controller == control::ControllerKind::kComposite) {
+        LegChoice c = base;
+        c.segments = x;
+        c.velocity_share = 1.0;
+        c.guarded = false;
+        rounded.Offer(c);
+      }
+    }
     out.push_back(rounded.best);
   }
   return out;
@@ -425,6 +445,7 @@ void Record(const OptimizerRequest& request, const Calibration& cal, const Predi
       r.acceptance_radius_m = best.choices[i].acceptance_radius_m;
       // The primitive as flown (BuildWaypoints' rule; near the apex, that of the leg's first sub-leg).
       r.mode = out.waypoints[first].mode;
+      r.guarded = out.waypoints[first].guarded;
       r.predicted_cross_track_error_m = o.error_m;
       r.predicted_angular_difference_deg = o.angle_deg;
       out.legs.push_back(r);

@@ -340,6 +340,8 @@ control::WaypointList BuildWaypoints(const std::vector<LegGeometry>& legs, const
                                                                              : control::Primitive::kVelocity;
       w.speed_mps = choices[i].speed_mps;
       w.acceptance_radius_m = choices[i].acceptance_radius_m;
+      w.guarded = choices[i].guarded || w.mode != control::Primitive::kVelocity ||
+                  controller != control::ControllerKind::kComposite;
       out.push_back(w);
     }
   }

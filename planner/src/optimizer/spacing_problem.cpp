@@ -85,7 +85,7 @@ double SpacingProblem::Evaluate(const double* x, double* gradient, double* hessi
     const LegGeometry& leg = (*legs)[i];
     const double* xi = x + kVariablesPerLeg * i;
     const LegChoice choice{xi[0], xi[1], xi[2], xi[3]};
-    const LegObjective o = model.Leg(leg, choice, smoothness_weight_m_per_deg);
+    const LegObjective o = model.Leg(leg, choice, smoothness_weight_m_per_deg, gradient || hessian_values);
     const double weight = leg.length_m / total_length;
     const double dv = (xi[1] - nominal_speed_mps) / nominal_speed_mps;
     value += weight * o.value + speed_regularisation * dv * dv;

@@ -36,6 +36,8 @@ struct Predictor {
   LegObjective Leg(const LegGeometry& leg, const LegChoice& choice, double weight_m_per_deg,
                    bool derivatives = true) const {
     if (!plant_aware) return per_plan->Leg(leg, choice, weight_m_per_deg);
+    // An unguarded leg flies as the paper's velocity control does: the model's pure primitive.
+    if (!choice.guarded) return plant_aware->Leg(leg, choice, *band, control::ControllerKind::kVelocity, weight_m_per_deg);
     const auto it = prepared.find(&leg);
     return it != prepared.end() ? plant_aware->Leg(leg, it->second, choice, *band, weight_m_per_deg, derivatives)
                                 : plant_aware->Leg(leg, choice, *band, controller, weight_m_per_deg);

@@ -28,6 +28,11 @@ struct Waypoint {
   Primitive mode = Primitive::kVelocity;
   double acceptance_radius_m = 0.4;  // the paper's: its best onboard localisation accuracy
   double speed_mps = 0.3;            // velocity control's alpha (Eq. 8) on the leg ending here
+  // Composite only: whether the apex guard may take the leg ending here over (position control near
+  // the singularity).  false: a velocity leg is flown through the apex as the paper's velocity
+  // control flies it, where the plant has no trap there (the dynamic plant, docs/results.md
+  // ablation 1); the optimiser chooses it when the plant-aware model says so.
+  bool guarded = true;
 };
 
 using WaypointList = std::vector<Waypoint>;

@@ -34,11 +34,13 @@ struct NetworkInput {
   int var = -1;
 };
 
+// Fixed-size (no allocation in the optimiser's inner loop): up to kMaxNetworkOutputs outputs.
+inline constexpr int kMaxNetworkOutputs = 4;
 struct NetworkOutput {
-  std::vector<double> value;
+  std::array<double, kMaxNetworkOutputs> value{};
   // gradient[o][j], hessian[o][j][k] over the plan variables.
-  std::vector<std::array<double, kNetworkVariables>> gradient;
-  std::vector<std::array<std::array<double, kNetworkVariables>, kNetworkVariables>> hessian;
+  std::array<std::array<double, kNetworkVariables>, kMaxNetworkOutputs> gradient{};
+  std::array<std::array<std::array<double, kNetworkVariables>, kNetworkVariables>, kMaxNetworkOutputs> hessian{};
 };
 
 struct LegNetwork {

@@ -44,6 +44,7 @@ struct LegRecord {
   double speed_mps = 0.3;
   double acceptance_radius_m = 0.4;
   control::Primitive mode = control::Primitive::kVelocity;
+  bool guarded = true;  // false: flown through the apex without the composite's guard
   double predicted_cross_track_error_m = 0.0, predicted_angular_difference_deg = 0.0;
 };
 

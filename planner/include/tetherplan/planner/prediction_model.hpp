@@ -67,6 +67,9 @@ struct LegChoice {
   double speed_mps = 0.3;
   double acceptance_radius_m = 0.4;
   double velocity_share = 1.0;  // 1: velocity primitive, 0: position (relaxed to [0, 1])
+  // Composite velocity legs: false flies the leg through the apex without the guard
+  // (control::Waypoint::guarded), a discrete choice made when the counts are rounded.
+  bool guarded = true;
 };
 
 // Exact mean distance between the tether-space straight lines and the chords when a -> b is split
