@@ -242,6 +242,11 @@ Json PredictionJson(const Prediction& pr) {
     predicted["model"] = {{"cross_track_error_m", pr.model_cross_track_error_m},
                           {"angular_difference_deg", pr.model_angular_difference_deg},
                           {"objective", pr.model_objective}};
+  if (pr.has_paired)
+    predicted["paired"] = {{"against", pr.paired_against},
+                           {"difference", pr.paired_difference},
+                           {"standard_error", pr.paired_standard_error},
+                           {"trials", pr.paired_trials}};
   return predicted;
 }
 
@@ -436,6 +441,16 @@ void ReadPredicted(const Json& doc, const std::string& source, Prediction& predi
             Finite(m["angular_difference_deg"], source, "predicted.model.angular_difference_deg");
       if (m.contains("objective"))
         predicted.model_objective = Finite(m["objective"], source, "predicted.model.objective");
+    }
+    if (p.contains("paired") && p["paired"].is_object()) {
+      const Json& d = p["paired"];
+      predicted.has_paired = true;
+      if (d.contains("against") && d["against"].is_string()) predicted.paired_against = d["against"].get<std::string>();
+      if (d.contains("difference"))
+        predicted.paired_difference = Finite(d["difference"], source, "predicted.paired.difference");
+      if (d.contains("standard_error"))
+        predicted.paired_standard_error = Finite(d["standard_error"], source, "predicted.paired.standard_error");
+      if (d.contains("trials") && d["trials"].is_number_integer()) predicted.paired_trials = d["trials"].get<int>();
     }
   }
 }

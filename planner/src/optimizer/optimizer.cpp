@@ -64,6 +64,10 @@ std::string OptimizerSummary::BriefReport() const {
        << c.completion_rate * 100.0 << " %, band J " << c.objective_min << "-" << c.objective_max << ") over "
        << c.trials << " trials\n";
   }
+  if (runner_up >= 0)
+    os << "optimizer: paired against " << candidates[static_cast<std::size_t>(runner_up)].name << ": J difference "
+       << paired_difference << " +- " << paired_standard_error << " (standard error) over " << paired_trials
+       << " common trials\n";
   os << "optimizer: verification in " << verification_time_s * 1e3 << " ms";
   if (fell_back) os << "; fell back: " << message;
   os << "\n";
@@ -413,6 +417,15 @@ int Verify(const OptimizerRequest& request, const Calibration& cal, const std::v
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
   std::sort(order.begin(), order.end(), better);
   const int finalists = std::min<int>(request.options.finalists, static_cast<int>(order.size()));
+  // The optimised plan is always a finalist when it completed as many trials as the leader: the
+  // first round's 12 trials cannot separate plans within a few per cent, and it is the plan the
+  // model argues for.  It is still kept only if it measures best on all of a finalist's trials.
+  if (finalists > 1 && candidates.front().name == "optimized") {
+    const auto at = std::find(order.begin(), order.end(), 0);
+    if (at - order.begin() >= finalists &&
+        summary.candidates[0].completion_rate == summary.candidates[static_cast<std::size_t>(order.front())].completion_rate)
+      std::rotate(order.begin() + (finalists - 1), at, at + 1);
+  }
   if (finalists > 1) {
     for (int f = 0; f < finalists; ++f) {
       const int k = order[f];
@@ -424,6 +437,27 @@ int Verify(const OptimizerRequest& request, const Calibration& cal, const std::v
           Summarise(candidates[k].name, waypoint_lists[k], candidates[k].model_objective, flown[k], cal.band.size());
     }
     std::sort(order.begin(), order.begin() + finalists, better);
+  }
+  // The paired difference of the kept plan and the runner-up, trial by trial on the flights both
+  // flew and completed (common random numbers: the same plant and seed for each trial).
+  if (order.size() > 1) {
+    const auto& a = flown[static_cast<std::size_t>(order[0])];
+    const auto& b = flown[static_cast<std::size_t>(order[1])];
+    double sum = 0.0, sum2 = 0.0;
+    int n = 0;
+    for (std::size_t t = 0; t < std::min(a.size(), b.size()); ++t) {
+      if (!a[t].completed || !b[t].completed) continue;
+      const double d = a[t].objective - b[t].objective;
+      sum += d;
+      sum2 += d * d;
+      ++n;
+    }
+    summary.runner_up = order[1];
+    summary.paired_trials = n;
+    if (n > 0) summary.paired_difference = sum / n;
+    if (n > 1)
+      summary.paired_standard_error =
+          std::sqrt(std::max(0.0, (sum2 - n * summary.paired_difference * summary.paired_difference) / (n - 1)) / n);
   }
   return order.front();
 }
@@ -464,6 +498,13 @@ void Record(const OptimizerRequest& request, const Calibration& cal, const Predi
   p.objective_min = verified.objective_min;
   p.objective_max = verified.objective_max;
   p.completion_min = verified.completion_min;
+  if (summary.runner_up >= 0) {
+    p.has_paired = true;
+    p.paired_against = summary.candidates[static_cast<std::size_t>(summary.runner_up)].name;
+    p.paired_difference = summary.paired_difference;
+    p.paired_standard_error = summary.paired_standard_error;
+    p.paired_trials = summary.paired_trials;
+  }
   if (calibrated) {
     const PredictionModel::Totals t = predictor.Plan(legs, best.choices, w);
     p.has_model = true;

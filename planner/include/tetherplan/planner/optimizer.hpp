@@ -81,6 +81,10 @@ struct OptimizerSummary {
   double rounded_objective = 0.0;  // model J after rounding the counts and primitives
   std::vector<VerifiedCandidate> candidates;
   int chosen = -1;  // index into candidates
+  // The chosen plan against the runner-up on their common flights (Prediction::paired_*).
+  int runner_up = -1;
+  double paired_difference = 0.0, paired_standard_error = 0.0;
+  int paired_trials = 0;
   bool fell_back = false;
   std::string message;
   // Wall-clock seconds: for --verbose on stderr, never written into a plan (plans are byte-stable).

@@ -36,6 +36,13 @@ struct Prediction {
   // Optimized plans: what the calibrated prediction model expected.
   bool has_model = false;
   double model_cross_track_error_m = 0.0, model_angular_difference_deg = 0.0, model_objective = 0.0;
+  // Optimized plans: the kept plan against the runner-up of the verification, on the same flights
+  // (common random numbers): the mean of the per-trial differences of J (kept minus runner-up,
+  // negative when the kept plan flew better) and its standard error.
+  bool has_paired = false;
+  std::string paired_against;
+  double paired_difference = 0.0, paired_standard_error = 0.0;
+  int paired_trials = 0;
 };
 
 // Optimized plans: what was chosen for each leg of the reference (corner to corner).
