@@ -29,43 +29,8 @@ void LegNetwork::Evaluate(const double* x, double* y) const {
 }
 
 NetworkOutput LegNetwork::EvaluateWithDerivatives(const std::vector<NetworkInput>& x) const {
-  constexpr int V = kNetworkVariables;
-  const int n = inputs(), m = hidden(), k = outputs();
-  NetworkOutput out;
-  for (int o = 0; o < k; ++o) out.value[o] = b2[o];
-  for (int j = 0; j < m; ++j) {
-    // a = W1 z + b1 and its derivatives over the variables (each input reads one variable).
-    double a = b1[j];
-    std::array<double, V> da{}, d2a{};
-    for (int i = 0; i < n; ++i) {
-      const double s = in_scale[i] * w1(j, i);
-      a += s * (x[i].value - in_mean[i]);
-      if (x[i].var >= 0) {
-        da[x[i].var] += s * x[i].d1;
-        d2a[x[i].var] += s * x[i].d2;
-      }
-    }
-    const double h = std::tanh(a);
-    const double g1 = 1.0 - h * h;   // tanh'
-    const double g2 = -2.0 * h * g1;  // tanh''
-    for (int o = 0; o < k; ++o) {
-      const double w = w2(o, j);
-      out.value[o] += w * h;
-      for (int p = 0; p < V; ++p) {
-        out.gradient[o][p] += w * g1 * da[p];
-        for (int q = 0; q < V; ++q)
-          out.hessian[o][p][q] += w * (g2 * da[p] * da[q] + (p == q ? g1 * d2a[p] : 0.0));
-      }
-    }
-  }
-  for (int o = 0; o < k; ++o) {
-    out.value[o] = out_mean[o] + out_scale[o] * out.value[o];
-    for (int p = 0; p < V; ++p) {
-      out.gradient[o][p] *= out_scale[o];
-      for (int q = 0; q < V; ++q) out.hessian[o][p][q] *= out_scale[o];
-    }
-  }
-  return out;
+  // Every input from the biases on: the same arithmetic, in the same order, as a prepared leg's.
+  return EvaluateFrom(b1.data(), x.data(), inputs(), true);
 }
 
 std::vector<double> LegNetwork::PartialPreactivation(const double* x, int first) const {

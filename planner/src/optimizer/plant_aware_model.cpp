@@ -187,25 +187,18 @@ Floored SmoothFloor(double y, double scale) {
 }
 constexpr double kOutputFloorScale[kLegModelOutputs] = {0.002, 0.02, 0.002};
 
-// One primitive's J = e + w a + P u over the band, with the gradient and Hessian over the three
-// continuous variables (each output floored, then weighted).
-struct PrimitiveValue {
-  double value = 0.0, error = 0.0, angle = 0.0;
-  std::array<double, 3> gradient{};
-  std::array<std::array<double, 3>, 3> hessian{};
-};
 
 // The band's mean of one primitive's floored, weighted outputs; outputs(k) is plant k's.
 template <class Outputs>
-PrimitiveValue Combine(std::size_t plants, double w, bool derivatives, Outputs outputs) {
-  PrimitiveValue out;
+PrimitiveObjective Combine(std::size_t plants, double w, bool derivatives, Outputs outputs) {
+  PrimitiveObjective out;
   const double weights[kLegModelOutputs] = {1.0, w, kUnfinishedPenaltyM};
   for (std::size_t k = 0; k < plants; ++k) {
     const NetworkOutput y = outputs(k);
     for (int o = 0; o < kLegModelOutputs; ++o) {
       const Floored f = SmoothFloor(y.value[o], kOutputFloorScale[o]);
-      if (o == 0) out.error += f.value;
-      if (o == 1) out.angle += f.value;
+      if (o == 0) out.error_m += f.value;
+      if (o == 1) out.angle_deg += f.value;
       out.value += weights[o] * f.value;
       if (!derivatives) continue;
       for (int j = 0; j < 3; ++j) {
@@ -218,8 +211,8 @@ PrimitiveValue Combine(std::size_t plants, double w, bool derivatives, Outputs o
   }
   const double n = static_cast<double>(std::max<std::size_t>(plants, 1));
   out.value /= n;
-  out.error /= n;
-  out.angle /= n;
+  out.error_m /= n;
+  out.angle_deg /= n;
   for (int j = 0; j < 3; ++j) {
     out.gradient[j] /= n;
     for (int i = 0; i < 3; ++i) out.hessian[j][i] /= n;
@@ -227,28 +220,12 @@ PrimitiveValue Combine(std::size_t plants, double w, bool derivatives, Outputs o
   return out;
 }
 
-PrimitiveValue EvaluatePrimitive(const LegNetwork& net, const LegGeometry& leg, const LegChoice& choice,
+PrimitiveObjective EvaluatePrimitive(const LegNetwork& net, const LegGeometry& leg, const LegChoice& choice,
                                  const std::vector<model::PlantParams>& plants, control::ControllerKind controller,
                                  double w) {
   return Combine(plants.size(), w, true, [&](std::size_t k) {
     return net.EvaluateWithDerivatives(LegModelInputs(leg, choice, plants[k], controller));
   });
-}
-
-// The two primitives blended by the share: linear in it, so its derivatives are the difference.
-LegObjective Blend(const PrimitiveValue& v, const PrimitiveValue& p, double s) {
-  LegObjective out;
-  out.value = s * v.value + (1.0 - s) * p.value;
-  out.error_m = s * v.error + (1.0 - s) * p.error;
-  out.angle_deg = s * v.angle + (1.0 - s) * p.angle;
-  for (int j = 0; j < 3; ++j) {
-    out.gradient[j] = s * v.gradient[j] + (1.0 - s) * p.gradient[j];
-    for (int k = 0; k < 3; ++k) out.hessian[j][k] = s * v.hessian[j][k] + (1.0 - s) * p.hessian[j][k];
-    out.hessian[j][kShare] = out.hessian[kShare][j] = v.gradient[j] - p.gradient[j];
-  }
-  out.gradient[kShare] = v.value - p.value;
-  out.hessian[kShare][kShare] = 0.0;
-  return out;
 }
 
 }  // namespace
@@ -257,7 +234,7 @@ LegObjective PlantAwareModel::Leg(const LegGeometry& leg, const LegChoice& choic
                                   const std::vector<model::PlantParams>& plants, control::ControllerKind controller,
                                   double w) const {
   // Both primitives' values: the share's derivatives need them wherever it sits.
-  return Blend(EvaluatePrimitive(velocity, leg, choice, plants, controller, w),
+  return BlendPrimitives(EvaluatePrimitive(velocity, leg, choice, plants, controller, w),
                EvaluatePrimitive(position, leg, choice, plants, controller, w), choice.velocity_share);
 }
 
@@ -277,14 +254,14 @@ PreparedLeg PlantAwareModel::Prepare(const LegGeometry& leg, const std::vector<m
 LegObjective PlantAwareModel::Leg(const LegGeometry& leg, const PreparedLeg& prepared, const LegChoice& choice,
                                   const std::vector<model::PlantParams>& plants, double w, bool derivatives) const {
   const LegNetwork* nets[2] = {&velocity, &position};
-  PrimitiveValue values[2];
+  PrimitiveObjective values[2];
   for (int p = 0; p < 2; ++p)
     values[p] = Combine(plants.size(), w, derivatives, [&](std::size_t k) {
       NetworkInput in[kChoiceInputs];
       ChoiceInputs(leg, choice, plants[k], in);
       return nets[p]->EvaluateFrom(prepared.preactivation[p][k].data(), in, kChoiceInputs, derivatives);
     });
-  return Blend(values[0], values[1], choice.velocity_share);
+  return BlendPrimitives(values[0], values[1], choice.velocity_share);
 }
 
 namespace {

@@ -54,17 +54,11 @@ std::array<Feature, kAngleFeatures> AngleFeatures(const LegGeometry& leg, const 
   }};
 }
 
-// One primitive's e + w a with its gradient and Hessian over (segments, speed, radius).
-struct PrimitiveValue {
-  double value = 0.0, error = 0.0, angle = 0.0;
-  std::array<double, 3> gradient{};
-  std::array<std::array<double, 3>, 3> hessian{};
-};
 
 // Keeps e = sqrt(u + eps) smooth and finite where every feature vanishes.
 constexpr double kErrorEpsilon = 1e-6;
 
-PrimitiveValue EvaluatePrimitive(const PrimitiveFit& fit, const LegGeometry& leg, const LegChoice& c, double w) {
+PrimitiveObjective EvaluatePrimitive(const PrimitiveFit& fit, const LegGeometry& leg, const LegChoice& c, double w) {
   double u = 0.0, a = 0.0;
   std::array<double, 3> du{}, d2u{}, da{}, d2a{};
   const auto ef = ErrorFeatures(leg, c);
@@ -83,10 +77,10 @@ PrimitiveValue EvaluatePrimitive(const PrimitiveFit& fit, const LegGeometry& leg
       d2a[af[k].var] += fit.angle[k] * af[k].d2;
     }
   }
-  PrimitiveValue out;
+  PrimitiveObjective out;
   const double e = std::sqrt(std::max(u, 0.0) + kErrorEpsilon);
-  out.error = e;
-  out.angle = a;
+  out.error_m = e;
+  out.angle_deg = a;
   out.value = e + w * a;
   for (int j = 0; j < 3; ++j) {
     out.gradient[j] = du[j] / (2.0 * e) + w * da[j];
@@ -273,14 +267,11 @@ std::vector<LegGeometry> DescribeLegs(const model::Polyline& reference, control:
   return legs;
 }
 
-LegObjective PredictionModel::Leg(const LegGeometry& leg, const LegChoice& choice, double w) const {
-  const PrimitiveValue v = EvaluatePrimitive(velocity, leg, choice, w);
-  const PrimitiveValue p = EvaluatePrimitive(position, leg, choice, w);
-  const double s = choice.velocity_share;
+LegObjective BlendPrimitives(const PrimitiveObjective& v, const PrimitiveObjective& p, double s) {
   LegObjective out;
   out.value = s * v.value + (1.0 - s) * p.value;
-  out.error_m = s * v.error + (1.0 - s) * p.error;
-  out.angle_deg = s * v.angle + (1.0 - s) * p.angle;
+  out.error_m = s * v.error_m + (1.0 - s) * p.error_m;
+  out.angle_deg = s * v.angle_deg + (1.0 - s) * p.angle_deg;
   for (int j = 0; j < 3; ++j) {
     out.gradient[j] = s * v.gradient[j] + (1.0 - s) * p.gradient[j];
     for (int k = 0; k < 3; ++k) out.hessian[j][k] = s * v.hessian[j][k] + (1.0 - s) * p.hessian[j][k];
@@ -291,23 +282,14 @@ LegObjective PredictionModel::Leg(const LegGeometry& leg, const LegChoice& choic
   return out;
 }
 
+LegObjective PredictionModel::Leg(const LegGeometry& leg, const LegChoice& choice, double w) const {
+  return BlendPrimitives(EvaluatePrimitive(velocity, leg, choice, w), EvaluatePrimitive(position, leg, choice, w),
+                         choice.velocity_share);
+}
+
 PredictionModel::Totals PredictionModel::Plan(const std::vector<LegGeometry>& legs,
                                               const std::vector<LegChoice>& choices, double w) const {
-  Totals t;
-  double total_length = 0.0;
-  for (std::size_t i = 0; i < legs.size(); ++i) {
-    const LegObjective o = Leg(legs[i], choices[i], w);
-    t.objective += legs[i].length_m * o.value;
-    t.error_m += legs[i].length_m * o.error_m;
-    t.angle_deg += legs[i].length_m * o.angle_deg;
-    total_length += legs[i].length_m;
-  }
-  if (total_length > 0.0) {
-    t.objective /= total_length;
-    t.error_m /= total_length;
-    t.angle_deg /= total_length;
-  }
-  return t;
+  return PlanTotals(legs, [&](std::size_t i) { return Leg(legs[i], choices[i], w); });
 }
 
 control::WaypointList BuildWaypoints(const std::vector<LegGeometry>& legs, const std::vector<LegChoice>& choices,

@@ -7,21 +7,7 @@ namespace tetherplan::planner::internal {
 
 PredictionModel::Totals Predictor::Plan(const std::vector<LegGeometry>& legs, const std::vector<LegChoice>& choices,
                                         double w) const {
-  PredictionModel::Totals t;
-  double total_length = 0.0;
-  for (std::size_t i = 0; i < legs.size(); ++i) {
-    const LegObjective o = Leg(legs[i], choices[i], w, false);
-    t.objective += legs[i].length_m * o.value;
-    t.error_m += legs[i].length_m * o.error_m;
-    t.angle_deg += legs[i].length_m * o.angle_deg;
-    total_length += legs[i].length_m;
-  }
-  if (total_length > 0.0) {
-    t.objective /= total_length;
-    t.error_m /= total_length;
-    t.angle_deg /= total_length;
-  }
-  return t;
+  return PlanTotals(legs, [&](std::size_t i) { return Leg(legs[i], choices[i], w, false); });
 }
 
 void SpacingProblem::Bounds(std::vector<double>& lower, std::vector<double>& upper) const {

@@ -114,6 +114,17 @@ struct LegObjective {
   std::array<std::array<double, 4>, 4> hessian{};
 };
 
+// One primitive's J = e + w a on a leg with its gradient and Hessian over (segments, speed,
+// radius), and the blend of a leg's two primitives by the composite's velocity share s: linear in
+// s (J = s J_v + (1 - s) J_p), so the share's derivatives are the primitives' differences.  Both
+// prediction models (this one and plant_aware_model.hpp) blend through it.
+struct PrimitiveObjective {
+  double value = 0.0, error_m = 0.0, angle_deg = 0.0;
+  std::array<double, 3> gradient{};
+  std::array<std::array<double, 3>, 3> hessian{};
+};
+LegObjective BlendPrimitives(const PrimitiveObjective& velocity, const PrimitiveObjective& position, double share);
+
 struct PredictionModel {
   control::ControllerKind controller = control::ControllerKind::kComposite;
   PrimitiveFit velocity, position;
@@ -127,6 +138,26 @@ struct PredictionModel {
   Totals Plan(const std::vector<LegGeometry>& legs, const std::vector<LegChoice>& choices,
               double weight_m_per_deg) const;
 };
+
+// The length-weighted means of a plan's legs (J, error, angle); leg_objective(i) is leg i's.
+template <class LegObjectiveOf>
+PredictionModel::Totals PlanTotals(const std::vector<LegGeometry>& legs, LegObjectiveOf leg_objective) {
+  PredictionModel::Totals t;
+  double total_length = 0.0;
+  for (std::size_t i = 0; i < legs.size(); ++i) {
+    const LegObjective o = leg_objective(i);
+    t.objective += legs[i].length_m * o.value;
+    t.error_m += legs[i].length_m * o.error_m;
+    t.angle_deg += legs[i].length_m * o.angle_deg;
+    total_length += legs[i].length_m;
+  }
+  if (total_length > 0.0) {
+    t.objective /= total_length;
+    t.error_m /= total_length;
+    t.angle_deg /= total_length;
+  }
+  return t;
+}
 
 // What one leg of one simulated flight measured, with what it flew.
 struct LegObservation {
