@@ -26,24 +26,6 @@ using Json = nlohmann::ordered_json;
 
 double Uniform(model::Rng& rng, double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); }
 
-// The plant fields a calibration perturbs: the band's (model::PlantBand) and the gusts' and the
-// drift's time constants; for the dynamic model its airframe's too, and its flight controller's
-// speed limit (the limits group of model::ScaledPlant).
-double model::PlantParams::*const kSharedFields[] = {
-    &model::PlantParams::reel_time_constant_s,     &model::PlantParams::airframe_time_constant_s,
-    &model::PlantParams::max_length_rate_mps,      &model::PlantParams::max_elevation_rate_radps,
-    &model::PlantParams::max_azimuth_rate_radps,   &model::PlantParams::max_length_accel_mps2,
-    &model::PlantParams::max_angular_accel_radps2, &model::PlantParams::gust_std_mps,
-    &model::PlantParams::gust_time_constant_s,     &model::PlantParams::localisation_drift_std_m,
-    &model::PlantParams::localisation_drift_time_constant_s, &model::PlantParams::direction_noise_std_deg,
-    &model::PlantParams::length_noise_std_m,
-};
-double model::DynamicParams::*const kDynamicFields[] = {
-    &model::DynamicParams::mass_kg,          &model::DynamicParams::attitude_time_constant_s,
-    &model::DynamicParams::motor_time_constant_s, &model::DynamicParams::drag_area_m2,
-    &model::DynamicParams::tether_mass_kg_per_m,  &model::DynamicParams::max_speed_mps,
-};
-
 // A stream of the flight's seed for each thing drawn, so that adding a draw to one never moves
 // another.
 // The smoothness weight of the contract's J (m/deg): the weights' J.
@@ -230,9 +212,12 @@ CalibrationFlight DrawCalibrationFlight(const CalibrationCampaign& c, std::int64
     flown *= std::exp(Uniform(plant_rng, lo, hi));
     told = flown / (1.0 + c.told_fraction * Uniform(plant_rng, -1.0, 1.0));
   };
-  for (double model::PlantParams::*f : kSharedFields) perturb(out.plant.*f, out.told.*f);
+  // Every field the model reads (planner::PlantFeatureFields, in its order), the dynamic
+  // airframe's for the dynamic model only.
+  for (const auto& f : planner::PlantFeatureFields().shared) perturb(out.plant.*f.second, out.told.*f.second);
   if (c.nominal.model == model::PlantModel::kDynamic)
-    for (double model::DynamicParams::*f : kDynamicFields) perturb(out.plant.dynamic.*f, out.told.dynamic.*f);
+    for (const auto& f : planner::PlantFeatureFields().dynamic)
+      perturb(out.plant.dynamic.*f.second, out.told.dynamic.*f.second);
 
   // The legs as the optimiser sees them for the plant it is told; every leg may be flown by either
   // primitive (the composite's guard still acts in flight, as it does for a plan).

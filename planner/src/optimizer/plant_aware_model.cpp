@@ -27,35 +27,6 @@ NetworkInput Constant(double v) { return {v, 0.0, 0.0, -1}; }
 // field scaled by a factor moves its input by the same amount wherever it starts.
 double Log(double v, double floor) { return std::log(std::max(v, floor)); }
 
-// The plant fields the model reads, in a fixed order.  For the kinematic model the dynamic
-// airframe's fields do not vary and the network ignores them (their inputs never varied).
-struct PlantField {
-  const char* name;
-  double (*get)(const model::PlantParams&);
-};
-const PlantField kPlantFields[] = {
-    {"reel_time_constant_s", [](const model::PlantParams& p) { return p.reel_time_constant_s; }},
-    {"airframe_time_constant_s", [](const model::PlantParams& p) { return p.airframe_time_constant_s; }},
-    {"max_length_rate_mps", [](const model::PlantParams& p) { return p.max_length_rate_mps; }},
-    {"max_elevation_rate_radps", [](const model::PlantParams& p) { return p.max_elevation_rate_radps; }},
-    {"max_azimuth_rate_radps", [](const model::PlantParams& p) { return p.max_azimuth_rate_radps; }},
-    {"max_length_accel_mps2", [](const model::PlantParams& p) { return p.max_length_accel_mps2; }},
-    {"max_angular_accel_radps2", [](const model::PlantParams& p) { return p.max_angular_accel_radps2; }},
-    {"gust_std_mps", [](const model::PlantParams& p) { return p.gust_std_mps; }},
-    {"gust_time_constant_s", [](const model::PlantParams& p) { return p.gust_time_constant_s; }},
-    {"localisation_drift_std_m", [](const model::PlantParams& p) { return p.localisation_drift_std_m; }},
-    {"localisation_drift_time_constant_s",
-     [](const model::PlantParams& p) { return p.localisation_drift_time_constant_s; }},
-    {"direction_noise_std_deg", [](const model::PlantParams& p) { return p.direction_noise_std_deg; }},
-    {"length_noise_std_m", [](const model::PlantParams& p) { return p.length_noise_std_m; }},
-    {"dynamic.mass_kg", [](const model::PlantParams& p) { return p.dynamic.mass_kg; }},
-    {"dynamic.attitude_time_constant_s", [](const model::PlantParams& p) { return p.dynamic.attitude_time_constant_s; }},
-    {"dynamic.motor_time_constant_s", [](const model::PlantParams& p) { return p.dynamic.motor_time_constant_s; }},
-    {"dynamic.drag_area_m2", [](const model::PlantParams& p) { return p.dynamic.drag_area_m2; }},
-    {"dynamic.tether_mass_kg_per_m", [](const model::PlantParams& p) { return p.dynamic.tether_mass_kg_per_m; }},
-    {"dynamic.max_speed_mps", [](const model::PlantParams& p) { return p.dynamic.max_speed_mps; }},
-};
-
 // The bow and its derivatives over the count (prediction_model.hpp: bow(x) = c / (x^2 + d)).
 NetworkInput BowInput(const LegGeometry& leg, double x) {
   const double q = x * x + leg.bow_d;
@@ -75,7 +46,7 @@ const std::vector<std::string>& LegModelInputNames() {
                                "log_end_tether_length", "azimuth_sweep",   "log_min_axis_radius",
                                "max_elevation",     "first_leg",           "last_leg",
                                "composite"};
-    for (const PlantField& f : kPlantFields) n.push_back(std::string("log_") + f.name);
+    for (const auto& [name, value] : PlantFeatureValues(model::PlantParams{})) n.push_back("log_" + name);
     return n;
   }();
   return names;
@@ -126,13 +97,41 @@ std::vector<NetworkInput> LegModelInputs(const LegGeometry& leg, const LegChoice
   in.push_back(Constant(leg.first ? 1.0 : 0.0));
   in.push_back(Constant(leg.last ? 1.0 : 0.0));
   in.push_back(Constant(controller == control::ControllerKind::kComposite ? 1.0 : 0.0));
-  for (const PlantField& f : kPlantFields) in.push_back(Constant(Log(f.get(p), 1e-9)));
+  for (const auto& f : PlantFeatureFields().shared) in.push_back(Constant(Log(p.*f.second, 1e-9)));
+  for (const auto& f : PlantFeatureFields().dynamic) in.push_back(Constant(Log(p.dynamic.*f.second, 1e-9)));
   return in;
+}
+
+const PlantFeatureFieldList& PlantFeatureFields() {
+  using P = model::PlantParams;
+  using D = model::DynamicParams;
+  static const PlantFeatureFieldList fields{
+      {{"reel_time_constant_s", &P::reel_time_constant_s},
+       {"airframe_time_constant_s", &P::airframe_time_constant_s},
+       {"max_length_rate_mps", &P::max_length_rate_mps},
+       {"max_elevation_rate_radps", &P::max_elevation_rate_radps},
+       {"max_azimuth_rate_radps", &P::max_azimuth_rate_radps},
+       {"max_length_accel_mps2", &P::max_length_accel_mps2},
+       {"max_angular_accel_radps2", &P::max_angular_accel_radps2},
+       {"gust_std_mps", &P::gust_std_mps},
+       {"gust_time_constant_s", &P::gust_time_constant_s},
+       {"localisation_drift_std_m", &P::localisation_drift_std_m},
+       {"localisation_drift_time_constant_s", &P::localisation_drift_time_constant_s},
+       {"direction_noise_std_deg", &P::direction_noise_std_deg},
+       {"length_noise_std_m", &P::length_noise_std_m}},
+      {{"mass_kg", &D::mass_kg},
+       {"attitude_time_constant_s", &D::attitude_time_constant_s},
+       {"motor_time_constant_s", &D::motor_time_constant_s},
+       {"drag_area_m2", &D::drag_area_m2},
+       {"tether_mass_kg_per_m", &D::tether_mass_kg_per_m},
+       {"max_speed_mps", &D::max_speed_mps}}};
+  return fields;
 }
 
 std::vector<std::pair<std::string, double>> PlantFeatureValues(const model::PlantParams& plant) {
   std::vector<std::pair<std::string, double>> out;
-  for (const PlantField& f : kPlantFields) out.emplace_back(f.name, f.get(plant));
+  for (const auto& f : PlantFeatureFields().shared) out.emplace_back(f.first, plant.*f.second);
+  for (const auto& f : PlantFeatureFields().dynamic) out.emplace_back(std::string("dynamic.") + f.first, plant.dynamic.*f.second);
   return out;
 }
 
@@ -156,18 +155,6 @@ std::string PlantAwareModel::OutsideBand(const model::PlantParams& plant) const 
     }
   }
   return "";
-}
-
-std::array<double, kLegModelOutputs> PlantAwareModel::Outputs(const LegGeometry& leg, const LegChoice& choice,
-                                                              const model::PlantParams& plant,
-                                                              control::ControllerKind controller,
-                                                              bool velocity_legs) const {
-  const std::vector<NetworkInput> in = LegModelInputs(leg, choice, plant, controller);
-  std::vector<double> x(in.size());
-  for (std::size_t i = 0; i < in.size(); ++i) x[i] = in[i].value;
-  std::array<double, kLegModelOutputs> y{};
-  (velocity_legs ? velocity : position).Evaluate(x.data(), y.data());
-  return y;
 }
 
 namespace {

@@ -45,8 +45,17 @@ inline constexpr int kChoiceInputs = 9;
 inline constexpr int kLegModelOutputs = 3;
 inline constexpr double kUnfinishedPenaltyM = 1.0;
 
-// The plant fields the model reads, by name, with their values; the band a model was trained on is
-// the range of each.
+// The plant fields the model reads, in a fixed order (its inputs' and a calibration campaign's
+// draws'): the 13 every plant model has, then the dynamic airframe's 6.  For the kinematic model the
+// dynamic ones never vary, and the network ignores them.
+struct PlantFeatureFieldList {
+  std::vector<std::pair<const char*, double model::PlantParams::*>> shared;
+  std::vector<std::pair<const char*, double model::DynamicParams::*>> dynamic;
+};
+const PlantFeatureFieldList& PlantFeatureFields();
+
+// Those fields by name ("dynamic." before the airframe's), with their values; the band a model was
+// trained on is the range of each.
 std::vector<std::pair<std::string, double>> PlantFeatureValues(const model::PlantParams& plant);
 
 // A leg prepared for an optimisation over a band of plants: per primitive (0 velocity,
@@ -83,10 +92,6 @@ struct PlantAwareModel {
   // without `derivatives` only the values are filled.
   LegObjective Leg(const LegGeometry& leg, const PreparedLeg& prepared, const LegChoice& choice,
                    const std::vector<model::PlantParams>& plants, double weight_m_per_deg, bool derivatives) const;
-  // The raw outputs of one primitive for one plant.
-  std::array<double, kLegModelOutputs> Outputs(const LegGeometry& leg, const LegChoice& choice,
-                                               const model::PlantParams& plant, control::ControllerKind controller,
-                                               bool velocity) const;
 };
 
 std::string PlantAwareModelToJson(const PlantAwareModel& model);
