@@ -2,13 +2,17 @@
 // calibration campaign (campaign/calibration.hpp, docs/optimizer.md).  In pieces:
 //   tetherplan calibrate CAMPAIGN.json --shard K/N -o SHARD.csv      (each shard's leg outcomes)
 //   tetherplan calibrate CAMPAIGN.json --merge SHARD.csv... -o MODEL.json
-// gives the same model bytes as one run.
+// or across MPI ranks,
+//   mpirun -n R tetherplan-mpi calibrate CAMPAIGN.json -o MODEL.json
+// give the same model bytes as one run.
 #include <chrono>
+#include <exception>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 #include <unistd.h>
 
+#include "campaign_command.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 #include "tetherplan/campaign/calibration.hpp"
@@ -30,10 +34,15 @@ std::string CommandLine(const CalibrateArgs& args) {
 
 }  // namespace
 
-int RunCalibrate(const CalibrateArgs& args) {
+namespace {
+
+// Reads the campaign and checks the request; throws Error on bad input.
+campaign::CalibrationCampaign Setup(const CalibrateArgs& args, const RankExchange* mpi) {
   if (args.output.empty()) throw Error(ErrorKind::kUsage, "calibrate: -o is required (the model, or a shard's outcomes)");
   if (!args.shard.empty() && !args.merge.empty())
     throw Error(ErrorKind::kUsage, "calibrate: --shard and --merge do not go together");
+  if (mpi != nullptr && mpi->ranks > 1 && (!args.shard.empty() || !args.merge.empty()))
+    throw Error(ErrorKind::kUsage, "tetherplan-mpi calibrate: --shard and --merge are tetherplan's (the ranks are the shards)");
   if (args.flights < 0) throw Error(ErrorKind::kUsage, "--flights " + std::to_string(args.flights) + " must be > 0");
   campaign::CalibrationCampaign c =
       campaign::ParseCalibrationCampaign(planner::ReadTextFile(args.campaign), args.campaign);
@@ -44,7 +53,43 @@ int RunCalibrate(const CalibrateArgs& args) {
   }
   std::vector<std::string> inputs{args.campaign};
   inputs.insert(inputs.end(), args.merge.begin(), args.merge.end());
-  CheckWritable(args.output, inputs);
+  if (mpi == nullptr || mpi->rank == 0) CheckWritable(args.output, inputs);
+  return c;
+}
+
+// Every rank flies its slice (rank r of R: the shard r/R); rank 0 gets every outcome, the other
+// ranks none.  The fit sorts the outcomes by flight, so the ranks' order does not matter.
+std::vector<campaign::LegOutcome> FlyOnRanks(const campaign::CalibrationCampaign& c, RankExchange& mpi) {
+  const campaign::Slice slice =
+      campaign::SliceOf(std::to_string(mpi.rank) + "/" + std::to_string(mpi.ranks), c.flights);
+  const std::string csv = campaign::LegOutcomesCsv(campaign::FlyCalibration(c, [&](std::int64_t f) { return slice.Has(f); }, {}));
+  // One header (rank 0's), then every rank's rows.
+  const std::string all = mpi.gather(mpi.rank == 0 ? csv : csv.substr(csv.find('\n') + 1));
+  // No rank waits for another after the gather: an error in rank 0's fit or write ends the job
+  // with its exit code, not with an abort.
+  mpi.stopped_together = true;
+  if (mpi.rank != 0) return {};
+  return campaign::ParseLegOutcomesCsv(all, "the ranks' outcomes");
+}
+
+}  // namespace
+
+int RunCalibrate(const CalibrateArgs& args, RankExchange* mpi) {
+  campaign::CalibrationCampaign c;
+  std::exception_ptr setup_error;
+  try {
+    c = Setup(args, mpi);
+  } catch (...) {
+    setup_error = std::current_exception();
+  }
+  if (mpi != nullptr && !mpi->all_ok(setup_error == nullptr)) {
+    mpi->stopped_together = true;
+    if (setup_error) std::rethrow_exception(setup_error);
+    throw Error(ErrorKind::kInternal, "");  // another rank failed to start; rank 0 reports why
+  }
+  if (setup_error) std::rethrow_exception(setup_error);
+  std::vector<std::string> inputs{args.campaign};
+  inputs.insert(inputs.end(), args.merge.begin(), args.merge.end());
 
   const auto t0 = std::chrono::steady_clock::now();
   const bool terminal = isatty(fileno(stderr)) != 0;
@@ -53,7 +98,10 @@ int RunCalibrate(const CalibrateArgs& args) {
                                static_cast<long long>(total));
   };
   std::vector<campaign::LegOutcome> outcomes;
-  if (!args.merge.empty()) {
+  if (mpi != nullptr && mpi->ranks > 1) {
+    outcomes = FlyOnRanks(c, *mpi);
+    if (mpi->rank != 0) return 0;
+  } else if (!args.merge.empty()) {
     for (const std::string& file : args.merge) {
       std::vector<campaign::LegOutcome> part = campaign::ParseLegOutcomesCsv(planner::ReadTextFile(file, 1u << 30), file);
       outcomes.insert(outcomes.end(), part.begin(), part.end());

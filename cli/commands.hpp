@@ -101,6 +101,9 @@ struct CalibrateArgs {
   std::vector<std::string> merge;    // outcome files of every shard: fit the model on them
   long flights = 0;                  // > 0: this many flights instead of the campaign's
 };
-int RunCalibrate(const CalibrateArgs& args);
+struct RankExchange;  // campaign_command.hpp
+// With `mpi` (tetherplan-mpi calibrate), every rank flies its slice of the campaign and rank 0
+// fits and writes the model: the bytes of the single-process run.
+int RunCalibrate(const CalibrateArgs& args, RankExchange* mpi = nullptr);
 
 }  // namespace tetherplan::cli

@@ -6,6 +6,7 @@
 #include <new>
 
 #include "bench_options.hpp"
+#include "calibrate_options.hpp"
 #include "campaign_command.hpp"
 #include "commands.hpp"
 #include "tetherplan/model/error.hpp"
@@ -110,18 +111,6 @@ CLI::App* AddView(CLI::App& app, tetherplan::cli::ViewArgs& view) {
   return view_cmd;
 }
 
-CLI::App* AddCalibrate(CLI::App& app, tetherplan::cli::CalibrateArgs& calibrate) {
-  CLI::App* calibrate_cmd = app.add_subcommand(
-      "calibrate", "make the plant-aware prediction model from a calibration campaign (docs/optimizer.md)");
-  calibrate_cmd->add_option("CAMPAIGN", calibrate.campaign, "calibration campaign JSON")->required();
-  calibrate_cmd->add_option("-o,--output", calibrate.output, "the model JSON (with --shard: the shard's outcomes CSV)")
-      ->required();
-  calibrate_cmd->add_option("--shard", calibrate.shard, "K/N: fly this slice and write its leg outcomes");
-  calibrate_cmd->add_option("--merge", calibrate.merge, "the shards' outcome files: fit the model on them");
-  calibrate_cmd->add_option("--flights", calibrate.flights, "fly this many flights instead of the campaign's");
-  return calibrate_cmd;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -165,7 +154,7 @@ int main(int argc, char** argv) {
   replay_cmd->add_option("--view", replay.view, "the flight's 3-D page (HTML) to write");
 
   tetherplan::cli::CalibrateArgs calibrate;
-  CLI::App* calibrate_cmd = AddCalibrate(app, calibrate);
+  CLI::App* calibrate_cmd = tetherplan::cli::AddCalibrateCommand(app, calibrate);
 
   try {
     app.parse(argc, argv);

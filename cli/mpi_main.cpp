@@ -1,19 +1,25 @@
-// tetherplan-mpi: `tetherplan bench` across MPI ranks.  It takes the same arguments; a campaign
-// (--campaign, --suite robustness) is split into one balanced slice per rank, each rank flies its
-// own, and rank 0 gathers the rows and writes the same bytes as the single-process run.  The
-// other suites run on rank 0 alone.  Usage: mpirun -n R tetherplan-mpi bench --campaign FILE --out DIR
+// tetherplan-mpi: `tetherplan bench` and `tetherplan calibrate` across MPI ranks.  They take the
+// same arguments; a campaign (--campaign, --suite robustness, a calibration campaign) is split into
+// one balanced slice per rank, each rank flies its own, and rank 0 gathers the rows and writes the
+// same bytes as the single-process run.  The other suites run on rank 0 alone.  Usage:
+//   mpirun -n R tetherplan-mpi bench --campaign FILE --out DIR
+//   mpirun -n R tetherplan-mpi calibrate CAMPAIGN.json -o MODEL.json
 #include <mpi.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bench_options.hpp"
+#include "calibrate_options.hpp"
 #include "campaign_command.hpp"
 #include "commands.hpp"
+#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/error.hpp"
 
 namespace {
@@ -57,29 +63,35 @@ int main(int argc, char** argv) {
   int rank = 0, ranks = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-  CLI::App app{"tetherplan-mpi: tetherplan bench across MPI ranks (the same arguments and bytes)"};
+  CLI::App app{"tetherplan-mpi: tetherplan bench and calibrate across MPI ranks (the same arguments and bytes)"};
   app.require_subcommand(1);
   tetherplan::cli::BenchArgs bench;
   CLI::App* bench_cmd = app.add_subcommand("bench", "run a campaign across the ranks (other suites on rank 0)");
   CLI::Option* seed = tetherplan::cli::AddBenchOptions(bench_cmd, bench);
+  tetherplan::cli::CalibrateArgs calibrate;
+  CLI::App* calibrate_cmd = tetherplan::cli::AddCalibrateCommand(app, calibrate);
   tetherplan::cli::RankExchange exchange;
   exchange.rank = rank;
   exchange.ranks = ranks;
+  exchange.gather = Gather;
+  exchange.all_ok = [](bool ok) {
+    int mine = ok ? 1 : 0, all = 0;
+    MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    return all == 1;
+  };
   int code = 0;
   try {
     app.parse(argc, argv);
     bench.seed_given = seed->count() > 0;
     const bool campaign = !bench.campaign.empty() || bench.suite == "robustness";
-    if (campaign) {
+    if (app.got_subcommand(calibrate_cmd)) {
+      // One thread per rank unless the machine has more cores than ranks.
+      if (ranks > 1) tetherplan::control::SetDefaultThreads(std::max(1u, std::thread::hardware_concurrency() / static_cast<unsigned>(ranks)));
+      code = tetherplan::cli::RunCalibrate(calibrate, &exchange);
+    } else if (campaign) {
       if (bench.trials != 0)
         throw tetherplan::Error(tetherplan::ErrorKind::kUsage, "--trials: a campaign's size is --flights");
       if (bench.threads == 0) bench.threads = 1;  // one thread per rank unless told otherwise
-      exchange.gather = Gather;
-      exchange.all_ok = [](bool ok) {
-        int mine = ok ? 1 : 0, all = 0;
-        MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-        return all == 1;
-      };
       code = tetherplan::cli::RunCampaignBench(bench, &exchange);
     } else if (rank == 0) {
       code = tetherplan::cli::RunBench(bench);

@@ -102,6 +102,13 @@ ExecutorState RunLoop(P& plant, Executor& executor, const FlightOptions& options
 
 FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_params, const FlightOptions& options,
                  std::uint64_t seed) {
+  FlightRecord record;
+  FlyInto(waypoints, plant_params, options, seed, record);
+  return record;
+}
+
+void FlyInto(const WaypointList& waypoints, const model::PlantParams& plant_params, const FlightOptions& options,
+             std::uint64_t seed, FlightRecord& record) {
   const std::string why = options.Validate();
   if (!why.empty()) throw Error(ErrorKind::kMalformedInput, "flight: " + why);
   const std::unique_ptr<model::Plant> plant_ptr = model::MakePlant(plant_params);
@@ -109,7 +116,10 @@ FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_
   Executor executor(options.executor);
   executor.Reset(waypoints);
 
-  FlightRecord record;
+  std::vector<FlightSample> storage = std::move(record.samples);
+  storage.clear();
+  record = FlightRecord{};
+  record.samples = std::move(storage);
   record.time_limit_s = TimeLimit(waypoints, options);
   const model::TetherState start = waypoints.empty() ? model::TetherState{plant_params.min_length_m, 0.0, 0.0}
                                                      : model::ToTether(waypoints.front().position).state;
@@ -153,7 +163,6 @@ FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_
       record.status = TrialStatus::kTimeout;
       break;
   }
-  return record;
 }
 
 }  // namespace tetherplan::control

@@ -28,8 +28,11 @@ std::vector<FlownFlight> FlyBatch(const FlightBatch& batch) {
         const BatchFlight& f = batch.flights[static_cast<std::size_t>(i)];
         const BatchPlan& plan = batch.plans[static_cast<std::size_t>(f.plan)];
         FlownFlight& o = out[static_cast<std::size_t>(i)];
-        o.record = control::Fly(*plan.waypoints, batch.plants[static_cast<std::size_t>(f.plant)],
-                                options[static_cast<std::size_t>(f.plan)], f.seed);
+        // Each thread's sample storage, reused by its flights whose samples are not kept.
+        thread_local std::vector<control::FlightSample> storage;
+        o.record.samples = std::move(storage);
+        control::FlyInto(*plan.waypoints, batch.plants[static_cast<std::size_t>(f.plant)],
+                         options[static_cast<std::size_t>(f.plan)], f.seed, o.record);
         if (plan.scene) {
           // Judged on the ground truth; a trial that touched an obstacle ends there, `collision`.
           o.safety = AssessFlight(o.record, *plan.scene);
@@ -40,7 +43,10 @@ std::vector<FlownFlight> FlyBatch(const FlightBatch& batch) {
         else
           o.metrics.trial = f.trial;
         if (batch.observe) batch.observe(i, o);
-        if (!f.keep_samples) o.record.samples = {};
+        if (!f.keep_samples) {
+          storage = std::move(o.record.samples);
+          o.record.samples = {};
+        }
       },
       batch.threads, batch.progress);
   return out;

@@ -124,6 +124,17 @@ if [[ -n "$mpi" ]]; then
   "${run[@]}" "$mpi" bench --campaign c.json --out /proc/no/such --quiet >out.txt 2>err.txt
   check "an MPI rank that cannot write stops the job with 73" test $? -eq 73
   check "one error line" bash -c "test \$(grep -c '^error: ' err.txt) -eq 1"
+  # tetherplan-mpi calibrate: the ranks fly their slices of a calibration campaign and rank 0 fits
+  # the model: the bytes of the single-process run.
+  printf '{"calibration": "kinematic", "flights": 40, "seed": 5, "network": {"hidden": 4, "epochs": 2}}' > cal.json
+  expect 0 "calibrate, one process" -- "$bin" calibrate cal.json -o cal1.json
+  expect 0 "calibrate on 2 MPI ranks" -- "${run[@]}" "$mpi" calibrate cal.json -o cal2.json
+  check "2 ranks fit the same model bytes" cmp -s cal1.json cal2.json
+  "${run[@]}" "$mpi" calibrate cal.json -o /proc/no/such.json >out.txt 2>err.txt
+  check "calibrate: an MPI rank that cannot write stops the job with 73" test $? -eq 73
+  check "calibrate: one error line" bash -c "test \$(grep -c '^error: ' err.txt) -eq 1"
+  "${run[@]}" "$mpi" calibrate cal.json --shard 0/2 -o s.csv >out.txt 2>err.txt
+  check "calibrate: --shard on MPI ranks is a usage error (64)" test $? -eq 64
 else
   echo "SKIP: no MPI runs (tetherplan-mpi not built, or mpirun unusable: see above)"
 fi

@@ -171,6 +171,31 @@ TEST(Flight, SameSeedSameRecord) {
   }
 }
 
+// FlyInto reuses a record's sample storage (a batch's flights would otherwise page-fault megabytes
+// each): whatever the record held before, from a longer flight of another plan, its fields are
+// those of a fresh flight.
+TEST(Flight, FlyIntoAUsedRecordIsAFreshFlight) {
+  const WaypointList path = Waypoints(kPath1);
+  FlightRecord reused = Fly(Waypoints({{1.5, 1.0, -1.5}, {1.5, 1.0, 1.5}, {-1.5, 2.0, 1.5}, {-1.5, 1.0, -1.5}}),
+                            model::PlantParams{}, With(ControllerKind::kComposite), 9);
+  reused.fault = "left over";
+  reused.switches.push_back({});
+  const std::size_t longer = reused.samples.size();
+  FlyInto(path, model::PlantParams{}, With(ControllerKind::kComposite), 5, reused);
+  const FlightRecord fresh = Fly(path, model::PlantParams{}, With(ControllerKind::kComposite), 5);
+  ASSERT_LT(fresh.samples.size(), longer);
+  ASSERT_EQ(reused.samples.size(), fresh.samples.size());
+  for (std::size_t i = 0; i < fresh.samples.size(); ++i) {
+    ASSERT_EQ(std::memcmp(reused.samples[i].position.data(), fresh.samples[i].position.data(), 3 * sizeof(double)), 0);
+    ASSERT_EQ(reused.samples[i].waypoint, fresh.samples[i].waypoint);
+  }
+  EXPECT_EQ(reused.status, fresh.status);
+  EXPECT_EQ(reused.fault, fresh.fault);
+  EXPECT_EQ(reused.switches.size(), fresh.switches.size());
+  EXPECT_EQ(reused.control_steps, fresh.control_steps);
+  EXPECT_EQ(reused.time_s, fresh.time_s);
+}
+
 TEST(Flight, SensorFaultEndsTheTrialWithANamedStatus) {
   model::PlantParams p;
   p.sensor_fault = model::SensorFault::kNonFinite;

@@ -1,6 +1,7 @@
 // The optimiser: the prediction model's derivatives against finite differences (and Ipopt's own
 // derivative checker), the fit, Ipopt against a global NLopt search on the same model, and the
 // whole optimised plan (verification, fallback, determinism, bad weights).
+#include <algorithm>
 #include "tetherplan/planner/optimizer.hpp"
 
 #include <gtest/gtest.h>
@@ -314,8 +315,7 @@ TEST(MakePlan, OptimizedPlanIsVerifiedCompleteAndKeepsEveryCorner) {
   const OptimizerSummary& s = result.optimizer;
   ASSERT_GE(s.chosen, 0);
   const VerifiedCandidate& kept = s.candidates[s.chosen];
-  // The refitted optimum is the optimiser's plan too.
-  EXPECT_EQ(kept.name.rfind("optimized", 0) == 0 ? std::string("optimized") : kept.name, plan.selected);
+  EXPECT_EQ(kept.name, plan.selected);
   for (const auto& c : s.candidates) {
     EXPECT_GE(kept.completion_rate, c.completion_rate);
     if (c.trials == kept.trials && c.completion_rate == kept.completion_rate) {
@@ -380,6 +380,39 @@ TEST(MakePlan, IpoptFailureFallsBackToTheBestVerifiedUniformPlan) {
   EXPECT_GE(result.plan.waypoints.size(), 3u);
 }
 
+// Issue 21, item 4: the verification flies the optimised plan's neighbours in speed and radius (its
+// counts and primitives, every leg's speed or radius scaled within the leg's bounds), and flies no
+// waypoint list twice: a uniform density that makes the same plan as another (uniform:3 and
+// uniform:1.5 on legs shorter than 1.5 m) is listed once, the other name in its same_as.
+TEST(MakePlan, VerificationFliesTheNeighboursAndNoPlanTwice) {
+  PlanRequest r = OptimizedRequest({{1.5, 1.0, -0.5}, {1.5, 1.0, 0.5}, {0.5, 1.5, 0.5}, {0.5, 1.2, -0.4}});
+  r.safety.trials = 0;
+  const PlanResult result = MakePlan(r);
+  const OptimizerSummary& s = result.optimizer;
+  std::vector<std::string> names, duplicates;
+  for (const VerifiedCandidate& c : s.candidates) {
+    names.push_back(c.name);
+    duplicates.insert(duplicates.end(), c.same_as.begin(), c.same_as.end());
+  }
+  for (const char* n : {"optimized", "optimized:slower", "optimized:faster", "optimized:tighter", "optimized:wider"}) {
+    const bool listed = std::find(names.begin(), names.end(), n) != names.end();
+    const bool same = std::find(duplicates.begin(), duplicates.end(), n) != duplicates.end();
+    EXPECT_TRUE(listed != same) << n << ": listed " << listed << ", same as another " << same;
+  }
+  EXPECT_EQ(s.candidates.front().name, "optimized");
+  // Every leg is shorter than 1.5 m: uniform:3 is uniform:1.5, flown once.
+  EXPECT_EQ(std::find(names.begin(), names.end(), "uniform:3"), names.end());
+  EXPECT_NE(std::find(duplicates.begin(), duplicates.end(), "uniform:3"), duplicates.end());
+  for (std::size_t a = 0; a < names.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b) EXPECT_NE(names[a], names[b]);
+  // The neighbours have the optimised plan's waypoint count; whichever is kept, it is a listed
+  // candidate and the report names what it stood for.
+  for (const VerifiedCandidate& c : s.candidates)
+    if (c.name.rfind("optimized:", 0) == 0) EXPECT_EQ(c.waypoints, s.candidates.front().waypoints) << c.name;
+  EXPECT_EQ(s.candidates[s.chosen].name, result.plan.selected);
+  EXPECT_NE(s.BriefReport().find("uniform:1.5 = uniform:3"), std::string::npos) << s.BriefReport();
+}
+
 // Issue 21: with the shipped plant-aware model the composite may fly path 2 over the reel as one
 // velocity leg without the apex guard where the plant has no trap (the dynamic plant), never
 // where it has (the kinematic plant); the flag survives the plan file; a plant outside the
@@ -402,7 +435,8 @@ TEST(MakePlan, TheShippedModelUnguardsTheApexOnlyWhereThePlantHasNoTrap) {
   EXPECT_EQ(unguarded(kinematic.plan), 0);
   r.plant.model = model::PlantModel::kDynamic;
   const PlanResult dynamic = MakePlan(r);
-  ASSERT_EQ(dynamic.plan.selected, "optimized");
+  // The optimised plan or one of its neighbours in speed and radius (the same legs and primitives).
+  ASSERT_EQ(dynamic.plan.selected.rfind("optimized", 0), 0u) << dynamic.plan.selected;
   EXPECT_GT(unguarded(dynamic.plan), 0);
   EXPECT_EQ(dynamic.plan.predicted.completion_rate, 1.0);
   const Plan back = ParsePlanJson(PlanToJson(dynamic.plan), "p.json");

@@ -44,16 +44,76 @@ std::vector<double> LegNetwork::PartialPreactivation(const double* x, int first)
   return a;
 }
 
+namespace {
+
+// tanh from one exp.  glibc's tanh goes through expm1, several times slower than exp, and the
+// optimiser takes 48 of them per leg, primitive, plant and evaluation (it was 40 % of a solve).
+// The absolute error is below 1e-15; training keeps std::tanh, so a model's bytes do not depend on it.
+inline double FastTanh(double a) {
+  if (a > 19.0) return 1.0;  // tanh(19) rounds to 1
+  if (a < -19.0) return -1.0;
+  const double e = std::exp(2.0 * a);
+  return (e - 1.0) / (e + 1.0);
+}
+
+// The lower triangle of a symmetric 3 x 3 matrix, row by row: (0,0) (1,0) (1,1) (2,0) (2,1) (2,2).
+constexpr int kPairs = kNetworkVariables * (kNetworkVariables + 1) / 2;
+constexpr int kPairRow[kPairs] = {0, 1, 1, 2, 2, 2}, kPairCol[kPairs] = {0, 0, 1, 0, 1, 2};
+
+}  // namespace
+
+void LegNetwork::AccumulateInputs(const NetworkInput* x, const int* which, int count, bool derivatives,
+                                  HiddenState& state) const {
+  constexpr int V = kNetworkVariables;
+  const int m = hidden();
+  for (int c = 0; c < count; ++c) {
+    const int i = which ? which[c] : c;
+    const double z = x[i].value - in_mean[i];
+    const int var = derivatives ? x[i].var : -1;
+    for (int j = 0; j < m; ++j) {
+      const double s = in_scale[i] * w1(j, i);
+      state.a[j] += s * z;
+      if (var >= 0) {
+        state.da[V * j + var] += s * x[i].d1;
+        state.d2a[V * j + var] += s * x[i].d2;
+      }
+    }
+  }
+}
+
+void LegNetwork::HiddenState::Reset(const double* preactivation, int hidden) {
+  a.assign(preactivation, preactivation + hidden);
+  da.assign(static_cast<std::size_t>(kNetworkVariables * hidden), 0.0);
+  d2a.assign(static_cast<std::size_t>(kNetworkVariables * hidden), 0.0);
+}
+
 NetworkOutput LegNetwork::EvaluateFrom(const double* preactivation, const NetworkInput* x, int count,
                                        bool derivatives) const {
+  thread_local HiddenState state;
+  state.Reset(preactivation, hidden());
+  AccumulateInputs(x, nullptr, count, derivatives, state);
+  return Output(state, derivatives);
+}
+
+NetworkOutput LegNetwork::Output(const HiddenState& state, bool derivatives) const {
+  return OutputWith(state.a.data(), state, nullptr, nullptr, 0, derivatives);
+}
+
+NetworkOutput LegNetwork::OutputWith(const double* preactivation, const HiddenState& shared, const NetworkInput* x,
+                                     const int* which, int count, bool derivatives) const {
   constexpr int V = kNetworkVariables;
+  static_assert(V == 3, "kPairRow/kPairCol are for three variables");
   const int m = hidden(), k = outputs();
+  const bool has_shared = preactivation != shared.a.data();
   NetworkOutput out;
+  std::array<std::array<double, kPairs>, kMaxNetworkOutputs> hessian{};
   for (int o = 0; o < k; ++o) out.value[o] = b2[o];
   for (int j = 0; j < m; ++j) {
-    double a = preactivation[j];
-    std::array<double, V> da{}, d2a{};
-    for (int i = 0; i < count; ++i) {
+    double a = preactivation[j] + (has_shared ? shared.a[j] : 0.0);
+    std::array<double, V> da{shared.da[V * j], shared.da[V * j + 1], shared.da[V * j + 2]};
+    std::array<double, V> d2a{shared.d2a[V * j], shared.d2a[V * j + 1], shared.d2a[V * j + 2]};
+    for (int c = 0; c < count; ++c) {
+      const int i = which[c];
       const double s = in_scale[i] * w1(j, i);
       a += s * (x[i].value - in_mean[i]);
       if (derivatives && x[i].var >= 0) {
@@ -61,25 +121,32 @@ NetworkOutput LegNetwork::EvaluateFrom(const double* preactivation, const Networ
         d2a[x[i].var] += s * x[i].d2;
       }
     }
-    const double h = std::tanh(a);
+    const double h = FastTanh(a);
     for (int o = 0; o < k; ++o) out.value[o] += w2(o, j) * h;
     if (!derivatives) continue;
+    // The hidden unit's own first and second derivatives, shared by every output.
     const double g1 = 1.0 - h * h, g2 = -2.0 * h * g1;
+    std::array<double, V> first;
+    std::array<double, kPairs> second;
+    for (int p = 0; p < V; ++p) first[p] = g1 * da[p];
+    for (int e = 0; e < kPairs; ++e) {
+      const int p = kPairRow[e], q = kPairCol[e];
+      second[e] = g2 * da[p] * da[q] + (p == q ? g1 * d2a[p] : 0.0);
+    }
     for (int o = 0; o < k; ++o) {
       const double w = w2(o, j);
-      for (int p = 0; p < V; ++p) {
-        out.gradient[o][p] += w * g1 * da[p];
-        for (int q = 0; q < V; ++q)
-          out.hessian[o][p][q] += w * (g2 * da[p] * da[q] + (p == q ? g1 * d2a[p] : 0.0));
-      }
+      for (int p = 0; p < V; ++p) out.gradient[o][p] += w * first[p];
+      for (int e = 0; e < kPairs; ++e) hessian[o][e] += w * second[e];
     }
   }
   for (int o = 0; o < k; ++o) {
     out.value[o] = out_mean[o] + out_scale[o] * out.value[o];
     if (!derivatives) continue;
-    for (int p = 0; p < V; ++p) {
-      out.gradient[o][p] *= out_scale[o];
-      for (int q = 0; q < V; ++q) out.hessian[o][p][q] *= out_scale[o];
+    for (int p = 0; p < V; ++p) out.gradient[o][p] *= out_scale[o];
+    for (int e = 0; e < kPairs; ++e) {
+      const double v = out_scale[o] * hessian[o][e];
+      out.hessian[o][kPairRow[e]][kPairCol[e]] = v;
+      out.hessian[o][kPairCol[e]][kPairRow[e]] = v;
     }
   }
   return out;

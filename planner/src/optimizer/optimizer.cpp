@@ -58,8 +58,9 @@ std::string OptimizerSummary::BriefReport() const {
      << relaxed_objective << " relaxed, " << rounded_objective << " rounded, in " << solve_time_s * 1e3 << " ms\n";
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const VerifiedCandidate& c = candidates[i];
-    os << "optimizer: " << (static_cast<int>(i) == chosen ? "* " : "  ") << c.name << " (" << c.waypoints
-       << " waypoints): model J " << c.model_objective << ", flown J " << c.objective << " (CTE "
+    os << "optimizer: " << (static_cast<int>(i) == chosen ? "* " : "  ") << c.name;
+    for (const std::string& same : c.same_as) os << " = " << same;
+    os << " (" << c.waypoints << " waypoints): model J " << c.model_objective << ", flown J " << c.objective << " (CTE "
        << c.cross_track_error_m << " m, angle " << c.angular_difference_deg << " deg, completed "
        << c.completion_rate * 100.0 << " %, band J " << c.objective_min << "-" << c.objective_max << ") over "
        << c.trials << " trials\n";
@@ -87,22 +88,29 @@ constexpr std::uint64_t kVerificationStream = 0x76657200;  // "ver"
 
 double Uniform(model::Rng& rng, double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); }
 
-// The flights of one candidate over the band, trial t in plant t mod |band| with seed t: the same
-// for every candidate (common random numbers), so their differences are not noise.
-// Trials first_trial ... first_trial + trials - 1, each judged against the scene as `simulate`
-// judges it (a trial that touches an obstacle ends `collision`, and does not count as completed).
-std::vector<control::TrialMetrics> FlyOverBand(const control::WaypointList& waypoints, const model::Polyline& reference,
-                                               const Scene& scene, const std::vector<model::PlantParams>& band,
-                                               const control::FlightOptions& flight,
-                                               const model::PlantParams& told, int trials, double weight,
-                                               std::uint64_t seed, int first_trial) {
+// The flights of candidates over the band, in one batch: trial t of each in plant t mod |band|
+// with seed t, the same for every candidate (common random numbers), so their differences are
+// not noise.  Trials first_trial ... first_trial + trials - 1 of each list, each judged against the
+// scene as `simulate` judges it (a trial that touches an obstacle ends `collision`, and does not
+// count as completed).  One batch keeps both cores busy across candidates, where a batch per
+// candidate waited at each candidate's slowest flight.
+std::vector<std::vector<control::TrialMetrics>> FlyOverBand(const std::vector<const control::WaypointList*>& lists,
+                                                            const OptimizerRequest& request, const Calibration& cal,
+                                                            int trials, double weight, int first_trial) {
   FlightBatch batch;
-  batch.plans.push_back({&waypoints, flight.executor.controller, &reference, weight, &scene});
-  batch.plants = band;
-  batch.told = told;
-  batch.options = flight;
-  batch.flights = TrialsOverBand(0, static_cast<int>(band.size()), trials, seed, kVerificationStream, first_trial);
-  return MetricsOf(FlyBatch(batch));
+  for (std::size_t p = 0; p < lists.size(); ++p) {
+    batch.plans.push_back({lists[p], cal.flight.executor.controller, &request.reference, weight, &request.scene});
+    const std::vector<BatchFlight> f = TrialsOverBand(static_cast<int>(p), static_cast<int>(cal.band.size()), trials,
+                                                      request.seed, kVerificationStream, first_trial);
+    batch.flights.insert(batch.flights.end(), f.begin(), f.end());
+  }
+  batch.plants = cal.band;
+  batch.told = request.plant;
+  batch.options = cal.flight;
+  const std::vector<FlownFlight> flown = FlyBatch(batch);
+  std::vector<std::vector<control::TrialMetrics>> out;
+  for (std::size_t p = 0; p < lists.size(); ++p) out.push_back(MetricsOf(flown, p * static_cast<std::size_t>(trials), trials));
+  return out;
 }
 
 VerifiedCandidate Summarise(const std::string& name, const control::WaypointList& waypoints, double model_objective,
@@ -363,13 +371,44 @@ struct Candidate {
   const std::vector<LegGeometry>* legs;  // the legs the choices are for
 };
 
-// The optimised plan first (when Ipopt succeeded), then the uniform plans the model ranks highest:
-// uniform_alternatives densities, each also with position legs for the composite.
+// The optimised plan's neighbours in speed and acceptance radius: the same counts and primitives,
+// every leg's speed or radius scaled (within the leg's bounds).  The model's bias in these two is
+// what flights measure best, so the verification may correct it (issue 21, item 4).
+struct NeighbourStep {
+  const char* name;
+  double speed_factor, radius_factor;
+};
+constexpr NeighbourStep kNeighbours[] = {
+    {"optimized:slower", 0.8, 1.0}, {"optimized:faster", 1.25, 1.0},
+    {"optimized:tighter", 1.0, 0.75}, {"optimized:wider", 1.0, 1.0 / 0.75}};
+
+std::vector<LegChoice> Neighbour(const std::vector<LegGeometry>& legs, const std::vector<LegChoice>& choices,
+                                 const NeighbourStep& step) {
+  std::vector<LegChoice> out = choices;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const LegGeometry& leg = legs[i];
+    LegChoice& c = out[i];
+    c.speed_mps = std::clamp(std::round(c.speed_mps * step.speed_factor * 1000.0) / 1000.0, leg.min_speed_mps,
+                             leg.max_speed_mps);
+    c.acceptance_radius_m = std::clamp(std::round(c.acceptance_radius_m * step.radius_factor * 1000.0) / 1000.0,
+                                       leg.min_acceptance_radius_m, leg.max_acceptance_radius_m);
+  }
+  return out;
+}
+
+// The optimised plan and its neighbours first (when Ipopt succeeded), then the uniform plans the
+// model ranks highest: uniform_alternatives densities, each also with position legs for the composite.
 std::vector<Candidate> Candidates(const OptimizerRequest& request, const Calibration& cal, const Predictor& predictor,
                                   const std::vector<LegGeometry>& optimised_legs, const Solved& solved, bool optimised) {
   const double w = request.smoothness_weight_m_per_deg;
   std::vector<Candidate> candidates;
-  if (optimised) candidates.push_back({"optimized", solved.rounded, solved.rounded_objective, &optimised_legs});
+  if (optimised) {
+    candidates.push_back({"optimized", solved.rounded, solved.rounded_objective, &optimised_legs});
+    for (const NeighbourStep& step : kNeighbours) {
+      std::vector<LegChoice> c = Neighbour(optimised_legs, solved.rounded, step);
+      candidates.push_back({step.name, c, predictor.Plan(optimised_legs, c, w).objective, &optimised_legs});
+    }
+  }
   std::vector<Candidate> uniform;
   bool any_velocity_leg = false;
   for (const LegGeometry& leg : cal.legs) any_velocity_leg = any_velocity_leg || leg.velocity_allowed;
@@ -391,22 +430,75 @@ std::vector<Candidate> Candidates(const OptimizerRequest& request, const Calibra
   return candidates;
 }
 
+bool SameWaypoints(const control::WaypointList& a, const control::WaypointList& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].position != b[i].position || a[i].mode != b[i].mode || a[i].speed_mps != b[i].speed_mps ||
+        a[i].acceptance_radius_m != b[i].acceptance_radius_m || a[i].guarded != b[i].guarded)
+      return false;
+  return true;
+}
+
+// Each candidate's waypoints; a candidate that flies the same waypoints as an earlier one is
+// dropped (uniform:3 is uniform:1.5 on a path of short legs; a neighbour whose legs are all at a
+// bound is the optimised plan) and its name kept in `same_as` of the one that stays, so that no
+// flight is flown twice.
+void BuildCandidates(const OptimizerRequest& request, const Calibration& cal, std::vector<Candidate>& candidates,
+                     std::vector<control::WaypointList>& lists, std::vector<std::vector<std::string>>& same_as) {
+  std::vector<Candidate> kept;
+  for (Candidate& c : candidates) {
+    control::WaypointList wl =
+        BuildWaypoints(*c.legs, c.choices, request.controller, request.acceptance_radius_m, nullptr, cal.flight.executor.guard);
+    std::size_t k = 0;
+    while (k < lists.size() && !SameWaypoints(lists[k], wl)) ++k;
+    if (k < lists.size()) {
+      same_as[k].push_back(c.name);
+      continue;
+    }
+    lists.push_back(std::move(wl));
+    same_as.emplace_back();
+    kept.push_back(std::move(c));
+  }
+  candidates = std::move(kept);
+}
+
+// The paired difference of plans a and b, trial by trial on the flights both flew and completed
+// (common random numbers: the same plant and seed for each trial).
+void PairedDifference(const std::vector<control::TrialMetrics>& a, const std::vector<control::TrialMetrics>& b,
+                      OptimizerSummary& summary) {
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (std::size_t t = 0; t < std::min(a.size(), b.size()); ++t) {
+    if (!a[t].completed || !b[t].completed) continue;
+    const double d = a[t].objective - b[t].objective;
+    sum += d;
+    sum2 += d * d;
+    ++n;
+  }
+  summary.paired_trials = n;
+  if (n > 0) summary.paired_difference = sum / n;
+  if (n > 1)
+    summary.paired_standard_error =
+        std::sqrt(std::max(0.0, (sum2 - n * summary.paired_difference * summary.paired_difference) / (n - 1)) / n);
+}
+
 // Successive halving: every candidate flies `trials` trials, the best few fly `2 trials` more,
 // and the choice is made on all of a finalist's trials (fewer chances to keep a lucky plan).
 // Fills summary.candidates and returns the chosen index; the better of two has more trials
 // completed, then the lower mean J; the earlier wins a tie (the optimised plan comes first).
 int Verify(const OptimizerRequest& request, const Calibration& cal, const std::vector<Candidate>& candidates,
-           int trials, std::vector<control::WaypointList>& waypoint_lists, OptimizerSummary& summary) {
+           const std::vector<control::WaypointList>& lists, const std::vector<std::vector<std::string>>& same_as,
+           int trials, OptimizerSummary& summary) {
   const double w = request.smoothness_weight_m_per_deg;
-  std::vector<std::vector<control::TrialMetrics>> flown;
-  for (const Candidate& c : candidates) {
-    waypoint_lists.push_back(BuildWaypoints(*c.legs, c.choices, request.controller, request.acceptance_radius_m,
-                                            nullptr, cal.flight.executor.guard));
-    flown.push_back(FlyOverBand(waypoint_lists.back(), request.reference, request.scene, cal.band, cal.flight,
-                                request.plant, trials, w, request.seed, 0));
-    summary.candidates.push_back(
-        Summarise(c.name, waypoint_lists.back(), c.model_objective, flown.back(), cal.band.size()));
-  }
+  std::vector<const control::WaypointList*> all;
+  for (const control::WaypointList& wl : lists) all.push_back(&wl);
+  std::vector<std::vector<control::TrialMetrics>> flown = FlyOverBand(all, request, cal, trials, w, 0);
+  auto summarise = [&](std::size_t k) {
+    VerifiedCandidate v = Summarise(candidates[k].name, lists[k], candidates[k].model_objective, flown[k], cal.band.size());
+    v.same_as = same_as[k];
+    return v;
+  };
+  for (std::size_t k = 0; k < candidates.size(); ++k) summary.candidates.push_back(summarise(k));
   auto better = [&](int a, int b) {
     const VerifiedCandidate &x = summary.candidates[a], &y = summary.candidates[b];
     if (x.completion_rate != y.completion_rate) return x.completion_rate > y.completion_rate;
@@ -427,37 +519,19 @@ int Verify(const OptimizerRequest& request, const Calibration& cal, const std::v
       std::rotate(order.begin() + (finalists - 1), at, at + 1);
   }
   if (finalists > 1) {
+    std::vector<const control::WaypointList*> final_lists;
+    for (int f = 0; f < finalists; ++f) final_lists.push_back(&lists[static_cast<std::size_t>(order[f])]);
+    const auto more = FlyOverBand(final_lists, request, cal, 2 * trials, w, trials);
     for (int f = 0; f < finalists; ++f) {
-      const int k = order[f];
-      const std::vector<control::TrialMetrics> more = FlyOverBand(
-          waypoint_lists[k], request.reference, request.scene, cal.band, cal.flight, request.plant, 2 * trials, w,
-          request.seed, trials);
-      flown[k].insert(flown[k].end(), more.begin(), more.end());
-      summary.candidates[k] =
-          Summarise(candidates[k].name, waypoint_lists[k], candidates[k].model_objective, flown[k], cal.band.size());
+      const std::size_t k = static_cast<std::size_t>(order[f]);
+      flown[k].insert(flown[k].end(), more[f].begin(), more[f].end());
+      summary.candidates[k] = summarise(k);
     }
     std::sort(order.begin(), order.begin() + finalists, better);
   }
-  // The paired difference of the kept plan and the runner-up, trial by trial on the flights both
-  // flew and completed (common random numbers: the same plant and seed for each trial).
   if (order.size() > 1) {
-    const auto& a = flown[static_cast<std::size_t>(order[0])];
-    const auto& b = flown[static_cast<std::size_t>(order[1])];
-    double sum = 0.0, sum2 = 0.0;
-    int n = 0;
-    for (std::size_t t = 0; t < std::min(a.size(), b.size()); ++t) {
-      if (!a[t].completed || !b[t].completed) continue;
-      const double d = a[t].objective - b[t].objective;
-      sum += d;
-      sum2 += d * d;
-      ++n;
-    }
     summary.runner_up = order[1];
-    summary.paired_trials = n;
-    if (n > 0) summary.paired_difference = sum / n;
-    if (n > 1)
-      summary.paired_standard_error =
-          std::sqrt(std::max(0.0, (sum2 - n * summary.paired_difference * summary.paired_difference) / (n - 1)) / n);
+    PairedDifference(flown[static_cast<std::size_t>(order[0])], flown[static_cast<std::size_t>(order[1])], summary);
   }
   return order.front();
 }
@@ -469,7 +543,7 @@ void Record(const OptimizerRequest& request, const Calibration& cal, const Predi
   const double w = request.smoothness_weight_m_per_deg;
   const OptimizerSummary& summary = out.summary;
   const std::vector<LegGeometry>& legs = *best.legs;
-  if (best.name == "optimized") {
+  if (best.legs != &cal.legs) {  // the optimised plan or one of its neighbours
     std::size_t first = 1;  // the leg's first waypoint after its start corner
     for (std::size_t i = 0; i < legs.size(); ++i) {
       const LegObjective o = predictor.Leg(legs[i], best.choices[i], w);
@@ -538,8 +612,7 @@ std::vector<ParetoPoint> ParetoFront(const OptimizerRequest& request, const Cali
     const control::WaypointList wl = BuildWaypoints(legs, s.rounded, request.controller,
                                                     request.acceptance_radius_m, nullptr, cal.flight.executor.guard);
     const PredictionModel::Totals t = predictor.Plan(legs, s.rounded, pw);
-    const control::AggregateMetrics a = control::Aggregate(FlyOverBand(
-        wl, request.reference, request.scene, cal.band, cal.flight, request.plant, trials, pw, request.seed, 0));
+    const control::AggregateMetrics a = control::Aggregate(FlyOverBand({&wl}, request, cal, trials, pw, 0).front());
     point.waypoints = static_cast<int>(wl.size());
     point.model_cross_track_error_m = t.error_m;
     point.model_angular_difference_deg = t.angle_deg;
@@ -609,9 +682,11 @@ OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
   const int trials = std::clamp(static_cast<int>(opt.verification_budget_s / std::max(nominal_duration_s, 1e-3)),
                                 opt.min_verification_trials, opt.verification_trials);
   const bool optimised = calibrated && solved.ipopt.succeeded;
-  const std::vector<Candidate> candidates = Candidates(request, cal, predictor, optimised_legs, solved, optimised);
+  std::vector<Candidate> candidates = Candidates(request, cal, predictor, optimised_legs, solved, optimised);
   std::vector<control::WaypointList> waypoint_lists;
-  const int chosen = Verify(request, cal, candidates, trials, waypoint_lists, summary);
+  std::vector<std::vector<std::string>> same_as;
+  BuildCandidates(request, cal, candidates, waypoint_lists, same_as);
+  const int chosen = Verify(request, cal, candidates, waypoint_lists, same_as, trials, summary);
   summary.chosen = chosen;
   summary.verification_time_s = Seconds(t0);
   if (!optimised) {

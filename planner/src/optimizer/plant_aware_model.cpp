@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -238,16 +239,35 @@ PreparedLeg PlantAwareModel::Prepare(const LegGeometry& leg, const std::vector<m
   return out;
 }
 
+// The choice inputs that depend on the plant (the speed's share of its rate limits, ChoiceInputs
+// 4-6) and the ones that do not, which a band's evaluations share.
+constexpr int kPlantChoiceInputs[] = {4, 5, 6};
+constexpr int kSharedChoiceInputs[] = {0, 1, 2, 3, 7, 8};
+static_assert(std::size(kPlantChoiceInputs) + std::size(kSharedChoiceInputs) == kChoiceInputs);
+
 LegObjective PlantAwareModel::Leg(const LegGeometry& leg, const PreparedLeg& prepared, const LegChoice& choice,
                                   const std::vector<model::PlantParams>& plants, double w, bool derivatives) const {
   const LegNetwork* nets[2] = {&velocity, &position};
   PrimitiveObjective values[2];
-  for (int p = 0; p < 2; ++p)
+  thread_local LegNetwork::HiddenState shared;
+  // Each plant's choice inputs (thread-local: no allocation in Ipopt's loop once grown).
+  thread_local std::vector<std::array<NetworkInput, kChoiceInputs>> in;
+  in.resize(plants.size());
+  for (std::size_t k = 0; k < plants.size(); ++k) ChoiceInputs(leg, choice, plants[k], in[k].data());
+  for (int p = 0; p < 2; ++p) {
+    const LegNetwork& net = *nets[p];
+    // The shared inputs once for the band (from zero pre-activations), then each plant's own.
+    shared.a.assign(static_cast<std::size_t>(net.hidden()), 0.0);
+    shared.da.assign(static_cast<std::size_t>(kNetworkVariables * net.hidden()), 0.0);
+    shared.d2a.assign(shared.da.size(), 0.0);
+    if (!plants.empty())
+      net.AccumulateInputs(in[0].data(), kSharedChoiceInputs, static_cast<int>(std::size(kSharedChoiceInputs)),
+                           derivatives, shared);
     values[p] = Combine(plants.size(), w, derivatives, [&](std::size_t k) {
-      NetworkInput in[kChoiceInputs];
-      ChoiceInputs(leg, choice, plants[k], in);
-      return nets[p]->EvaluateFrom(prepared.preactivation[p][k].data(), in, kChoiceInputs, derivatives);
+      return net.OutputWith(prepared.preactivation[p][k].data(), shared, in[k].data(), kPlantChoiceInputs,
+                            static_cast<int>(std::size(kPlantChoiceInputs)), derivatives);
     });
+  }
   return BlendPrimitives(values[0], values[1], choice.velocity_share);
 }
 

@@ -64,5 +64,10 @@ double TimeLimit(const WaypointList& waypoints, const FlightOptions& options);
 // Throws tetherplan::Error(kMalformedInput) on invalid options or plant parameters.
 FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant, const FlightOptions& options,
                  std::uint64_t seed);
+// The same flight into `record`, whose samples' storage is reused: a long flight logs megabytes at
+// 120 Hz, and fresh storage for each of a batch's flights costs more in page faults than the
+// logging itself.  Every other field of `record` is overwritten.
+void FlyInto(const WaypointList& waypoints, const model::PlantParams& plant, const FlightOptions& options,
+             std::uint64_t seed, FlightRecord& record);
 
 }  // namespace tetherplan::control

@@ -66,6 +66,21 @@ struct LegNetwork {
   // The outputs (and with `derivatives`, their gradient and Hessian) from the pre-activations of
   // the inputs from `count` on and the first `count` inputs themselves.
   NetworkOutput EvaluateFrom(const double* preactivation, const NetworkInput* x, int count, bool derivatives) const;
+
+  // The same in parts, for inputs shared by several evaluations (a leg's inputs that do not
+  // depend on the plant, over a band of plants): the hidden units' pre-activations a and their
+  // derivatives over the plan variables (hidden x kNetworkVariables, row-major).
+  struct HiddenState {
+    std::vector<double> a, da, d2a;
+    void Reset(const double* preactivation, int hidden);  // a = preactivation, no derivatives
+  };
+  // Adds inputs x[which[0..count-1]] (which null: x[0..count-1]) to the state.
+  void AccumulateInputs(const NetworkInput* x, const int* which, int count, bool derivatives, HiddenState& state) const;
+  NetworkOutput Output(const HiddenState& state, bool derivatives) const;
+  // Output() of preactivation + shared + inputs x[which[0..count-1]], without building the state:
+  // one band plant's evaluation from the leg's prepared pre-activations and its shared inputs.
+  NetworkOutput OutputWith(const double* preactivation, const HiddenState& shared, const NetworkInput* x,
+                           const int* which, int count, bool derivatives) const;
 };
 
 // Rows of raw inputs and targets; a target may be missing for a row (mask 0).

@@ -57,7 +57,11 @@ struct OptimizerOptions {
 
 // One plan the verification flew.
 struct VerifiedCandidate {
-  std::string name;  // "optimized" or "uniform:H"
+  // "optimized", one of its neighbours in speed and radius ("optimized:slower", "optimized:faster",
+  // "optimized:tighter", "optimized:wider") or "uniform:H" ("uniform:H/position").
+  std::string name;
+  // Candidates that fly exactly these waypoints, and so were not flown again.
+  std::vector<std::string> same_as;
   int waypoints = 0;
   double model_objective = 0.0;  // what the prediction model expected
   double objective = 0.0, cross_track_error_m = 0.0, angular_difference_deg = 0.0;  // measured means
@@ -137,7 +141,7 @@ Calibration CalibratePrediction(const OptimizerRequest& request);
 // Steps 1-3: calibrated, optimised and verified waypoints along the reference.
 struct OptimizedPlan {
   control::WaypointList waypoints;
-  std::string selected;         // "optimized" or "uniform:H"
+  std::string selected;         // a VerifiedCandidate name: "optimized", "optimized:slower", "uniform:H" ...
   std::vector<LegRecord> legs;  // when the optimised plan was kept
   Prediction predicted;
   SolverSummary solver;
