@@ -1,6 +1,6 @@
 // `tetherplan bench --suite safety`: every plan judged the way a user meets it — the plan made as
-// `plan` makes it (for the default plant, verified by its own flights), then flown many times in
-// the default plant and in eleven plants off it by up to 30 % per field, on seeds the planner never
+// `plan --plant` makes it (for the suite's plant, verified by its own flights), then flown many
+// times in that plant and in eleven plants off it by up to 30 % per field, on seeds the planner never
 // saw, and judged on the ground truth: collisions over the obstacle scenes, completion over the
 // paper's paths and ours.
 #include "tetherplan/campaign/safety_suite.hpp"
@@ -44,11 +44,13 @@ struct Tally {
   std::string first_collision;
 };
 
-Tally Fly(const Case& c, const model::PlantParams& plant, int trials, std::uint64_t seed) {
+Tally Fly(const Case& c, const model::PlantParams& plant, const model::PlantParams& told, int trials,
+          std::uint64_t seed) {
   // The executor is configured for the plant the plan was made for, not the one it meets.
   planner::FlightBatch batch;
   batch.plans.push_back({&c.plan.waypoints, c.plan.controller, nullptr, 0.0, &c.plan.scene});
   batch.plants = {plant};
+  batch.told = told;
   batch.flights = planner::TrialsOverBand(0, 1, trials, seed, kJudgeStream);
   const std::vector<planner::FlownFlight> flown = planner::FlyBatch(batch);
   std::vector<planner::FlightSafety> safety;
@@ -87,10 +89,11 @@ Tally Fly(const Case& c, const model::PlantParams& plant, int trials, std::uint6
 
 std::string Percent(int part, int whole) { return whole > 0 ? Fixed(100.0 * part / whole, 2) : std::string("-"); }
 
-// The plans, made as `tetherplan plan` makes them (default plant, its band, 200 safety flights):
-// every safety mission optimised and at 0.5 m, and the obstacle-free missions optimised (path 2 also
-// with planning auto).
-std::vector<Case> SafetyCases(std::uint64_t seed) {
+// The plans, made as `tetherplan plan --plant` makes them for the suite's plant (the default, or
+// bench --plant: a plan for the dynamic plant is verified by its 200 safety flights over the
+// dynamic band): every safety mission optimised and at 0.5 m, and the obstacle-free missions
+// optimised (path 2 also with planning auto).
+std::vector<Case> SafetyCases(std::uint64_t seed, const model::PlantParams& plant) {
   std::vector<Case> cases;
   auto add = [&](const SuiteMission& m, const std::string& spacing, bool obstacles) {
     Case c;
@@ -98,6 +101,7 @@ std::vector<Case> SafetyCases(std::uint64_t seed) {
     c.spacing = spacing;
     c.obstacles = obstacles;
     planner::PlanRequest r = MissionRequest(m, seed);
+    r.plant = plant;
     r.spacing = planner::ParseSpacingSpec(spacing);
     try {
       c.plan = planner::MakePlan(r).plan;
@@ -225,7 +229,7 @@ SuiteReport RunSafetySuite(const SuiteOptions& o) {
   planner::ConfigureOmpl(o.seed);  // before any OMPL use: the detours are reproducible
   const std::vector<SuitePlant> plants = SafetyPlants(o.plant);
 
-  const std::vector<Case> cases = SafetyCases(o.seed);
+  const std::vector<Case> cases = SafetyCases(o.seed, o.plant);
 
   // Every plan in every plant.
   std::vector<std::vector<Tally>> tallies(cases.size(), std::vector<Tally>(plants.size()));
@@ -235,7 +239,7 @@ SuiteReport RunSafetySuite(const SuiteOptions& o) {
   for (std::size_t k = 0; k < cases.size(); ++k)
     for (std::size_t p = 0; p < plants.size(); ++p) {
       if (cases[k].planned)
-        tallies[k][p] = Fly(cases[k], plants[p].params, o.trials, model::DeriveSeed(o.seed, 1000 * k + p));
+        tallies[k][p] = Fly(cases[k], plants[p].params, o.plant, o.trials, model::DeriveSeed(o.seed, 1000 * k + p));
       if (progress) progress(++done, jobs);
     }
 
@@ -253,7 +257,9 @@ SuiteReport RunSafetySuite(const SuiteOptions& o) {
   std::ostringstream md;
   md << "# tetherplan bench --suite safety\n\n"
      << o.trials << " flights per plan and plant, seed " << o.seed
-     << "; each plan made by `plan` for the default plant (verified by its own 200 flights over its band), then "
+     << "; each plan made by `plan` for "
+     << (o.plant_file.empty() ? std::string("the default plant") : "the plant " + PlantLabel(o))
+     << " (verified by its own 200 flights over its band), then "
         "judged on the ground truth in "
      << (o.plant_file.empty() ? std::string("the default plant") : "the judging plant " + PlantLabel(o))
      << " (the `default` column) and in " << plants.size() - 1

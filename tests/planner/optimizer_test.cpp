@@ -394,7 +394,8 @@ TEST(MakePlan, VerificationFliesTheNeighboursAndNoPlanTwice) {
     names.push_back(c.name);
     duplicates.insert(duplicates.end(), c.same_as.begin(), c.same_as.end());
   }
-  for (const char* n : {"optimized", "optimized:slower", "optimized:faster", "optimized:tighter", "optimized:wider"}) {
+  for (const char* n : {"optimized", "optimized:slower", "optimized:faster", "optimized:tighter", "optimized:wider",
+                        "optimized:sparser", "optimized:denser"}) {
     const bool listed = std::find(names.begin(), names.end(), n) != names.end();
     const bool same = std::find(duplicates.begin(), duplicates.end(), n) != duplicates.end();
     EXPECT_TRUE(listed != same) << n << ": listed " << listed << ", same as another " << same;
@@ -405,10 +406,18 @@ TEST(MakePlan, VerificationFliesTheNeighboursAndNoPlanTwice) {
   EXPECT_NE(std::find(duplicates.begin(), duplicates.end(), "uniform:3"), duplicates.end());
   for (std::size_t a = 0; a < names.size(); ++a)
     for (std::size_t b = 0; b < a; ++b) EXPECT_NE(names[a], names[b]);
-  // The neighbours have the optimised plan's waypoint count; whichever is kept, it is a listed
-  // candidate and the report names what it stood for.
-  for (const VerifiedCandidate& c : s.candidates)
-    if (c.name.rfind("optimized:", 0) == 0) EXPECT_EQ(c.waypoints, s.candidates.front().waypoints) << c.name;
+  // The neighbours in speed and radius have the optimised plan's waypoint count, the denser one
+  // more and the sparser one no more; whichever is kept, it is a listed candidate.
+  for (const VerifiedCandidate& c : s.candidates) {
+    const int n = s.candidates.front().waypoints;
+    if (c.name == "optimized:denser") {
+      EXPECT_GT(c.waypoints, n);
+    } else if (c.name == "optimized:sparser") {
+      EXPECT_LT(c.waypoints, n);
+    } else if (c.name.rfind("optimized:", 0) == 0) {
+      EXPECT_EQ(c.waypoints, n) << c.name;
+    }
+  }
   EXPECT_EQ(s.candidates[s.chosen].name, result.plan.selected);
   EXPECT_NE(s.BriefReport().find("uniform:1.5 = uniform:3"), std::string::npos) << s.BriefReport();
 }

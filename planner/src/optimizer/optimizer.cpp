@@ -371,16 +371,17 @@ struct Candidate {
   const std::vector<LegGeometry>* legs;  // the legs the choices are for
 };
 
-// The optimised plan's neighbours in speed and acceptance radius: the same counts and primitives,
-// every leg's speed or radius scaled (within the leg's bounds).  The model's bias in these two is
-// what flights measure best, so the verification may correct it (issue 21, item 4).
+// The optimised plan's neighbours in speed, acceptance radius and density: the same primitives,
+// every leg's speed, radius or waypoint count scaled (within the leg's bounds).  The model's bias
+// in these is what flights measure best, so the verification may correct it (issue 21, item 4).
 struct NeighbourStep {
   const char* name;
-  double speed_factor, radius_factor;
+  double speed_factor, radius_factor, count_factor;
 };
 constexpr NeighbourStep kNeighbours[] = {
-    {"optimized:slower", 0.8, 1.0}, {"optimized:faster", 1.25, 1.0},
-    {"optimized:tighter", 1.0, 0.75}, {"optimized:wider", 1.0, 1.0 / 0.75}};
+    {"optimized:slower", 0.8, 1.0, 1.0},       {"optimized:faster", 1.25, 1.0, 1.0},
+    {"optimized:tighter", 1.0, 0.75, 1.0},     {"optimized:wider", 1.0, 1.0 / 0.75, 1.0},
+    {"optimized:sparser", 1.0, 1.0, 1.0 / 1.5}, {"optimized:denser", 1.0, 1.0, 1.5}};
 
 std::vector<LegChoice> Neighbour(const std::vector<LegGeometry>& legs, const std::vector<LegChoice>& choices,
                                  const NeighbourStep& step) {
@@ -392,6 +393,7 @@ std::vector<LegChoice> Neighbour(const std::vector<LegGeometry>& legs, const std
                              leg.max_speed_mps);
     c.acceptance_radius_m = std::clamp(std::round(c.acceptance_radius_m * step.radius_factor * 1000.0) / 1000.0,
                                        leg.min_acceptance_radius_m, leg.max_acceptance_radius_m);
+    c.segments = std::clamp(std::round(c.segments * step.count_factor), 1.0, leg.max_segments);
   }
   return out;
 }

@@ -57,8 +57,9 @@ struct OptimizerOptions {
 
 // One plan the verification flew.
 struct VerifiedCandidate {
-  // "optimized", one of its neighbours in speed and radius ("optimized:slower", "optimized:faster",
-  // "optimized:tighter", "optimized:wider") or "uniform:H" ("uniform:H/position").
+  // "optimized", one of its neighbours in speed, radius and density ("optimized:slower",
+  // "optimized:faster", "optimized:tighter", "optimized:wider", "optimized:sparser",
+  // "optimized:denser") or "uniform:H" ("uniform:H/position").
   std::string name;
   // Candidates that fly exactly these waypoints, and so were not flown again.
   std::vector<std::string> same_as;
