@@ -6,7 +6,6 @@
 //   mpirun -n R tetherplan-mpi calibrate CAMPAIGN.json -o MODEL.json
 // give the same model bytes as one run.
 #include <chrono>
-#include <exception>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -76,18 +75,7 @@ std::vector<campaign::LegOutcome> FlyOnRanks(const campaign::CalibrationCampaign
 
 int RunCalibrate(const CalibrateArgs& args, RankExchange* mpi) {
   campaign::CalibrationCampaign c;
-  std::exception_ptr setup_error;
-  try {
-    c = Setup(args, mpi);
-  } catch (...) {
-    setup_error = std::current_exception();
-  }
-  if (mpi != nullptr && !mpi->all_ok(setup_error == nullptr)) {
-    mpi->stopped_together = true;
-    if (setup_error) std::rethrow_exception(setup_error);
-    throw Error(ErrorKind::kInternal, "");  // another rank failed to start; rank 0 reports why
-  }
-  if (setup_error) std::rethrow_exception(setup_error);
+  SetUpTogether(mpi, [&] { c = Setup(args, mpi); });
   std::vector<std::string> inputs{args.campaign};
   inputs.insert(inputs.end(), args.merge.begin(), args.merge.end());
 

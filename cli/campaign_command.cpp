@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -72,19 +73,10 @@ int FlyOnRanks(const campaign::Campaign& c, const campaign::Slice& s, const Benc
 
 }  // namespace
 
-int RunCampaignBench(const BenchArgs& args, RankExchange* mpi) {
-  campaign::Campaign c;
-  campaign::Slice s;
+void SetUpTogether(RankExchange* mpi, const std::function<void()>& setup) {
   std::exception_ptr setup_error;
   try {
-    if (!args.plant.empty()) throw Error(ErrorKind::kUsage, "--plant: a campaign names its plants itself (\"plants\")");
-    if (mpi != nullptr && args.resume)
-      throw Error(ErrorKind::kUsage, "--resume: tetherplan-mpi runs a campaign whole (use shards to resume)");
-    if (args.threads > 0) control::SetDefaultThreads(args.threads);
-    c = campaign::LoadCampaign(args.campaign.empty() ? args.suite : args.campaign, args.flights,
-                               args.seed_given ? std::optional<std::uint64_t>(args.seed) : std::nullopt);
-    s = campaign::SliceOf(args.shard, c.Slots());
-    if (mpi == nullptr || mpi->rank == 0) PrepareOutputDirectory(args.out);
+    setup();
   } catch (...) {
     setup_error = std::current_exception();
   }
@@ -94,6 +86,21 @@ int RunCampaignBench(const BenchArgs& args, RankExchange* mpi) {
     throw Error(ErrorKind::kInternal, "");  // another rank failed to start; rank 0 reports why
   }
   if (setup_error) std::rethrow_exception(setup_error);
+}
+
+int RunCampaignBench(const BenchArgs& args, RankExchange* mpi) {
+  campaign::Campaign c;
+  campaign::Slice s;
+  SetUpTogether(mpi, [&] {
+    if (!args.plant.empty()) throw Error(ErrorKind::kUsage, "--plant: a campaign names its plants itself (\"plants\")");
+    if (mpi != nullptr && args.resume)
+      throw Error(ErrorKind::kUsage, "--resume: tetherplan-mpi runs a campaign whole (use shards to resume)");
+    if (args.threads > 0) control::SetDefaultThreads(args.threads);
+    c = campaign::LoadCampaign(args.campaign.empty() ? args.suite : args.campaign, args.flights,
+                               args.seed_given ? std::optional<std::uint64_t>(args.seed) : std::nullopt);
+    s = campaign::SliceOf(args.shard, c.Slots());
+    if (mpi == nullptr || mpi->rank == 0) PrepareOutputDirectory(args.out);
+  });
   if (mpi != nullptr) return FlyOnRanks(c, s, args, *mpi);
 
   campaign::DirectoryRun run;

@@ -25,6 +25,11 @@ struct RankExchange {
   bool stopped_together = false;
 };
 
+// Runs `setup` (reading and checking the input) on every rank; when it fails on any rank, every
+// rank stops at this collective (stopped_together) with an error, rank 0 reporting why.  Without
+// `mpi`, it just runs `setup`.
+void SetUpTogether(RankExchange* mpi, const std::function<void()>& setup);
+
 // Runs bench --campaign / --suite robustness.  With `mpi`, every rank flies its slice and rank 0
 // writes the outputs.
 int RunCampaignBench(const BenchArgs& args, RankExchange* mpi = nullptr);
