@@ -1,8 +1,9 @@
 // Whether the plant-aware prediction model ranks the plans a user would fly (issue 21,
 // docs/optimizer.md): on the optimiser suite's eight missions and on generated paths held out of
 // every calibration campaign, in the kinematic and the dynamic plant, the fifteen uniform plans
-// (the paper's five densities with position, velocity or composite control) and the composite's
-// five with position legs, each predicted over the plan's band of plants and flown over it.
+// (the paper's five densities with position, velocity or composite control), the composite's
+// five with position legs and the optimised plan `plan --plant` writes, each predicted over the
+// plan's band of plants and flown over it.
 // Prints per mission the mean |predicted - flown| / flown, the worst plan and Spearman's rank
 // correlation of predicted and flown J, and the totals.
 //
@@ -103,6 +104,33 @@ void Evaluate(const char* physics, const tp::planner::PlantAwareModel& model, co
           c.waypoints = tp::planner::BuildWaypoints(c.legs, c.choices, controller, 0.4, &c.first, guard);
           plans.push_back(std::move(c));
         }
+    // The optimised plan `plan --plant` writes for this physics (the composite; when the
+    // verification keeps the optimised plan or a neighbour, its legs as written).
+    {
+      tp::planner::PlanRequest r;
+      r.path = m.reference;
+      r.planning = tp::planner::PlanningMode::kOff;
+      r.plant = nominal;
+      r.seed = 1;
+      r.safety.trials = 0;
+      const tp::planner::Plan plan = tp::planner::MakePlan(r).plan;
+      Candidate c;
+      c.controller = tp::control::ControllerKind::kComposite;
+      c.name = "composite " + plan.selected;
+      c.legs = tp::planner::DescribeLegs(plan.reference, c.controller, guard, nominal, tp::planner::LegBounds{});
+      if (!plan.legs.empty() && plan.legs.size() == c.legs.size()) {
+        c.first.push_back(0);
+        for (const auto& l : plan.legs) {
+          tp::planner::LegChoice choice{static_cast<double>(l.segments), l.speed_mps, l.acceptance_radius_m,
+                                        l.mode == tp::control::Primitive::kVelocity ? 1.0 : 0.0};
+          choice.guarded = l.guarded;
+          c.choices.push_back(choice);
+          c.first.push_back(c.first.back() + l.segments);
+        }
+        c.waypoints = plan.waypoints;
+        plans.push_back(std::move(c));
+      }
+    }
     tp::planner::FlightBatch batch;
     for (const Candidate& c : plans) batch.plans.push_back({&c.waypoints, c.controller, &m.reference, 0.01, nullptr});
     batch.plants = band;
@@ -142,7 +170,9 @@ void Evaluate(const char* physics, const tp::planner::PlantAwareModel& model, co
         leg.velocity_allowed = true;
         if (c.controller == tp::control::ControllerKind::kPosition) choice.velocity_share = 0.0;
         if (c.controller == tp::control::ControllerKind::kVelocity) choice.velocity_share = 1.0;
-        sum += leg.length_m * model.Leg(leg, choice, band, c.controller, 0.01).value;
+        // An unguarded leg flies as the paper's velocity control does (as the optimiser predicts it).
+        const auto flown_by = choice.guarded ? c.controller : tp::control::ControllerKind::kVelocity;
+        sum += leg.length_m * model.Leg(leg, choice, band, flown_by, 0.01).value;
         length += leg.length_m;
       }
       const double predicted = sum / length;
