@@ -31,9 +31,12 @@ std::string CommandLine(const CalibrateArgs& args) {
   return s;
 }
 
-}  // namespace
-
-namespace {
+// The files the command reads, which its output must not overwrite.
+std::vector<std::string> Inputs(const CalibrateArgs& args) {
+  std::vector<std::string> inputs{args.campaign};
+  inputs.insert(inputs.end(), args.merge.begin(), args.merge.end());
+  return inputs;
+}
 
 // Reads the campaign and checks the request; throws Error on bad input.
 campaign::CalibrationCampaign Setup(const CalibrateArgs& args, const RankExchange* mpi) {
@@ -50,9 +53,7 @@ campaign::CalibrationCampaign Setup(const CalibrateArgs& args, const RankExchang
     const std::string why = c.Validate();
     if (!why.empty()) throw Error(ErrorKind::kUsage, "--flights: " + why);
   }
-  std::vector<std::string> inputs{args.campaign};
-  inputs.insert(inputs.end(), args.merge.begin(), args.merge.end());
-  if (mpi == nullptr || mpi->rank == 0) CheckWritable(args.output, inputs);
+  if (mpi == nullptr || mpi->rank == 0) CheckWritable(args.output, Inputs(args));
   return c;
 }
 
@@ -76,8 +77,7 @@ std::vector<campaign::LegOutcome> FlyOnRanks(const campaign::CalibrationCampaign
 int RunCalibrate(const CalibrateArgs& args, RankExchange* mpi) {
   campaign::CalibrationCampaign c;
   SetUpTogether(mpi, [&] { c = Setup(args, mpi); });
-  std::vector<std::string> inputs{args.campaign};
-  inputs.insert(inputs.end(), args.merge.begin(), args.merge.end());
+  const std::vector<std::string> inputs = Inputs(args);
 
   const auto t0 = std::chrono::steady_clock::now();
   const bool terminal = isatty(fileno(stderr)) != 0;

@@ -81,22 +81,17 @@ void LegNetwork::AccumulateInputs(const NetworkInput* x, const int* which, int c
   }
 }
 
-void LegNetwork::HiddenState::Reset(const double* preactivation, int hidden) {
-  a.assign(preactivation, preactivation + hidden);
+void LegNetwork::HiddenState::Reset(int hidden) {
+  a.assign(static_cast<std::size_t>(hidden), 0.0);
   da.assign(static_cast<std::size_t>(kNetworkVariables * hidden), 0.0);
   d2a.assign(static_cast<std::size_t>(kNetworkVariables * hidden), 0.0);
 }
 
 NetworkOutput LegNetwork::EvaluateFrom(const double* preactivation, const NetworkInput* x, int count,
                                        bool derivatives) const {
-  thread_local HiddenState state;
-  state.Reset(preactivation, hidden());
-  AccumulateInputs(x, nullptr, count, derivatives, state);
-  return Output(state, derivatives);
-}
-
-NetworkOutput LegNetwork::Output(const HiddenState& state, bool derivatives) const {
-  return OutputWith(state.a.data(), state, nullptr, nullptr, 0, derivatives);
+  thread_local HiddenState none;
+  none.Reset(hidden());
+  return OutputWith(preactivation, none, x, nullptr, count, derivatives);
 }
 
 NetworkOutput LegNetwork::OutputWith(const double* preactivation, const HiddenState& shared, const NetworkInput* x,
@@ -104,16 +99,15 @@ NetworkOutput LegNetwork::OutputWith(const double* preactivation, const HiddenSt
   constexpr int V = kNetworkVariables;
   static_assert(V == 3, "kPairRow/kPairCol are for three variables");
   const int m = hidden(), k = outputs();
-  const bool has_shared = preactivation != shared.a.data();
   NetworkOutput out;
   std::array<std::array<double, kPairs>, kMaxNetworkOutputs> hessian{};
   for (int o = 0; o < k; ++o) out.value[o] = b2[o];
   for (int j = 0; j < m; ++j) {
-    double a = preactivation[j] + (has_shared ? shared.a[j] : 0.0);
+    double a = preactivation[j] + shared.a[j];
     std::array<double, V> da{shared.da[V * j], shared.da[V * j + 1], shared.da[V * j + 2]};
     std::array<double, V> d2a{shared.d2a[V * j], shared.d2a[V * j + 1], shared.d2a[V * j + 2]};
     for (int c = 0; c < count; ++c) {
-      const int i = which[c];
+      const int i = which ? which[c] : c;
       const double s = in_scale[i] * w1(j, i);
       a += s * (x[i].value - in_mean[i]);
       if (derivatives && x[i].var >= 0) {

@@ -257,9 +257,7 @@ LegObjective PlantAwareModel::Leg(const LegGeometry& leg, const PreparedLeg& pre
   for (int p = 0; p < 2; ++p) {
     const LegNetwork& net = *nets[p];
     // The shared inputs once for the band (from zero pre-activations), then each plant's own.
-    shared.a.assign(static_cast<std::size_t>(net.hidden()), 0.0);
-    shared.da.assign(static_cast<std::size_t>(kNetworkVariables * net.hidden()), 0.0);
-    shared.d2a.assign(shared.da.size(), 0.0);
+    shared.Reset(net.hidden());
     if (!plants.empty())
       net.AccumulateInputs(in[0].data(), kSharedChoiceInputs, static_cast<int>(std::size(kSharedChoiceInputs)),
                            derivatives, shared);

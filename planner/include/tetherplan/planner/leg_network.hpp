@@ -72,13 +72,13 @@ struct LegNetwork {
   // derivatives over the plan variables (hidden x kNetworkVariables, row-major).
   struct HiddenState {
     std::vector<double> a, da, d2a;
-    void Reset(const double* preactivation, int hidden);  // a = preactivation, no derivatives
+    void Reset(int hidden);  // zero
   };
   // Adds inputs x[which[0..count-1]] (which null: x[0..count-1]) to the state.
   void AccumulateInputs(const NetworkInput* x, const int* which, int count, bool derivatives, HiddenState& state) const;
-  NetworkOutput Output(const HiddenState& state, bool derivatives) const;
-  // Output() of preactivation + shared + inputs x[which[0..count-1]], without building the state:
-  // one band plant's evaluation from the leg's prepared pre-activations and its shared inputs.
+  // The outputs at pre-activations preactivation + shared + inputs x[which[0..count-1]] (which
+  // null: x[0..count-1]): one band plant's evaluation from the leg's prepared pre-activations and
+  // the inputs it shares with the band's other plants.
   NetworkOutput OutputWith(const double* preactivation, const HiddenState& shared, const NetworkInput* x,
                            const int* which, int count, bool derivatives) const;
 };
