@@ -16,7 +16,7 @@ tetherplan_test(model_tests
   LIBS tetherplan::model)
 tetherplan_test(control_tests
   SOURCES control/position_controller_test.cpp control/velocity_controller_test.cpp
-          control/executor_test.cpp control/flight_test.cpp control/metrics_test.cpp
+          control/executor_test.cpp control/flight_test.cpp control/metrics_test.cpp control/parallel_test.cpp
           model/alloc_counter.cpp
   LIBS tetherplan::control)
 tetherplan_test(planner_tests

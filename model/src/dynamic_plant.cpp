@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "tetherplan/model/error.hpp"
 
@@ -48,6 +49,15 @@ inline double CatenaryFactor(double weight_per_m, const Vec3& p, double d) {
 
 }  // namespace
 
+inline double DynamicPlant::StiffLimitBound(double a) const {
+  // The limit is (a / (2 k_max))^(2/3): for a >= a0, limit(a) <= limit(a0) a / a0, and for a <= a0,
+  // limit(a) <= limit(a0).  The factor 1 + 1e-12 covers the few ulps by which cbrt and the products
+  // may round either way.
+  if (!(stiff_cache_.a > 0.0)) return std::numeric_limits<double>::infinity();
+  const double ratio = std::max(a / stiff_cache_.a, 1.0);
+  return stiff_cache_.limit * ratio * (1.0 + 1e-12);
+}
+
 DynamicPlant::DynamicPlant(const PlantParams& params) : params_(params) {
   params_.model = PlantModel::kDynamic;
   const std::string why = params_.Validate();
@@ -93,6 +103,8 @@ void DynamicPlant::Reset(const TetherState& start, std::uint64_t seed) {
   if (q.length > reel_length_ - rest_excess) position_ *= std::max(reel_length_ - rest_excess, 1e-3) / q.length;
   reel_speed_ = 0.0;
   tension_ = d.reel_tension_n;
+  stiff_cache_ = {};
+  sighting_ = {};
   command_ = TetherState{};
   frozen_ = false;
   time_s_ = 0.0;
@@ -133,13 +145,19 @@ double DynamicPlant::StiffLimit(double a) const {
   return a > 0.0 ? std::cbrt(s * s) : 0.0;
 }
 
+double DynamicPlant::CachedStiffLimit(double a) {
+  const double limit = StiffLimit(a);
+  if (a > 0.0) stiff_cache_ = {a, limit};
+  return limit;
+}
+
 double DynamicPlant::ChordLength() const {
   // What the localiser makes of the encoder: the paid-out length less the catenary's excess at the
   // tension it expects (the reel's setpoint).
   const double d = position_.norm();
   const double a = CatenaryFactor(params_.dynamic.tether_mass_kg_per_m * kGravity, position_, d);
-  const double expected = a / params_.dynamic.reel_tension_n;
-  return reel_length_ - std::max(StiffLimit(a), expected * expected);
+  const double expected = a / params_.dynamic.reel_tension_n, sag = expected * expected;
+  return reel_length_ - (sag >= StiffLimitBound(a) ? sag : std::max(StiffLimit(a), sag));
 }
 
 TetherState DynamicPlant::Seen() const {
@@ -154,7 +172,15 @@ TetherState DynamicPlant::Seen() const {
   return q;
 }
 
-SensorReading DynamicPlant::Sense() { return sensor_.Read(time_s_, ChordLength(), Seen()); }
+const DynamicPlant::Sighting& DynamicPlant::Sighted() {
+  if (sighting_.step != step_count_) sighting_ = {step_count_, ChordLength(), Seen()};
+  return sighting_;
+}
+
+SensorReading DynamicPlant::Sense() {
+  const Sighting& s = Sighted();
+  return sensor_.Read(time_s_, s.chord_length, s.seen);
+}
 
 void DynamicPlant::SlowUpdate() {
   if (step_count_ > 0) {
@@ -177,7 +203,8 @@ void DynamicPlant::FlightController() {
   for (int i = 0; i < 3; ++i) accel[i] += imu_sigma * imu_rng_.StandardNormal();
   est_position_ += est_velocity_ * h + 0.5 * accel * h * h;
   est_velocity_ += accel * h;
-  const SensorReading reading = sensor_.Read(time_s_, ChordLength(), Seen());
+  const Sighting& sighted = Sighted();
+  const SensorReading reading = sensor_.Read(time_s_, sighted.chord_length, sighted.seen);
   if (std::isfinite(reading.tether.length) && std::isfinite(reading.tether.elevation) &&
       std::isfinite(reading.tether.azimuth)) {
     const double w = d.observer_bandwidth_radps;
@@ -243,8 +270,14 @@ void DynamicPlant::Step() {
   const double chord = position_.norm();
   const Vec3 e = chord > 1e-9 ? Vec3(position_ / chord) : Vec3::UnitY();
   const double a = CatenaryFactor(d.tether_mass_kg_per_m * kGravity, position_, chord);
-  const double limit = StiffLimit(a);
-  const double excess = std::max(reel_length_ - chord, limit);
+  // The stiff limit matters only where the tether is within it of taut.  Elsewhere an upper bound
+  // of it decides every comparison below the same way, and the cube root is not taken: the step is
+  // bit for bit the one with the exact limit (each expression is monotone in the limit).
+  const double bound = StiffLimitBound(a);
+  double limit = -1.0;  // not yet computed
+  auto stiff = [&] { return limit >= 0.0 ? limit : (limit = CachedStiffLimit(a)); };
+  const double slack = reel_length_ - chord;
+  const double excess = slack >= bound ? slack : std::max(slack, stiff());
   const double catenary = a > 0.0 ? a / std::sqrt(excess) : 0.0;
 
   // The airframe's forces other than the taut tether's constraint.
@@ -275,10 +308,10 @@ void DynamicPlant::Step() {
   // this step, an impulse along it stops that, shared between the airframe and the drum; if the
   // drum cannot take its share within its bounds, it is held at the bound and the airframe alone
   // takes the impulse.
-  const double taut_length = reel_length_ - limit;
-  const double separation = (chord - taut_length) * step_.inverse_dt + e.dot(v) - r;
+  auto separation_at = [&](double l) { return (chord - (reel_length_ - l)) * step_.inverse_dt + e.dot(v) - r; };
   double impulse = 0.0;
-  if (separation > 0.0) {
+  if (separation_at(bound) > 0.0 && separation_at(stiff()) > 0.0) {
+    const double taut_length = reel_length_ - stiff(), separation = separation_at(stiff());
     impulse = step_.effective_mass * separation;
     const double r_shared = r + impulse * step_.inverse_drum;
     if (r_shared > hi || r_shared < lo) {
@@ -299,8 +332,8 @@ void DynamicPlant::Step() {
   position_ += velocity_ * dt_;
   reel_length_ += reel_speed_ * dt_;
   const double new_chord = position_.norm();
-  const double new_taut = reel_length_ - limit;
-  if (new_chord > new_taut) position_ *= new_taut / new_chord;
+  if (new_chord > reel_length_ - bound && new_chord > reel_length_ - stiff())
+    position_ *= (reel_length_ - stiff()) / new_chord;
   // The ground: an inelastic floor.
   if (position_.y() < 0.0) {
     position_.y() = 0.0;

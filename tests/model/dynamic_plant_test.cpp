@@ -246,6 +246,37 @@ TEST(DynamicPlant, SameSeedSameBytesDifferentSeedDifferentFlight) {
   EXPECT_NE(std::memcmp(a.data(), c.data(), a.size() * sizeof(double)), 0);
 }
 
+// The plant keeps what one physics step computed for the next (the stiff limit's bound, the
+// localiser's sighting of this step): a plant reused after Reset, whose caches were left by
+// another flight, flies the bytes a fresh one flies.
+TEST(DynamicPlant, AReusedPlantFliesTheBytesOfAFreshOne) {
+  auto run = [](DynamicPlant& plant, const TetherState& start, std::uint64_t seed, double rate) {
+    plant.Reset(start, seed);
+    std::vector<double> out;
+    for (int i = 0; i < 4000; ++i) {
+      plant.Command({rate * std::sin(i * 2e-3), 0.2, -0.1});
+      if (i % 20 == 0) {
+        const SensorReading r = plant.Sense();
+        out.insert(out.end(), {r.tether.length, r.tether.elevation, r.tether.azimuth});
+      }
+      plant.Step();
+      out.insert(out.end(), {plant.Position().x(), plant.Position().y(), plant.tension_n(), plant.reel_length_m()});
+    }
+    return out;
+  };
+  PlantParams heavy = Dynamic();
+  heavy.dynamic.tether_mass_kg_per_m *= 3.0;  // a catenary well away from the stiff limit, then taut
+  for (const PlantParams& params : {Dynamic(), heavy}) {
+    DynamicPlant fresh{params}, reused{params};
+    run(reused, {25.0, 1.2, 2.0}, 9, -0.8);  // long and steep, closing on the reel: other caches
+    reused.Reset({20.0, 1.0, 1.0}, 3);
+    reused.Sense();  // a sighting for step 0 of another start
+    const auto a = run(fresh, {3.0, 0.4, 0.3}, 42, 0.5), b = run(reused, {3.0, 0.4, 0.3}, 42, 0.5);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+  }
+}
+
 TEST(DynamicPlant, NoNanForAnyCommandOrStart) {
   const double inf = std::numeric_limits<double>::infinity(), nan = std::numeric_limits<double>::quiet_NaN();
   const TetherState starts[] = {{nan, nan, nan}, {-1.0, 2.0, 10.0}, {1e9, -1.0, 0.0}, {0.5, 0.5 * kPi, 0.0},

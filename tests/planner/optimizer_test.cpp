@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -121,6 +122,42 @@ TEST(SpacingProblem, GradientAndHessianOfTheWholeProblemMatchFiniteDifferences) 
           EXPECT_NEAR(hv[e], (ga[rows[e]] - gb[rows[e]]) / (2 * h), 1e-5);
         }
     }
+  }
+}
+
+// A long path's legs are evaluated on a team of threads (Ipopt's evaluations, the grid start):
+// each leg into its own slot, summed in order, so the value, the gradient and the Hessian are the
+// bits of the one-thread evaluation.
+TEST(SpacingProblem, EvaluatedOnATeamItIsTheOneThreadEvaluationBitForBit) {
+  const PlantAwareModel& shipped = ShippedModel(model::PlantModel::kKinematic);
+  ASSERT_FALSE(shipped.empty());
+  model::Polyline path;
+  for (int k = 0; k <= 40; ++k) path.push_back({(5.0 + std::sin(0.4 * k)) * std::sin(0.2 * k), 3.0, 5.0 * std::cos(0.2 * k)});
+  const std::vector<LegGeometry> legs = Legs(path);
+  ASSERT_GE(legs.size(), internal::kParallelLegs);
+  const std::vector<model::PlantParams> band =
+      model::PlantBand(model::PlantParams{}, model::PlantBandOptions{});
+  internal::SpacingProblem p;
+  p.model.plant_aware = &shipped;
+  p.model.band = &band;
+  p.model.Prepare(legs);
+  p.legs = &legs;
+  std::vector<double> lo, hi;
+  p.Bounds(lo, hi);
+  model::Rng rng(5);
+  control::WorkerTeam team(2);
+  ASSERT_EQ(team.threads(), 2u);
+  const int n = internal::SpacingProblem::HessianEntries(static_cast<int>(legs.size()));
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<double> x(lo.size());
+    for (std::size_t k = 0; k < x.size(); ++k) x[k] = lo[k] + (hi[k] - lo[k]) * rng.Uniform01();
+    std::vector<double> g1(x.size()), g2(x.size()), h1(n), h2(n);
+    const double v1 = p.Evaluate(x.data(), g1.data(), h1.data()), v2 = p.Evaluate(x.data(), g2.data(), h2.data(), &team);
+    EXPECT_EQ(std::memcmp(&v1, &v2, sizeof v1), 0) << trial;
+    EXPECT_EQ(std::memcmp(g1.data(), g2.data(), g1.size() * sizeof(double)), 0) << trial;
+    EXPECT_EQ(std::memcmp(h1.data(), h2.data(), h1.size() * sizeof(double)), 0) << trial;
+    const double f2 = p.Evaluate(x.data(), nullptr, nullptr, &team);
+    EXPECT_EQ(std::memcmp(&v1, &f2, sizeof v1), 0) << trial;
   }
 }
 

@@ -4,6 +4,7 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 #include <cmath>
+#include <memory>
 #include <mutex>
 
 #include "spacing_problem.hpp"
@@ -69,8 +70,8 @@ bool AllFinite(const double* v, int n) {
 // objective's, scaled by obj_factor.
 class SpacingTnlp : public Ipopt::TNLP {
  public:
-  SpacingTnlp(const SpacingProblem& problem, const std::vector<LegChoice>& start)
-      : problem_(problem), legs_(static_cast<int>(problem.legs->size())), start_(SpacingProblem::Pack(start)) {
+  SpacingTnlp(const SpacingProblem& problem, const std::vector<LegChoice>& start, control::WorkerTeam* team)
+      : team_(team), problem_(problem), legs_(static_cast<int>(problem.legs->size())), start_(SpacingProblem::Pack(start)) {
     problem_.Bounds(lower_, upper_);
     hessian_.resize(static_cast<std::size_t>(SpacingProblem::HessianEntries(legs_)));
   }
@@ -101,14 +102,14 @@ class SpacingTnlp : public Ipopt::TNLP {
   }
 
   bool eval_f(Index, const Number* x, bool, Number& obj_value) override {
-    obj_value = problem_.Evaluate(x, nullptr, nullptr);
+    obj_value = problem_.Evaluate(x, nullptr, nullptr, team_);
     return std::isfinite(obj_value);  // false makes Ipopt cut the step rather than take a NaN
   }
 
   // The gradient and the Hessian come from one evaluation (a plant-aware leg costs the same
   // either way): the Hessian is kept for the eval_h at the same point that follows.
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
-    problem_.Evaluate(x, grad_f, hessian_.data());
+    problem_.Evaluate(x, grad_f, hessian_.data(), team_);
     hessian_x_.assign(x, x + n);
     return AllFinite(grad_f, n);
   }
@@ -123,7 +124,7 @@ class SpacingTnlp : public Ipopt::TNLP {
       return true;
     }
     if (!std::equal(hessian_x_.begin(), hessian_x_.end(), x) || hessian_x_.empty()) {
-      problem_.Evaluate(x, nullptr, hessian_.data());
+      problem_.Evaluate(x, nullptr, hessian_.data(), team_);
       hessian_x_.clear();
     }
     for (Index k = 0; k < nele_hess; ++k) values[k] = obj_factor * hessian_[k];
@@ -140,6 +141,7 @@ class SpacingTnlp : public Ipopt::TNLP {
 
  private:
   std::vector<double> hessian_x_;  // where hessian_ was last evaluated (empty: nowhere)
+  control::WorkerTeam* team_;      // the evaluations' threads (null: this one)
   const SpacingProblem& problem_;
   int legs_;
   std::vector<double> start_, lower_, upper_, hessian_, solution_;
@@ -164,7 +166,11 @@ IpoptOutcome SolveWithIpopt(const SpacingProblem& problem, const std::vector<Leg
   // One lock over the application's whole life: create, Initialize, OptimizeTNLP, destroy.
   std::lock_guard<std::mutex> lock(IpoptMutex());
   try {
-    Ipopt::SmartPtr<SpacingTnlp> nlp = new SpacingTnlp(problem, start);
+    // The evaluations (most of a large solve) on every core; Ipopt and MUMPS stay in this thread.
+    // Ipopt's max_cpu_time counts the process's CPU time, the team's threads' included.
+    std::unique_ptr<control::WorkerTeam> team;
+    if (static_cast<std::size_t>(legs) >= kParallelLegs) team = std::make_unique<control::WorkerTeam>();
+    Ipopt::SmartPtr<SpacingTnlp> nlp = new SpacingTnlp(problem, start, team.get());
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->RethrowNonIpoptException(true);
     Ipopt::SmartPtr<Ipopt::OptionsList> options = app->Options();

@@ -190,8 +190,9 @@ std::vector<LegChoice> GridStart(const SpacingProblem& problem) {
     judged.model.prepared.clear();
     judged.model.Prepare(*problem.legs);
   }
-  std::vector<LegChoice> out;
-  for (std::size_t i = 0; i < problem.legs->size(); ++i) {
+  std::vector<LegChoice> out(problem.legs->size());
+  control::WorkerTeam team;
+  ForEachLeg(problem.legs->size(), [&](int i) {
     const LegGeometry& leg = (*problem.legs)[i];
     const double* lo = &lower[kVariablesPerLeg * i];
     const double* hi = &upper[kVariablesPerLeg * i];
@@ -205,8 +206,8 @@ std::vector<LegChoice> GridStart(const SpacingProblem& problem) {
             grid.Offer({std::clamp(x, lo[0], hi[0]), lo[1] + (hi[1] - lo[1]) * b / (kSpeeds - 1),
                         lo[2] + (hi[2] - lo[2]) * c / (kRadii - 1), share});
     }
-    out.push_back(grid.best);
-  }
+    out[i] = grid.best;
+  }, &team);
   return out;
 }
 
@@ -374,6 +375,9 @@ struct Candidate {
 // The optimised plan's neighbours in speed, acceptance radius and density: the same primitives,
 // every leg's speed, radius or waypoint count scaled (within the leg's bounds).  The model's bias
 // in these is what flights measure best, so the verification may correct it (issue 21, item 4).
+// The speed is scaled on velocity legs only: position control has no speed (Eq. 3-4: the PD loops
+// drive to the waypoint), so on a plan of position legs the speed neighbours would fly exactly the
+// optimised plan's flights; as they are, they are the same plan and dropped (BuildCandidates).
 struct NeighbourStep {
   const char* name;
   double speed_factor, radius_factor, count_factor;
@@ -389,8 +393,9 @@ std::vector<LegChoice> Neighbour(const std::vector<LegGeometry>& legs, const std
   for (std::size_t i = 0; i < out.size(); ++i) {
     const LegGeometry& leg = legs[i];
     LegChoice& c = out[i];
-    c.speed_mps = std::clamp(std::round(c.speed_mps * step.speed_factor * 1000.0) / 1000.0, leg.min_speed_mps,
-                             leg.max_speed_mps);
+    if (c.velocity_share > 0.0)
+      c.speed_mps = std::clamp(std::round(c.speed_mps * step.speed_factor * 1000.0) / 1000.0, leg.min_speed_mps,
+                               leg.max_speed_mps);
     c.acceptance_radius_m = std::clamp(std::round(c.acceptance_radius_m * step.radius_factor * 1000.0) / 1000.0,
                                        leg.min_acceptance_radius_m, leg.max_acceptance_radius_m);
     c.segments = std::clamp(std::round(c.segments * step.count_factor), 1.0, leg.max_segments);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace tetherplan::planner::internal {
 
@@ -62,16 +63,34 @@ void SpacingProblem::HessianStructure(int legs, int* rows, int* cols) {
       }
 }
 
-double SpacingProblem::Evaluate(const double* x, double* gradient, double* hessian_values) const {
+void ForEachLeg(std::size_t legs, const std::function<void(int)>& job, control::WorkerTeam* team) {
+  if (team && legs >= kParallelLegs) {
+    team->Run(static_cast<int>(legs), job);
+    return;
+  }
+  for (std::size_t i = 0; i < legs; ++i) job(static_cast<int>(i));
+}
+
+double SpacingProblem::Evaluate(const double* x, double* gradient, double* hessian_values,
+                                control::WorkerTeam* team) const {
   double total_length = 0.0;
   for (const auto& leg : *legs) total_length += leg.length_m;
+  // The legs are independent (J is a sum over them): evaluated on the team's cores, each into its
+  // own slot, and summed below in the legs' order, so the value is the same bits on any core count.
+  thread_local std::vector<LegObjective> objectives;
+  objectives.resize(legs->size());
+  LegObjective* slots = objectives.data();
+  ForEachLeg(legs->size(), [&](int i) {
+    const double* xi = x + kVariablesPerLeg * i;
+    slots[i] = model.Leg((*legs)[i], LegChoice{xi[0], xi[1], xi[2], xi[3]}, smoothness_weight_m_per_deg,
+                         gradient || hessian_values);
+  }, team);
   double value = 0.0;
   int h = 0;
   for (std::size_t i = 0; i < legs->size(); ++i) {
     const LegGeometry& leg = (*legs)[i];
     const double* xi = x + kVariablesPerLeg * i;
-    const LegChoice choice{xi[0], xi[1], xi[2], xi[3]};
-    const LegObjective o = model.Leg(leg, choice, smoothness_weight_m_per_deg, gradient || hessian_values);
+    const LegObjective& o = slots[i];
     const double weight = leg.length_m / total_length;
     const double dv = (xi[1] - nominal_speed_mps) / nominal_speed_mps;
     value += weight * o.value + speed_regularisation * dv * dv;

@@ -5,10 +5,12 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/planner/plant_aware_model.hpp"
 #include "tetherplan/planner/prediction_model.hpp"
 
@@ -61,13 +63,22 @@ struct SpacingProblem {
   void Bounds(std::vector<double>& lower, std::vector<double>& upper) const;
   // The objective (model J plus the regularisation) and, when asked, its gradient and the
   // lower triangle of its block-diagonal Hessian (10 entries per leg, in HessianStructure order).
-  double Evaluate(const double* x, double* gradient, double* hessian_values) const;
+  // The legs are evaluated on `team` when there is one (and enough of them).
+  double Evaluate(const double* x, double* gradient, double* hessian_values,
+                  control::WorkerTeam* team = nullptr) const;
   static void HessianStructure(int legs, int* rows, int* cols);
   static int HessianEntries(int legs) { return 10 * legs; }
 
   static std::vector<double> Pack(const std::vector<LegChoice>& choices);
   static std::vector<LegChoice> Unpack(const double* x, int legs);
 };
+
+// Below this many legs a parallel evaluation costs more than it saves (a plant-aware leg over an
+// 8-plant band is about 15 us with its derivatives).
+inline constexpr std::size_t kParallelLegs = 24;
+// Calls job(i) for every leg i: on the team when there is one and enough legs, else in this thread
+// (each job writes only its own leg's results).
+void ForEachLeg(std::size_t legs, const std::function<void(int)>& job, control::WorkerTeam* team);
 
 struct IpoptSettings {
   double max_cpu_time_s = 1.0;

@@ -80,11 +80,24 @@ class DynamicPlant final : public Plant {
   void SlowUpdate();
   // The catenary's excess length below which the tether counts as taut, for a factor `a`.
   double StiffLimit(double a) const;
+  // An upper bound of StiffLimit(a) from the last exact one (remembered in stiff_cache_), or
+  // infinity: the step computes the limit (a cube root) only where the bound cannot decide.
+  double StiffLimitBound(double a) const;
+  double CachedStiffLimit(double a);
   // The localiser's chord length from the encoder.
   double ChordLength() const;
   void FlightController();
   // The tether's direction at the airframe as the localiser has corrected it.
   TetherState Seen() const;
+  // ChordLength() and Seen() of this physics step, computed once: the executor's reading and the
+  // flight controller's at the slow tick that follows it see the same state.
+  struct Sighting {
+    std::int64_t step = -1;  // the step_count_ they are for (-1: none)
+    double chord_length = 0.0;
+    TetherState seen;
+  };
+  const Sighting& Sighted();
+  Sighting sighting_;
 
   PlantParams params_;
   double dt_ = 1e-3;
@@ -98,6 +111,11 @@ class DynamicPlant final : public Plant {
     double inverse_mass = 0.0, inverse_drum = 0.0, effective_mass = 0.0, stiff_scale = 0.0;
   } step_;
   Vec3 mean_wind_ = Vec3::Zero();
+  // The last exact StiffLimit: its factor and value (a = 0: none yet).  Only speed depends on it,
+  // never a result: the bound only ever spares computing a limit that would not be used.
+  struct {
+    double a = 0.0, limit = 0.0;
+  } stiff_cache_;
 
   // Airframe, actuators, reel.
   Vec3 position_ = Vec3::Zero(), velocity_ = Vec3::Zero();
