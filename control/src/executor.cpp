@@ -297,10 +297,16 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
   }
   // Each recovery attempt has stuck_time_s to make progress; the first starts after after_s.
   const double stalled_s = now - last_progress_time_s_;
-  // An unguarded composite leg flies as the paper's velocity control: no recovery either.
+  // An unguarded composite leg flies as the paper's velocity control, and a stall near the apex
+  // there is left to it for the whole stuck time: some flights hold still for seconds and then go
+  // on (one in 25 on path 2 in the dynamic plant).  Only a stall that would end the flight stuck
+  // (about one in a thousand there, held at 76-77 deg; docs/safety.md) gets the composite's
+  // recovery instead, so every flight the paper's primitive finishes is flown exactly as before.
+  const bool guarded = waypoints_[current_].guarded;
   const bool may_recover = rec.enabled && options_.controller != ControllerKind::kVelocity &&
-                           waypoints_[current_].guarded && attempts_ < rec.max_attempts && NearApex(sensed);
-  if (may_recover && stalled_s >= (recovering_ ? options_.stuck_time_s : rec.after_s)) {
+                           attempts_ < rec.max_attempts && NearApex(sensed);
+  const double first_attempt_s = guarded ? rec.after_s : options_.stuck_time_s;
+  if (may_recover && stalled_s >= (recovering_ ? options_.stuck_time_s : first_attempt_s)) {
     recovering_ = true;
     ++attempts_;
     ++recoveries_;

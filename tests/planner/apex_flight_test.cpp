@@ -70,5 +70,48 @@ TEST(ApexFlight, VelocityControlKeepsThePapersTrap) {
   EXPECT_GE(StuckFlights(control::ControllerKind::kVelocity, "uniform:0.5", true, 200), 20);
 }
 
+// Issue 21: the plan `plan data/paths/path2.csv --planning off --plant data/plants/dynamic.json`
+// writes flies path 2 over the reel as unguarded velocity legs.  About one flight in a thousand
+// (trials 452 and 1167 of `simulate --seed 7`) stalls at 76-77 deg, 1.43 m short of the last
+// waypoint, and ended stuck; now that stall gets the composite's recovery at the stuck time, and
+// every flight that did not stall for that long is flown bit for bit as before.
+TEST(ApexFlight, AnUnguardedVelocityLegsStallIsRecoveredAndNoOtherFlightChanges) {
+  model::PlantParams plant;
+  plant.model = model::PlantModel::kDynamic;
+  control::WaypointList waypoints(3);
+  waypoints[0].position = {1.06, 1.5, 1.06};
+  waypoints[1].position = {0.0, 1.5, 0.0};
+  waypoints[2].position = {-1.06, 1.5, -1.06};
+  for (int k = 0; k < 3; ++k) {
+    waypoints[k].speed_mps = 0.32;
+    waypoints[k].acceptance_radius_m = k < 2 ? 0.8 : 0.4;
+    waypoints[k].guarded = k == 0;
+  }
+  control::FlightOptions options;
+  options.executor.controller = control::ControllerKind::kComposite;
+  options.executor.limits = control::RateLimits::FromPlant(plant);
+  auto fly = [&](int trial, bool recovery) {
+    control::FlightOptions o = options;
+    o.executor.recovery.enabled = recovery;
+    return control::Fly(waypoints, plant, o, model::DeriveSeed(7, static_cast<std::uint64_t>(trial)));
+  };
+  for (int trial : {452, 1167}) {
+    const control::FlightRecord paper = fly(trial, false), recovered = fly(trial, true);
+    EXPECT_EQ(paper.status, control::TrialStatus::kStuck) << trial << ": " << paper.fault;
+    EXPECT_EQ(recovered.status, control::TrialStatus::kCompleted) << trial << ": " << recovered.fault;
+    EXPECT_EQ(recovered.recoveries, 1) << trial;
+  }
+  // Flights that hold still for seconds near the apex and then go on (trial 0 is one of them)
+  // keep the paper's primitive: the same samples with and without the recovery.
+  for (int trial : {0, 1, 2, 42}) {
+    const control::FlightRecord paper = fly(trial, false), recovered = fly(trial, true);
+    ASSERT_EQ(paper.samples.size(), recovered.samples.size()) << trial;
+    EXPECT_EQ(recovered.recoveries, 0) << trial;
+    EXPECT_EQ(paper.status, recovered.status) << trial;
+    for (std::size_t i = 0; i < paper.samples.size(); ++i)
+      ASSERT_EQ(paper.samples[i].position, recovered.samples[i].position) << trial << " sample " << i;
+  }
+}
+
 }  // namespace
 }  // namespace tetherplan::planner
