@@ -169,7 +169,8 @@ IpoptOutcome SolveWithIpopt(const SpacingProblem& problem, const std::vector<Leg
     // The evaluations (most of a large solve) on every core; Ipopt and MUMPS stay in this thread.
     // Ipopt's max_cpu_time counts the process's CPU time, the team's threads' included.
     std::unique_ptr<control::WorkerTeam> team;
-    if (static_cast<std::size_t>(legs) >= kParallelLegs) team = std::make_unique<control::WorkerTeam>();
+    if (problem.model.EvaluationsPayForThreads(static_cast<std::size_t>(legs)))
+      team = std::make_unique<control::WorkerTeam>();
     Ipopt::SmartPtr<SpacingTnlp> nlp = new SpacingTnlp(problem, start, team.get());
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->RethrowNonIpoptException(true);

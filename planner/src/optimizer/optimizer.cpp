@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <sstream>
 
@@ -191,7 +192,8 @@ std::vector<LegChoice> GridStart(const SpacingProblem& problem) {
     judged.model.Prepare(*problem.legs);
   }
   std::vector<LegChoice> out(problem.legs->size());
-  control::WorkerTeam team;
+  std::unique_ptr<control::WorkerTeam> team;
+  if (problem.model.EvaluationsPayForThreads(problem.legs->size())) team = std::make_unique<control::WorkerTeam>();
   ForEachLeg(problem.legs->size(), [&](int i) {
     const LegGeometry& leg = (*problem.legs)[i];
     const double* lo = &lower[kVariablesPerLeg * i];
@@ -207,7 +209,7 @@ std::vector<LegChoice> GridStart(const SpacingProblem& problem) {
                         lo[2] + (hi[2] - lo[2]) * c / (kRadii - 1), share});
     }
     out[i] = grid.best;
-  }, &team);
+  }, team.get());
   return out;
 }
 

@@ -64,7 +64,7 @@ void SpacingProblem::HessianStructure(int legs, int* rows, int* cols) {
 }
 
 void ForEachLeg(std::size_t legs, const std::function<void(int)>& job, control::WorkerTeam* team) {
-  if (team && legs >= kParallelLegs) {
+  if (team) {
     team->Run(static_cast<int>(legs), job);
     return;
   }

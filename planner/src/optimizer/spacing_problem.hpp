@@ -17,6 +17,9 @@
 namespace tetherplan::planner::internal {
 
 inline constexpr int kVariablesPerLeg = 4;  // segments, speed, radius, velocity share
+// Below this many legs a parallel evaluation costs more than it saves (a plant-aware leg over an
+// 8-plant band is about 15 us with its derivatives).
+inline constexpr std::size_t kParallelLegs = 24;
 
 // What the optimiser predicts with: the shipped plant-aware model over the plan's band of plants
 // (plant_aware_model.hpp), or the model calibrated on this plan's own flights.
@@ -44,6 +47,10 @@ struct Predictor {
     return it != prepared.end() ? plant_aware->Leg(leg, it->second, choice, *band, weight_m_per_deg, derivatives)
                                 : plant_aware->Leg(leg, choice, *band, controller, weight_m_per_deg);
   }
+  // Whether evaluating this many legs is worth a team of threads: the plant-aware model's legs
+  // (two networks over a band of plants, about 15 us each) from kParallelLegs on; the per-plan
+  // model's (a few polynomials, well under a microsecond) never.
+  bool EvaluationsPayForThreads(std::size_t legs) const { return plant_aware != nullptr && legs >= kParallelLegs; }
   // The plan's J, cross-track error and angle: length-weighted means over the legs.
   PredictionModel::Totals Plan(const std::vector<LegGeometry>& legs, const std::vector<LegChoice>& choices,
                                double weight_m_per_deg) const;
@@ -73,10 +80,7 @@ struct SpacingProblem {
   static std::vector<LegChoice> Unpack(const double* x, int legs);
 };
 
-// Below this many legs a parallel evaluation costs more than it saves (a plant-aware leg over an
-// 8-plant band is about 15 us with its derivatives).
-inline constexpr std::size_t kParallelLegs = 24;
-// Calls job(i) for every leg i: on the team when there is one and enough legs, else in this thread
+// Calls job(i) for every leg i: on the team when there is one, else in this thread
 // (each job writes only its own leg's results).
 void ForEachLeg(std::size_t legs, const std::function<void(int)>& job, control::WorkerTeam* team);
 
