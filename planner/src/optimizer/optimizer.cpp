@@ -377,9 +377,10 @@ struct Candidate {
 // The optimised plan's neighbours in speed, acceptance radius and density: the same primitives,
 // every leg's speed, radius or waypoint count scaled (within the leg's bounds).  The model's bias
 // in these is what flights measure best, so the verification may correct it (issue 21, item 4).
-// The speed is scaled on velocity legs only: position control has no speed (Eq. 3-4: the PD loops
-// drive to the waypoint), so on a plan of position legs the speed neighbours would fly exactly the
-// optimised plan's flights; as they are, they are the same plan and dropped (BuildCandidates).
+// The speed is scaled only where a leg flies velocity control (SpeedMatters): position control has
+// no speed (Eq. 3-4: the PD loops drive to the waypoint), so on a plan of position legs the speed
+// neighbours would fly exactly the optimised plan's flights; as they are, they are the same plan and
+// dropped (BuildCandidates).
 struct NeighbourStep {
   const char* name;
   double speed_factor, radius_factor, count_factor;
@@ -389,13 +390,22 @@ constexpr NeighbourStep kNeighbours[] = {
     {"optimized:tighter", 1.0, 0.75, 1.0},     {"optimized:wider", 1.0, 1.0 / 0.75, 1.0},
     {"optimized:sparser", 1.0, 1.0, 1.0 / 1.5}, {"optimized:denser", 1.0, 1.0, 1.5}};
 
+// Whether any waypoint of the leg may fly velocity control, by BuildWaypoints' rule: where its
+// speed matters.  A composite leg near the apex (not velocity_allowed) gets AssignModes' modes sub-leg
+// by sub-leg, and its sub-legs away from the apex fly velocity control whatever its share.
+bool SpeedMatters(const LegGeometry& leg, const LegChoice& c, control::ControllerKind controller) {
+  if (controller == control::ControllerKind::kPosition) return false;
+  if (controller == control::ControllerKind::kVelocity || !leg.velocity_allowed) return true;
+  return c.velocity_share >= 0.5;
+}
+
 std::vector<LegChoice> Neighbour(const std::vector<LegGeometry>& legs, const std::vector<LegChoice>& choices,
-                                 const NeighbourStep& step) {
+                                 const NeighbourStep& step, control::ControllerKind controller) {
   std::vector<LegChoice> out = choices;
   for (std::size_t i = 0; i < out.size(); ++i) {
     const LegGeometry& leg = legs[i];
     LegChoice& c = out[i];
-    if (c.velocity_share > 0.0)
+    if (SpeedMatters(leg, c, controller))
       c.speed_mps = std::clamp(std::round(c.speed_mps * step.speed_factor * 1000.0) / 1000.0, leg.min_speed_mps,
                                leg.max_speed_mps);
     c.acceptance_radius_m = std::clamp(std::round(c.acceptance_radius_m * step.radius_factor * 1000.0) / 1000.0,
@@ -414,7 +424,7 @@ std::vector<Candidate> Candidates(const OptimizerRequest& request, const Calibra
   if (optimised) {
     candidates.push_back({"optimized", solved.rounded, solved.rounded_objective, &optimised_legs});
     for (const NeighbourStep& step : kNeighbours) {
-      std::vector<LegChoice> c = Neighbour(optimised_legs, solved.rounded, step);
+      std::vector<LegChoice> c = Neighbour(optimised_legs, solved.rounded, step, request.controller);
       candidates.push_back({step.name, c, predictor.Plan(optimised_legs, c, w).objective, &optimised_legs});
     }
   }

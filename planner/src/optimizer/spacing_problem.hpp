@@ -70,7 +70,7 @@ struct SpacingProblem {
   void Bounds(std::vector<double>& lower, std::vector<double>& upper) const;
   // The objective (model J plus the regularisation) and, when asked, its gradient and the
   // lower triangle of its block-diagonal Hessian (10 entries per leg, in HessianStructure order).
-  // The legs are evaluated on `team` when there is one (and enough of them).
+  // The legs are evaluated on `team` when there is one (Predictor::EvaluationsPayForThreads decides).
   double Evaluate(const double* x, double* gradient, double* hessian_values,
                   control::WorkerTeam* team = nullptr) const;
   static void HessianStructure(int legs, int* rows, int* cols);
