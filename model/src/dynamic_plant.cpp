@@ -28,6 +28,14 @@ constexpr double kMinThrustFraction = 0.05;
 // Without it a reel slower than the commands (a plant 30 % off) let a 27 m tether go slack, sag,
 // and mislead the localiser by metres (found by bench --suite safety; docs/model.md, "Slack").
 constexpr double kReelMargin = 0.8;
+// The slack guard: below this fraction of the reel's setpoint, the measured tension says the drum
+// has fallen behind the airframe, and the closing limit shrinks linearly to nothing at the second
+// fraction: closing further would only add slack, and a sagging tether meets the airframe steeply
+// enough to put the localiser's height metres high (docs/model.md, "Slack").  Found by bench
+// --suite safety in the dynamic plant: 1 m up in a plant 30 % off, the localiser read the airframe
+// 0.9 m above where it was, and the flight controller brought it down to the ground.
+constexpr double kSlackGuardStart = 0.5;
+constexpr double kSlackGuardStop = 0.25;
 
 // The tangent's elevation at the upper end of a shallow catenary whose chord has elevation
 // `chord`: its slope exceeds the chord's by w s / (2 T) (w the weight per metre, s the length,
@@ -224,7 +232,14 @@ void DynamicPlant::FlightController() {
   if (speed > d.max_speed_mps) v_ref *= d.max_speed_mps / speed;
   const double l_est = est_position_.norm();
   const Vec3 chord = l_est > 1e-9 ? Vec3(est_position_ / l_est) : Vec3::UnitY();
-  const double closing = -v_ref.dot(chord), closing_max = kReelMargin * p.max_length_rate_mps;
+  // The tension the FC measures (the true one and the sensor's noise): the thrust compensates it,
+  // and a tether that has lost most of it is going slack.
+  const double measured = std::max(0.0, tension_ + d.tension_noise_std_n * imu_rng_.StandardNormal());
+  double closing_max = kReelMargin * p.max_length_rate_mps;
+  const double held = measured / d.reel_tension_n;
+  if (held < kSlackGuardStart)  // above it the limit is, bit for bit, the one without the guard
+    closing_max *= std::clamp((held - kSlackGuardStop) / (kSlackGuardStart - kSlackGuardStop), 0.0, 1.0);
+  const double closing = -v_ref.dot(chord);
   if (closing > closing_max) v_ref += (closing - closing_max) * chord;
 
   // PI velocity loop -> the acceleration wanted.
@@ -238,7 +253,6 @@ void DynamicPlant::FlightController() {
   const Vec3 accel_wanted = d.velocity_gain_per_s * error + d.velocity_integral_gain_per_s2 * velocity_integral_;
 
   // Thrust: the acceleration, gravity and the measured tension (along the estimated chord).
-  const double measured = std::max(0.0, tension_ + d.tension_noise_std_n * imu_rng_.StandardNormal());
   const double pull = std::min(measured, kTensionTrustFactor * d.reel_tension_n);
   Vec3 force = d.mass_kg * (accel_wanted + kGravity * Vec3::UnitY()) + pull * chord;
 

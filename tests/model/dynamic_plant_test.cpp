@@ -135,11 +135,12 @@ TEST(DynamicPlant, TheChordNeverExceedsThePaidOutLengthAndTensionIsNeverNegative
   EXPECT_LE(worst, 1e-12);
 }
 
-TEST(DynamicPlant, GoesSlackWhenTheUavClosesFasterThanTheReelWindsAndRetensions) {
-  PlantParams params = QuietDynamic();
-  params.max_length_accel_mps2 = 0.2;  // a drum slow to spin up: the airframe outruns it inwards
+// Slack itself: flown into the reel's minimum length, the drum stops hard, and the airframe's
+// momentum carries it on: nothing the flight controller can do stops the tether going slack.
+TEST(DynamicPlant, GoesSlackAtTheReelsStopAndRetensionsWhenFlownOut) {
+  const PlantParams params = QuietDynamic();
   DynamicPlant plant{params};
-  plant.Reset({4.0, 0.3, 0.0}, 1);
+  plant.Reset({1.0, 0.3, 0.0}, 1);
   plant.Command({-0.6, 0.0, 0.0});
   bool went_slack = false;
   double largest_elevation_error = 0.0;
@@ -149,7 +150,7 @@ TEST(DynamicPlant, GoesSlackWhenTheUavClosesFasterThanTheReelWindsAndRetensions)
       went_slack = true;
       // What tension is left is the catenary's own: the tether hangs under its weight.
       EXPECT_LT(plant.tension_n(), 0.1 * params.dynamic.reel_tension_n);
-      EXPECT_LT(plant.Position().norm(), plant.reel_length_m() - 0.01);
+      EXPECT_LT(plant.Position().norm(), plant.reel_length_m());
       // The slack tether hangs from the airframe: the sensor reads it steeper than the chord, and
       // the encoder reads the paid-out length, longer than the chord.
       const SensorReading r = plant.Sense();
@@ -158,8 +159,42 @@ TEST(DynamicPlant, GoesSlackWhenTheUavClosesFasterThanTheReelWindsAndRetensions)
     }
   }
   ASSERT_TRUE(went_slack);
+  EXPECT_DOUBLE_EQ(plant.reel_length_m(), params.min_length_m);
+  EXPECT_LT(plant.Position().norm(), params.min_length_m - 0.03);
   EXPECT_GT(largest_elevation_error, 10.0 * kDegToRad);
-  // Stopped, the drum winds the slack in and the tether is taut again at the reel's tension.
+  // Flown out again, the tether comes taut, and held there it is at the reel's tension.
+  plant.Command({0.2, 0.0, 0.0});
+  StepFor(plant, 3.0);
+  plant.Command({0.0, 0.0, 0.0});
+  StepFor(plant, 5.0);
+  EXPECT_FALSE(plant.slack());
+  EXPECT_NEAR(plant.tension_n(), params.dynamic.reel_tension_n, 0.2);
+}
+
+// Flown in faster than the drum can spin up (0.2 m/s^2), the flight controller's slack guard
+// (docs/model.md, "Slack") reads the falling tension and closes no faster than the drum winds:
+// the tether stays taut enough for the localiser, and the airframe still comes in.  Without the
+// guard this flight went slack and the sensed elevation was more than 10 deg off the chord.
+TEST(DynamicPlant, ClosingFasterThanTheDrumWindsTheSlackGuardKeepsTheTetherTaut) {
+  PlantParams params = QuietDynamic();
+  params.max_length_accel_mps2 = 0.2;
+  DynamicPlant plant{params};
+  plant.Reset({4.0, 0.3, 0.0}, 1);
+  plant.Command({-0.6, 0.0, 0.0});
+  double least_tension = std::numeric_limits<double>::infinity(), largest_elevation_error = 0.0;
+  for (int i = 0; i < 1500; ++i) {
+    plant.Step();
+    EXPECT_FALSE(plant.slack()) << "step " << i;
+    least_tension = std::min(least_tension, plant.tension_n());
+    const SensorReading r = plant.Sense();
+    largest_elevation_error = std::max(largest_elevation_error, std::abs(r.tether.elevation - plant.Tether().elevation));
+  }
+  EXPECT_GT(least_tension, 0.2 * params.dynamic.reel_tension_n);
+  EXPECT_LT(largest_elevation_error, 5.0 * kDegToRad);
+  // The drum's bound, not the guard, sets the pace: in 1.5 s from rest at 0.2 m/s^2 it winds
+  // 0.225 m at most, and the airframe follows it in.
+  EXPECT_LT(plant.Position().norm(), 4.0 - 0.15);
+  // Stopped, the drum holds the tether taut at the reel's tension.
   plant.Command({0.0, 0.0, 0.0});
   StepFor(plant, 8.0);
   EXPECT_FALSE(plant.slack());

@@ -21,8 +21,10 @@
 // - The flight controller receives (L-dot, theta-dot, phi-dot) exactly as the kinematic plant
 //   does and turns them, at 100 Hz, into thrust and attitude: the commanded velocity by Eq. 6
 //   from its own estimate of the tether state (a complementary filter of the tether reading and
-//   the accelerometer), a PI velocity loop, gravity and the measured tension compensated, and it
-//   never closes on the reel faster than 80 % of the reel's top speed.  Near
+//   the accelerometer), a PI velocity loop, gravity and the measured tension compensated; it
+//   never closes on the reel faster than 80 % of the reel's top speed, and, while the tension it
+//   measures is under half the setpoint (the drum has fallen behind), more slowly still, not at
+//   all at a quarter: its slack guard.  Near
 //   the vertical nothing is special-cased: the azimuth of its estimate is as noisy there as the
 //   sensing makes it, and the commands it receives are what the primitives make of Eq. 10.
 //
