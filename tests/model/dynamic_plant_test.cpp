@@ -36,6 +36,15 @@ PlantParams QuietDynamic() {
 
 void StepFor(DynamicPlant& plant, double seconds) { plant.AdvanceTo(plant.time_s() + seconds); }
 
+// Commanded still for `seconds`: the drum has wound in what slack there was, and the tether is
+// taut at the reel's tension.
+void ExpectHeldTautAtTheReelsTension(DynamicPlant& plant, const PlantParams& params, double seconds) {
+  plant.Command({0.0, 0.0, 0.0});
+  StepFor(plant, seconds);
+  EXPECT_FALSE(plant.slack());
+  EXPECT_NEAR(plant.tension_n(), params.dynamic.reel_tension_n, 0.2);
+}
+
 TEST(DynamicPlant, HoversInEquilibriumThrustBalancingWeightAndTension) {
   const PlantParams params = QuietDynamic();
   DynamicPlant plant{params};
@@ -165,10 +174,7 @@ TEST(DynamicPlant, GoesSlackAtTheReelsStopAndRetensionsWhenFlownOut) {
   // Flown out again, the tether comes taut, and held there it is at the reel's tension.
   plant.Command({0.2, 0.0, 0.0});
   StepFor(plant, 3.0);
-  plant.Command({0.0, 0.0, 0.0});
-  StepFor(plant, 5.0);
-  EXPECT_FALSE(plant.slack());
-  EXPECT_NEAR(plant.tension_n(), params.dynamic.reel_tension_n, 0.2);
+  ExpectHeldTautAtTheReelsTension(plant, params, 5.0);
 }
 
 // Flown in faster than the drum can spin up (0.2 m/s^2), the flight controller's slack guard
@@ -195,10 +201,7 @@ TEST(DynamicPlant, ClosingFasterThanTheDrumWindsTheSlackGuardKeepsTheTetherTaut)
   // 0.225 m at most, and the airframe follows it in.
   EXPECT_LT(plant.Position().norm(), 4.0 - 0.15);
   // Stopped, the drum holds the tether taut at the reel's tension.
-  plant.Command({0.0, 0.0, 0.0});
-  StepFor(plant, 8.0);
-  EXPECT_FALSE(plant.slack());
-  EXPECT_NEAR(plant.tension_n(), params.dynamic.reel_tension_n, 0.2);
+  ExpectHeldTautAtTheReelsTension(plant, params, 8.0);
 }
 
 // With the controllers frozen, drag, gusts and the tether's weight off and the drum unbounded,
