@@ -195,6 +195,49 @@ TEST(PlantAwareModel, APreparedLegGivesTheSameValueAndDerivatives) {
   }
 }
 
+// The optimiser leans on two exact equalities (not tolerances): Ipopt's value at a trial point is
+// taken from the evaluation with derivatives (ipopt_solver.cpp), and the grid start and the
+// rounding read both shares of a point from one evaluation (LegAtShares).  Either differing by an
+// ulp would change which plan is written.
+TEST(PlantAwareModel, TheValueIsTheSameBitsWithOrWithoutDerivativesAndAtEveryShareOfOneEvaluation) {
+  model::Rng rng(17);
+  std::vector<model::PlantParams> plants(4);
+  plants[1].gust_std_mps = 0.07;
+  plants[2].max_elevation_rate_radps = 0.5;
+  plants[3].max_length_rate_mps = 0.4;
+  const PlantAwareModel m = RandomModel(rng);
+  const model::Polyline ref{{1.5, 1.0, -1.5}, {1.5, 1.0, 1.5}, {-1.5, 2.0, 1.5}, {0.2, 4.0, 0.1}};
+  const auto legs = DescribeLegs(ref, control::ControllerKind::kComposite, control::SingularityGuard{}, plants[0],
+                                 LegBounds{});
+  int checked = 0;
+  for (const LegGeometry& leg : legs) {
+    const PreparedLeg prepared = m.Prepare(leg, plants, control::ControllerKind::kComposite);
+    for (int k = 0; k < 25; ++k) {
+      const LegChoice c{1.0 + 10.0 * rng.Uniform01(), 0.15 + 0.4 * rng.Uniform01(), 0.2 + 0.6 * rng.Uniform01(),
+                        rng.Uniform01()};
+      const LegObjective with = m.Leg(leg, prepared, c, plants, 0.01, true);
+      const LegObjective without = m.Leg(leg, prepared, c, plants, 0.01, false);
+      EXPECT_EQ(with.value, without.value);
+      EXPECT_EQ(with.error_m, without.error_m);
+      EXPECT_EQ(with.angle_deg, without.angle_deg);
+      const double shares[3] = {0.0, 1.0, c.velocity_share};
+      LegObjective at[3];
+      m.LegAtShares(leg, prepared, c, plants, 0.01, shares, 3, at);
+      for (int i = 0; i < 3; ++i) {
+        LegChoice one = c;
+        one.velocity_share = shares[i];
+        const LegObjective alone = m.Leg(leg, prepared, one, plants, 0.01, false);
+        EXPECT_EQ(at[i].value, alone.value) << "share " << shares[i];
+        EXPECT_EQ(at[i].error_m, alone.error_m);
+        EXPECT_EQ(at[i].angle_deg, alone.angle_deg);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 3 * 25 * static_cast<int>(legs.size()));
+  EXPECT_GE(legs.size(), 3u);
+}
+
 TEST(PlantAwareModel, FileRoundTripsByteForByteAndRefusesAnotherBuildsInputs) {
   model::Rng rng(5);
   PlantAwareModel m = RandomModel(rng);

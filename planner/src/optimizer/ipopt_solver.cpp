@@ -3,6 +3,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -74,6 +75,7 @@ class SpacingTnlp : public Ipopt::TNLP {
       : team_(team), problem_(problem), legs_(static_cast<int>(problem.legs->size())), start_(SpacingProblem::Pack(start)) {
     problem_.Bounds(lower_, upper_);
     hessian_.resize(static_cast<std::size_t>(SpacingProblem::HessianEntries(legs_)));
+    gradient_.resize(static_cast<std::size_t>(problem.variables()));
   }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& index_style) override {
@@ -101,16 +103,18 @@ class SpacingTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_f(Index, const Number* x, bool, Number& obj_value) override {
-    obj_value = problem_.Evaluate(x, nullptr, nullptr, team_);
+  // Ipopt asks for the value at a trial point, and, when its line search accepts the point (most
+  // of the time), for the gradient and the Hessian there next.  So the value is evaluated with
+  // its derivatives, kept for those calls: one pass over the legs instead of two.  The value is
+  // the same bits either way (the derivatives are accumulated beside it, not into it).
+  bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
+    obj_value = EvaluateAt(n, x);
     return std::isfinite(obj_value);  // false makes Ipopt cut the step rather than take a NaN
   }
 
-  // The gradient and the Hessian come from one evaluation (a plant-aware leg costs the same
-  // either way): the Hessian is kept for the eval_h at the same point that follows.
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
-    problem_.Evaluate(x, grad_f, hessian_.data(), team_);
-    hessian_x_.assign(x, x + n);
+    EvaluateAt(n, x);
+    std::copy(gradient_.begin(), gradient_.end(), grad_f);
     return AllFinite(grad_f, n);
   }
 
@@ -123,10 +127,7 @@ class SpacingTnlp : public Ipopt::TNLP {
       SpacingProblem::HessianStructure(legs_, iRow, jCol);
       return true;
     }
-    if (!std::equal(hessian_x_.begin(), hessian_x_.end(), x) || hessian_x_.empty()) {
-      problem_.Evaluate(x, nullptr, hessian_.data(), team_);
-      hessian_x_.clear();
-    }
+    EvaluateAt(static_cast<Index>(lower_.size()), x);
     for (Index k = 0; k < nele_hess; ++k) values[k] = obj_factor * hessian_[k];
     return AllFinite(values, nele_hess);
   }
@@ -140,11 +141,21 @@ class SpacingTnlp : public Ipopt::TNLP {
   const std::vector<double>& solution() const { return solution_; }
 
  private:
-  std::vector<double> hessian_x_;  // where hessian_ was last evaluated (empty: nowhere)
+  // The value, gradient and Hessian at x, evaluated once per point (at_ holds the last point).
+  double EvaluateAt(Index n, const Number* x) {
+    if (at_.empty() || !std::equal(at_.begin(), at_.end(), x)) {
+      value_ = problem_.Evaluate(x, gradient_.data(), hessian_.data(), team_);
+      at_.assign(x, x + n);
+    }
+    return value_;
+  }
+
+  std::vector<double> at_;  // where value_, gradient_ and hessian_ were last evaluated (empty: nowhere)
+  double value_ = 0.0;
   control::WorkerTeam* team_;      // the evaluations' threads (null: this one)
   const SpacingProblem& problem_;
   int legs_;
-  std::vector<double> start_, lower_, upper_, hessian_, solution_;
+  std::vector<double> start_, lower_, upper_, gradient_, hessian_, solution_;
 };
 
 std::mutex& IpoptMutex() {

@@ -99,33 +99,53 @@ NetworkOutput LegNetwork::OutputWith(const double* preactivation, const HiddenSt
   constexpr int V = kNetworkVariables;
   static_assert(V == 3, "kPairRow/kPairCol are for three variables");
   const int m = hidden(), k = outputs();
+  // In three passes over the hidden units, each unit's arithmetic in the same order as one pass
+  // would do it (the same bits): the pre-activations and their derivatives, their tanh, then the
+  // outputs' sums.  Apart, the first vectorises and the tanh's exp and division of successive
+  // units overlap: the optimiser's solve spends most of its time here.
+  thread_local std::vector<double> buffer;
+  buffer.resize(static_cast<std::size_t>((2 + 2 * V) * m));
+  double* a = buffer.data();
+  double* h = a + m;
+  double* da = h + m;
+  double* d2a = da + V * m;
+  for (int j = 0; j < m; ++j) a[j] = preactivation[j] + shared.a[j];
+  if (derivatives) {
+    std::copy(shared.da.begin(), shared.da.begin() + V * m, da);
+    std::copy(shared.d2a.begin(), shared.d2a.begin() + V * m, d2a);
+  }
+  for (int c = 0; c < count; ++c) {
+    const int i = which ? which[c] : c;
+    const double scale = in_scale[i], z = x[i].value - in_mean[i];
+    const double* column = w1.data() + static_cast<std::ptrdiff_t>(i) * m;  // w1 is column-major
+    for (int j = 0; j < m; ++j) a[j] += (scale * column[j]) * z;
+    const int var = x[i].var;
+    if (!derivatives || var < 0) continue;
+    const double d1 = x[i].d1, d2 = x[i].d2;
+    for (int j = 0; j < m; ++j) {
+      const double s = scale * column[j];
+      da[V * j + var] += s * d1;
+      d2a[V * j + var] += s * d2;
+    }
+  }
+  for (int j = 0; j < m; ++j) h[j] = FastTanh(a[j]);
+
   NetworkOutput out;
   std::array<std::array<double, kPairs>, kMaxNetworkOutputs> hessian{};
   for (int o = 0; o < k; ++o) out.value[o] = b2[o];
   for (int j = 0; j < m; ++j) {
-    double a = preactivation[j] + shared.a[j];
-    std::array<double, V> da{shared.da[V * j], shared.da[V * j + 1], shared.da[V * j + 2]};
-    std::array<double, V> d2a{shared.d2a[V * j], shared.d2a[V * j + 1], shared.d2a[V * j + 2]};
-    for (int c = 0; c < count; ++c) {
-      const int i = which ? which[c] : c;
-      const double s = in_scale[i] * w1(j, i);
-      a += s * (x[i].value - in_mean[i]);
-      if (derivatives && x[i].var >= 0) {
-        da[x[i].var] += s * x[i].d1;
-        d2a[x[i].var] += s * x[i].d2;
-      }
-    }
-    const double h = FastTanh(a);
-    for (int o = 0; o < k; ++o) out.value[o] += w2(o, j) * h;
+    for (int o = 0; o < k; ++o) out.value[o] += w2(o, j) * h[j];
     if (!derivatives) continue;
     // The hidden unit's own first and second derivatives, shared by every output.
-    const double g1 = 1.0 - h * h, g2 = -2.0 * h * g1;
+    const double* dj = da + V * j;
+    const double* d2j = d2a + V * j;
+    const double g1 = 1.0 - h[j] * h[j], g2 = -2.0 * h[j] * g1;
     std::array<double, V> first;
     std::array<double, kPairs> second;
-    for (int p = 0; p < V; ++p) first[p] = g1 * da[p];
+    for (int p = 0; p < V; ++p) first[p] = g1 * dj[p];
     for (int e = 0; e < kPairs; ++e) {
       const int p = kPairRow[e], q = kPairCol[e];
-      second[e] = g2 * da[p] * da[q] + (p == q ? g1 * d2a[p] : 0.0);
+      second[e] = g2 * dj[p] * dj[q] + (p == q ? g1 * d2j[p] : 0.0);
     }
     for (int o = 0; o < k; ++o) {
       const double w = w2(o, j);

@@ -168,8 +168,8 @@ struct BestChoice {
   const LegGeometry& leg;
   LegChoice best;
   double value = 1e300;
-  void Offer(const LegChoice& c) {
-    const double v = problem.model.Leg(leg, c, problem.smoothness_weight_m_per_deg, false).value;
+  void Offer(const LegChoice& c) { Offer(c, problem.model.Leg(leg, c, problem.smoothness_weight_m_per_deg, false).value); }
+  void Offer(const LegChoice& c, double v) {
     if (v < value) {
       value = v;
       best = c;
@@ -200,13 +200,21 @@ std::vector<LegChoice> GridStart(const SpacingProblem& problem) {
     const double* hi = &upper[kVariablesPerLeg * i];
     BestChoice grid{judged, leg, LegChoice{}};
     constexpr int kCounts = 10, kSpeeds = 5, kRadii = 5;
+    const std::vector<double> shares = Shares(leg, problem.model.controller);
+    const int n = static_cast<int>(shares.size());
     for (int a = 0; a < kCounts; ++a) {
       const double x = std::round(std::exp(std::log(hi[0]) * a / (kCounts - 1)));
       for (int b = 0; b < kSpeeds; ++b)
-        for (int c = 0; c < kRadii; ++c)
-          for (double share : Shares(leg, problem.model.controller))
-            grid.Offer({std::clamp(x, lo[0], hi[0]), lo[1] + (hi[1] - lo[1]) * b / (kSpeeds - 1),
-                        lo[2] + (hi[2] - lo[2]) * c / (kRadii - 1), share});
+        for (int c = 0; c < kRadii; ++c) {
+          LegChoice choice{std::clamp(x, lo[0], hi[0]), lo[1] + (hi[1] - lo[1]) * b / (kSpeeds - 1),
+                           lo[2] + (hi[2] - lo[2]) * c / (kRadii - 1), shares[0]};
+          std::array<LegObjective, 2> at;  // a point at each share, both from one evaluation
+          judged.model.LegAtShares(leg, choice, problem.smoothness_weight_m_per_deg, shares.data(), n, at.data());
+          for (int k = 0; k < n; ++k) {
+            choice.velocity_share = shares[static_cast<std::size_t>(k)];
+            grid.Offer(choice, at[static_cast<std::size_t>(k)].value);
+          }
+        }
     }
     out[i] = grid.best;
   }, team.get());
@@ -216,8 +224,10 @@ std::vector<LegChoice> GridStart(const SpacingProblem& problem) {
 // Integer counts and a definite primitive per leg: the better (on the model) of floor and ceil,
 // and of the two primitives; speed and radius kept to the millimetre.
 std::vector<LegChoice> Round(const SpacingProblem& problem, const std::vector<LegChoice>& relaxed) {
-  std::vector<LegChoice> out;
-  for (std::size_t i = 0; i < relaxed.size(); ++i) {
+  std::vector<LegChoice> out(relaxed.size());
+  std::unique_ptr<control::WorkerTeam> team;
+  if (problem.model.EvaluationsPayForThreads(relaxed.size())) team = std::make_unique<control::WorkerTeam>();
+  ForEachLeg(relaxed.size(), [&](int i) {
     const LegGeometry& leg = (*problem.legs)[i];
     LegChoice base = relaxed[i];
     base.speed_mps = std::clamp(std::round(base.speed_mps * 1000.0) / 1000.0, leg.min_speed_mps, leg.max_speed_mps);
@@ -226,25 +236,28 @@ std::vector<LegChoice> Round(const SpacingProblem& problem, const std::vector<Le
     BestChoice rounded{problem, leg, base};
     const double lo = std::clamp(std::floor(relaxed[i].segments), 1.0, leg.max_segments);
     const double hi = std::clamp(std::ceil(relaxed[i].segments), 1.0, leg.max_segments);
-    for (double x : {lo, hi}) {
-      for (double share : Shares(leg, problem.model.controller)) {
-        LegChoice c = base;
-        c.segments = x;
-        c.velocity_share = share;
-        rounded.Offer(c);
+    const std::vector<double> shares = Shares(leg, problem.model.controller);
+    const int n = static_cast<int>(shares.size());
+    for (int end = 0; end < (hi > lo ? 2 : 1); ++end) {  // an integer count is offered once
+      const double x = end == 0 ? lo : hi;
+      LegChoice c = base;
+      c.segments = x;
+      std::array<LegObjective, 2> at;  // the count at each share, both from one evaluation
+      problem.model.LegAtShares(leg, c, problem.smoothness_weight_m_per_deg, shares.data(), n, at.data());
+      for (int k = 0; k < n; ++k) {
+        c.velocity_share = shares[static_cast<std::size_t>(k)];
+        rounded.Offer(c, at[static_cast<std::size_t>(k)].value);
       }
       // With the plant-aware model the composite may also fly a velocity leg through the apex
       // without its guard, where the model says the plant lets it (no trap: the dynamic plant).
       if (problem.model.plant_aware && problem.model.controller == control::ControllerKind::kComposite) {
-        LegChoice c = base;
-        c.segments = x;
         c.velocity_share = 1.0;
         c.guarded = false;
         rounded.Offer(c);
       }
     }
-    out.push_back(rounded.best);
-  }
+    out[static_cast<std::size_t>(i)] = rounded.best;
+  }, team.get());
   return out;
 }
 

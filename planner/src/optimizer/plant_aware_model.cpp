@@ -247,8 +247,25 @@ static_assert(std::size(kPlantChoiceInputs) + std::size(kSharedChoiceInputs) == 
 
 LegObjective PlantAwareModel::Leg(const LegGeometry& leg, const PreparedLeg& prepared, const LegChoice& choice,
                                   const std::vector<model::PlantParams>& plants, double w, bool derivatives) const {
+  const std::array<PrimitiveObjective, 2> values = Primitives(leg, prepared, choice, plants, w, derivatives);
+  return BlendPrimitives(values[0], values[1], choice.velocity_share);
+}
+
+void PlantAwareModel::LegAtShares(const LegGeometry& leg, const PreparedLeg& prepared, const LegChoice& choice,
+                                  const std::vector<model::PlantParams>& plants, double w, const double* shares,
+                                  int count, LegObjective* out) const {
+  // The primitives do not depend on the share: evaluated once, blended per share (the same bits
+  // as Leg() at each share).
+  const std::array<PrimitiveObjective, 2> values = Primitives(leg, prepared, choice, plants, w, false);
+  for (int i = 0; i < count; ++i) out[i] = BlendPrimitives(values[0], values[1], shares[i]);
+}
+
+std::array<PrimitiveObjective, 2> PlantAwareModel::Primitives(const LegGeometry& leg, const PreparedLeg& prepared,
+                                                              const LegChoice& choice,
+                                                              const std::vector<model::PlantParams>& plants, double w,
+                                                              bool derivatives) const {
   const LegNetwork* nets[2] = {&velocity, &position};
-  PrimitiveObjective values[2];
+  std::array<PrimitiveObjective, 2> values;
   thread_local LegNetwork::HiddenState shared;
   // Each plant's choice inputs (thread-local: no allocation in Ipopt's loop once grown).
   thread_local std::vector<std::array<NetworkInput, kChoiceInputs>> in;
@@ -266,7 +283,7 @@ LegObjective PlantAwareModel::Leg(const LegGeometry& leg, const PreparedLeg& pre
                             static_cast<int>(std::size(kPlantChoiceInputs)), derivatives);
     });
   }
-  return BlendPrimitives(values[0], values[1], choice.velocity_share);
+  return values;
 }
 
 namespace {

@@ -47,6 +47,21 @@ struct Predictor {
     return it != prepared.end() ? plant_aware->Leg(leg, it->second, choice, *band, weight_m_per_deg, derivatives)
                                 : plant_aware->Leg(leg, choice, *band, controller, weight_m_per_deg);
   }
+  // Leg()'s values (no derivatives) at `count` velocity shares of one choice: a prepared leg's
+  // primitives are evaluated once for all of them.
+  void LegAtShares(const LegGeometry& leg, const LegChoice& choice, double weight_m_per_deg, const double* shares,
+                   int count, LegObjective* out) const {
+    const auto it = plant_aware && choice.guarded ? prepared.find(&leg) : prepared.end();
+    if (it != prepared.end()) {
+      plant_aware->LegAtShares(leg, it->second, choice, *band, weight_m_per_deg, shares, count, out);
+      return;
+    }
+    for (int i = 0; i < count; ++i) {
+      LegChoice c = choice;
+      c.velocity_share = shares[i];
+      out[i] = Leg(leg, c, weight_m_per_deg, false);
+    }
+  }
   // Whether evaluating this many legs is worth a team of threads: the plant-aware model's legs
   // (two networks over a band of plants, about 15 us each) from kParallelLegs on; the per-plan
   // model's (a few polynomials, well under a microsecond) never.

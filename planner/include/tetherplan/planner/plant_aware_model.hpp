@@ -17,6 +17,7 @@
 // docs/results.md) costs more than any error it could fly with.
 #pragma once
 
+#include <array>
 #include <map>
 #include <string>
 #include <utility>
@@ -92,6 +93,17 @@ struct PlantAwareModel {
   // without `derivatives` only the values are filled.
   LegObjective Leg(const LegGeometry& leg, const PreparedLeg& prepared, const LegChoice& choice,
                    const std::vector<model::PlantParams>& plants, double weight_m_per_deg, bool derivatives) const;
+  // Leg()'s values at `count` velocity shares of one choice (out[i] at shares[i]), both
+  // primitives evaluated once: a grid that offers each point at both shares pays for one.
+  void LegAtShares(const LegGeometry& leg, const PreparedLeg& prepared, const LegChoice& choice,
+                   const std::vector<model::PlantParams>& plants, double weight_m_per_deg, const double* shares,
+                   int count, LegObjective* out) const;
+
+ private:
+  // Each primitive's band mean (0 velocity, 1 position) from a prepared leg.
+  std::array<PrimitiveObjective, 2> Primitives(const LegGeometry& leg, const PreparedLeg& prepared,
+                                               const LegChoice& choice, const std::vector<model::PlantParams>& plants,
+                                               double weight_m_per_deg, bool derivatives) const;
 };
 
 std::string PlantAwareModelToJson(const PlantAwareModel& model);
