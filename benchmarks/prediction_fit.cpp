@@ -66,6 +66,10 @@ struct Totals {
   double rel_sum = 0, worst = 0, spearman_sum = 0;
   int plans = 0, missions = 0;
   std::string worst_name;
+  // The plans `plan` writes, apart: where Ipopt lands, the model may be optimistic (the winner's
+  // curse) though it is right on the uniform plans.
+  double optimised_signed_sum = 0;
+  int optimised = 0, optimised_below = 0;
 };
 
 void Evaluate(const char* physics, const tp::planner::PlantAwareModel& model, const std::vector<Mission>& missions,
@@ -84,6 +88,7 @@ void Evaluate(const char* physics, const tp::planner::PlantAwareModel& model, co
       std::vector<tp::planner::LegGeometry> legs;
       tp::control::WaypointList waypoints;
       std::vector<int> first;
+      bool optimised = false;  // the plan `plan` writes
     };
     std::vector<Candidate> plans;
     for (auto controller : {tp::control::ControllerKind::kPosition, tp::control::ControllerKind::kVelocity,
@@ -113,8 +118,10 @@ void Evaluate(const char* physics, const tp::planner::PlantAwareModel& model, co
       r.plant = nominal;
       r.seed = 1;
       r.safety.trials = 0;
+      r.optimizer.model = &model;  // the model under test plans it too (the shipped one by default)
       const tp::planner::Plan plan = tp::planner::MakePlan(r).plan;
       Candidate c;
+      c.optimised = true;
       c.controller = tp::control::ControllerKind::kComposite;
       c.name = "composite " + plan.selected;
       c.legs = tp::planner::DescribeLegs(plan.reference, c.controller, guard, nominal, tp::planner::LegBounds{});
@@ -184,6 +191,11 @@ void Evaluate(const char* physics, const tp::planner::PlantAwareModel& model, co
       const double rel = complete ? std::abs(predicted - a.objective) / a.objective : 0.0;
       rel_sum += rel;
       compared += complete ? 1 : 0;
+      if (c.optimised && complete) {
+        ++t.optimised;
+        t.optimised_signed_sum += (predicted - a.objective) / a.objective;
+        t.optimised_below += predicted < a.objective ? 1 : 0;
+      }
       if (rel > worst) {
         worst = rel;
         worst_name = c.name;
@@ -258,6 +270,11 @@ int main(int argc, char** argv) {
                   "worst %.1f %% (%s), Spearman within a mission %.2f (mean)\n",
                   kind, t == &suite_t ? "suite" : "held-out paths", t->plans, t->missions, trials,
                   100.0 * t->rel_sum / t->plans, 100.0 * t->worst, t->worst_name.c_str(), t->spearman_sum / t->missions);
+    for (const auto* t : {&suite_t, &gen_t})
+      std::printf("%s %s: the %d plans `plan` writes (of them): mean (predicted - flown) / flown %+.1f %%, "
+                  "predicted below flown in %d\n",
+                  kind, t == &suite_t ? "suite" : "held-out paths", t->optimised,
+                  100.0 * t->optimised_signed_sum / std::max(t->optimised, 1), t->optimised_below);
   }
   return 0;
 }
