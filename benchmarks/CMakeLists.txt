@@ -16,3 +16,10 @@ add_executable(tetherplan_prediction_fit prediction_fit.cpp)
 target_link_libraries(tetherplan_prediction_fit PRIVATE tetherplan_cli_core)
 target_include_directories(tetherplan_prediction_fit PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
 tetherplan_warnings(tetherplan_prediction_fit)
+
+# How much of a cluttered space the straight tether lets `plan` reach, against a free-flying UAV
+# with the same length limit (issue 22's first measurement; docs/planner.md).
+add_executable(tetherplan_reachability reachability.cpp)
+target_compile_definitions(tetherplan_reachability PRIVATE TETHERPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(tetherplan_reachability PRIVATE tetherplan::planner tetherplan_ompl)
+tetherplan_warnings(tetherplan_reachability)

@@ -102,7 +102,12 @@ std::optional<Violation> CheckObstacle(const Scene& scene, const Obstacle& o, in
                          "the motion brings the UAV within " +
                              Num(std::max(0.0, clearance + scene.uav_radius_m + margin)) + " m of " + name +
                              " < uav_radius " + Num(scene.uav_radius_m) + " m" +
-                             (margin > 0.0 ? " + tracking margin " + Num(margin) + " m" : std::string())};
+                             (margin > 0.0 ? " + tracking margin " + Num(margin) + " m" : std::string()) +
+                             // A point this close is valid (CheckPoint), but a motion must keep the
+                             // tolerance its sphere tracing steps by: say so, or the message reads
+                             // as if 0.2505 < 0.25.
+                             (clearance >= 0.0 ? " + the motion check's contact tolerance " + Num(kContactToleranceM) + " m"
+                                               : std::string())};
       if (s >= length) break;
       s = std::min(length, s + step_scale * clearance);
     }

@@ -67,7 +67,7 @@ TEST_P(RandomQueries, AtLeast95PercentExactAndNoViolations) {
   EXPECT_EQ(violations, 0) << GetParam();
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, RandomQueries, ::testing::Values("default", "studio_pillar.json", "tether_wall.json"),
+INSTANTIATE_TEST_SUITE_P(Scenes, RandomQueries, ::testing::Values("default", "studio_pillar.json", "tether_wall.json", "cluttered.json"),
                          [](const auto& param_info) { return param_info.param.substr(0, param_info.param.find('.')); });
 
 TEST(Detour, ImpossibleQueryReturnsWithinItsTimeLimit) {

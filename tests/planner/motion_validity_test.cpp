@@ -104,6 +104,24 @@ TEST(CheckMotion, LimitsAlongTheSegment) {
   EXPECT_FALSE(CheckMotion(s, {1.5, 1.0, -1.5}, {1.5, 1.0, 1.5}));
 }
 
+// Regression (found by benchmarks/reachability.cpp): a goal 0.2505 m from a box is a valid point
+// (CheckPoint: the sphere of 0.25 m clears it), but a motion keeps 1 mm more, and its message read
+// "within 0.2505 m of obstacles[0] < uav_radius 0.25 m".  It now names the tolerance.
+TEST(CheckMotion, AMotionIntoTheContactToleranceNamesIt) {
+  Scene s;
+  s.obstacles.push_back(Obstacle::Box({1.0, 0.0, 1.0}, {2.0, 1.0, 2.0}));
+  const Vec3 goal(0.7495, 0.5, 1.5);  // 0.2505 m from the box's face x = 1
+  EXPECT_FALSE(CheckPoint(s, goal));
+  const auto v = CheckMotion(s, {-0.5, 0.5, 1.5}, goal);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->kind, Violation::Kind::kObstacle);
+  EXPECT_NE(v->message.find("contact tolerance 0.001 m"), std::string::npos) << v->message;
+  // A motion that does reach into the sphere's radius keeps the plain message.
+  const auto w = CheckMotion(s, {-0.5, 0.5, 1.5}, {0.8, 0.5, 1.5});
+  ASSERT_TRUE(w);
+  EXPECT_EQ(w->message.find("tolerance"), std::string::npos) << w->message;
+}
+
 TEST(DenseRecheck, FindsTheFirstFailureAlongThePath) {
   Scene s;
   const auto f = DenseRecheck(s, {{1.5, 1.0, -1.5}, {1.5, 1.0, 1.5}, {0.0, 1.0, 1.5}, {0.0, 1.0, -1.5}});
