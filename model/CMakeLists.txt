@@ -1,9 +1,11 @@
 # tetherplan::model — tether kinematics (the paper's Eq. 1, 2, 6), polyline geometry, and the
-# simulated tether plants (kinematic and dynamic) with their shared sensing.
+# simulated tether plants (kinematic and dynamic) with their shared sensing, and the taut tether
+# round obstacle edges (tether_chain.hpp).
 tetherplan_add_module(model SOURCES
   src/error.cpp
   src/kinematics.cpp
   src/polyline.cpp
+  src/tether_chain.cpp
   src/random.cpp
   src/plant_params.cpp
   src/plant_params_json.cpp

@@ -12,7 +12,7 @@ endfunction()
 
 tetherplan_test(model_tests
   SOURCES model/kinematics_test.cpp model/polyline_test.cpp model/plant_test.cpp model/dynamic_plant_test.cpp model/plant_params_test.cpp
-          model/plant_band_test.cpp model/text_test.cpp model/alloc_counter.cpp
+          model/plant_band_test.cpp model/text_test.cpp model/tether_chain_test.cpp model/alloc_counter.cpp
   LIBS tetherplan::model)
 tetherplan_test(control_tests
   SOURCES control/position_controller_test.cpp control/velocity_controller_test.cpp

@@ -1,0 +1,136 @@
+// The taut tether round obstacle edges (tether_chain.hpp): the shortest path through its edges,
+// checked against brute force, against the optimality condition at every contact and against
+// the closed form of one edge; its last segment in the paper's coordinates.
+#include "tetherplan/model/tether_chain.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tetherplan/model/random.hpp"
+
+namespace tetherplan::model {
+namespace {
+
+Vec3 RandomPoint(Rng& rng, double half) {
+  return Vec3(half * (2.0 * rng.Uniform01() - 1.0), half * rng.Uniform01(), half * (2.0 * rng.Uniform01() - 1.0));
+}
+
+double LengthThrough(const std::vector<Vec3>& points, const Vec3& uav) {
+  double l = 0.0;
+  Vec3 p = Vec3::Zero();
+  for (const Vec3& c : points) {
+    l += (c - p).norm();
+    p = c;
+  }
+  return l + (uav - p).norm();
+}
+
+TEST(TautChain, WithoutContactsIsTheStraightTether) {
+  const Vec3 uav(1.5, 1.0, -1.5);
+  const TetherChain chain = TautChain({}, uav);
+  EXPECT_TRUE(chain.contacts.empty());
+  EXPECT_DOUBLE_EQ(chain.length_m, uav.norm());
+  EXPECT_EQ(chain.VirtualReel(), Vec3::Zero());
+  const TetherState q = LastSegmentState(chain, uav), straight = ToTether(uav).state;
+  EXPECT_DOUBLE_EQ(q.length, straight.length);
+  EXPECT_DOUBLE_EQ(q.elevation, straight.elevation);
+  EXPECT_DOUBLE_EQ(q.azimuth, straight.azimuth);
+}
+
+// Round one edge the shortest length has a closed form: unfold the two segments into a plane.
+TEST(TautChain, RoundOneEdgeMatchesTheUnfoldedStraightLine) {
+  Rng rng(21);
+  int interior = 0;
+  for (int k = 0; k < 500; ++k) {
+    const ContactEdge edge{RandomPoint(rng, 3.0), RandomPoint(rng, 3.0)};
+    const Vec3 uav = RandomPoint(rng, 5.0);
+    const TetherChain chain = TautChain({edge}, uav);
+    ASSERT_EQ(chain.contacts.size(), 1u);
+    ASSERT_GE(chain.at[0], 0.0);
+    ASSERT_LE(chain.at[0], 1.0);
+    // Dense search along the edge: never shorter than the chain (1 um of slack for the grid).
+    double best = 1e300;
+    for (int j = 0; j <= 20000; ++j) {
+      const Vec3 c = edge.a + (edge.b - edge.a) * (j / 20000.0);
+      best = std::min(best, c.norm() + (uav - c).norm());
+    }
+    EXPECT_LE(chain.length_m, best + 1e-12);
+    EXPECT_NEAR(chain.length_m, best, 1e-6);
+    if (chain.at[0] > 1e-6 && chain.at[0] < 1.0 - 1e-6) {
+      // Inside the edge: the unfolded distance sqrt((s_B - s_A)^2 + (h_A + h_B)^2).
+      const Vec3 e = (edge.b - edge.a).normalized();
+      const Vec3 da = -edge.a, db = uav - edge.a;
+      const double sa = da.dot(e), sb = db.dot(e);
+      const double ha = (da - sa * e).norm(), hb = (db - sb * e).norm();
+      EXPECT_NEAR(chain.length_m, std::hypot(sb - sa, ha + hb), 1e-9);
+      ++interior;
+    }
+  }
+  EXPECT_GT(interior, 100);
+}
+
+// Through several edges: no choice of points on the edges is shorter, and at every contact inside
+// its edge the tether's pulls on it along the edge cancel (the condition of a minimum).
+TEST(TautChain, ThroughSeveralEdgesNothingIsShorterAndThePullsCancelAlongEachEdge) {
+  Rng rng(22);
+  int interior = 0, most_sweeps = 0;
+  for (int k = 0; k < 300; ++k) {
+    const int n = 1 + k % 4;
+    std::vector<ContactEdge> edges;
+    for (int i = 0; i < n; ++i) edges.push_back({RandomPoint(rng, 4.0), RandomPoint(rng, 4.0)});
+    const Vec3 uav = RandomPoint(rng, 6.0);
+    const TetherChain chain = TautChain(edges, uav);
+    ASSERT_EQ(static_cast<int>(chain.contacts.size()), n);
+    EXPECT_LT(chain.sweeps, 10000) << "chain " << k << " did not settle";
+    most_sweeps = std::max(most_sweeps, chain.sweeps);
+    EXPECT_NEAR(chain.length_m, LengthThrough(chain.contacts, uav), 1e-12);
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<Vec3> other;
+      for (int i = 0; i < n; ++i) {
+        const double t = std::clamp(chain.at[i] + 0.2 * (rng.Uniform01() - 0.5), 0.0, 1.0);
+        other.push_back(edges[i].a + (edges[i].b - edges[i].a) * t);
+      }
+      ASSERT_GE(LengthThrough(other, uav), chain.length_m - 1e-9) << "chain " << k;
+    }
+    for (int i = 0; i < n; ++i) {
+      const double t = chain.at[i];
+      if (t < 1e-6 || t > 1.0 - 1e-6) continue;
+      const Vec3 before = i == 0 ? Vec3::Zero() : chain.contacts[i - 1];
+      const Vec3 after = i + 1 == n ? uav : chain.contacts[i + 1];
+      const Vec3 c = chain.contacts[i];
+      if ((c - before).norm() < 1e-6 || (after - c).norm() < 1e-6) continue;
+      const Vec3 e = (edges[i].b - edges[i].a).normalized();
+      const double pull = ((before - c).normalized() + (after - c).normalized()).dot(e);
+      EXPECT_NEAR(pull, 0.0, 1e-6) << "chain " << k << " contact " << i;
+      ++interior;
+    }
+  }
+  EXPECT_GT(interior, 200);
+  RecordProperty("most_sweeps", most_sweeps);
+}
+
+TEST(TautChain, TheLastSegmentIsThePapersTetherAboutTheLastContact) {
+  // A tether from the reel over the top edge of a wall 1 m in front of it, to a UAV behind the wall.
+  const ContactEdge top{{-1.0, 1.5, 1.0}, {1.0, 1.5, 1.0}};
+  const Vec3 uav(0.5, 1.0, 2.5);
+  const TetherChain chain = TautChain({top}, uav);
+  ASSERT_EQ(chain.contacts.size(), 1u);
+  // The contact is on the edge.
+  EXPECT_NEAR(chain.contacts[0].y(), 1.5, 1e-12);
+  EXPECT_NEAR(chain.contacts[0].z(), 1.0, 1e-12);
+  const TetherState q = LastSegmentState(chain, uav);
+  const Vec3 back = chain.VirtualReel() + ToCartesian(q);
+  EXPECT_NEAR((back - uav).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(q.length, (uav - chain.contacts[0]).norm(), 1e-12);
+  EXPECT_LT(q.elevation, 0.0);  // the last segment hangs down behind the wall
+  EXPECT_NEAR(chain.WrappedLength(uav), chain.contacts[0].norm(), 1e-12);
+  EXPECT_GT(BendAngle(chain, uav, 0), 0.3);
+  // Raised above the wall's line of sight the tether runs straight over the edge: nothing bends.
+  const Vec3 above = 3.0 * chain.contacts[0];
+  EXPECT_NEAR(BendAngle(TautChain({top}, above), above, 0), 0.0, 1e-6);
+  EXPECT_NEAR(TautChain({top}, above).length_m, above.norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace tetherplan::model
