@@ -7,8 +7,11 @@
 //     alone is asked);
 //   - a free-flying UAV reaches it with the same length limit: OMPL's RRTConnect in R^3, its states
 //     the UAV sphere clear of every obstacle, above the height limit and within max_length of the
-//     reel (the tether ignored), from the same start.
-// The last is what issue 22 measures a planner with tether contacts against (>= 95 % of it).
+//     reel (the tether ignored), from the same start;
+//   - a tether bent round the obstacles' edges reaches it: planner::ContactGraph finds a clear
+//     chain of contacts within max_length whose last segment is outside the cone above its last
+//     contact (the geometry only: the motion there along the chain is not planned yet).
+// The free-flying UAV is what issue 22 measures a planner with tether contacts against (>= 95 %).
 //
 // Usage: tetherplan_reachability [--goals N] [--seed S] [--scene FILE.json]... [--held-out K]
 // (default: 100 goals per scene, seed 1, data/scenes/cluttered.json and one generated scene).
@@ -27,6 +30,7 @@
 
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/contact_chain.hpp"
 #include "tetherplan/planner/detour.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/planner.hpp"
@@ -147,13 +151,21 @@ bool PlanReaches(const tp::planner::Scene& scene, const Vec3& goal, std::uint64_
 void Measure(const std::string& name, const tp::planner::Scene& scene, int n, std::uint64_t seed) {
   const auto begin = std::chrono::steady_clock::now();
   const std::vector<Vec3> goals = DrawGoals(scene, n, seed);
-  int straight_clear = 0, planned = 0, untethered = 0, planned_not_untethered = 0;
+  const tp::planner::ContactGraph graph(scene);
+  const double graph_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  int straight_clear = 0, planned = 0, untethered = 0, planned_not_untethered = 0, chained = 0, most_contacts = 0;
   for (int k = 0; k < n; ++k) {
     const Vec3& g = goals[static_cast<std::size_t>(k)];
     const bool clear = !tp::planner::CheckPoint(scene, g).has_value();
     std::string why;
     const bool plan = clear && PlanReaches(scene, g, tp::model::DeriveSeed(seed, static_cast<std::uint64_t>(k)), &why);
     const bool free = UntetheredReaches(scene, g, 0.5);
+    const tp::planner::ContactGraph::Chain chain = graph.ShortestTo(g);
+    if (!chain.found && static_cast<int>(k) - chained < 3)
+      std::fprintf(stderr, "%s: goal (%.2f, %.2f, %.2f) has no chain of contacts: %s\n", name.c_str(), g.x(), g.y(),
+                   g.z(), chain.why.c_str());
+    chained += chain.found;
+    if (chain.found) most_contacts = std::max(most_contacts, static_cast<int>(chain.edges.size()));
     // The few goals whose straight tether is clear and `plan` still refuses, on stderr: why.
     if (clear && !plan && straight_clear - planned < 3)
       std::fprintf(stderr, "%s: goal (%.2f, %.2f, %.2f) refused: %s\n", name.c_str(), g.x(), g.y(), g.z(), why.c_str());
@@ -163,9 +175,12 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int n, st
     planned_not_untethered += plan && !free;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-  std::printf("| %s | %zu | %d | %.1f %% | %.1f %% | %.1f %% | %.1f %% | %d | %.0f s |\n", name.c_str(),
-              scene.obstacles.size(), n, 100.0 * straight_clear / n, 100.0 * planned / n, 100.0 * untethered / n,
-              untethered > 0 ? 100.0 * planned / untethered : 0.0, planned_not_untethered, seconds);
+  std::printf("| %s | %zu | %d | %.1f %% | %.1f %% | %.1f %% | %.1f %% | %d | %.1f %% (%.1f %%, up to %d contacts) | "
+              "%zu points, %.1f s | %.0f s |\n",
+              name.c_str(), scene.obstacles.size(), n, 100.0 * straight_clear / n, 100.0 * planned / n,
+              100.0 * untethered / n, untethered > 0 ? 100.0 * planned / untethered : 0.0, planned_not_untethered,
+              100.0 * chained / n, untethered > 0 ? 100.0 * chained / untethered : 0.0, most_contacts, graph.points(),
+              graph_s, seconds);
   std::fflush(stdout);
 }
 
@@ -185,7 +200,8 @@ int main(int argc, char** argv) {
   tp::planner::ConfigureOmpl(seed);
   std::printf(
       "| scene | obstacles | goals | straight tether clear at the goal | `plan` reaches | a free-flying UAV "
-      "reaches | `plan` / free-flying | `plan` only | time |\n|---|---|---|---|---|---|---|---|---|\n");
+      "reaches | `plan` / free-flying | `plan` only | a chain of contacts reaches (of free-flying) | its graph | time |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& file : scene_files) {
     const tp::planner::Scene scene = tp::planner::ParseSceneJson(tp::planner::ReadTextFile(file, 1u << 20), file);
     Measure(file.substr(file.find_last_of('/') + 1), scene, goals, seed);

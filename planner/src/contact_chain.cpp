@@ -1,0 +1,162 @@
+#include "tetherplan/planner/contact_chain.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tetherplan::planner {
+
+namespace {
+
+using model::ContactEdge;
+
+// The edges a box offers, `offset` outside it; none under the ground, vertical ones from it.
+void BoxEdges(const Obstacle& o, double offset, std::vector<ContactEdge>& out) {
+  const Vec3 lo = o.min - Vec3::Constant(offset), hi = o.max + Vec3::Constant(offset);
+  const double floor = std::max(lo.y(), 0.0);
+  const double ys[2] = {lo.y(), hi.y()}, xs[2] = {lo.x(), hi.x()}, zs[2] = {lo.z(), hi.z()};
+  for (double y : ys) {
+    if (y < 0.0) continue;
+    for (double z : zs) out.push_back({Vec3(lo.x(), y, z), Vec3(hi.x(), y, z)});
+    for (double x : xs) out.push_back({Vec3(x, y, lo.z()), Vec3(x, y, hi.z())});
+  }
+  for (double x : xs)
+    for (double z : zs) out.push_back({Vec3(x, floor, z), Vec3(x, hi.y(), z)});
+}
+
+// A vertical cylinder's: the octagonal prism round it (its faces `offset` outside the circle).
+void CylinderEdges(const Obstacle& o, double offset, std::vector<ContactEdge>& out) {
+  constexpr int kSides = 8;
+  const double r = (o.radius + offset) / std::cos(M_PI / kSides);
+  const double bottom = std::max(o.base.y(), 0.0), top = o.base.y() + o.height + offset;
+  auto corner = [&](int k, double y) {
+    const double a = 2.0 * M_PI * k / kSides;
+    return Vec3(o.base.x() + r * std::sin(a), y, o.base.z() + r * std::cos(a));
+  };
+  for (int k = 0; k < kSides; ++k) {
+    out.push_back({corner(k, bottom), corner(k, top)});
+    out.push_back({corner(k, top), corner(k + 1, top)});  // the rim, for a tether over the top
+  }
+}
+
+}  // namespace
+
+bool ContactGraph::Clear(const Vec3& a, const Vec3& b) const {
+  if (a.y() < 0.0 || b.y() < 0.0) return false;
+  for (const Obstacle& o : scene_.obstacles)
+    if (o.IntersectsSegment(a, b)) return false;
+  return true;
+}
+
+ContactGraph::ContactGraph(const Scene& scene, const ContactChainOptions& options) : scene_(scene) {
+  for (const Obstacle& o : scene_.obstacles) {
+    if (o.type == Obstacle::Type::kBox)
+      BoxEdges(o, options.edge_offset_m, edges_);
+    else
+      CylinderEdges(o, options.edge_offset_m, edges_);
+  }
+  for (std::size_t e = 0; e < edges_.size(); ++e) {
+    const Vec3 d = edges_[e].b - edges_[e].a;
+    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / options.edge_spacing_m)));
+    for (int j = 0; j <= n; ++j) {
+      const Vec3 p = edges_[e].a + d * (static_cast<double>(j) / n);
+      // A point inside another solid (boxes that touch) is no place for a tether.
+      bool inside = false;
+      for (const Obstacle& o : scene_.obstacles) inside = inside || o.Distance(p) <= 0.0;
+      if (!inside) points_.push_back({p, static_cast<int>(e)});
+    }
+  }
+  // Dijkstra from the reel over the points (dense: every pair may see each other), each pair's
+  // visibility tested only when it would improve the far point.
+  const std::size_t n = points_.size();
+  const double inf = std::numeric_limits<double>::infinity();
+  distance_.assign(n, inf);
+  previous_.assign(n, -1);
+  std::vector<char> done(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (Clear(Vec3::Zero(), points_[i].at)) distance_[i] = points_[i].at.norm();
+  for (std::size_t round = 0; round < n; ++round) {
+    std::size_t u = n;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!done[i] && distance_[i] < inf && (u == n || distance_[i] < distance_[u])) u = i;
+    if (u == n || distance_[u] > scene_.max_length_m) break;
+    done[u] = 1;
+    for (std::size_t v = 0; v < n; ++v) {
+      if (done[v]) continue;
+      const double through = distance_[u] + (points_[v].at - points_[u].at).norm();
+      if (through < distance_[v] && Clear(points_[u].at, points_[v].at)) {
+        distance_[v] = through;
+        previous_[v] = static_cast<int>(u);
+      }
+    }
+  }
+}
+
+ContactGraph::Chain ContactGraph::ShortestTo(const Vec3& goal) const {
+  Chain out;
+  const double cone = 0.5 * M_PI - scene_.singular_cone_half_angle_deg * M_PI / 180.0;
+  auto outside_cone = [&](const Vec3& reel) {
+    const Vec3 d = goal - reel;
+    return std::atan2(d.y(), std::hypot(d.x(), d.z())) <= cone;
+  };
+  if (Clear(Vec3::Zero(), goal)) {
+    out.tether = model::TautChain({}, goal);
+    out.found = out.tether.length_m <= scene_.max_length_m && outside_cone(Vec3::Zero());
+    if (!out.found) out.why = "the straight tether is longer than max_length or inside the cone";
+    return out;
+  }
+  // The best last contact: the shortest way there and a clear last segment outside its cone.
+  int best = -1;
+  double best_length = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const double length = distance_[i] + (goal - points_[i].at).norm();
+    if (length < best_length && length <= scene_.max_length_m && outside_cone(points_[i].at) &&
+        Clear(points_[i].at, goal)) {
+      best = static_cast<int>(i);
+      best_length = length;
+    }
+  }
+  if (best < 0) {
+    out.why = "no chain of contacts within max_length reaches it";
+    return out;
+  }
+  // The graph's chain, reel side first; consecutive points on one edge are one contact.
+  std::vector<int> path;
+  for (int i = best; i >= 0; i = previous_[static_cast<std::size_t>(i)]) path.push_back(i);
+  std::reverse(path.begin(), path.end());
+  std::vector<Vec3> graph_points;
+  std::vector<double> graph_at;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const Point& p = points_[static_cast<std::size_t>(path[k])];
+    if (!out.edges.empty() && k > 0 && points_[static_cast<std::size_t>(path[k - 1])].edge == p.edge) {
+      graph_points.back() = p.at;  // further along the same edge: the later point stands for both
+    } else {
+      out.edges.push_back(edges_[static_cast<std::size_t>(p.edge)]);
+      graph_points.push_back(p.at);
+    }
+  }
+  // Tightened on its edges, kept if every segment stays clear and its last outside the cone.
+  const model::TetherChain taut = model::TautChain(out.edges, goal);
+  bool clear = outside_cone(taut.VirtualReel());
+  Vec3 from = Vec3::Zero();
+  for (const Vec3& c : taut.contacts) {
+    clear = clear && Clear(from, c);
+    from = c;
+  }
+  clear = clear && Clear(from, goal);
+  if (clear && taut.length_m <= best_length + 1e-9) {
+    out.tether = taut;
+    out.tightened = true;
+  } else {
+    out.tether.contacts = graph_points;
+    out.tether.length_m = best_length;
+    for (std::size_t k = 0; k < graph_points.size(); ++k) {
+      const Vec3 d = out.edges[k].b - out.edges[k].a;
+      out.tether.at.push_back(d.squaredNorm() > 0.0 ? (graph_points[k] - out.edges[k].a).dot(d) / d.squaredNorm() : 0.0);
+    }
+  }
+  out.found = true;
+  return out;
+}
+
+}  // namespace tetherplan::planner

@@ -1,0 +1,102 @@
+// The contact chain (contact_chain.hpp): the shortest clear tether round a scene's edges, over a
+// wall in closed form, and over random goals in the cluttered scene every segment clear, within the
+// length limit and outside the cone.
+#include "tetherplan/planner/contact_chain.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/path_io.hpp"
+
+namespace tetherplan::planner {
+namespace {
+
+Scene LoadScene(const std::string& name) {
+  const char* root = std::getenv("TETHERPLAN_SOURCE_DIR");
+  if (!root) throw std::runtime_error("TETHERPLAN_SOURCE_DIR is not set");
+  const std::string path = std::string(root) + "/data/scenes/" + name;
+  return ParseSceneJson(ReadTextFile(path), path);
+}
+
+bool SegmentClear(const Scene& scene, const Vec3& a, const Vec3& b) {
+  for (const Obstacle& o : scene.obstacles)
+    if (o.IntersectsSegment(a, b)) return false;
+  return a.y() >= 0.0 && b.y() >= 0.0;
+}
+
+TEST(ContactGraph, AClearStraightTetherNeedsNoContact) {
+  const Scene scene = LoadScene("tether_wall.json");
+  const ContactGraph graph(scene);
+  const Vec3 goal(2.0, 1.5, 0.5);
+  const ContactGraph::Chain chain = graph.ShortestTo(goal);
+  ASSERT_TRUE(chain.found) << chain.why;
+  EXPECT_TRUE(chain.edges.empty());
+  EXPECT_DOUBLE_EQ(chain.tether.length_m, goal.norm());
+}
+
+// Over the low wall of tether_wall.json (x -1...1, y 0...1, z 1...1.3) to a goal behind it: the
+// tether bends over its two top edges (held 1 cm off), and the taut chain is the closed form.
+TEST(ContactGraph, OverAWallTheTetherBendsOverBothTopEdges) {
+  const Scene scene = LoadScene("tether_wall.json");
+  const ContactGraph graph(scene);
+  const Vec3 goal(0.0, 0.8, 2.0);
+  ASSERT_FALSE(SegmentClear(scene, Vec3::Zero(), goal));
+  const ContactGraph::Chain chain = graph.ShortestTo(goal);
+  ASSERT_TRUE(chain.found) << chain.why;
+  ASSERT_EQ(chain.edges.size(), 2u);
+  ASSERT_TRUE(chain.tightened);
+  const double expected = std::hypot(0.99, 1.01) + 0.32 + std::hypot(2.0 - 1.31, 1.01 - 0.8);
+  EXPECT_NEAR(chain.tether.length_m, expected, 1e-6);
+  EXPECT_NEAR(chain.tether.contacts[0].x(), 0.0, 1e-6);
+  EXPECT_NEAR(chain.tether.VirtualReel().z(), 1.31, 1e-9);
+}
+
+TEST(ContactGraph, EveryChainInTheClutteredSceneIsClearWithinTheLimitAndOutsideTheCone) {
+  const Scene scene = LoadScene("cluttered.json");
+  const ContactGraph graph(scene);
+  model::Rng rng(31);
+  int found = 0, bent = 0, tried = 0;
+  const double cone = 90.0 - scene.singular_cone_half_angle_deg;
+  while (tried < 300) {
+    const Vec3 g(6.0 * (2.0 * rng.Uniform01() - 1.0), 0.55 + 4.0 * rng.Uniform01(), 6.0 * (2.0 * rng.Uniform01() - 1.0));
+    bool inside = false;
+    for (const Obstacle& o : scene.obstacles) inside = inside || o.Distance(g) < scene.uav_radius_m;
+    if (inside || g.norm() > scene.max_length_m) continue;
+    ++tried;
+    const ContactGraph::Chain chain = graph.ShortestTo(g);
+    if (!chain.found) continue;
+    ++found;
+    bent += chain.edges.empty() ? 0 : 1;
+    Vec3 from = Vec3::Zero();
+    double length = 0.0;
+    for (const Vec3& c : chain.tether.contacts) {
+      EXPECT_TRUE(SegmentClear(scene, from, c));
+      length += (c - from).norm();
+      from = c;
+    }
+    EXPECT_TRUE(SegmentClear(scene, from, g));
+    length += (g - from).norm();
+    EXPECT_NEAR(chain.tether.length_m, length, 1e-9);
+    EXPECT_LE(chain.tether.length_m, scene.max_length_m + 1e-12);
+    EXPECT_GE(chain.tether.length_m, g.norm() - 1e-12);
+    const model::TetherState last = model::LastSegmentState(chain.tether, g);
+    EXPECT_LE(last.elevation * model::kRadToDeg, cone + 1e-9);
+  }
+  EXPECT_GT(found, 250);
+  EXPECT_GT(bent, 60);
+}
+
+TEST(ContactGraph, AGoalBeyondTheLengthRoundTheObstaclesIsNotFoundAndSaysWhy) {
+  Scene scene = LoadScene("tether_wall.json");
+  scene.max_length_m = 2.3;  // the goal is 2.15 m away in a straight line, 2.55 m over the wall
+  const ContactGraph graph(scene);
+  const ContactGraph::Chain chain = graph.ShortestTo({0.0, 0.8, 2.0});
+  EXPECT_FALSE(chain.found);
+  EXPECT_NE(chain.why.find("max_length"), std::string::npos) << chain.why;
+}
+
+}  // namespace
+}  // namespace tetherplan::planner
