@@ -86,3 +86,98 @@ double BendAngle(const TetherChain& chain, const Vec3& uav, std::size_t i) {
 }
 
 }  // namespace tetherplan::model
+
+namespace tetherplan::model {
+
+namespace {
+
+// Where the segment [a, b] meets the triangle (p, q, r), as the fraction along the segment; < 0
+// when it does not (Moller-Trumbore, the segment's ends and the triangle's edges included).
+double SegmentMeetsTriangle(const Vec3& a, const Vec3& b, const Vec3& p, const Vec3& q, const Vec3& r) {
+  const Vec3 d = b - a, e1 = q - p, e2 = r - p;
+  const Vec3 h = d.cross(e2);
+  const double det = e1.dot(h);
+  const double scale = d.norm() * e1.norm() * e2.norm();
+  if (!(std::abs(det) > 1e-12 * scale)) return -1.0;  // parallel to the triangle's plane
+  const Vec3 s = a - p;
+  const double u = s.dot(h) / det;
+  if (u < 0.0 || u > 1.0) return -1.0;
+  const Vec3 k = s.cross(e1);
+  const double v = d.dot(k) / det;
+  if (v < 0.0 || u + v > 1.0) return -1.0;
+  const double t = e2.dot(k) / det;
+  return t >= 0.0 && t <= 1.0 ? t : -1.0;
+}
+
+}  // namespace
+
+void WrappedTether::Reset(const Vec3& uav) {
+  wrapped_.clear();
+  turn_sign_.clear();
+  uav_ = uav;
+  Tighten();
+}
+
+double WrappedTether::Turn(std::size_t i) const {
+  const Vec3 before = i == 0 ? Vec3::Zero() : chain_.contacts[i - 1];
+  const Vec3 after = i + 1 == chain_.contacts.size() ? uav_ : chain_.contacts[i + 1];
+  const Vec3& c = chain_.contacts[i];
+  const ContactEdge& e = edges_[static_cast<std::size_t>(wrapped_[i])];
+  return (c - before).cross(after - c).dot(e.b - e.a);
+}
+
+void WrappedTether::Tighten() {
+  std::vector<ContactEdge> held;
+  for (int k : wrapped_) held.push_back(edges_[static_cast<std::size_t>(k)]);
+  chain_ = TautChain(held, uav_);
+}
+
+int WrappedTether::MoveTo(const Vec3& uav) {
+  int events = 0;
+  const std::size_t held_before = wrapped_.size();
+  Vec3 from = uav_;
+  // Wraps: of the edges the last segment's sweep meets, the one it meets first in the move; then
+  // the rest of the sweep about that new contact, until it meets none.
+  for (int guard = 0; guard < 16; ++guard) {
+    const Vec3 reel = chain_.VirtualReel();
+    const Vec3 f = from - reel, d = uav - from, n = f.cross(d);
+    double first = 2.0;
+    int hit = -1;
+    for (std::size_t k = 0; k < edges_.size(); ++k) {
+      if (!wrapped_.empty() && wrapped_.back() == static_cast<int>(k)) continue;
+      const double t = SegmentMeetsTriangle(edges_[k].a, edges_[k].b, reel, from, uav);
+      if (t < 0.0) continue;
+      const Vec3 x = edges_[k].a + t * (edges_[k].b - edges_[k].a) - reel;
+      if (x.norm() < 1e-9) continue;  // an edge through the pivot itself (a neighbour at a corner)
+      // The fraction of the move at which the segment from the reel reaches x: x parallel to f + l d.
+      const double den = x.cross(d).dot(n);
+      const double along = std::abs(den) > 0.0 ? std::clamp(-x.cross(f).dot(n) / den, 0.0, 1.0) : 0.0;
+      if (along < first) {
+        first = along;
+        hit = static_cast<int>(k);
+      }
+    }
+    if (hit < 0) break;
+    wrapped_.push_back(hit);
+    uav_ = from + first * d;  // where the UAV was when the tether met the edge
+    Tighten();
+    from = uav_;
+    ++events;
+  }
+  uav_ = uav;
+  Tighten();
+  // The way each new contact turns the tether, taken where the move ends (at the wrap it runs
+  // straight through the edge); an edge it does not turn round at all holds nothing.
+  turn_sign_.resize(wrapped_.size());
+  for (std::size_t i = held_before; i < wrapped_.size(); ++i) turn_sign_[i] = Turn(i) >= 0.0 ? 1.0 : -1.0;
+  // Unwraps: a last contact held before this move that the tether now turns the other way round.
+  while (!wrapped_.empty() && wrapped_.size() <= held_before && Turn(wrapped_.size() - 1) * turn_sign_.back() <= 0.0) {
+    wrapped_.pop_back();
+    turn_sign_.pop_back();
+    Tighten();
+    ++events;
+  }
+  return events;
+}
+
+}  // namespace tetherplan::model

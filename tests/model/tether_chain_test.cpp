@@ -132,5 +132,84 @@ TEST(TautChain, TheLastSegmentIsThePapersTetherAboutTheLastContact) {
   EXPECT_NEAR(TautChain({top}, above).length_m, above.norm(), 1e-9);
 }
 
+// The UAV flies round a vertical edge (a pillar's corner at (1, y, 1)) on an arc about the reel:
+// the tether wraps onto it as its sweep crosses the edge, bends round it while the UAV is behind,
+// and leaves it when the UAV comes back and the tether runs straight through the edge again.
+TEST(WrappedTether, WrapsRoundAnEdgeItSweepsAcrossAndLeavesItComingBack) {
+  const ContactEdge corner{{1.0, 0.0, 1.0}, {1.0, 3.0, 1.0}};
+  WrappedTether tether({corner});
+  auto at = [](double azimuth_deg) {
+    const double a = azimuth_deg * kDegToRad;
+    return Vec3(2.06 * std::sin(a), 1.0, 2.06 * std::cos(a));
+  };
+  tether.Reset(at(76.0));
+  EXPECT_TRUE(tether.wrapped().empty());
+  int events = 0;
+  double wrapped_at = 0.0;
+  for (double a = 75.0; a >= 14.0; a -= 1.0) {
+    const int e = tether.MoveTo(at(a));
+    if (e > 0 && wrapped_at == 0.0) wrapped_at = a;
+    events += e;
+    if (!tether.wrapped().empty()) {
+      const TetherChain& c = tether.chain();
+      EXPECT_NEAR(c.length_m, c.contacts[0].norm() + (at(a) - c.contacts[0]).norm(), 1e-12);
+      EXPECT_GE(c.length_m, at(a).norm() - 1e-12);
+    }
+  }
+  EXPECT_EQ(events, 1);
+  EXPECT_NEAR(wrapped_at, 45.0, 1.0);  // the edge's own azimuth from the reel
+  ASSERT_EQ(tether.wrapped().size(), 1u);
+  EXPECT_GT(BendAngle(tether.chain(), at(14.0), 0), 0.3);
+  EXPECT_GT(tether.chain().length_m, at(14.0).norm() + 0.1);
+  // Back the way it came: one unwrap, at the same azimuth, and the tether straight again.
+  events = 0;
+  double unwrapped_at = 0.0;
+  for (double a = 15.0; a <= 76.0; a += 1.0) {
+    const int e = tether.MoveTo(at(a));
+    if (e > 0 && unwrapped_at == 0.0) unwrapped_at = a;
+    events += e;
+  }
+  EXPECT_EQ(events, 1);
+  EXPECT_NEAR(unwrapped_at, 45.0, 1.0);
+  EXPECT_TRUE(tether.wrapped().empty());
+  EXPECT_NEAR(tether.chain().length_m, at(76.0).norm(), 1e-12);
+}
+
+// Two pillars' corners crossed in one long move wrap in the order small steps find them: the
+// edge the sweep meets first in the move first.
+TEST(WrappedTether, EdgesMetInOneMoveWrapInTheOrderTheSweepMeetsThem) {
+  // The sweep meets the near corner (67 deg, 1 m out) first; pivoting there, the tether then
+  // sweeps across the far one (45 deg, 1.8 m out).
+  const std::vector<ContactEdge> corners{{{1.27, 0.0, 1.27}, {1.27, 3.0, 1.27}},
+                                         {{0.92, 0.0, 0.39}, {0.92, 3.0, 0.39}}};
+  auto at = [](double azimuth_deg) {
+    const double a = azimuth_deg * kDegToRad;
+    return Vec3(2.5 * std::sin(a), 1.0, 2.5 * std::cos(a));
+  };
+  WrappedTether stepped(corners), leaping(corners);
+  stepped.Reset(at(80.0));
+  leaping.Reset(at(80.0));
+  for (double a = 79.5; a >= 20.0; a -= 0.5) stepped.MoveTo(at(a));
+  EXPECT_EQ(leaping.MoveTo(at(20.0)), 2);
+  ASSERT_EQ(stepped.wrapped().size(), leaping.wrapped().size());
+  EXPECT_EQ(stepped.wrapped(), leaping.wrapped());
+  EXPECT_EQ(stepped.wrapped(), (std::vector<int>{1, 0}));  // met first, nearest the reel in the chain
+  EXPECT_NEAR(stepped.chain().length_m, leaping.chain().length_m, 1e-9);
+}
+
+TEST(WrappedTether, ASweepThatPassesAboveTheEdgeDoesNotWrap) {
+  // The same arc 3 m up over an edge 1 m tall: the tether passes above its top.
+  WrappedTether tether({{{1.0, 0.0, 1.0}, {1.0, 1.0, 1.0}}});
+  auto at = [](double azimuth_deg) {
+    const double a = azimuth_deg * kDegToRad;
+    return Vec3(2.06 * std::sin(a), 3.0, 2.06 * std::cos(a));
+  };
+  tether.Reset(at(76.0));
+  int events = 0;
+  for (double a = 75.0; a >= 14.0; a -= 1.0) events += tether.MoveTo(at(a));
+  EXPECT_EQ(events, 0);
+  EXPECT_TRUE(tether.wrapped().empty());
+}
+
 }  // namespace
 }  // namespace tetherplan::model

@@ -10,6 +10,7 @@
 // the plants' (docs/model.md, "The tether round an edge").
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "tetherplan/model/kinematics.hpp"
@@ -44,5 +45,35 @@ TetherState LastSegmentState(const TetherChain& chain, const Vec3& uav);
 // The angle (rad, in [0, pi]) by which the tether turns at contact i: 0 where it runs straight
 // through, so that the edge holds nothing and the tether would leave it (unwrap).
 double BendAngle(const TetherChain& chain, const Vec3& uav, std::size_t i);
+
+// The tether as the UAV moves among a scene's edges: which edges it is wrapped round, updated
+// step by step.  A tether pivoting about its last contact first meets a convex solid at an edge of
+// its silhouette, so the edges alone decide: the last segment wraps onto an edge it sweeps across
+// (the triangle of the virtual reel and the UAV's old and new positions meets the edge), and
+// leaves its last contact when it turns the other way there (BendAngle through 0: the sign of the
+// turn about the edge flips).  Each step the chain is made taut again on the edges it holds.
+class WrappedTether {
+ public:
+  explicit WrappedTether(std::vector<ContactEdge> edges) : edges_(std::move(edges)) {}
+
+  // Straight to `uav`, wrapped round nothing.
+  void Reset(const Vec3& uav);
+  // The UAV moved from its last position to `uav`: wraps and unwraps as above.  Returns how many
+  // times the tether wrapped (+1 each) and unwrapped (+1 each) in the move.
+  int MoveTo(const Vec3& uav);
+
+  const std::vector<int>& wrapped() const { return wrapped_; }  // into the edges, reel side first
+  const TetherChain& chain() const { return chain_; }
+  const Vec3& uav() const { return uav_; }
+
+ private:
+  void Tighten();
+  double Turn(std::size_t i) const;  // the signed turn about contact i's edge
+  std::vector<ContactEdge> edges_;
+  std::vector<int> wrapped_;
+  std::vector<double> turn_sign_;  // each contact's turn when it wrapped
+  TetherChain chain_;
+  Vec3 uav_ = Vec3::Zero();
+};
 
 }  // namespace tetherplan::model
