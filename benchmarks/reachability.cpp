@@ -77,8 +77,7 @@ bool UavMayBeAt(const tp::planner::Scene& scene, const Vec3& p) {
   const double length = p.norm();
   if (length < scene.min_length_m || length > scene.max_length_m) return false;
   if (p.y() < scene.min_height_m + scene.uav_radius_m) return false;
-  const double elevation = std::atan2(p.y(), std::hypot(p.x(), p.z()));
-  if (elevation > 0.5 * M_PI - scene.singular_cone_half_angle_deg * M_PI / 180.0) return false;
+  if (scene.cone().Contains(p)) return false;
   for (const auto& o : scene.obstacles)
     if (o.Distance(p) < scene.uav_radius_m) return false;
   return true;

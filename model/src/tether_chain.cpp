@@ -85,10 +85,6 @@ double BendAngle(const TetherChain& chain, const Vec3& uav, std::size_t i) {
   return std::acos(std::clamp(in.dot(out) / norms, -1.0, 1.0));
 }
 
-}  // namespace tetherplan::model
-
-namespace tetherplan::model {
-
 namespace {
 
 // Where the segment [a, b] meets the triangle (p, q, r), as the fraction along the segment; < 0

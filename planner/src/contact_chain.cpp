@@ -94,11 +94,8 @@ ContactGraph::ContactGraph(const Scene& scene, const ContactChainOptions& option
 
 ContactGraph::Chain ContactGraph::ShortestTo(const Vec3& goal) const {
   Chain out;
-  const double cone = 0.5 * M_PI - scene_.singular_cone_half_angle_deg * M_PI / 180.0;
-  auto outside_cone = [&](const Vec3& reel) {
-    const Vec3 d = goal - reel;
-    return std::atan2(d.y(), std::hypot(d.x(), d.z())) <= cone;
-  };
+  const model::SingularCone cone = scene_.cone();
+  auto outside_cone = [&](const Vec3& reel) { return !cone.Contains(goal - reel); };
   if (Clear(Vec3::Zero(), goal)) {
     out.tether = model::TautChain({}, goal);
     out.found = out.tether.length_m <= scene_.max_length_m && outside_cone(Vec3::Zero());
@@ -128,7 +125,7 @@ ContactGraph::Chain ContactGraph::ShortestTo(const Vec3& goal) const {
   std::vector<double> graph_at;
   for (std::size_t k = 0; k < path.size(); ++k) {
     const Point& p = points_[static_cast<std::size_t>(path[k])];
-    if (!out.edges.empty() && k > 0 && points_[static_cast<std::size_t>(path[k - 1])].edge == p.edge) {
+    if (k > 0 && points_[static_cast<std::size_t>(path[k - 1])].edge == p.edge) {
       graph_points.back() = p.at;  // further along the same edge: the later point stands for both
     } else {
       out.edges.push_back(edges_[static_cast<std::size_t>(p.edge)]);

@@ -175,6 +175,16 @@ struct BestChoice {
       best = c;
     }
   }
+  // c at each of the shares (Shares(): at most two), all read from one evaluation, in order.
+  void OfferAtShares(LegChoice c, const std::vector<double>& shares) {
+    std::array<LegObjective, 2> at;
+    const int n = static_cast<int>(shares.size());
+    problem.model.LegAtShares(leg, c, problem.smoothness_weight_m_per_deg, shares.data(), n, at.data());
+    for (int k = 0; k < n; ++k) {
+      c.velocity_share = shares[static_cast<std::size_t>(k)];
+      Offer(c, at[static_cast<std::size_t>(k)].value);
+    }
+  }
 };
 
 // The best point of a coarse grid, leg by leg (J is a sum over the legs): Ipopt's start.  With the
@@ -201,20 +211,13 @@ std::vector<LegChoice> GridStart(const SpacingProblem& problem) {
     BestChoice grid{judged, leg, LegChoice{}};
     constexpr int kCounts = 10, kSpeeds = 5, kRadii = 5;
     const std::vector<double> shares = Shares(leg, problem.model.controller);
-    const int n = static_cast<int>(shares.size());
     for (int a = 0; a < kCounts; ++a) {
       const double x = std::round(std::exp(std::log(hi[0]) * a / (kCounts - 1)));
       for (int b = 0; b < kSpeeds; ++b)
-        for (int c = 0; c < kRadii; ++c) {
-          LegChoice choice{std::clamp(x, lo[0], hi[0]), lo[1] + (hi[1] - lo[1]) * b / (kSpeeds - 1),
-                           lo[2] + (hi[2] - lo[2]) * c / (kRadii - 1), shares[0]};
-          std::array<LegObjective, 2> at;  // a point at each share, both from one evaluation
-          judged.model.LegAtShares(leg, choice, problem.smoothness_weight_m_per_deg, shares.data(), n, at.data());
-          for (int k = 0; k < n; ++k) {
-            choice.velocity_share = shares[static_cast<std::size_t>(k)];
-            grid.Offer(choice, at[static_cast<std::size_t>(k)].value);
-          }
-        }
+        for (int c = 0; c < kRadii; ++c)
+          grid.OfferAtShares({std::clamp(x, lo[0], hi[0]), lo[1] + (hi[1] - lo[1]) * b / (kSpeeds - 1),
+                              lo[2] + (hi[2] - lo[2]) * c / (kRadii - 1), shares[0]},
+                             shares);
     }
     out[i] = grid.best;
   }, team.get());
@@ -237,17 +240,10 @@ std::vector<LegChoice> Round(const SpacingProblem& problem, const std::vector<Le
     const double lo = std::clamp(std::floor(relaxed[i].segments), 1.0, leg.max_segments);
     const double hi = std::clamp(std::ceil(relaxed[i].segments), 1.0, leg.max_segments);
     const std::vector<double> shares = Shares(leg, problem.model.controller);
-    const int n = static_cast<int>(shares.size());
     for (int end = 0; end < (hi > lo ? 2 : 1); ++end) {  // an integer count is offered once
-      const double x = end == 0 ? lo : hi;
       LegChoice c = base;
-      c.segments = x;
-      std::array<LegObjective, 2> at;  // the count at each share, both from one evaluation
-      problem.model.LegAtShares(leg, c, problem.smoothness_weight_m_per_deg, shares.data(), n, at.data());
-      for (int k = 0; k < n; ++k) {
-        c.velocity_share = shares[static_cast<std::size_t>(k)];
-        rounded.Offer(c, at[static_cast<std::size_t>(k)].value);
-      }
+      c.segments = end == 0 ? lo : hi;
+      rounded.OfferAtShares(c, shares);
       // With the plant-aware model the composite may also fly a velocity leg through the apex
       // without its guard, where the model says the plant lets it (no trap: the dynamic plant).
       if (problem.model.plant_aware && problem.model.controller == control::ControllerKind::kComposite) {
