@@ -23,3 +23,10 @@ add_executable(tetherplan_reachability reachability.cpp)
 target_compile_definitions(tetherplan_reachability PRIVATE TETHERPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tetherplan_reachability PRIVATE tetherplan::planner tetherplan_ompl)
 tetherplan_warnings(tetherplan_reachability)
+
+# Flights of plans whose tether wraps round obstacle edges: completion, unplanned contacts and the
+# paper's metrics per segment, in the default plant and 30 % off it (issue 22; docs/planner.md).
+add_executable(tetherplan_contact_flights contact_flights.cpp)
+target_compile_definitions(tetherplan_contact_flights PRIVATE TETHERPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(tetherplan_contact_flights PRIVATE tetherplan::planner)
+tetherplan_warnings(tetherplan_contact_flights)

@@ -10,11 +10,15 @@
 //     reel (the tether ignored), from the same start;
 //   - a tether bent round the obstacles' edges reaches it: planner::ContactGraph finds a clear
 //     chain of contacts within max_length whose last segment is outside the cone above its last
-//     contact (the geometry only: the motion there along the chain is not planned yet).
+//     contact (the geometry only);
+//   - `plan --tether-contact allow` reaches it (MakePlan: the contact reference with its via
+//     points and detours about each virtual reel, uniform spacing, no safety flights), and how
+//     long that plan took at most.
 // The free-flying UAV is what issue 22 measures a planner with tether contacts against (>= 95 %).
 //
-// Usage: tetherplan_reachability [--goals N] [--seed S] [--scene FILE.json]... [--held-out K]
-// (default: 100 goals per scene, seed 1, data/scenes/cluttered.json and one generated scene).
+// Usage: tetherplan_reachability [--goals N] [--seed S] [--scene FILE.json]... [--held-out K] [--crowded 0|1]
+// (default: 100 goals per scene, seed 1, data/scenes/cluttered.json, one generated scene and one
+// generated with 20 obstacles).
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -36,6 +40,8 @@
 #include "tetherplan/planner/planner.hpp"
 #include "tetherplan/planner/scene.hpp"
 
+#include "scene_draws.hpp"
+
 namespace tp = tetherplan;
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -43,56 +49,9 @@ using tp::model::Vec3;
 
 namespace {
 
-const Vec3 kStart(0.0, 1.5, 1.0);  // in front of the reel, 1.5 m up: every scene here keeps it clear
-
-// A scene held out of the tests: boxes and pillars drawn round the reel on `seed`, none within
-// 0.8 m of the start nor of the reel's axis.
-tp::planner::Scene GeneratedScene(std::uint64_t seed, double max_length_m) {
-  tp::planner::Scene scene;
-  scene.max_length_m = max_length_m;
-  tp::model::Rng rng(seed);
-  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); };
-  while (scene.obstacles.size() < 13) {
-    const bool pillar = scene.obstacles.size() >= 8;
-    const double r = uniform(1.0, 4.0), a = uniform(-M_PI, M_PI);
-    const Vec3 centre(r * std::sin(a), 0.0, r * std::cos(a));
-    const double height = uniform(0.5, 3.0);
-    tp::planner::Obstacle o;
-    if (pillar) {
-      o = tp::planner::Obstacle::Cylinder(centre, uniform(0.15, 0.4), height);
-    } else {
-      const double hx = uniform(0.15, 0.6), hz = uniform(0.15, 0.6);
-      o = tp::planner::Obstacle::Box(centre - Vec3(hx, 0.0, hz), centre + Vec3(hx, height, hz));
-    }
-    if (o.Distance(kStart) < 0.8 || o.Distance(Vec3(0.0, 0.5, 0.0)) < 0.8 || o.Distance(Vec3(0.0, 2.0, 0.0)) < 0.8)
-      continue;
-    scene.obstacles.push_back(o);
-  }
-  return scene;
-}
-
-// A goal the UAV itself may occupy: inside the tether's length, above the height limit by its
-// radius, clear of every obstacle by its radius, outside the singular cone above the reel.
-bool UavMayBeAt(const tp::planner::Scene& scene, const Vec3& p) {
-  const double length = p.norm();
-  if (length < scene.min_length_m || length > scene.max_length_m) return false;
-  if (p.y() < scene.min_height_m + scene.uav_radius_m) return false;
-  if (scene.cone().Contains(p)) return false;
-  for (const auto& o : scene.obstacles)
-    if (o.Distance(p) < scene.uav_radius_m) return false;
-  return true;
-}
-
-std::vector<Vec3> DrawGoals(const tp::planner::Scene& scene, int n, std::uint64_t seed) {
-  tp::model::Rng rng(seed);
-  std::vector<Vec3> goals;
-  const double r = scene.max_length_m;
-  while (static_cast<int>(goals.size()) < n) {
-    const Vec3 p(r * (2.0 * rng.Uniform01() - 1.0), r * rng.Uniform01(), r * (2.0 * rng.Uniform01() - 1.0));
-    if (UavMayBeAt(scene, p)) goals.push_back(p);
-  }
-  return goals;
-}
+using scene_draws::DrawGoals;
+using scene_draws::GeneratedScene;
+using scene_draws::kStart;
 
 // A free-flying UAV, the same length limit (its distance from the reel), the tether ignored.
 bool UntetheredReaches(const tp::planner::Scene& scene, const Vec3& goal, double time_limit_s) {
@@ -128,8 +87,10 @@ bool UntetheredReaches(const tp::planner::Scene& scene, const Vec3& goal, double
 }
 
 // `plan` from the start to the goal, the tether straight: the straight leg or an OMPL detour.
-bool PlanReaches(const tp::planner::Scene& scene, const Vec3& goal, std::uint64_t seed, std::string* why) {
+bool PlanReaches(const tp::planner::Scene& scene, const Vec3& goal, std::uint64_t seed, std::string* why,
+                 tp::planner::TetherContactMode contacts = tp::planner::TetherContactMode::kForbid) {
   tp::planner::PlanRequest r;
+  r.tether_contact = contacts;
   r.path = {kStart, goal};
   r.scene = scene;
   r.spacing.kind = tp::planner::SpacingSpec::Kind::kUniform;
@@ -153,6 +114,8 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int n, st
   const tp::planner::ContactGraph graph(scene);
   const double graph_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   int straight_clear = 0, planned = 0, untethered = 0, planned_not_untethered = 0, chained = 0, most_contacts = 0;
+  int allowed = 0, allowed_refused_shown = 0;
+  double slowest_allow_s = 0.0;
   for (int k = 0; k < n; ++k) {
     const Vec3& g = goals[static_cast<std::size_t>(k)];
     const bool clear = !tp::planner::CheckPoint(scene, g).has_value();
@@ -168,6 +131,18 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int n, st
     // The few goals whose straight tether is clear and `plan` still refuses, on stderr: why.
     if (clear && !plan && straight_clear - planned < 3)
       std::fprintf(stderr, "%s: goal (%.2f, %.2f, %.2f) refused: %s\n", name.c_str(), g.x(), g.y(), g.z(), why.c_str());
+    // With contacts allowed: the same as `plan` where the straight tether is clear.
+    const auto allow_begin = std::chrono::steady_clock::now();
+    std::string allow_why;
+    const bool allow = plan || (!clear && PlanReaches(scene, g, tp::model::DeriveSeed(seed, static_cast<std::uint64_t>(k)),
+                                                      &allow_why, tp::planner::TetherContactMode::kAllow));
+    if (!clear)
+      slowest_allow_s = std::max(slowest_allow_s, std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                                                allow_begin).count());
+    if (free && !allow && allowed_refused_shown++ < 3)
+      std::fprintf(stderr, "%s: goal (%.2f, %.2f, %.2f) refused with contacts allowed: %s\n", name.c_str(), g.x(),
+                   g.y(), g.z(), (clear ? why : allow_why).c_str());
+    allowed += allow;
     straight_clear += clear;
     planned += plan;
     untethered += free;
@@ -175,10 +150,11 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int n, st
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   std::printf("| %s | %zu | %d | %.1f %% | %.1f %% | %.1f %% | %.1f %% | %d | %.1f %% (%.1f %%, up to %d contacts) | "
-              "%zu points, %.1f s | %.0f s |\n",
+              "%.1f %% (%.1f %%), slowest %.2f s | %zu points, %.2f s | %.0f s |\n",
               name.c_str(), scene.obstacles.size(), n, 100.0 * straight_clear / n, 100.0 * planned / n,
               100.0 * untethered / n, untethered > 0 ? 100.0 * planned / untethered : 0.0, planned_not_untethered,
-              100.0 * chained / n, untethered > 0 ? 100.0 * chained / untethered : 0.0, most_contacts, graph.points(),
+              100.0 * chained / n, untethered > 0 ? 100.0 * chained / untethered : 0.0, most_contacts,
+              100.0 * allowed / n, untethered > 0 ? 100.0 * allowed / untethered : 0.0, slowest_allow_s, graph.points(),
               graph_s, seconds);
   std::fflush(stdout);
 }
@@ -187,6 +163,7 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int n, st
 
 int main(int argc, char** argv) {
   int goals = 100, held_out = 1;
+  bool crowded = true;
   std::uint64_t seed = 1;
   std::vector<std::string> scene_files;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -194,13 +171,15 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
     else if (!std::strcmp(argv[i], "--scene")) scene_files.push_back(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--held-out")) held_out = std::max(0, std::atoi(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--crowded")) crowded = std::atoi(argv[i + 1]) != 0;
   }
   if (scene_files.empty()) scene_files.push_back(std::string(TETHERPLAN_SOURCE_DIR) + "/data/scenes/cluttered.json");
   tp::planner::ConfigureOmpl(seed);
   std::printf(
       "| scene | obstacles | goals | straight tether clear at the goal | `plan` reaches | a free-flying UAV "
-      "reaches | `plan` / free-flying | `plan` only | a chain of contacts reaches (of free-flying) | its graph | time |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "reaches | `plan` / free-flying | `plan` only | a chain of contacts reaches (of free-flying) | "
+      "`plan --tether-contact allow` reaches (of free-flying) | its graph | time |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& file : scene_files) {
     const tp::planner::Scene scene = tp::planner::ParseSceneJson(tp::planner::ReadTextFile(file, 1u << 20), file);
     Measure(file.substr(file.find_last_of('/') + 1), scene, goals, seed);
@@ -208,5 +187,7 @@ int main(int argc, char** argv) {
   for (int k = 0; k < held_out; ++k)
     Measure("generated " + std::to_string(k), GeneratedScene(tp::model::DeriveSeed(0x7265616368, k), 6.0), goals,
             seed);
+  // Issue 22's time target is on 20 obstacles.
+  if (crowded) Measure("generated, 20 obstacles", GeneratedScene(tp::model::DeriveSeed(0x7265616368, 99), 6.0, 20), goals, seed);
   return 0;
 }

@@ -15,6 +15,7 @@ struct PlanArgs {
   std::string controller = "composite";
   std::string spacing = "optimized";
   std::string planning = "auto";
+  std::string tether_contact = "forbid";  // forbid|allow (issue 22)
   double smoothness_weight = 0.01;
   std::uint64_t seed = 0;
   std::string planner = "rrtconnect";

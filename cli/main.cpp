@@ -28,6 +28,9 @@ CLI::App* AddPlan(CLI::App& app, tetherplan::cli::PlanArgs& plan, CLI::Option** 
   plan_cmd->add_option("--controller", plan.controller, "composite|position|velocity")->capture_default_str();
   plan_cmd->add_option("--spacing", plan.spacing, "optimized|uniform:H (H in metres)")->capture_default_str();
   plan_cmd->add_option("--planning", plan.planning, "auto|off")->capture_default_str();
+  plan_cmd->add_option("--tether-contact", plan.tether_contact,
+                       "forbid|allow: allow lets the tether wrap round obstacle edges to reach corners behind them")
+      ->capture_default_str();
   plan_cmd->add_option("--smoothness-weight", plan.smoothness_weight, "w of J = CTE + w * angle (m/deg)")
       ->capture_default_str();
   plan_cmd->add_option("--seed", plan.seed, "random seed")->capture_default_str();

@@ -93,6 +93,8 @@ int RunPlan(const PlanArgs& args) {
     throw Error(ErrorKind::kUsage, "--controller: '" + args.controller + "' is not composite, position or velocity");
   if (!planner::ParsePlanningMode(args.planning.c_str(), &request.planning))
     throw Error(ErrorKind::kUsage, "--planning: '" + args.planning + "' is not auto or off");
+  if (!planner::ParseTetherContactMode(args.tether_contact.c_str(), &request.tether_contact))
+    throw Error(ErrorKind::kUsage, "--tether-contact: '" + args.tether_contact + "' is not forbid or allow");
   request.spacing = planner::ParseSpacingSpec(args.spacing);
   if (!planner::ParsePlannerKind(args.planner, &request.detour.planner))
     throw Error(ErrorKind::kUsage, "--planner: '" + args.planner + "' is not rrtconnect, rrtstar, bitstar or prmstar");

@@ -127,6 +127,20 @@ int RunSimulate(const SimulateArgs& args) {
   if (!args.scene.empty()) scene = planner::ParseSceneJson(planner::ReadTextFile(args.scene), args.scene);
   model::PlantParams plant;
   if (!args.plant.empty()) plant = model::ParsePlantParamsJson(planner::ReadTextFile(args.plant), args.plant);
+  // A contact plan's chains index its own scene's edges: the plant wraps round those.
+  if (planner::HasContacts(plan.waypoints) && !args.scene.empty()) {
+    const auto own = planner::ContactEdges(plan.scene), given = planner::ContactEdges(scene);
+    bool same = own.size() == given.size();
+    for (std::size_t i = 0; same && i < own.size(); ++i) same = own[i].a == given[i].a && own[i].b == given[i].b;
+    if (!same)
+      throw Error(ErrorKind::kUsage, "--scene " + args.scene + ": " + args.plan +
+                                         " plans tether contacts on its own scene's obstacle edges, which this "
+                                         "scene does not have");
+  }
+  if (planner::HasContacts(plan.waypoints) && plant.model == model::PlantModel::kDynamic)
+    throw Error(ErrorKind::kUsage, "--plant " + args.plant + ": " + args.plan +
+                                       " plans tether contacts, which fly in the kinematic plant only (the dynamic "
+                                       "plant's tension over contacts is not modelled yet)");
   // Before anything flies: the plan's waypoints within the scene's and the plant's limits (exit 3).
   planner::CheckPlanWithinLimits(plan, scene, plant, args.plan);
   control::FlightOptions options;

@@ -35,6 +35,7 @@ tetherplan_add_module(planner SOURCES
   src/ompl_tether_space.cpp
   src/detour.cpp
   src/contact_chain.cpp
+  src/contact_plan.cpp
   src/flight_judgement.cpp
   src/flight_batch.cpp
   src/safety_flights.cpp

@@ -24,7 +24,7 @@ tetherplan_test(planner_tests
           planner/motion_validity_test.cpp planner/tether_space_test.cpp planner/detour_test.cpp
           planner/optimizer_test.cpp planner/tuning_test.cpp planner/flight_judgement_test.cpp
           planner/apex_flight_test.cpp planner/slack_flight_test.cpp planner/safety_test.cpp planner/flight_batch_test.cpp planner/plan_stages_test.cpp
-          planner/plant_aware_model_test.cpp planner/contact_chain_test.cpp
+          planner/plant_aware_model_test.cpp planner/contact_chain_test.cpp planner/contact_plan_test.cpp
   LIBS tetherplan::planner tetherplan_ompl)
 # The OMPL adapters are private to the planner; their tests reach into planner/src/.
 target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)

@@ -58,6 +58,9 @@ std::string ExecutorOptions::Validate() const {
   positive("guard.enter_radius_m", guard.enter_radius_m);
   if (os.tellp() == 0 && !(std::isfinite(guard.lookahead_m) && guard.lookahead_m >= 0.0))
     os << "guard.lookahead_m = " << guard.lookahead_m << " must be finite and >= 0";
+  if (os.tellp() == 0 && !(std::isfinite(contact.hysteresis_deg) && contact.hysteresis_deg > 0.0 &&
+                           contact.hysteresis_deg < 45.0))
+    os << "contact.hysteresis_deg = " << contact.hysteresis_deg << " must be within (0, 45)";
   if (os.tellp() == 0 && control_rate_hz > 10000.0)
     os << "control_rate_hz = " << control_rate_hz << " must be <= 10000";
   if (os.tellp() == 0 && pass_radius_factor < 1.0)
@@ -111,23 +114,109 @@ bool LegNearApex(const Vec3& a, const Vec3& b, const SingularityGuard& guard) {
 Executor::Executor(const ExecutorOptions& options)
     : options_(Checked(options)), dt_s_(1.0 / options.control_rate_hz), position_(options.position) {}
 
-void Executor::Reset(const WaypointList& waypoints) {
+void Executor::ResetContacts(const std::vector<model::ContactEdge>* edges) {
+  const std::size_t n = waypoints_.size();
+  contacts_ = false;
+  for (const Waypoint& w : waypoints_) contacts_ = contacts_ || !w.contacts.empty();
+  reel_at_.assign(n, Vec3::Zero());
+  wrapped_at_.assign(n, 0.0);
+  transition_.assign(n, 0);
+  switch_axis_.assign(n, Vec3::Zero());
+  switch_normal_.assign(n, Vec3::Zero());
+  switch_threshold_.assign(n, 0.0);
+  invalid_chain_ = false;
+  if (!contacts_) return;
+  for (std::size_t k = 0; k < n; ++k) {
+    Vec3 previous = Vec3::Zero();
+    for (const TetherContact& c : waypoints_[k].contacts) {
+      wrapped_at_[k] += (c.at - previous).norm();
+      previous = c.at;
+    }
+    reel_at_[k] = previous;
+  }
+  // The switch each leg plans: its ends' chains the same edges but for one at the end.
+  auto same_edges = [&](const std::vector<TetherContact>& a, const std::vector<TetherContact>& b, std::size_t count) {
+    for (std::size_t i = 0; i < count; ++i)
+      if (a[i].edge != b[i].edge) return false;
+    return true;
+  };
+  for (std::size_t k = 1; k < n; ++k) {
+    const auto& before = waypoints_[k - 1].contacts;
+    const auto& after = waypoints_[k].contacts;
+    const std::size_t common = std::min(before.size(), after.size());
+    const bool adjacent = before.size() + 1 >= after.size() && after.size() + 1 >= before.size();
+    if (!adjacent || !same_edges(before, after, common)) {
+      invalid_chain_ = true;
+      return;
+    }
+    if (before.size() == after.size()) continue;
+    transition_[k] = after.size() > before.size() ? 1 : -1;
+    // The pivot (the contact gained or lost) and the point before it; the side the tether turns
+    // to round it, from the first waypoint on the wrapped side whose turn there is clear.
+    const bool wrap = transition_[k] > 0;
+    const auto& wrapped = wrap ? after : before;
+    const Vec3 pivot = wrapped.back().at;
+    const Vec3 behind = wrapped.size() >= 2 ? wrapped[wrapped.size() - 2].at : Vec3::Zero();
+    const Vec3 axis = (pivot - behind).normalized();
+    switch_axis_[k] = axis;
+    const int step = wrap ? 1 : -1;
+    const int edge = wrapped.back().edge;
+    const bool known = edges && edge >= 0 && edge < static_cast<int>(edges->size());
+    const Vec3 along = known ? Vec3((*edges)[static_cast<std::size_t>(edge)].b - (*edges)[static_cast<std::size_t>(edge)].a)
+                             : Vec3::Zero();
+    for (int j = wrap ? static_cast<int>(k) : static_cast<int>(k) - 1; j >= 0 && j < static_cast<int>(n); j += step) {
+      const auto& chain = waypoints_[static_cast<std::size_t>(j)].contacts;
+      if (chain.size() != wrapped.size() || chain.back().edge != wrapped.back().edge) break;
+      const Vec3 out = waypoints_[static_cast<std::size_t>(j)].position - chain.back().at;
+      const Vec3 normal = axis.cross(out);
+      if (normal.norm() > 1e-3 * out.norm()) {
+        // About the edge, signed as the plan turns round it; or the plan's turn itself.
+        const bool about_edge = known && along.norm() > 0.0;
+        switch_normal_[k] = about_edge ? Vec3(along.normalized() * (normal.dot(along) >= 0.0 ? 1.0 : -1.0))
+                                       : Vec3(normal.normalized());
+        break;
+      }
+    }
+    if (switch_normal_[k].squaredNorm() == 0.0) {
+      invalid_chain_ = true;
+      continue;
+    }
+    // The threshold: the hysteresis, or half the turn the plan itself makes at the leg's end when
+    // that is less (a waypoint just past the line, an unwrap's via point on it).  Where the plan
+    // turns little the two reels put the UAV nearly at the same place, so confirming early on
+    // noise costs little, and a threshold the plan never reaches would hold the flight short.
+    const Vec3& end = waypoints_[k].position;
+    const Vec3 from = wrap ? pivot : behind;
+    const double planned = (end - from).norm() > 0.0
+                               ? axis.cross((end - from).normalized()).dot(switch_normal_[k]) * (wrap ? 1.0 : -1.0)
+                               : 0.0;
+    switch_threshold_[k] =
+        std::clamp(0.5 * planned, 0.0, std::sin(options_.contact.hysteresis_deg * model::kDegToRad));
+  }
+}
+
+void Executor::Reset(const WaypointList& waypoints, const std::vector<model::ContactEdge>* edges) {
   waypoints_ = waypoints;
+  ResetContacts(edges);
   waypoint_tether_.clear();
   waypoint_tether_.reserve(waypoints.size());
-  for (const Waypoint& w : waypoints_) waypoint_tether_.push_back(model::ToTether(w.position).state);
+  for (std::size_t k = 0; k < waypoints_.size(); ++k)
+    waypoint_tether_.push_back(model::ToTether(waypoints_[k].position - reel_at_[k]).state);
   leg_near_apex_.assign(waypoints_.size(), 0);
   escape_.assign(waypoints_.size(), TetherState{});
   const double escape_rad = options_.recovery.escape_elevation_deg * model::kDegToRad;
   for (std::size_t k = 0; k < waypoints_.size(); ++k) {
+    // About the waypoint's own reel (the origin without contacts; subtracting zero is exact).
+    const Vec3& reel = reel_at_[k];
     if (k > 0)
-      leg_near_apex_[k] = LegNearApex(waypoints_[k - 1].position, waypoints_[k].position, options_.guard) ? 1 : 0;
+      leg_near_apex_[k] =
+          LegNearApex(waypoints_[k - 1].position - reel, waypoints_[k].position - reel, options_.guard) ? 1 : 0;
     // The escape point: the waypoint's side of the reel.  A waypoint (nearly) over the reel has
     // no azimuth of its own; its leg's horizontal direction, continued beyond it, gives one.
     TetherState e = waypoint_tether_[k];
-    const Vec3& w = waypoints_[k].position;
+    const Vec3 w = waypoints_[k].position - reel;
     if (std::hypot(w.x(), w.z()) < 0.05 && k > 0) {
-      const Vec3 d = w - waypoints_[k - 1].position;
+      const Vec3 d = waypoints_[k].position - waypoints_[k - 1].position;
       if (std::hypot(d.x(), d.z()) > 1e-9) e.azimuth = model::ToTether(Vec3(d.x(), 0.0, d.z())).state.azimuth;
     }
     e.elevation = std::min(e.elevation, escape_rad);
@@ -150,6 +239,56 @@ void Executor::Reset(const WaypointList& waypoints) {
   commanding_ = false;
   unchanged_since_s_ = 0.0;
   leg_start_ = waypoints_.empty() ? Vec3::Zero() : waypoints_.front().position;
+  switched_chain_ = false;
+  unconfirmed_ = false;
+  reel_ = waypoints_.empty() ? Vec3::Zero() : reel_at_.front();
+  wrapped_ = waypoints_.empty() ? 0.0 : wrapped_at_.front();
+}
+
+void Executor::Localise(const TetherState& sensed, const model::TetherBasis& basis, TetherState& last, Vec3& p) {
+  last = sensed;
+  if (!contacts_) {
+    p = sensed.length * basis.radial;
+    return;
+  }
+  const int k = current_;
+  if (k == 0 || (transition_[k] == 0 && reel_at_[k - 1] == reel_at_[k] && wrapped_at_[k - 1] == wrapped_at_[k])) {
+    reel_ = reel_at_[k];
+    wrapped_ = wrapped_at_[k];
+  } else if (transition_[k] == 0) {
+    // The same edges at both ends, the contacts sliding along them: the reel and the wrapped
+    // length interpolated by how far along the leg the UAV is (placed about the leg's first reel).
+    const Vec3& a = waypoints_[k - 1].position;
+    const Vec3 leg = waypoints_[k].position - a;
+    const Vec3 p0 = reel_at_[k - 1] + (sensed.length - wrapped_at_[k - 1]) * basis.radial;
+    const double f = leg.squaredNorm() > 0.0 ? std::clamp((p0 - a).dot(leg) / leg.squaredNorm(), 0.0, 1.0) : 1.0;
+    reel_ = reel_at_[k - 1] + f * (reel_at_[k] - reel_at_[k - 1]);
+    wrapped_ = wrapped_at_[k - 1] + f * (wrapped_at_[k] - wrapped_at_[k - 1]);
+  } else {
+    // The planned wrap (unwrap): the sensed last segment's side of the line through the pivot.
+    const double side = switch_axis_[k].cross(basis.radial).dot(switch_normal_[k]);
+    const double toward = transition_[k] > 0 ? side : -side;
+    const double h = switch_threshold_[k];
+    if (!switched_chain_ && toward > h)
+      switched_chain_ = true;
+    else if (switched_chain_ && toward < -h)
+      switched_chain_ = false;
+    const int from = switched_chain_ ? k : k - 1;
+    reel_ = reel_at_[from];
+    wrapped_ = wrapped_at_[from];
+  }
+  last.length = std::max(sensed.length - wrapped_, 1e-3);
+  p = reel_ + last.length * basis.radial;
+}
+
+Vec3 Executor::EscapePoint(int k) const {
+  const Vec3 e = model::ToCartesian(escape_[k]);
+  return contacts_ ? Vec3(reel_at_[k] + e) : e;
+}
+
+TetherState Executor::EscapeSetpoint(int k) const {
+  if (reel_ == reel_at_[k]) return escape_[k];
+  return model::ToTether(EscapePoint(k) - reel_).state;
 }
 
 ExecutorState Executor::Hold(ExecutorOutput& out, ExecutorState state) {
@@ -170,14 +309,16 @@ double Executor::DistanceToWaypoint(const Vec3& p, int k) const {
   // circle of reachable points nearest to it), at this distance from the waypoint.
   const double gap = 2.0 * q.length * std::sin(0.5 * (q.elevation - stop));
   if (!(gap < waypoints_[k].acceptance_radius_m)) return direct;
-  const double h = std::hypot(p.x(), p.z());
-  const double azimuth = h > 1e-9 ? std::atan2(p.x(), p.z()) : q.azimuth;  // Eq. 2
+  const Vec3 r = p - reel_at_[k];  // about the waypoint's reel
+  const double h = std::hypot(r.x(), r.z());
+  const double azimuth = h > 1e-9 ? std::atan2(r.x(), r.z()) : q.azimuth;  // Eq. 2
   const Vec3 reachable = model::ToCartesian(TetherState{q.length, stop, azimuth});
-  return std::min(direct, (p - reachable).norm());
+  return std::min(direct, (r - reachable).norm());
 }
 
 bool Executor::Reached(const Vec3& p, int k) const {
   const Waypoint& w = waypoints_[k];
+  if (transition_[k] != 0 && !switched_chain_) return false;  // the leg's wrap or unwrap not confirmed yet
   const double d = DistanceToWaypoint(p, k);
   if (d <= w.acceptance_radius_m) return true;
   // The last waypoint needs acceptance; the others also count as reached once the UAV, near
@@ -194,6 +335,7 @@ bool Executor::NearApex(const TetherState& sensed) const {
 }
 
 void Executor::StartWaypoint(const Vec3& p, double now) {
+  switched_chain_ = false;
   best_distance_ = DistanceToWaypoint(p, current_);
   last_progress_time_s_ = now;
   recovering_ = false;
@@ -203,15 +345,19 @@ void Executor::StartWaypoint(const Vec3& p, double now) {
 TetherState Executor::PositionSetpoint(const Vec3& p) const {
   // The composite's position control follows a point moving along the leg; the paper's position
   // control (ControllerKind::kPosition) aims at the waypoint itself, as Eq. 3 states.
+  // About the reel the executor believes the last segment is on (the waypoint's own, mostly).
+  const bool own_reel = reel_ == reel_at_[current_];
+  const TetherState at_waypoint =
+      own_reel ? waypoint_tether_[current_] : model::ToTether(waypoints_[current_].position - reel_).state;
   if (!(options_.controller == ControllerKind::kComposite && options_.guard.lookahead_m > 0.0 &&
         (guard_active_ || leg_near_apex_[current_])))
-    return waypoint_tether_[current_];
+    return at_waypoint;
   const Vec3 a = leg_start_, b = waypoints_[current_].position;
   const Vec3 leg = b - a;
   const double length = leg.norm();
-  if (length <= 0.0) return waypoint_tether_[current_];
+  if (length <= 0.0) return at_waypoint;
   const double along = std::clamp((p - a).dot(leg) / length + options_.guard.lookahead_m, 0.0, length);
-  return model::ToTether(a + leg * (along / length)).state;
+  return model::ToTether(a + leg * (along / length) - reel_).state;
 }
 
 Primitive Executor::ChooseMode(const TetherState& sensed, const Vec3& p_sensed, int k) {
@@ -227,7 +373,8 @@ Primitive Executor::ChooseMode(const TetherState& sensed, const Vec3& p_sensed, 
   // control when the UAV comes close to singularity").
   const SingularityGuard& g = options_.guard;
   const double elevation_deg = sensed.elevation * model::kRadToDeg;
-  const double radius = std::hypot(p_sensed.x(), p_sensed.z());
+  const Vec3 r = p_sensed - reel_;  // about the virtual reel (the origin without contacts)
+  const double radius = std::hypot(r.x(), r.z());
   if (guard_active_) {
     if (elevation_deg < g.exit_elevation_deg && radius > g.exit_radius_m) guard_active_ = false;
   } else if (elevation_deg >= g.enter_elevation_deg || radius <= g.enter_radius_m) {
@@ -244,14 +391,18 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
   if (state_ != ExecutorState::kRunning) return Hold(out, state_);
 
   // Faults first: a reading that cannot be trusted gets no command.
-  const TetherState& sensed = reading.tether;
-  if (!Finite(sensed) || !std::isfinite(reading.time_s)) {
+  const TetherState& reading_tether = reading.tether;
+  if (invalid_chain_) {
+    fault_reason_ = "contact_plan_invalid";
+    return Hold(out, ExecutorState::kFault);
+  }
+  if (!Finite(reading_tether) || !std::isfinite(reading.time_s)) {
     fault_reason_ = "sensor_non_finite";
     return Hold(out, ExecutorState::kFault);
   }
   const double now = reading.time_s;
-  if (!has_reading_ || !Identical(sensed, last_reading_)) {
-    last_reading_ = sensed;
+  if (!has_reading_ || !Identical(reading_tether, last_reading_)) {
+    last_reading_ = reading_tether;
     unchanged_since_s_ = now;
     has_reading_ = true;
   } else if (commanding_ && now - unchanged_since_s_ >= options_.frozen_time_s) {
@@ -260,9 +411,12 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
   }
 
   // The tether basis once per step: it gives the sensed position (Eq. 1) and the velocity
-  // command's Jacobian alike.
-  const model::TetherBasis basis = model::Basis(sensed);
-  const Vec3 p_s = sensed.length * basis.radial;
+  // command's Jacobian alike.  `sensed` is the last segment about its virtual reel (the tether
+  // itself without contacts).
+  const model::TetherBasis basis = model::Basis(reading_tether);
+  TetherState sensed;
+  Vec3 p_s;
+  Localise(reading_tether, basis, sensed, p_s);
   out.sensed_position = p_s;
   const int last = static_cast<int>(waypoints_.size()) - 1;
   // Waypoint sequencing (several at once when the UAV is already past them).
@@ -272,7 +426,9 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
     leg_start_ = waypoints_[current_].position;
     ++current_;
     StartWaypoint(p_s, now);
+    if (contacts_) Localise(reading_tether, basis, sensed, p_s);  // the new leg's reel
   }
+  out.sensed_position = p_s;
   out.waypoint = current_;
 
   // Progress towards the current waypoint; without it, the apex recovery (where it applies),
@@ -285,7 +441,7 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
     recovering_ = false;
   } else if (recovering_) {
     // The escape point reached, or progress towards it: the recovery goes on, or has done its work.
-    const double to_escape = (p_s - model::ToCartesian(escape_[current_])).norm();
+    const double to_escape = (p_s - EscapePoint(current_)).norm();
     if (to_escape <= waypoints_[current_].acceptance_radius_m) {
       recovering_ = false;
       last_progress_time_s_ = now;
@@ -310,10 +466,11 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
     recovering_ = true;
     ++attempts_;
     ++recoveries_;
-    best_escape_distance_ = (p_s - model::ToCartesian(escape_[current_])).norm();
+    best_escape_distance_ = (p_s - EscapePoint(current_)).norm();
     last_progress_time_s_ = now;
     position_.Reset();
   } else if (stalled_s >= options_.stuck_time_s) {
+    unconfirmed_ = transition_[current_] != 0 && !switched_chain_;
     return Hold(out, ExecutorState::kStuck);
   }
 
@@ -333,10 +490,10 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
   StepStatus status = StepStatus::kOk;
   if (mode == Primitive::kPosition) {
     // Independent loops saturate independently.
-    const TetherState setpoint = recovering_ ? escape_[current_] : PositionSetpoint(p_s);
+    const TetherState setpoint = recovering_ ? EscapeSetpoint(current_) : PositionSetpoint(p_s);
     out.rates = options_.limits.ClampEachAxis(position_.Step(setpoint, sensed, dt_s_));
   } else {
-    const VelocityCommand v = ComputeVelocityCommand(sensed, basis, waypoints_[current_].position,
+    const VelocityCommand v = ComputeVelocityCommand(sensed, basis, waypoints_[current_].position - reel_,
                                                      waypoints_[current_].speed_mps, options_.velocity);
     out.rates = options_.limits.ScaleUniformly(v.rates);
     // Degraded: singular or damped, or so close to the apex that the exact rates are beyond the

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/dynamic_plant.hpp"
@@ -73,9 +74,32 @@ ExecutorState RunLoop(P& plant, Executor& executor, const FlightOptions& options
     s.command = out.rates;
     s.mode = out.mode;
     s.waypoint = out.waypoint;
+    if constexpr (std::is_same_v<P, model::KinematicPlant>) {
+      if (plant.has_contacts()) {
+        s.reel = plant.virtual_reel();
+        s.contacts = static_cast<int>(plant.tether_chain().wrapped().size());
+      }
+    }
     record.samples.push_back(s);
     ++log_tick;
   };
+  // Contact flights: the tether's wraps and unwraps, seen at each control step.
+  std::vector<int> held;
+  auto note_contacts = [&] {
+    if constexpr (std::is_same_v<P, model::KinematicPlant>) {
+      if (!plant.has_contacts()) return;
+      const model::WrappedTether& t = plant.tether_chain();
+      const std::vector<int>& now = t.wrapped();
+      std::size_t common = 0;
+      while (common < held.size() && common < now.size() && held[common] == now[common]) ++common;
+      for (std::size_t i = held.size(); i-- > common;)
+        record.contact_events.push_back({plant.time_s(), held[i], false, Vec3::Zero()});
+      for (std::size_t i = common; i < now.size(); ++i)
+        record.contact_events.push_back({plant.time_s(), now[i], true, t.chain().contacts[i]});
+      if (common != held.size() || common != now.size()) held.assign(now.begin(), now.end());
+    }
+  };
+  note_contacts();  // a flight that starts wrapped: its contacts at 0 s
 
   while (true) {
     const model::SensorReading reading = plant.Sense();
@@ -83,6 +107,7 @@ ExecutorState RunLoop(P& plant, Executor& executor, const FlightOptions& options
     ++record.control_steps;
     if (out.status == StepStatus::kDegraded) ++record.degraded_steps;
     if (out.switched) record.switches.push_back({plant.time_s(), out.mode, out.waypoint});
+    note_contacts();
     plant.Command(out.rates);
     while (log_due()) log_sample();
     if (state != ExecutorState::kRunning) break;
@@ -114,7 +139,7 @@ void FlyInto(const WaypointList& waypoints, const model::PlantParams& plant_para
   const std::unique_ptr<model::Plant> plant_ptr = model::MakePlant(plant_params);
   model::Plant& plant = *plant_ptr;
   Executor executor(options.executor);
-  executor.Reset(waypoints);
+  executor.Reset(waypoints, options.contact_edges ? options.contact_edges.get() : nullptr);
 
   std::vector<FlightSample> storage = std::move(record.samples);
   storage.clear();
@@ -123,7 +148,26 @@ void FlyInto(const WaypointList& waypoints, const model::PlantParams& plant_para
   record.time_limit_s = TimeLimit(waypoints, options);
   const model::TetherState start = waypoints.empty() ? model::TetherState{plant_params.min_length_m, 0.0, 0.0}
                                                      : model::ToTether(waypoints.front().position).state;
-  plant.Reset(start, seed);
+  const bool contacts = options.contact_edges && !options.contact_edges->empty();
+  if (contacts) {
+    auto* kinematic = dynamic_cast<model::KinematicPlant*>(&plant);
+    if (kinematic == nullptr)
+      throw Error(ErrorKind::kUsage,
+                  "flight: a plan with tether contacts flies in the kinematic plant only (the dynamic plant's "
+                  "tension over contacts is not modelled yet)");
+    kinematic->SetContactEdges(*options.contact_edges);
+    std::vector<int> wrapped;
+    if (!waypoints.empty())
+      for (const TetherContact& c : waypoints.front().contacts) wrapped.push_back(c.edge);
+    for (int e : wrapped)
+      if (e < 0 || e >= static_cast<int>(options.contact_edges->size()))
+        throw Error(ErrorKind::kMalformedInput, "flight: waypoint 0's contact edge " + std::to_string(e) +
+                                                    " is not one of the scene's " +
+                                                    std::to_string(options.contact_edges->size()) + " edges");
+    kinematic->ResetWrapped(waypoints.empty() ? model::ToCartesian(start) : waypoints.front().position, wrapped, seed);
+  } else {
+    plant.Reset(start, seed);
+  }
   ExecutorState state;
   if (auto* kinematic = dynamic_cast<model::KinematicPlant*>(&plant))
     state = RunLoop(*kinematic, executor, options, record);
@@ -153,6 +197,8 @@ void FlyInto(const WaypointList& waypoints, const model::PlantParams& plant_para
          << (stop_deg < 90.0 && elevation_deg >= stop_deg - 0.5 ? " (the plant's elevation stop)" : "");
       if (record.recoveries > 0) os << ", after " << record.recoveries << " apex recovery attempt(s)";
       record.fault = os.str();
+      if (executor.contact_unconfirmed())
+        record.fault = "contact_unconfirmed: the wrap or unwrap planned on the leg to " + record.fault;
       break;
     }
     case ExecutorState::kFault:

@@ -43,10 +43,34 @@ KinematicPlant::KinematicPlant(const PlantParams& params) : params_(params) {
   Reset(TetherState{params_.min_length_m, min_elev_, 0.0}, 0);
 }
 
+void KinematicPlant::SetContactEdges(std::vector<ContactEdge> edges) {
+  contacts_ = !edges.empty();
+  tether_ = WrappedTether(std::move(edges));
+}
+
 void KinematicPlant::Reset(const TetherState& start, std::uint64_t seed) {
   state_.length = std::clamp(FiniteOrZero(start.length), params_.min_length_m, params_.max_length_m);
   state_.elevation = std::clamp(FiniteOrZero(start.elevation), min_elev_, max_elev_);
   state_.azimuth = WrapAngle(FiniteOrZero(start.azimuth));
+  reel_ = Vec3::Zero();
+  wrapped_length_ = 0.0;
+  if (contacts_) tether_.Reset(ToCartesian(state_));
+  StartTrial(seed);
+}
+
+void KinematicPlant::ResetWrapped(const Vec3& uav, const std::vector<int>& wrapped, std::uint64_t seed) {
+  if (!contacts_ || wrapped.empty()) {
+    Reset(ToTether(uav).state, seed);
+    return;
+  }
+  tether_.ResetWrapped(uav, wrapped);
+  reel_ = tether_.chain().VirtualReel();
+  state_ = ToTether(uav - reel_).state;
+  wrapped_length_ = tether_.chain().length_m - state_.length;
+  StartTrial(seed);
+}
+
+void KinematicPlant::StartTrial(std::uint64_t seed) {
   rates_ = TetherState{};
   command_ = TetherState{};
   time_s_ = 0.0;
@@ -95,23 +119,52 @@ void KinematicPlant::Step() {
   state_.azimuth = WrapAngle(state_.azimuth + rates_.azimuth * dt_);
 
   // Hard stops: the reel saturates at its limits, the airframe cannot pass its elevation limit
-  // nor the ground.  Motion into a stop is absorbed.
-  if (state_.length > p.max_length_m) {
-    state_.length = p.max_length_m;
+  // nor the ground.  Motion into a stop is absorbed.  About a virtual reel the limits are the
+  // whole chain's (the length), the segment's own shortest (5 cm: the UAV may pass close to an
+  // edge it wraps round) and the ground below the contact.
+  const bool wrapped = contacts_ && wrapped_length_ > 0.0;
+  const double max_length = p.max_length_m - wrapped_length_;
+  const double min_length = wrapped ? std::max(p.min_length_m - wrapped_length_, 0.05) : p.min_length_m;
+  if (state_.length > max_length) {
+    state_.length = max_length;
     rates_.length = std::min(rates_.length, 0.0);
-  } else if (state_.length < p.min_length_m) {
-    state_.length = p.min_length_m;
+  } else if (state_.length < min_length) {
+    state_.length = min_length;
     rates_.length = std::max(rates_.length, 0.0);
   }
+  const double min_elev =
+      wrapped ? std::max(std::asin(std::clamp(-reel_.y() / state_.length, -1.0, 1.0)), -max_elev_) : min_elev_;
   if (state_.elevation > max_elev_) {
     state_.elevation = max_elev_;
     rates_.elevation = std::min(rates_.elevation, 0.0);
-  } else if (state_.elevation < min_elev_) {
-    state_.elevation = min_elev_;
+  } else if (state_.elevation < min_elev) {
+    state_.elevation = min_elev;
     rates_.elevation = std::max(rates_.elevation, 0.0);
   }
+  if (contacts_) FollowContacts();
   ++step_count_;
   time_s_ = static_cast<double>(step_count_) * dt_;
+}
+
+void KinematicPlant::FollowContacts() {
+  const Vec3 p = reel_ + ToCartesian(state_);
+  tether_.MoveTo(p);
+  const Vec3& reel = tether_.chain().VirtualReel();
+  if (reel != reel_) {
+    // The UAV's velocity (Eq. 1 differentiated: the Jacobian's columns are the basis scaled by
+    // 1, L and L cos(theta)), re-expressed as rates about the new reel.
+    const TetherBasis b = Basis(state_);
+    const Vec3 v = rates_.length * b.radial + state_.length * rates_.elevation * b.elevation +
+                   state_.length * b.elevation.y() * rates_.azimuth * b.azimuth;
+    reel_ = reel;
+    state_ = ToTether(p - reel_).state;
+    const TetherBasis nb = Basis(state_);
+    const double l = std::max(state_.length, 1e-9);
+    rates_.length = v.dot(nb.radial);
+    rates_.elevation = v.dot(nb.elevation) / l;
+    rates_.azimuth = v.dot(nb.azimuth) / std::max(l * nb.elevation.y(), 1e-9);
+  }
+  wrapped_length_ = tether_.chain().length_m - state_.length;
 }
 
 SensorReading KinematicPlant::Sense() {
@@ -120,7 +173,10 @@ SensorReading KinematicPlant::Sense() {
   // a higher elevation; the localiser removes all but the residual fraction of that.
   TetherState seen = state_;
   seen.elevation += p.catenary_sag_deg_per_m * kDegToRad * state_.length * p.catenary_residual_fraction;
-  return sensor_.Read(time_s_, state_.length, seen);
+  SensorReading reading = sensor_.Read(time_s_, state_.length, seen);
+  // The encoder counts the whole chain; the localiser's reading of the last segment is about its reel.
+  if (contacts_) reading.tether.length += wrapped_length_;
+  return reading;
 }
 
 }  // namespace tetherplan::model

@@ -33,41 +33,57 @@ double ChainLength(const std::vector<Vec3>& contacts, const Vec3& uav) {
 
 }  // namespace
 
-TetherChain TautChain(const std::vector<ContactEdge>& edges, const Vec3& uav) {
-  TetherChain chain;
-  const std::size_t n = edges.size();
-  std::vector<Vec3> direction(n);
-  std::vector<double> len(n), s(n);
+void TautChainInto(const std::vector<ContactEdge>& all, const std::vector<int>& held, const Vec3& uav, bool warm,
+                   TetherChain& chain) {
+  const std::size_t n = held.size();
+  auto edge = [&](std::size_t i) -> const ContactEdge& { return all[static_cast<std::size_t>(held[i])]; };
+  // A warm start keeps each contact's place from the last call (the same edges, the UAV moved a
+  // little): the descent then needs a pass or two instead of starting from the edges' middles.
+  const bool from_last = warm && chain.at.size() == n && chain.contacts.size() == n;
   chain.contacts.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 u = edges[i].b - edges[i].a;
-    len[i] = u.norm();
-    direction[i] = len[i] > 0.0 ? Vec3(u / len[i]) : Vec3::UnitX();
-    s[i] = 0.5 * len[i];
-    chain.contacts[i] = edges[i].a + s[i] * direction[i];
-  }
+  chain.at.resize(n);
   // Block coordinate descent, each contact moved to its exact best place between its neighbours
   // (Gauss-Seidel, reel to UAV).  The length is convex in the contacts' places and each step
   // minimises it exactly in one of them, so it decreases to the minimum; the passes stop when no
-  // contact moves by more than a nanometre (or after 10 000 passes, a degenerate chain).
+  // contact moves by more than a nanometre (or after 10 000 passes, a degenerate chain).  The
+  // places are kept as fractions `at` of each edge; the descent works in metres along it.
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 u = edge(i).b - edge(i).a;
+    const double len = u.norm();
+    const double s = from_last ? chain.at[i] * len : 0.5 * len;
+    chain.at[i] = s;  // metres until the end
+    chain.contacts[i] = edge(i).a + s * (len > 0.0 ? Vec3(u / len) : Vec3::UnitX());
+  }
   constexpr double kStillM = 1e-9;
   for (chain.sweeps = 0; chain.sweeps < 10000 && n > 0;) {
     ++chain.sweeps;
     double moved = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
-      if (len[i] <= 0.0) continue;
+      const Vec3 u = edge(i).b - edge(i).a;
+      const double len = u.norm();
+      if (len <= 0.0) continue;
+      const Vec3 direction = u / len;
       const Vec3& before = i == 0 ? Vec3::Zero() : chain.contacts[i - 1];
       const Vec3& after = i + 1 == n ? uav : chain.contacts[i + 1];
-      const double best = BestAlongEdge(edges[i].a, direction[i], len[i], before, after);
-      moved = std::max(moved, std::abs(best - s[i]));
-      s[i] = best;
-      chain.contacts[i] = edges[i].a + s[i] * direction[i];
+      const double best = BestAlongEdge(edge(i).a, direction, len, before, after);
+      moved = std::max(moved, std::abs(best - chain.at[i]));
+      chain.at[i] = best;
+      chain.contacts[i] = edge(i).a + best * direction;
     }
     if (moved <= kStillM) break;
   }
-  chain.at.resize(n);
-  for (std::size_t i = 0; i < n; ++i) chain.at[i] = len[i] > 0.0 ? s[i] / len[i] : 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double len = (edge(i).b - edge(i).a).norm();
+    chain.at[i] = len > 0.0 ? chain.at[i] / len : 0.0;
+  }
   chain.length_m = ChainLength(chain.contacts, uav);
+}
+
+TetherChain TautChain(const std::vector<ContactEdge>& edges, const Vec3& uav) {
+  std::vector<int> held(edges.size());
+  for (std::size_t i = 0; i < held.size(); ++i) held[i] = static_cast<int>(i);
+  TetherChain chain;
+  TautChainInto(edges, held, uav, false, chain);
   return chain;
 }
 
@@ -107,11 +123,31 @@ double SegmentMeetsTriangle(const Vec3& a, const Vec3& b, const Vec3& p, const V
 
 }  // namespace
 
+WrappedTether::WrappedTether(std::vector<ContactEdge> edges) : edges_(std::move(edges)) {
+  for (const ContactEdge& e : edges_) {
+    box_lo_.push_back(e.a.cwiseMin(e.b));
+    box_hi_.push_back(e.a.cwiseMax(e.b));
+  }
+  wrapped_.reserve(kReserved);
+  turn_sign_.reserve(kReserved);
+  chain_.contacts.reserve(kReserved);
+  chain_.at.reserve(kReserved);
+}
+
 void WrappedTether::Reset(const Vec3& uav) {
   wrapped_.clear();
   turn_sign_.clear();
   uav_ = uav;
   Tighten();
+}
+
+void WrappedTether::ResetWrapped(const Vec3& uav, const std::vector<int>& wrapped) {
+  wrapped_.assign(wrapped.begin(), wrapped.end());
+  uav_ = uav;
+  chain_.at.clear();
+  Tighten();
+  turn_sign_.resize(wrapped_.size());
+  for (std::size_t i = 0; i < wrapped_.size(); ++i) turn_sign_[i] = Turn(i) >= 0.0 ? 1.0 : -1.0;
 }
 
 double WrappedTether::Turn(std::size_t i) const {
@@ -122,11 +158,7 @@ double WrappedTether::Turn(std::size_t i) const {
   return (c - before).cross(after - c).dot(e.b - e.a);
 }
 
-void WrappedTether::Tighten() {
-  std::vector<ContactEdge> held;
-  for (int k : wrapped_) held.push_back(edges_[static_cast<std::size_t>(k)]);
-  chain_ = TautChain(held, uav_);
-}
+void WrappedTether::Tighten() { TautChainInto(edges_, wrapped_, uav_, true, chain_); }
 
 int WrappedTether::MoveTo(const Vec3& uav) {
   int events = 0;
@@ -137,9 +169,11 @@ int WrappedTether::MoveTo(const Vec3& uav) {
   for (int guard = 0; guard < 16; ++guard) {
     const Vec3 reel = chain_.VirtualReel();
     const Vec3 f = from - reel, d = uav - from, n = f.cross(d);
+    const Vec3 lo = reel.cwiseMin(from).cwiseMin(uav), hi = reel.cwiseMax(from).cwiseMax(uav);
     double first = 2.0;
     int hit = -1;
     for (std::size_t k = 0; k < edges_.size(); ++k) {
+      if ((box_lo_[k].array() > hi.array()).any() || (box_hi_[k].array() < lo.array()).any()) continue;
       if (!wrapped_.empty() && wrapped_.back() == static_cast<int>(k)) continue;
       const double t = SegmentMeetsTriangle(edges_[k].a, edges_[k].b, reel, from, uav);
       if (t < 0.0) continue;

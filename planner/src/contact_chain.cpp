@@ -39,22 +39,83 @@ void CylinderEdges(const Obstacle& o, double offset, std::vector<ContactEdge>& o
   }
 }
 
+// Whether the segment [a, b] enters the convex solid { x : n_i . x <= d_i } (Liang-Barsky
+// clipping of its parameter interval by each half-space).
+bool SegmentEntersPolytope(const Vec3& a, const Vec3& b, const std::vector<std::pair<Vec3, double>>& planes) {
+  double lo = 0.0, hi = 1.0;
+  const Vec3 d = b - a;
+  for (const auto& [n, offset] : planes) {
+    const double start = n.dot(a) - offset, rate = n.dot(d);
+    if (std::abs(rate) < 1e-15) {
+      if (start > 0.0) return false;
+      continue;
+    }
+    const double t = -start / rate;
+    if (rate > 0.0)
+      hi = std::min(hi, t);
+    else
+      lo = std::max(lo, t);
+    if (lo > hi) return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+ContactGraph::Solid ContactGraph::ContactSolid(const Obstacle& o, double offset) {
+  // The solid whose edges the tether wraps round (the box grown by the edges' offset, the
+  // cylinder's octagonal prism), 2 mm inside them so that a tether leaving one of its edges does
+  // not count as entering it.
+  constexpr double kInsideM = 0.002;
+  Solid solid;
+  if (o.type == Obstacle::Type::kBox) {
+    const Vec3 lo = o.min - Vec3::Constant(offset - kInsideM), hi = o.max + Vec3::Constant(offset - kInsideM);
+    for (int axis = 0; axis < 3; ++axis) {
+      solid.planes.push_back({Vec3::Unit(axis), hi[axis]});
+      solid.planes.push_back({-Vec3::Unit(axis), -lo[axis]});
+    }
+    return solid;
+  }
+  constexpr int kSides = 8;
+  const double apothem = o.radius + offset - kInsideM;
+  for (int k = 0; k < kSides; ++k) {
+    // The face between corners k and k + 1 (CylinderEdges) faces the middle of their angles.
+    const double a = 2.0 * M_PI * (k + 0.5) / kSides;
+    const Vec3 n(std::sin(a), 0.0, std::cos(a));
+    solid.planes.push_back({n, n.dot(Vec3(o.base.x(), 0.0, o.base.z())) + apothem});
+  }
+  solid.planes.push_back({Vec3::UnitY(), o.base.y() + o.height + offset - kInsideM});
+  solid.planes.push_back({-Vec3::UnitY(), -(o.base.y() - offset + kInsideM)});
+  return solid;
+}
 
 bool ContactGraph::Clear(const Vec3& a, const Vec3& b) const {
   if (a.y() < 0.0 || b.y() < 0.0) return false;
   for (const Obstacle& o : scene_.obstacles)
     if (o.IntersectsSegment(a, b)) return false;
+  // The solids the edges bound: a tether through one would wrap round its edges in flight.
+  for (const Solid& solid : solids_)
+    if (SegmentEntersPolytope(a, b, solid.planes)) return false;
   return true;
 }
 
-ContactGraph::ContactGraph(const Scene& scene, const ContactChainOptions& options) : scene_(scene) {
-  for (const Obstacle& o : scene_.obstacles) {
+std::vector<ContactEdge> ContactEdges(const Scene& scene, const ContactChainOptions& options, std::vector<int>* owner) {
+  std::vector<ContactEdge> edges;
+  if (owner) owner->clear();
+  for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const Obstacle& o = scene.obstacles[i];
     if (o.type == Obstacle::Type::kBox)
-      BoxEdges(o, options.edge_offset_m, edges_);
+      BoxEdges(o, options.edge_offset_m, edges);
     else
-      CylinderEdges(o, options.edge_offset_m, edges_);
+      CylinderEdges(o, options.edge_offset_m, edges);
+    if (owner) owner->resize(edges.size(), static_cast<int>(i));
   }
+  return edges;
+}
+
+ContactGraph::ContactGraph(const Scene& scene, const ContactChainOptions& options)
+    : scene_(scene), edges_(ContactEdges(scene, options)) {
+  for (const Obstacle& o : scene_.obstacles) solids_.push_back(ContactSolid(o, options.edge_offset_m));
   for (std::size_t e = 0; e < edges_.size(); ++e) {
     const Vec3 d = edges_[e].b - edges_[e].a;
     const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / options.edge_spacing_m)));
@@ -129,6 +190,7 @@ ContactGraph::Chain ContactGraph::ShortestTo(const Vec3& goal) const {
       graph_points.back() = p.at;  // further along the same edge: the later point stands for both
     } else {
       out.edges.push_back(edges_[static_cast<std::size_t>(p.edge)]);
+      out.edge_ids.push_back(p.edge);
       graph_points.push_back(p.at);
     }
   }

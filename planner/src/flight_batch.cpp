@@ -6,6 +6,7 @@
 #include "tetherplan/control/rate_limits.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/contact_plan.hpp"
 
 namespace tetherplan::planner {
 
@@ -17,9 +18,20 @@ std::vector<FlownFlight> FlyBatch(const FlightBatch& batch) {
                                          std::to_string(f.plant) + " that the batch does not have");
   // The executor, once per plan: its controller, and the limits of the plant it is told about.
   std::vector<control::FlightOptions> options(batch.plans.size(), batch.options);
+  // Plans with tether contacts: the scene's edges for the plant, and the edges the plan wraps
+  // round for the judgement (any other is a collision).
+  std::vector<std::vector<int>> planned_edges(batch.plans.size());
   for (std::size_t p = 0; p < options.size(); ++p) {
-    options[p].executor.controller = batch.plans[p].controller;
-    options[p].executor.limits = control::RateLimits::FromPlant(batch.plans[p].told ? *batch.plans[p].told : batch.told);
+    const BatchPlan& plan = batch.plans[p];
+    options[p].executor.controller = plan.controller;
+    options[p].executor.limits = control::RateLimits::FromPlant(plan.told ? *plan.told : batch.told);
+    if (!HasContacts(*plan.waypoints)) continue;
+    if (!plan.scene)
+      throw Error(ErrorKind::kUsage, "flight batch: plan " + std::to_string(p) +
+                                         " has tether contacts but no scene to take the edges from");
+    if (!options[p].contact_edges)
+      options[p].contact_edges = std::make_shared<const std::vector<model::ContactEdge>>(ContactEdges(*plan.scene));
+    planned_edges[p] = PlannedEdges(*plan.waypoints);
   }
   std::vector<FlownFlight> out(batch.flights.size());
   control::ParallelFor(
@@ -35,7 +47,7 @@ std::vector<FlownFlight> FlyBatch(const FlightBatch& batch) {
                          options[static_cast<std::size_t>(f.plan)], f.seed, o.record);
         if (plan.scene) {
           // Judged on the ground truth; a trial that touched an obstacle ends there, `collision`.
-          o.safety = AssessFlight(o.record, *plan.scene);
+          o.safety = AssessFlight(o.record, *plan.scene, planned_edges[static_cast<std::size_t>(f.plan)]);
           EndAtCollision(o.record, o.safety);
         }
         if (plan.reference)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "tetherplan/planner/contact_chain.hpp"
 
 namespace tetherplan::planner {
 
@@ -13,6 +14,7 @@ std::string FlightSafety::Describe() const {
   os.precision(3);
   os << std::fixed << collision_by << " touched " << ObstacleName(collision_obstacle) << " at " << collision_time_s
      << " s";
+  if (unplanned_edge >= 0) os << " (wrapped round its edge " << unplanned_edge << ", which the plan does not)";
   return os.str();
 }
 
@@ -31,18 +33,67 @@ SampleClearance ClearanceAt(const Scene& scene, const Vec3& p) {
   return c;
 }
 
-FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scene) {
+SampleClearance ClearanceAt(const Scene& scene, const Vec3& p, const Vec3& reel, int holder) {
+  SampleClearance c;
+  c.ground_m = p.y() - scene.uav_radius_m;
+  for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const Obstacle& o = scene.obstacles[i];
+    const double tether = static_cast<int>(i) == holder ? FlightSafety::kNone : SegmentDistance(o, reel, p);
+    c.KeepLeast({o.Distance(p) - scene.uav_radius_m, static_cast<int>(i), tether, static_cast<int>(i)});
+  }
+  return c;
+}
+
+FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scene,
+                          const std::vector<int>& planned_edges) {
   FlightSafety s;
   SampleClearance least;
   const model::ConeMembership cone(scene.cone());
+  // Contact flights: each edge's obstacle, the edge holding the last contact as the flight goes
+  // (replayed from its events), and the first wrap the plan did not plan.
+  const bool contacts = !record.contact_events.empty();
+  std::vector<int> owner;
+  if (contacts) ContactEdges(scene, {}, &owner);
+  std::vector<int> held;
+  std::size_t next_event = 0;
+  double unplanned_time = FlightSafety::kNone;
+  int unplanned_edge = -1;
+  for (const control::ContactEvent& e : record.contact_events)
+    if (e.wrapped && std::find(planned_edges.begin(), planned_edges.end(), e.edge) == planned_edges.end()) {
+      unplanned_time = e.t_s;
+      unplanned_edge = e.edge;
+      break;
+    }
   for (const control::FlightSample& sample : record.samples) {
     const Vec3& p = sample.position;
     ++s.samples;
     s.height_margin_m = std::min(s.height_margin_m, p.y() - scene.min_height_m);
-    const double length = p.norm();
-    s.length_margin_m = std::min(s.length_margin_m, std::min(length - scene.min_length_m, scene.max_length_m - length));
-    if (cone.Contains(p)) ++s.cone_samples;
-    const SampleClearance c = ClearanceAt(scene, p);
+    if (!s.collided && sample.t_s >= unplanned_time) {
+      s.collided = true;
+      s.collision_time_s = sample.t_s;
+      const std::size_t e = static_cast<std::size_t>(unplanned_edge);
+      s.collision_obstacle = e < owner.size() ? owner[e] : -1;
+      s.collision_by = "tether";
+      s.unplanned_edge = unplanned_edge;
+    }
+    if (!contacts) {
+      const double length = p.norm();
+      s.length_margin_m =
+          std::min(s.length_margin_m, std::min(length - scene.min_length_m, scene.max_length_m - length));
+      if (cone.Contains(p)) ++s.cone_samples;
+    } else {
+      while (next_event < record.contact_events.size() && record.contact_events[next_event].t_s <= sample.t_s) {
+        const control::ContactEvent& e = record.contact_events[next_event++];
+        if (e.wrapped)
+          held.push_back(e.edge);
+        else if (!held.empty())
+          held.pop_back();
+      }
+      if (cone.Contains(p - sample.reel)) ++s.cone_samples;
+    }
+    const std::size_t last = held.empty() ? owner.size() : static_cast<std::size_t>(held.back());
+    const SampleClearance c = contacts ? ClearanceAt(scene, p, sample.reel, last < owner.size() ? owner[last] : -1)
+                                       : ClearanceAt(scene, p);
     least.KeepLeast(c);
     if (!s.collided && c.contact()) {
       s.collided = true;

@@ -71,7 +71,7 @@ std::optional<Violation> CheckTrackingMargins(const Scene& scene, const Vec3& a,
   // The ground's: the sphere kept uav_radius + margin above y = 0 (sphere tracing on the height).
   for (double s = 0.0;;) {
     const Vec3 p = a + d * (s / length);
-    const double gap = p.y() - scene.uav_radius_m - tracking.At(p);
+    const double gap = p.y() - tracking.ground_y_m - scene.uav_radius_m - tracking.At(p);
     if (gap < kContactToleranceM)
       return Violation{Violation::Kind::kMinHeight, "the motion comes within " + Num(std::max(0.0, p.y())) +
                                                         " m of the ground < uav_radius " + Num(scene.uav_radius_m) +
@@ -119,7 +119,9 @@ std::optional<Violation> CheckObstacle(const Scene& scene, const Obstacle& o, in
   const int fans = 1 + static_cast<int>(std::ceil(length / kTetherSweepResolutionM));
   for (int k = 0; k <= fans; ++k) {
     const Vec3 tip = a + d * (static_cast<double>(k) / fans);
-    if (TetherTouches(grown, tip, tracking.active() ? tracking.At(tip) : 0.0))
+    // The obstacle that holds a virtual reel: the tether leaves it 1 cm off, without a margin.
+    const bool margin = tracking.active() && !tracking.TetherExempt(index);
+    if (TetherTouches(grown, tip, margin ? tracking.At(tip) : 0.0))
       return Violation{Violation::Kind::kTether, "the tether sweeps through " + name + " during the motion" +
                                                      (tracking.active() ? " (with the tracking margin)" : "")};
   }

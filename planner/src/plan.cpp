@@ -6,6 +6,7 @@
 
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/kinematics.hpp"
+#include "tetherplan/planner/contact_plan.hpp"
 #include "text_util.hpp"
 
 namespace tetherplan::planner {
@@ -221,6 +222,13 @@ Json WaypointsJson(const control::WaypointList& list) {
     j["acceptance_radius"] = w.acceptance_radius_m;
     j["speed"] = w.speed_mps;
     if (!w.guarded) j["guard"] = false;  // written only when off: guarded plans keep their bytes
+    // Contact plans: the planned chain, reel side first (written only when there is one).
+    if (!w.contacts.empty()) {
+      Json chain = Json::array();
+      for (const control::TetherContact& c : w.contacts)
+        chain.push_back({{"edge", c.edge}, {"x", c.at.x()}, {"y", c.at.y()}, {"z", c.at.z()}});
+      j["contacts"] = chain;
+    }
     waypoints.push_back(j);
   }
   return waypoints;
@@ -324,6 +332,24 @@ void ReadDetours(const Json& doc, Plan& plan) {
   }
 }
 
+// A waypoint's planned chain: each contact an edge index and its point.
+void ReadContacts(const Json& chain, const std::string& source, const std::string& where, control::Waypoint& wp) {
+  if (!chain.is_array()) Bad(source, "key \"" + where + "contacts\" must be an array");
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    const std::string at = where + "contacts[" + std::to_string(k) + "].";
+    const Json& c = chain[k];
+    if (!c.is_object()) Bad(source, "key \"" + at.substr(0, at.size() - 1) + "\" must be an object");
+    OnlyKeys(c, {"edge", "x", "y", "z"}, source, at);
+    const Json& edge = Need(c, "edge", source, at);
+    if (!edge.is_number_integer() || edge.get<long long>() < 0 || edge.get<long long>() > 1000000)
+      Bad(source, "key \"" + at + "edge\" = " + edge.dump() + " must be an edge index within [0, 1000000]");
+    wp.contacts.push_back({static_cast<int>(edge.get<long long>()),
+                           {Finite(Need(c, "x", source, at), source, at + "x"),
+                            Finite(Need(c, "y", source, at), source, at + "y"),
+                            Finite(Need(c, "z", source, at), source, at + "z")}});
+  }
+}
+
 // The waypoints: at least 2, each x, y, z (and any tether coordinates agreeing with them), its
 // mode (else the controller's), acceptance radius and speed within their limits.
 void ReadWaypoints(const Json& doc, const std::string& source, Plan& plan) {
@@ -334,8 +360,9 @@ void ReadWaypoints(const Json& doc, const std::string& source, Plan& plan) {
     const std::string where = "waypoints[" + std::to_string(i) + "].";
     const Json& w = wps[i];
     if (!w.is_object()) Bad(source, "key \"waypoints[" + std::to_string(i) + "]\" must be an object");
-    OnlyKeys(w, {"x", "y", "z", "length", "elevation", "azimuth", "mode", "acceptance_radius", "speed", "guard"}, source,
-             where);
+    OnlyKeys(w,
+             {"x", "y", "z", "length", "elevation", "azimuth", "mode", "acceptance_radius", "speed", "guard", "contacts"},
+             source, where);
     control::Waypoint wp;
     wp.position = {Finite(Need(w, "x", source, where), source, where + "x"),
                    Finite(Need(w, "y", source, where), source, where + "y"),
@@ -362,7 +389,31 @@ void ReadWaypoints(const Json& doc, const std::string& source, Plan& plan) {
       if (!(wp.speed_mps > 0.0 && wp.speed_mps <= 10.0))
         Bad(source, "key \"" + where + "speed\" must be within (0, 10] m/s");
     }
+    if (w.contains("contacts")) ReadContacts(w["contacts"], source, where, wp);
     plan.waypoints.push_back(wp);
+  }
+}
+
+// A contact plan's chains: edges of its scene, one wrap or unwrap per leg at most.
+void CheckContacts(const Plan& plan, const std::string& source) {
+  if (!HasContacts(plan.waypoints)) return;
+  if (!plan.has_scene) Bad(source, "waypoints carry tether contacts but the plan has no \"scene\" to take edges from");
+  const std::size_t edges = ContactEdges(plan.scene).size();
+  for (std::size_t i = 0; i < plan.waypoints.size(); ++i) {
+    const auto& chain = plan.waypoints[i].contacts;
+    const std::string where = "waypoints[" + std::to_string(i) + "].contacts";
+    for (const control::TetherContact& c : chain)
+      if (c.edge >= static_cast<int>(edges))
+        Bad(source, "key \"" + where + "\": edge " + std::to_string(c.edge) + " >= the scene's " +
+                        std::to_string(edges) + " contact edges");
+    if (i == 0) continue;
+    const auto& before = plan.waypoints[i - 1].contacts;
+    const std::size_t common = std::min(before.size(), chain.size());
+    bool same = before.size() + 1 >= chain.size() && chain.size() + 1 >= before.size();
+    for (std::size_t k = 0; k < common && same; ++k) same = before[k].edge == chain[k].edge;
+    if (!same)
+      Bad(source, "key \"" + where + "\": the chain differs from waypoint " + std::to_string(i - 1) +
+                      "'s by more than one contact at its end (one wrap or unwrap per leg)");
   }
 }
 
@@ -527,6 +578,7 @@ Plan ParsePlanJson(const std::string& text, const std::string& source) {
     plan.has_scene = true;
   }
   ReadSolver(doc, source, plan.solver);
+  CheckContacts(plan, source);
   return plan;
 }
 

@@ -10,6 +10,7 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/contact_plan.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/flight_judgement.hpp"
 #include "tetherplan/planner/motion_validity.hpp"
@@ -62,7 +63,9 @@ Prediction Predict(const Plan& plan, const model::PlantParams& plant, const cont
   Prediction p;
   if (trials <= 0) return p;
   FlightBatch batch;
-  batch.plans.push_back({&plan.waypoints, plan.controller, &plan.reference, plan.smoothness_weight_m_per_deg});
+  // A plan with tether contacts needs its scene's edges to fly, and is judged as it flies.
+  const Scene* scene = HasContacts(plan.waypoints) && plan.has_scene ? &plan.scene : nullptr;
+  batch.plans.push_back({&plan.waypoints, plan.controller, &plan.reference, plan.smoothness_weight_m_per_deg, scene});
   batch.plants = {plant};
   batch.told = plant;
   batch.options = flight;
@@ -99,8 +102,28 @@ void CheckPlanWithinLimits(const Plan& plan, const Scene& scene, const model::Pl
   for (std::size_t i = 0; i < plan.waypoints.size(); ++i) {
     const model::Vec3& p = plan.waypoints[i].position;
     const std::string where = source + ": waypoints[" + std::to_string(i) + "] " + Coordinates(p) + ": ";
-    if (auto v = CheckPoint(scene, p, false)) throw Error(ErrorKind::kInfeasible, where + v->message);
-    const double length = p.norm();
+    // A waypoint with contacts: its limits about its virtual reel, the whole chain's length.
+    const auto& chain = plan.waypoints[i].contacts;
+    Vec3 reel = Vec3::Zero();
+    double wrapped = 0.0;
+    for (const control::TetherContact& c : chain) {
+      wrapped += (c.at - reel).norm();
+      reel = c.at;
+    }
+    const Scene about = chain.empty() ? Scene{} : SceneAbout(scene, reel, wrapped, -1);
+    if (chain.empty()) {
+      if (auto v = CheckPoint(scene, p, false)) throw Error(ErrorKind::kInfeasible, where + v->message);
+    } else {
+      Scene open = about;  // the UAV's own limits there; its tether is the chain, judged in flight
+      open.obstacles.clear();
+      if (auto v = CheckPoint(open, p - reel, false)) throw Error(ErrorKind::kInfeasible, where + v->message);
+      for (std::size_t k = 0; k < scene.obstacles.size(); ++k)
+        if (scene.obstacles[k].Distance(p) < scene.uav_radius_m)
+          throw Error(ErrorKind::kInfeasible, where + "waypoint is " + internal::FormatNumber(scene.obstacles[k].Distance(p)) +
+                                                  " m from obstacles[" + std::to_string(k) + "] < uav_radius " +
+                                                  internal::FormatNumber(scene.uav_radius_m) + " m");
+    }
+    const double length = wrapped + (p - reel).norm();
     std::ostringstream os;
     os.precision(4);
     if (length > plant.max_length_m)
@@ -172,11 +195,28 @@ PlanResult MakePlan(const PlanRequest& request) {
   // Each corner's own limits.  The cone is a limit of the motion, not of a waypoint, when the
   // input is flown as it is (the paper's path 2 crosses the apex).
   const bool planning = request.planning == PlanningMode::kAuto;
+  // With contacts allowed, a corner whose only fault is its straight tether gets a chain instead.
+  const bool contacts = planning && request.tether_contact == TetherContactMode::kAllow;
+  bool blocked_tether = false;
   for (std::size_t i = 0; i < corners.size(); ++i) {
     if (auto v = CheckPoint(request.scene, corners[i], planning)) {
+      if (contacts && v->kind == Violation::Kind::kTether) {
+        blocked_tether = true;
+        continue;
+      }
+      // The straight tether blocked where contacts are not allowed: say how to allow them.
+      const bool hint = planning && v->kind == Violation::Kind::kTether;
       throw Error(ErrorKind::kInfeasible, request.source + ": waypoint " + std::to_string(i + 1) + " " +
-                                              Coordinates(corners[i]) + ": " + v->message);
+                                              Coordinates(corners[i]) + ": " + v->message +
+                                              (hint ? " (--tether-contact allow bends it round the obstacles' edges)"
+                                                    : ""));
     }
+  }
+  if (blocked_tether) {
+    PlanResult result = PlanWithContacts(request, corners);
+    warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
+    result.warnings = std::move(warnings);
+    return result;
   }
   const std::size_t legs = corners.size() - 1;
   ReferenceRequest reference;

@@ -131,6 +131,8 @@ double CornerMargin(const Scene& scene, const Vec3& end, double margin_m) {
   auto valid = [&](double m) {
     Scene s = scene;
     s.tracking = TrackingMargin{m + kEndSlackM, {}};
+    s.tracking.reel_holder = scene.tracking.reel_holder;
+    s.tracking.ground_y_m = scene.tracking.ground_y_m;
     return !CheckPoint(s, end, true);
   };
   if (valid(margin_m)) return margin_m;
@@ -145,6 +147,8 @@ double CornerMargin(const Scene& scene, const Vec3& end, double margin_m) {
 Scene InflateScene(const Scene& scene, double margin_m, const Vec3& a, const Vec3& b) {
   Scene out = scene;
   out.tracking = TrackingMargin{};
+  out.tracking.reel_holder = scene.tracking.reel_holder;
+  out.tracking.ground_y_m = scene.tracking.ground_y_m;
   if (!(margin_m > 0.0)) return out;
   out.tracking.margin_m = margin_m;
   out.tracking.reliefs = {{a, CornerMargin(scene, a, margin_m)}, {b, CornerMargin(scene, b, margin_m)}};

@@ -208,6 +208,8 @@ std::string IncompleteWarning(const PlanRequest& request, const SafetyFlights& v
   return os.str();
 }
 
+}  // namespace
+
 // The safety flights' plants: the optimiser's band (seeded by the request) and its slow, disturbed
 // corner (model::StressedCorner) — the plants a plan meets are often off in every field at once,
 // which the band's Latin hypercube almost never draws.
@@ -219,7 +221,6 @@ std::vector<model::PlantParams> SafetyBand(const PlanRequest& request) {
   return band;
 }
 
-}  // namespace
 
 PlanResult VerifySafety(const PlanRequest& request, const ReferenceRequest& reference, Reference ref,
                         PlanResult result) {

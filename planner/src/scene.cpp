@@ -290,8 +290,9 @@ std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool chec
   }
   // The ground is an obstacle like the others for the UAV's sphere once there is a margin to keep
   // (min_height, checked above, is the scene's own limit).
-  if (margin > 0.0 && p.y() - scene.uav_radius_m < margin)
-    return Violation{Violation::Kind::kMinHeight, "waypoint is " + Num(p.y()) + " m above the ground < uav_radius " +
+  if (margin > 0.0 && p.y() - scene.tracking.ground_y_m - scene.uav_radius_m < margin)
+    return Violation{Violation::Kind::kMinHeight, "waypoint is " + Num(p.y() - scene.tracking.ground_y_m) +
+                                                      " m above the ground < uav_radius " +
                                                       Num(scene.uav_radius_m) + " m + tracking margin " + Num(margin) +
                                                       " m"};
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
@@ -302,7 +303,7 @@ std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool chec
                        "waypoint is " + Num(clearance) + " m from obstacles[" + std::to_string(i) + "] < uav_radius " +
                            Num(scene.uav_radius_m) + " m" +
                            (margin > 0.0 ? " + tracking margin " + Num(margin) + " m" : std::string())};
-    if (TetherTouches(o, p, margin))
+    if (TetherTouches(o, p, scene.tracking.TetherExempt(static_cast<int>(i)) ? 0.0 : margin))
       return Violation{Violation::Kind::kTether,
                        "the tether to the waypoint passes through obstacles[" + std::to_string(i) + "]" +
                            (margin > 0.0 ? " grown by its tracking margin " + Num(margin) + " m" : std::string())};

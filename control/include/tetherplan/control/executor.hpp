@@ -15,6 +15,7 @@
 #include "tetherplan/control/velocity_controller.hpp"
 #include "tetherplan/control/waypoint.hpp"
 #include "tetherplan/model/plant.hpp"
+#include "tetherplan/model/tether_chain.hpp"
 
 namespace tetherplan::control {
 
@@ -58,6 +59,21 @@ struct ApexRecovery {
 // legs the composite flies by position control (planner::AssignModes) and with its look-ahead.
 bool LegNearApex(const Vec3& a, const Vec3& b, const SingularityGuard& guard);
 
+// Plans with tether contacts (Waypoint::contacts, issue 22).  The localiser composes the chain from
+// the plan's contacts: the sensed length less the length wrapped up to the virtual reel is the
+// last segment's, about that reel.  Between waypoints on the same edges the contacts slide along
+// them, and the reel is interpolated along the leg.  A leg on which the plan wraps (or unwraps)
+// switches reels when the sensed last segment has turned this far past the line through the
+// contact, towards the side the plan wraps to (or away from it), and switches back only this far
+// on the other side: hysteresis against the angle sensor's noise and the localiser's drift (0.14 m
+// at a few metres is 2-3 deg for seconds: 1.5 deg let a drifting flight confirm a wrap its tether
+// never made, and finish believing it was at the goal).  Where the plan itself turns less at the
+// leg's end, half that turn (the two reels then put the UAV nearly at the same place).  The leg's end counts as reached
+// only once its switch is confirmed; a flight held short of it ends stuck, contact_unconfirmed.
+struct ContactSwitching {
+  double hysteresis_deg = 5.0;
+};
+
 struct ExecutorOptions {
   ControllerKind controller = ControllerKind::kComposite;
   PositionGains position;
@@ -65,6 +81,7 @@ struct ExecutorOptions {
   RateLimits limits;
   SingularityGuard guard;
   ApexRecovery recovery;
+  ContactSwitching contact;
   double control_rate_hz = 50.0;
   // Passing the plane through a waypoint normal to its leg counts as reaching it when within
   // this multiple of its acceptance radius (a gust or overshoot never makes the UAV circle back).
@@ -105,8 +122,10 @@ class Executor {
   explicit Executor(const ExecutorOptions& options);
 
   // Starts a trial on `waypoints` (copied, with per-waypoint tables: the only allocations).  An
-  // empty list completes at once.
-  void Reset(const WaypointList& waypoints);
+  // empty list completes at once.  Contact plans: `edges` are the scene's contact edges the
+  // waypoints' contacts index; a planned wrap or unwrap is then confirmed by the turn about its
+  // edge (the plant's own test, model::WrappedTether), else by the turn the plan makes there.
+  void Reset(const WaypointList& waypoints, const std::vector<model::ContactEdge>* edges = nullptr);
 
   // One control period: reading in, command out.
   ExecutorState Step(const model::SensorReading& reading, ExecutorOutput& out);
@@ -121,6 +140,10 @@ class Executor {
   // last progress (what a `stuck` trial reports).
   int waypoint() const { return current_; }
   double closest_distance_m() const { return best_distance_; }
+  // Contact plans: the virtual reel the executor believes the last segment is about, and whether
+  // a stuck trial was held on a leg whose planned wrap or unwrap it never confirmed.
+  const Vec3& virtual_reel() const { return reel_; }
+  bool contact_unconfirmed() const { return unconfirmed_; }
 
  private:
   Primitive ChooseMode(const TetherState& sensed, const Vec3& p_sensed, int waypoint);
@@ -130,6 +153,11 @@ class Executor {
   double DistanceToWaypoint(const Vec3& p_sensed, int k) const;
   bool NearApex(const TetherState& sensed) const;
   TetherState PositionSetpoint(const Vec3& p_sensed) const;
+  // The sensed last segment about the virtual reel, and the UAV's position from it (Eq. 1 there).
+  void Localise(const TetherState& sensed, const model::TetherBasis& basis, TetherState& last, Vec3& p);
+  void ResetContacts(const std::vector<model::ContactEdge>* edges);
+  Vec3 EscapePoint(int k) const;
+  TetherState EscapeSetpoint(int k) const;
   void StartWaypoint(const Vec3& p_sensed, double now);
   ExecutorState Hold(ExecutorOutput& out, ExecutorState state);
 
@@ -162,6 +190,19 @@ class Executor {
   double unchanged_since_s_ = 0.0;
   bool has_reading_ = false;
   bool commanding_ = false;
+  // Contact plans: each waypoint's virtual reel and the length wrapped up to it; per leg the
+  // planned wrap (+1) or unwrap (-1), its pivot's line and the side the plan turns to there.
+  bool contacts_ = false;
+  bool invalid_chain_ = false;
+  std::vector<Vec3> reel_at_;
+  std::vector<double> wrapped_at_;
+  std::vector<int> transition_;
+  std::vector<Vec3> switch_axis_, switch_normal_;
+  std::vector<double> switch_threshold_;  // sin of the turn past the line that confirms the switch
+  bool switched_chain_ = false;  // the current leg's wrap or unwrap confirmed
+  bool unconfirmed_ = false;
+  Vec3 reel_ = Vec3::Zero();
+  double wrapped_ = 0.0;
 };
 
 }  // namespace tetherplan::control

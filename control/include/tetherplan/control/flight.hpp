@@ -3,11 +3,13 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "tetherplan/control/executor.hpp"
 #include "tetherplan/model/plant_params.hpp"
+#include "tetherplan/model/tether_chain.hpp"
 
 namespace tetherplan::control {
 
@@ -22,6 +24,10 @@ struct FlightOptions {
   // The time limit: timeout_factor * (path length / mean speed) + timeout_margin_s.
   double timeout_factor = 3.0;
   double timeout_margin_s = 15.0;
+  // Plans with tether contacts (Waypoint::contacts): the scene's edges the plant's tether may wrap
+  // round (planner::ContactEdges), which the waypoints' contacts index.  Null or empty: the
+  // straight tether.  The kinematic plant only, so far (docs/planner.md).
+  std::shared_ptr<const std::vector<model::ContactEdge>> contact_edges;
 
   std::string Validate() const;
 };
@@ -35,6 +41,18 @@ struct FlightSample {
   TetherState command;                  // commanded rates
   Primitive mode = Primitive::kVelocity;
   int waypoint = 0;
+  // Contact flights: the ground truth's virtual reel (the last contact) and how many contacts
+  // the tether holds; the origin and 0 otherwise.
+  Vec3 reel = Vec3::Zero();
+  int contacts = 0;
+};
+
+// Contact flights: the plant's tether wrapped round an edge, or left it.
+struct ContactEvent {
+  double t_s = 0.0;
+  int edge = 0;  // into FlightOptions::contact_edges
+  bool wrapped = true;
+  Vec3 at = Vec3::Zero();  // the contact when it wrapped (or last held)
 };
 
 struct ModeSwitch {
@@ -51,6 +69,7 @@ struct FlightRecord {
   std::string fault;
   std::vector<FlightSample> samples;
   std::vector<ModeSwitch> switches;
+  std::vector<ContactEvent> contact_events;
   int degraded_steps = 0;
   int control_steps = 0;
   int recoveries = 0;  // apex recoveries the executor began (ApexRecovery)

@@ -23,6 +23,13 @@ enum class ControllerKind { kComposite, kPosition, kVelocity };
 const char* ToString(ControllerKind k);
 bool ParseControllerKind(const char* text, ControllerKind* out);
 
+// Plans with tether contacts (issue 22): a point where the planned tether bends round an
+// obstacle's edge.
+struct TetherContact {
+  int edge = 0;            // into the scene's contact edges (planner::ContactEdges), as the plant knows them
+  Vec3 at = Vec3::Zero();  // where the plan puts the contact, reel frame
+};
+
 struct Waypoint {
   Vec3 position = Vec3::Zero();  // reel frame, m
   Primitive mode = Primitive::kVelocity;
@@ -33,6 +40,10 @@ struct Waypoint {
   // control flies it, where the plant has no trap there (the dynamic plant, docs/results.md
   // ablation 1); the optimiser chooses it when the plant-aware model says so.
   bool guarded = true;
+  // The planned tether at this waypoint: the contacts it bends round, reel side first (the last is
+  // the virtual reel the primitives fly about).  Empty: the straight tether.  Consecutive
+  // waypoints' chains differ by at most one contact at the end (one wrap or one unwrap per leg).
+  std::vector<TetherContact> contacts;
 };
 
 using WaypointList = std::vector<Waypoint>;

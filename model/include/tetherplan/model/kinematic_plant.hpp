@@ -2,12 +2,20 @@
 // D'Andrea 2013, the paper's platform) whose tether coordinates each follow their commanded rate
 // through a first-order lag under rate and acceleration limits, with hard stops at the length
 // limits, the ground and short of the vertical (docs/model.md).
+//
+// With contact edges (issue 22) the tether may wrap round them: the state is then the last
+// segment's tether coordinates about its virtual reel (the last contact), the UAV the reel's
+// point plus Eq. 1 of that state, and the chain is followed every physics step (WrappedTether:
+// wraps, unwraps, frictionless contacts sliding along their edges).  On each change of the
+// virtual reel the state is re-expressed about the new one with the UAV's position and velocity
+// unchanged.  The encoder reads the whole chain's length, the angle sensor the last segment.
 #pragma once
 
 #include <cstdint>
 
 #include "tetherplan/model/ou_process.hpp"
 #include "tetherplan/model/plant.hpp"
+#include "tetherplan/model/tether_chain.hpp"
 
 namespace tetherplan::model {
 
@@ -21,7 +29,19 @@ class KinematicPlant final : public Plant {
   void Step() override;
   SensorReading Sense() override;
 
-  Vec3 Position() const override { return ToCartesian(state_); }
+  // Contacts: the edges the tether may wrap round.  Without them (the default) the plant is the
+  // straight-tether plant, bit for bit.  Takes effect at the next Reset.
+  void SetContactEdges(std::vector<ContactEdge> edges);
+  // Reset with the tether already wrapped round `wrapped` (indices into the contact edges, reel
+  // side first) to the UAV at `uav`.
+  void ResetWrapped(const Vec3& uav, const std::vector<int>& wrapped, std::uint64_t seed);
+  bool has_contacts() const { return contacts_; }
+  const WrappedTether& tether_chain() const { return tether_; }
+  // The last segment's reel: the origin, or the last contact.
+  const Vec3& virtual_reel() const { return reel_; }
+  double wrapped_length_m() const { return wrapped_length_; }
+
+  Vec3 Position() const override { return contacts_ ? Vec3(reel_ + ToCartesian(state_)) : ToCartesian(state_); }
   TetherState Tether() const override { return state_; }
   double time_s() const override { return time_s_; }
   double dt_s() const override { return dt_; }
@@ -34,6 +54,8 @@ class KinematicPlant final : public Plant {
 
  private:
   void UpdateSlowProcesses();
+  void StartTrial(std::uint64_t seed);
+  void FollowContacts();
 
   PlantParams params_;
   double dt_ = 1e-3;
@@ -51,6 +73,11 @@ class KinematicPlant final : public Plant {
   std::int64_t step_count_ = 0;
   Rng wind_rng_;
   TetherSensor sensor_;
+  // Contacts (SetContactEdges): the chain, its virtual reel and the length wrapped up to it.
+  bool contacts_ = false;
+  WrappedTether tether_;
+  Vec3 reel_ = Vec3::Zero();
+  double wrapped_length_ = 0.0;
 };
 
 }  // namespace tetherplan::model

@@ -37,6 +37,11 @@ struct TetherChain {
 // The taut tether from the origin through one point of each edge, in order, to `uav`: the
 // shortest path of that kind.  Edges of zero length are fixed points.
 TetherChain TautChain(const std::vector<ContactEdge>& edges, const Vec3& uav);
+// The same on the edges `held` (indices into `all`), into `chain`, whose storage is reused: no
+// allocation once it has held that many contacts.  `warm`: start from `chain`'s places when it
+// holds as many contacts (the same edges, the UAV moved a little), which converges in a pass or two.
+void TautChainInto(const std::vector<ContactEdge>& all, const std::vector<int>& held, const Vec3& uav, bool warm,
+                   TetherChain& chain);
 
 // The last segment in the paper's tether coordinates about the virtual reel: its length (beyond
 // the last contact), its elevation and azimuth there.  VirtualReel() + ToCartesian(state) == uav.
@@ -54,15 +59,21 @@ double BendAngle(const TetherChain& chain, const Vec3& uav, std::size_t i);
 // turn about the edge flips).  Each step the chain is made taut again on the edges it holds.
 class WrappedTether {
  public:
-  explicit WrappedTether(std::vector<ContactEdge> edges) : edges_(std::move(edges)) {}
+  explicit WrappedTether(std::vector<ContactEdge> edges = {});
 
   // Straight to `uav`, wrapped round nothing.
   void Reset(const Vec3& uav);
+  // Wrapped round `wrapped` (indices into the edges, reel side first) to `uav`, each contact
+  // turning the tether the way it does there.  Allocates nothing for up to kReserved contacts.
+  void ResetWrapped(const Vec3& uav, const std::vector<int>& wrapped);
+  static constexpr std::size_t kReserved = 64;
   // The UAV moved from its last position to `uav`: wraps and unwraps as above.  Returns how many
-  // times the tether wrapped (+1 each) and unwrapped (+1 each) in the move.
+  // times the tether wrapped (+1 each) and unwrapped (+1 each) in the move.  Allocates nothing
+  // while the tether holds at most kReserved contacts.
   int MoveTo(const Vec3& uav);
 
   const std::vector<int>& wrapped() const { return wrapped_; }  // into the edges, reel side first
+  const std::vector<ContactEdge>& edges() const { return edges_; }
   const TetherChain& chain() const { return chain_; }
   const Vec3& uav() const { return uav_; }
 
@@ -70,6 +81,7 @@ class WrappedTether {
   void Tighten();
   double Turn(std::size_t i) const;  // the signed turn about contact i's edge
   std::vector<ContactEdge> edges_;
+  std::vector<Vec3> box_lo_, box_hi_;  // each edge's bounding box: most edges are far from a move's sweep
   std::vector<int> wrapped_;
   std::vector<double> turn_sign_;  // each contact's turn when it wrapped
   TetherChain chain_;

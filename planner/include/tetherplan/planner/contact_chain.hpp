@@ -12,6 +12,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tetherplan/model/tether_chain.hpp"
@@ -24,6 +25,12 @@ struct ContactChainOptions {
   double edge_spacing_m = 0.25;  // the graph's points along each edge (at most this far apart)
 };
 
+// The edges a scene's obstacles offer a tether, in a fixed order (obstacle by obstacle): what a
+// plan's contacts index (control::TetherContact::edge) and what the plant wraps round.
+// `owner`, if given, gets each edge's obstacle (an index into scene.obstacles).
+std::vector<model::ContactEdge> ContactEdges(const Scene& scene, const ContactChainOptions& options = {},
+                                             std::vector<int>* owner = nullptr);
+
 // A scene's contact graph: the edge points and every point's shortest tether from the reel.
 class ContactGraph {
  public:
@@ -32,6 +39,7 @@ class ContactGraph {
   struct Chain {
     bool found = false;
     std::vector<model::ContactEdge> edges;  // the edges it bends round, the reel's side first
+    std::vector<int> edge_ids;              // the same, as indices into ContactEdges(scene)
     model::TetherChain tether;              // its taut shape on them
     bool tightened = false;                 // the taut shape kept every segment clear (else the graph's points)
     std::string why;                        // when not found
@@ -41,15 +49,26 @@ class ContactGraph {
   Chain ShortestTo(const Vec3& goal) const;
 
   std::size_t points() const { return points_.size(); }
+  const std::vector<model::ContactEdge>& edges() const { return edges_; }
+
+  // A segment is clear when it touches no obstacle and enters no contact solid: the convex solid
+  // the obstacle's edges bound (a box grown by the edges' offset, a cylinder's octagonal prism),
+  // 2 mm inside its edges.  The plant's tether wraps round those edges (model::WrappedTether), so
+  // a chain clear of the solids is the chain it flies, not one more vertex of a pillar's prism.
+  bool Clear(const Vec3& a, const Vec3& b) const;
+  struct Solid {
+    std::vector<std::pair<Vec3, double>> planes;  // n . x <= d inside
+  };
+  static Solid ContactSolid(const Obstacle& o, double offset);
 
  private:
-  bool Clear(const Vec3& a, const Vec3& b) const;
   Scene scene_;
   struct Point {
     Vec3 at;
     int edge;  // into edges_
   };
   std::vector<model::ContactEdge> edges_;
+  std::vector<Solid> solids_;
   std::vector<Point> points_;
   std::vector<double> distance_;  // from the reel through the graph
   std::vector<int> previous_;     // the point before on that path (-1: the reel)

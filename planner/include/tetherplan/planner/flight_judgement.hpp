@@ -44,6 +44,7 @@ struct FlightSafety {
   double collision_time_s = 0.0;
   int collision_obstacle = -1;
   std::string collision_by;  // "uav" or "tether"
+  int unplanned_edge = -1;   // a contact flight's collision by wrapping round an edge not planned
 
   // "uav touched obstacles[0] at 4.52 s", "uav touched the ground at 3.10 s" (empty without a
   // collision).
@@ -82,12 +83,21 @@ struct SampleClearance {
   }
 };
 SampleClearance ClearanceAt(const Scene& scene, const Vec3& p);
+// The same for a wrapped tether (issue 22): its last segment from the virtual reel `reel`, which
+// is held by an edge of obstacle `holder` (-1: none, the reel itself) and is not judged against
+// that obstacle (it runs 1 cm from it by construction).
+SampleClearance ClearanceAt(const Scene& scene, const Vec3& p, const Vec3& reel, int holder);
 
 // "obstacles[3]" or "the ground".
 std::string ObstacleName(int obstacle);
 
-// Judges every sample of the record (up to its end) against the scene.
-FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scene);
+// Judges every sample of the record (up to its end) against the scene.  Contact flights
+// (issue 22) are judged with the wrapped tether: each sample's last segment from its virtual reel
+// (the segments behind the last contact only move as the contacts slide along their edges, and
+// are not judged), and a wrap round an edge that is not in `planned_edges` (indices into
+// ContactEdges(scene)) is the tether touching that edge's obstacle, at that instant.
+FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scene,
+                          const std::vector<int>& planned_edges = {});
 
 // Ends a record that collided at its first contact: status kCollision, `fault` describing it,
 // the samples after the contact dropped and time_s the contact's.  A record without a collision

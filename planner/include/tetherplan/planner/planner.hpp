@@ -13,6 +13,7 @@
 
 #include "tetherplan/control/flight.hpp"
 #include "tetherplan/model/plant_params.hpp"
+#include "tetherplan/planner/contact_plan.hpp"
 #include "tetherplan/planner/detour.hpp"
 #include "tetherplan/planner/optimizer.hpp"
 #include "tetherplan/planner/plan.hpp"
@@ -29,6 +30,8 @@ struct PlanRequest {
   control::ControllerKind controller = control::ControllerKind::kComposite;
   SpacingSpec spacing;
   PlanningMode planning = PlanningMode::kAuto;
+  // allow: corners the straight tether cannot reach get a chain of contacts (PlanWithContacts).
+  TetherContactMode tether_contact = TetherContactMode::kForbid;
   DetourOptions detour;
   double smoothness_weight_m_per_deg = 0.01;
   std::uint64_t seed = 0;
@@ -84,6 +87,19 @@ PlanResult SpaceReference(const PlanRequest& request, const Reference& reference
 // reference's, the spacing's, then the verification's.  Throws Error(kNoPlan) when none passes.
 PlanResult VerifySafety(const PlanRequest& request, const ReferenceRequest& reference, Reference ref,
                         PlanResult result);
+
+// The safety flights' plants: the optimiser's band (seeded by the request) and its slow, disturbed
+// corner (model::StressedCorner) — the plants a plan meets are often off in every field at once,
+// which the band's Latin hypercube almost never draws.
+std::vector<model::PlantParams> SafetyBand(const PlanRequest& request);
+
+// MakePlan's route when `--tether-contact allow` and a corner's straight tether is blocked
+// (contact_plan.hpp): the contact reference, uniform waypoints on it (the optimiser does not model
+// contacts yet: optimized spacing is flown uniform:0.5, with a warning), the prediction, and the
+// verification flights over SafetyBand, every one judged with the wrapped tether; a plan any of
+// them collided in is refused (Error(kNoPlan)).  The kinematic plant only (Error(kUsage) for a
+// dynamic one).  `corners` merged and checked as MakePlan checks them, but for their tethers.
+PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& corners);
 
 // The optimiser's request for a reference, as MakePlan makes it from a plan request.
 OptimizerRequest OptimizerRequestOf(const PlanRequest& request, const model::Polyline& reference);

@@ -45,6 +45,13 @@ struct TrackingMargin {
   double margin_m = 0.0;
   std::vector<Relief> reliefs;
   double slope = 0.5;  // per metre from a relief point: gentle enough for a tether to follow
+  // Contact plans (SceneAbout): the obstacle whose edge holds the virtual reel.  The tether leaves
+  // that edge 1 cm outside it, so no margin is asked of the tether from it (the UAV keeps it).
+  int reel_holder = -1;
+  bool TetherExempt(int obstacle) const { return obstacle >= 0 && obstacle == reel_holder; }
+  // The ground's height in this scene's frame, for the margin kept from it (SceneAbout: below the
+  // virtual reel; 0, the reel's own plane, otherwise).
+  double ground_y_m = 0.0;
 
   bool active() const { return margin_m > 0.0; }
   double At(const Vec3& p) const;

@@ -1,0 +1,210 @@
+// Flights of contact plans (issue 22's flight targets): the first N random goals behind obstacles
+// (a straight tether to them is blocked), and of those the ones `plan --tether-contact allow` writes a plan for (verified by
+// its 200 flights over the band, as `plan` does), each plan flown again on other seeds in the
+// kinematic plant and judged with the wrapped tether:
+//   - in the default plant, and in plants 30 % off it (model::PlantBand, its nominal left out);
+//   - completed, collided (of which by a wrap round an edge the plan did not plan), ended stuck
+//     or timed out (of which contact_unconfirmed: a planned wrap or unwrap never confirmed);
+//   - the paper's metrics per segment: cross-track error and angular difference of the flown
+//     stretches with 0, 1, 2, ... contacts held, against the plan's reference.
+//
+// Usage: tetherplan_contact_flights [--goals N] [--flights F] [--seed S] [--scene FILE.json]...
+//        [--held-out K]
+// (default: 20 goals behind obstacles per scene, 50 flights per written plan and plant kind, seed 1,
+// data/scenes/cluttered.json and one generated scene).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tetherplan/control/metrics.hpp"
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/plant_band.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
+#include "tetherplan/planner/path_io.hpp"
+#include "tetherplan/planner/planner.hpp"
+
+#include "scene_draws.hpp"
+
+namespace tp = tetherplan;
+using tp::model::Vec3;
+
+namespace {
+
+struct Tally {
+  int flights = 0, completed = 0, collided = 0, unplanned = 0, stuck = 0, unconfirmed = 0, timeout = 0;
+  // Per number of contacts held: the flown stretches' metrics, summed over stretches.
+  std::map<int, double> cte_sum, angle_sum;
+  std::map<int, int> stretches;
+  std::string first_failure;
+};
+
+// The flight cut where the number of contacts held changes; each piece's metrics.
+void PerSegment(const tp::control::FlightRecord& record, const tp::model::Polyline& reference, Tally& t) {
+  std::size_t begin = 0;
+  const auto& s = record.samples;
+  for (std::size_t i = 1; i <= s.size(); ++i) {
+    if (i < s.size() && s[i].contacts == s[begin].contacts) continue;
+    tp::model::Polyline piece;
+    for (std::size_t k = begin; k < i; ++k) piece.push_back(s[k].position);
+    if (piece.size() >= 10) {
+      const int c = s[begin].contacts;
+      t.cte_sum[c] += tp::control::ComputeCrossTrackError(piece, reference).mean_m;
+      t.angle_sum[c] += tp::control::ComputeAngularDifferenceDeg(piece);
+      ++t.stretches[c];
+    }
+    begin = i;
+  }
+}
+
+void Fly(const tp::planner::Plan& plan, const std::vector<tp::model::PlantParams>& plants, int flights,
+         std::uint64_t seed, Tally& t) {
+  tp::planner::FlightBatch batch;
+  batch.plans.push_back({&plan.waypoints, plan.controller, &plan.reference, plan.smoothness_weight_m_per_deg,
+                         &plan.scene});
+  batch.plants = plants;
+  batch.told = tp::model::PlantParams{};
+  batch.flights = tp::planner::TrialsOverBand(0, static_cast<int>(plants.size()), flights, seed, 0);
+  for (auto& f : batch.flights) f.keep_samples = true;
+  for (const tp::planner::FlownFlight& f : tp::planner::FlyBatch(batch)) {
+    ++t.flights;
+    t.completed += f.record.completed();
+    t.collided += f.safety.collided;
+    t.unplanned += f.safety.collided && f.safety.unplanned_edge >= 0;
+    t.stuck += f.record.status == tp::control::TrialStatus::kStuck;
+    t.unconfirmed += f.record.fault.rfind("contact_unconfirmed", 0) == 0;
+    t.timeout += f.record.status == tp::control::TrialStatus::kTimeout;
+    PerSegment(f.record, plan.reference, t);
+    if (!f.record.completed() && t.first_failure.empty())
+      t.first_failure = std::string(tp::control::ToString(f.record.status)) + ": " + f.record.fault;
+  }
+}
+
+int verbose = 0;
+
+std::size_t MostContacts(const tp::planner::Plan& plan) {
+  std::size_t most = 0;
+  for (const auto& w : plan.waypoints) most = std::max(most, w.contacts.size());
+  return most;
+}
+
+std::string Percent(int k, int n) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f %%", n > 0 ? 100.0 * k / n : 0.0);
+  return buf;
+}
+
+void Print(const std::string& scene, const char* plants, int plans, const Tally& t) {
+  std::string segments;
+  for (const auto& [c, n] : t.stretches) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s%d: %.3f m, %.1f deg", segments.empty() ? "" : "; ", c, t.cte_sum.at(c) / n,
+                  t.angle_sum.at(c) / n);
+    segments += buf;
+  }
+  std::printf("| %s | %s | %d | %d | %s | %d (%d unplanned contacts) | %d (%d contact_unconfirmed) | %d | %s |\n",
+              scene.c_str(), plants, plans, t.flights, Percent(t.completed, t.flights).c_str(), t.collided,
+              t.unplanned, t.stuck, t.unconfirmed, t.timeout, segments.c_str());
+  std::fflush(stdout);
+}
+
+void Measure(const std::string& name, const tp::planner::Scene& scene, int goals, int flights, std::uint64_t seed) {
+  const std::vector<Vec3> drawn = scene_draws::DrawGoals(scene, 20 * goals, seed);
+  tp::model::PlantBandOptions band;
+  band.plants = 9;
+  band.fraction = 0.3;
+  band.seed = seed;
+  std::vector<tp::model::PlantParams> off = tp::model::PlantBand(tp::model::PlantParams{}, band);
+  off.erase(off.begin());  // the nominal plant is the first
+  Tally nominal, perturbed;
+  int plans = 0, refused = 0, refused_by_flights = 0;
+  double slowest_s = 0.0;
+  int attempted = 0;
+  for (std::size_t k = 0; k < drawn.size() && attempted < goals; ++k) {
+    const Vec3& g = drawn[k];
+    const auto v = tp::planner::CheckPoint(scene, g);
+    if (!v || v->kind != tp::planner::Violation::Kind::kTether) continue;  // reachable straight, or not at all
+    ++attempted;
+    tp::planner::PlanRequest r;
+    r.path = {scene_draws::kStart, g};
+    r.scene = scene;
+    r.tether_contact = tp::planner::TetherContactMode::kAllow;
+    r.spacing.kind = tp::planner::SpacingSpec::Kind::kUniform;
+    r.spacing.interval_m = tp::planner::kContactSpacingM;
+    r.prediction_trials = 0;  // the plan verified as `plan` verifies it (200 flights), then flown anew below
+    r.seed = tp::model::DeriveSeed(seed, k);
+    tp::planner::Plan plan;
+    const auto begin = std::chrono::steady_clock::now();
+    try {
+      plan = tp::planner::MakePlan(r).plan;
+    } catch (const tp::Error& e) {
+      const bool by_flights = std::string(e.what()).find("safety flight") != std::string::npos;
+      refused_by_flights += by_flights;
+      ++refused;
+      if (verbose || refused <= 3) std::fprintf(stderr, "%s: goal (%.2f, %.2f, %.2f) refused: %s\n", name.c_str(), g.x(), g.y(), g.z(), e.what());
+      continue;
+    }
+    slowest_s = std::max(slowest_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
+    ++plans;
+    const int before = nominal.completed + perturbed.completed;
+    nominal.first_failure.clear();
+    perturbed.first_failure.clear();
+    Fly(plan, {tp::model::PlantParams{}}, flights, tp::model::DeriveSeed(seed, 1000 + k), nominal);
+    Fly(plan, off, flights, tp::model::DeriveSeed(seed, 2000 + k), perturbed);
+    if (verbose)
+      std::fprintf(stderr, "%s: goal (%.2f, %.2f, %.2f): %zu waypoints, up to %zu contacts, margin %.2f m: %d of %d completed\n",
+                   name.c_str(), g.x(), g.y(), g.z(), plan.waypoints.size(), MostContacts(plan),
+                   plan.safety.legs.empty() ? 0.0 : plan.safety.legs.front().margin_m,
+                   nominal.completed + perturbed.completed - before, 2 * flights);
+    if (verbose >= 2 && !(nominal.first_failure + perturbed.first_failure).empty()) {
+      // The plan, for `tetherplan simulate` to fly again.
+      const std::string file = "contact_flights_" + std::to_string(plans) + ".json";
+      if (std::FILE* out = std::fopen(file.c_str(), "w")) {
+        std::fputs(tp::planner::PlanToJson(plan).c_str(), out);
+        std::fclose(out);
+      }
+    }
+    if (verbose && !(nominal.first_failure + perturbed.first_failure).empty())
+      std::fprintf(stderr, "    first failure: %s\n",
+                   (nominal.first_failure.empty() ? perturbed.first_failure : nominal.first_failure).c_str());
+  }
+  Print(name, "default", plans, nominal);
+  Print(name, "30 % off", plans, perturbed);
+  std::fprintf(stderr, "%s: of %d goals behind obstacles, %d planned, %d refused (%d of them by the verification's "
+               "flights), slowest plan written %.2f s\n",
+               name.c_str(), attempted, plans, refused, refused_by_flights, slowest_s);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int goals = 20, flights = 50, held_out = 1;
+  std::uint64_t seed = 1;
+  std::vector<std::string> scene_files;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--goals")) goals = std::max(1, std::atoi(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--flights")) flights = std::max(1, std::atoi(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
+    else if (!std::strcmp(argv[i], "--scene")) scene_files.push_back(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--held-out")) held_out = std::max(0, std::atoi(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--verbose")) verbose = std::atoi(argv[i + 1]);
+  }
+  if (scene_files.empty()) scene_files.push_back(std::string(TETHERPLAN_SOURCE_DIR) + "/data/scenes/cluttered.json");
+  tp::planner::ConfigureOmpl(seed);
+  std::printf(
+      "| scene | plants | contact plans | flights | completed | collided | stuck | timed out | per segment "
+      "(contacts held: cross-track error, angular difference) |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const std::string& file : scene_files) {
+    const tp::planner::Scene scene = tp::planner::ParseSceneJson(tp::planner::ReadTextFile(file, 1u << 20), file);
+    Measure(file.substr(file.find_last_of('/') + 1), scene, goals, flights, seed);
+  }
+  for (int k = 0; k < held_out; ++k)
+    Measure("generated " + std::to_string(k),
+            scene_draws::GeneratedScene(tp::model::DeriveSeed(0x7265616368, k), 6.0), goals, flights, seed);
+  return 0;
+}

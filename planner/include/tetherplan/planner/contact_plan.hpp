@@ -1,0 +1,96 @@
+// Plans whose tether wraps round obstacle edges (issue 22; `plan --tether-contact allow`).
+//
+// Each corner of the input gets its chain: the shortest taut tether to it round the scene's edges
+// (ContactGraph).  A leg whose ends hold different chains goes through one via point for each
+// contact it loses and then each it gains: on the line from the contact before through that
+// contact, a standoff beyond it, where the tether runs straight through the edge (the moment it
+// wraps or unwraps).  So every leg of the reference changes the chain by at most one contact, at
+// its start (a wrap) or its end (an unwrap), as the executor expects (control::ContactSwitching).
+// Each leg is planned in the tether coordinates of its own virtual reel (the last contact of the
+// longer of its ends' chains): straight where that motion is valid in the scene seen from the
+// reel (translated, the length limit less the length wrapped up to it, the ground below it),
+// else an OMPL detour there (PlanDetour, the same planner as the straight tether's).
+//
+// docs/planner.md, "Tether contacts", argues the design and gives the measured figures.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tetherplan/control/executor.hpp"
+#include "tetherplan/control/waypoint.hpp"
+#include "tetherplan/model/polyline.hpp"
+#include "tetherplan/planner/contact_chain.hpp"
+#include "tetherplan/planner/detour.hpp"
+#include "tetherplan/planner/scene.hpp"
+
+namespace tetherplan::planner {
+
+// `plan --tether-contact`: forbid (the default: every plan keeps a straight tether, and a goal it
+// cannot reach is refused) or allow (corners the straight tether cannot reach get contacts).
+enum class TetherContactMode { kForbid, kAllow };
+const char* ToString(TetherContactMode m);  // "forbid", "allow"
+bool ParseTetherContactMode(const char* text, TetherContactMode* out);
+
+// Whether any waypoint plans a contact.
+bool HasContacts(const control::WaypointList& waypoints);
+// The edges a plan's waypoints wrap round (indices into ContactEdges(scene)), sorted, each once.
+std::vector<int> PlannedEdges(const control::WaypointList& waypoints);
+
+// The chain of contacts, as a plan carries it, of a taut tether found on the contact graph.
+std::vector<control::TetherContact> ContactsOf(const ContactGraph::Chain& chain);
+
+// The scene as seen from a virtual reel at `reel` with `wrapped_m` of tether wrapped up to it: the
+// obstacles and the ground translated, the length limit less the wrapped length.  The obstacle
+// `holder` (-1: none) whose edge holds the reel is shrunk by 3 cm so that the tether leaving its
+// edge, 1 cm outside it, does not count as touching it, and is the tracking margin's reel_holder
+// (no margin asked of the tether from it); the flights judge the real scene.
+// `wrap_target` (-1: none): the obstacle whose edge the tether meets at the motion's end (a via
+// point where it wraps), shrunk alike, so that the tether through that edge's contact there does
+// not touch it; the margin from it is relieved near the via point as near any leg's end.
+Scene SceneAbout(const Scene& scene, const Vec3& reel, double wrapped_m, int holder, int wrap_target = -1);
+
+// Contact plans' waypoint spacing when optimized spacing is asked for (the optimiser does not model
+// contacts yet): dense, the paper's finding for accurate position control.
+inline constexpr double kContactSpacingM = 0.5;
+
+struct ContactReferenceOptions {
+  // Via points: this far beyond the contact on the tether's line, the first of these that is valid.
+  std::vector<double> standoffs_m = {1.0, 0.75, 1.5, 2.0, 0.5, 2.5, 3.0};
+  // Tracking margins (scene.hpp, TrackingMargin) the reference is kept from the obstacles with:
+  // for each via point and each leg, the first that leaves it (the primitives' tracking error and
+  // the localiser's drift are 0.1-0.4 m).
+  std::vector<double> margins_m = {0.8, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.0};
+  DetourOptions detour;
+};
+
+struct ContactReference {
+  model::Polyline points;  // the corners and the via points, in order
+  // Per point: its planned chain, and the input corner it is (1-based) or 0 for a via point.
+  std::vector<std::vector<control::TetherContact>> chains;
+  std::vector<int> corner;
+  // Per leg of `points` (points.size() - 1): its path (a straight leg's two ends, or a detour),
+  // and the chain whose last contact is its virtual reel.
+  std::vector<model::Polyline> legs;
+  std::vector<std::vector<control::TetherContact>> frames;
+  int detours = 0;
+  int contacts_max = 0;  // the most contacts any point holds
+  double margin_m = 0.0;  // the least tracking margin of its legs and via points
+};
+
+// The reference through `corners` with their chains.  Throws Error(kInfeasible) for a corner no
+// chain within the scene's limits reaches, Error(kNoPlan) for a leg neither straight nor by a
+// detour.  Deterministic in options.detour.seed.
+ContactReference BuildContactReference(const Scene& scene, const model::Polyline& corners, const std::string& source,
+                                       const ContactReferenceOptions& options = {});
+
+// Waypoints along each leg of the reference at most `interval_m` apart, each with its chain made
+// taut there on its leg's edges; the reference's points are waypoints themselves.  Speed and
+// acceptance radius as given; modes by the controller: for the composite, position control on
+// legs that come near the apex of their own virtual reel (control::LegNearApex about it).
+control::WaypointList SpaceContactReference(const ContactReference& reference, const Scene& scene,
+                                            double interval_m, double acceptance_radius_m, double speed_mps,
+                                            control::ControllerKind controller,
+                                            const control::SingularityGuard& guard);
+
+}  // namespace tetherplan::planner

@@ -1,0 +1,411 @@
+#include "tetherplan/planner/contact_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "text_util.hpp"
+
+#include "tetherplan/control/executor.hpp"
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
+#include "tetherplan/planner/motion_validity.hpp"
+#include "tetherplan/planner/planner.hpp"
+#include "tetherplan/planner/safety_verification.hpp"
+#include "tetherplan/planner/spacing.hpp"
+
+namespace tetherplan::planner {
+
+using control::TetherContact;
+using Chain = std::vector<TetherContact>;
+using internal::Coordinates;
+
+const char* ToString(TetherContactMode m) { return m == TetherContactMode::kAllow ? "allow" : "forbid"; }
+
+bool ParseTetherContactMode(const char* text, TetherContactMode* out) {
+  if (std::strcmp(text, "forbid") == 0)
+    *out = TetherContactMode::kForbid;
+  else if (std::strcmp(text, "allow") == 0)
+    *out = TetherContactMode::kAllow;
+  else
+    return false;
+  return true;
+}
+
+bool HasContacts(const control::WaypointList& waypoints) {
+  for (const control::Waypoint& w : waypoints)
+    if (!w.contacts.empty()) return true;
+  return false;
+}
+
+std::vector<int> PlannedEdges(const control::WaypointList& waypoints) {
+  std::vector<int> edges;
+  for (const control::Waypoint& w : waypoints)
+    for (const TetherContact& c : w.contacts) edges.push_back(c.edge);
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+std::vector<TetherContact> ContactsOf(const ContactGraph::Chain& chain) {
+  Chain out;
+  for (std::size_t i = 0; i < chain.edge_ids.size() && i < chain.tether.contacts.size(); ++i)
+    out.push_back({chain.edge_ids[i], chain.tether.contacts[i]});
+  return out;
+}
+
+Scene SceneAbout(const Scene& scene, const Vec3& reel, double wrapped_m, int holder, int wrap_target) {
+  Scene s = scene;
+  s.max_length_m = scene.max_length_m - wrapped_m;
+  s.min_height_m = scene.min_height_m - reel.y();
+  s.tracking.reel_holder = holder;
+  s.tracking.ground_y_m = -reel.y();
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    Obstacle& o = s.obstacles[i];
+    if (static_cast<int>(i) == holder || static_cast<int>(i) == wrap_target) {
+      const double shrink = o.type == Obstacle::Type::kBox
+                                ? std::min(0.03, 0.25 * (o.max - o.min).minCoeff())
+                                : std::min(0.03, 0.25 * std::min(o.radius, 0.5 * o.height));
+      o = o.Grown(-shrink);
+    }
+    o.min -= reel;
+    o.max -= reel;
+    o.base -= reel;
+  }
+  return s;
+}
+
+namespace {
+
+// A chain's virtual reel, the length wrapped up to it, and the obstacle that holds it.
+struct Frame {
+  Vec3 reel = Vec3::Zero();
+  double wrapped_m = 0.0;
+  int holder = -1;
+};
+Frame FrameOf(const Chain& chain, const std::vector<int>& owner) {
+  Frame f;
+  for (const TetherContact& c : chain) {
+    f.wrapped_m += (c.at - f.reel).norm();
+    f.reel = c.at;
+  }
+  if (!chain.empty()) f.holder = owner[static_cast<std::size_t>(chain.back().edge)];
+  return f;
+}
+
+// The point where the tether, coming from the contact before `chain[j]`, runs straight through it
+// `standoff` beyond: the first standoff valid for the UAV about that contact.
+bool ViaPoint(const Scene& scene, const Chain& chain, std::size_t j, const std::vector<int>& owner,
+              const ContactReferenceOptions& options, double margin_m, Vec3* via) {
+  const Vec3 before = j == 0 ? Vec3::Zero() : chain[j - 1].at;
+  const Vec3 direction = (chain[j].at - before).normalized();
+  const Chain upto(chain.begin(), chain.begin() + static_cast<long>(j) + 1);
+  const Frame f = FrameOf(upto, owner);
+  Scene about = SceneAbout(scene, f.reel, f.wrapped_m, f.holder);
+  about.tracking.margin_m = margin_m;  // a point of the plan's own choosing: no relief
+  for (double d : options.standoffs_m) {
+    const Vec3 p = chain[j].at + d * direction;
+    if (!CheckPoint(about, p - f.reel)) {
+      *via = p;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+namespace {
+
+// A via point beyond chain[j] with the largest of the margins that leaves one.
+bool ViaPointWithMargin(const Scene& scene, const Chain& chain, std::size_t j, const std::vector<int>& owner,
+                        const ContactReferenceOptions& options, Vec3* via, double* margin_m) {
+  for (double m : options.margins_m)
+    if (ViaPoint(scene, chain, j, owner, options, m, via)) {
+      *margin_m = m;
+      return true;
+    }
+  return false;
+}
+
+// The corners and the via points, each with its chain.  Throws Error(kNoPlan).
+void AddStations(const Scene& scene, const model::Polyline& corners, const std::vector<Chain>& corner_chains,
+                 const std::vector<int>& owner, const std::string& source, const ContactReferenceOptions& options,
+                 ContactReference& ref) {
+  auto add_point = [&](const Vec3& p, const Chain& chain, int corner) {
+    ref.points.push_back(p);
+    ref.chains.push_back(chain);
+    ref.corner.push_back(corner);
+    ref.contacts_max = std::max(ref.contacts_max, static_cast<int>(chain.size()));
+  };
+  auto via = [&](const Chain& chain, std::size_t j, std::size_t leg, const char* what) {
+    Vec3 p;
+    double margin = 0.0;
+    if (!ViaPointWithMargin(scene, chain, j, owner, options, &p, &margin))
+      throw Error(ErrorKind::kNoPlan, source + ": leg " + std::to_string(leg + 1) + ": no point beyond the contact at " +
+                                          Coordinates(chain[j].at) + " to " + what + " the tether from is clear");
+    ref.margin_m = std::min(ref.margin_m, margin);
+    add_point(p, Chain(chain.begin(), chain.begin() + static_cast<long>(j)), 0);
+  };
+  add_point(corners.front(), corner_chains.front(), 1);
+  for (std::size_t i = 0; i + 1 < corners.size(); ++i) {
+    const Chain& a = corner_chains[i];
+    const Chain& b = corner_chains[i + 1];
+    std::size_t common = 0;
+    while (common < a.size() && common < b.size() && a[common].edge == b[common].edge) ++common;
+    // Unwrap a's contacts beyond the common ones, the last first; then wrap b's.
+    for (std::size_t j = a.size(); j-- > common;) via(a, j, i, "unwrap");
+    for (std::size_t j = common; j < b.size(); ++j) via(b, j, i, "wrap");
+    add_point(corners[i + 1], b, static_cast<int>(i) + 2);
+  }
+}
+
+// Leg k of the reference about its virtual reel: straight where valid, else a detour in the reel's
+// scene, with the largest of the margins that leaves one (a detour at a margin that may not be
+// the last tries for at most 0.3 s).  Throws Error(kNoPlan).
+model::Polyline PlanLeg(const Scene& scene, const std::vector<int>& owner, const std::string& source,
+                        const ContactReferenceOptions& options, std::size_t k, ContactReference& ref) {
+  const Chain& frame = ref.chains[k].size() > ref.chains[k + 1].size() ? ref.chains[k] : ref.chains[k + 1];
+  const Frame f = FrameOf(frame, owner);
+  const Vec3 a = ref.points[k] - f.reel, b = ref.points[k + 1] - f.reel;
+  // A leg that ends where the tether wraps: its tether meets that edge there.
+  int target = -1;
+  if (k + 2 < ref.points.size() && ref.chains[k + 2].size() > ref.chains[k + 1].size())
+    target = owner[static_cast<std::size_t>(ref.chains[k + 2].back().edge)];
+  const Scene seen = SceneAbout(scene, f.reel, f.wrapped_m, f.holder, target);
+  std::string why;
+  for (std::size_t m = 0; m < options.margins_m.size(); ++m) {
+    const double margin = options.margins_m[m];
+    const Scene about = InflateScene(seen, margin, a, b);
+    model::Polyline leg = {ref.points[k], ref.points[k + 1]};
+    if (CheckMotion(about, a, b)) {
+      DetourOptions d = options.detour;
+      d.seed = model::DeriveSeed(options.detour.seed, 7000 + k);
+      if (m + 1 < options.margins_m.size()) d.time_limit_s = std::min(d.time_limit_s, 0.3);
+      const DetourResult r = PlanDetour(about, a, b, d);
+      if (r.status != DetourStatus::kFound) {
+        why = std::string(ToString(r.status)) + ": " + r.message;
+        continue;
+      }
+      leg.clear();
+      for (const Vec3& p : r.path) leg.push_back(p + f.reel);
+      ++ref.detours;
+    }
+    ref.margin_m = std::min(ref.margin_m, margin);
+    ref.frames.push_back(frame);
+    return leg;
+  }
+  throw Error(ErrorKind::kNoPlan, source + ": the motion " + Coordinates(ref.points[k]) + " -> " +
+                                      Coordinates(ref.points[k + 1]) + " about the contact at " + Coordinates(f.reel) +
+                                      ": no detour (" + why + ")");
+}
+
+}  // namespace
+
+ContactReference BuildContactReference(const Scene& scene, const model::Polyline& corners, const std::string& source,
+                                       const ContactReferenceOptions& options) {
+  const ContactGraph graph(scene);
+  std::vector<int> owner;
+  ContactEdges(scene, {}, &owner);
+  std::vector<Chain> corner_chains;
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const ContactGraph::Chain c = graph.ShortestTo(corners[i]);
+    if (!c.found)
+      throw Error(ErrorKind::kInfeasible, source + ": waypoint " + std::to_string(i + 1) + " " +
+                                              Coordinates(corners[i]) + ": " + c.why);
+    corner_chains.push_back(ContactsOf(c));
+  }
+  // Each via point and each leg with the largest margin that leaves it (the tight places alone
+  // get the small ones); the reference's margin is the least of them.
+  ContactReference ref;
+  ref.margin_m = options.margins_m.empty() ? 0.0 : options.margins_m.front();
+  AddStations(scene, corners, corner_chains, owner, source, options, ref);
+  for (std::size_t k = 0; k + 1 < ref.points.size(); ++k) ref.legs.push_back(PlanLeg(scene, owner, source, options, k, ref));
+  return ref;
+}
+
+control::WaypointList SpaceContactReference(const ContactReference& ref, const Scene& scene, double interval_m,
+                                            double acceptance_radius_m, double speed_mps,
+                                            control::ControllerKind controller,
+                                            const control::SingularityGuard& guard) {
+  const std::vector<model::ContactEdge> edges = ContactEdges(scene);
+  control::WaypointList out;
+  auto add = [&](const Vec3& p, Chain chain) {
+    control::Waypoint w;
+    w.position = p;
+    w.acceptance_radius_m = acceptance_radius_m;
+    w.speed_mps = speed_mps;
+    w.contacts = std::move(chain);
+    out.push_back(std::move(w));
+  };
+  add(ref.points.front(), ref.chains.front());
+  for (std::size_t k = 0; k < ref.legs.size(); ++k) {
+    // The leg's own points, each with its frame's edges made taut there (the contacts slide).
+    const Chain& frame = ref.frames[k];
+    std::vector<model::ContactEdge> held;
+    std::vector<int> ids;
+    for (const TetherContact& c : frame) {
+      held.push_back(edges[static_cast<std::size_t>(c.edge)]);
+      ids.push_back(c.edge);
+    }
+    const model::Polyline points = UniformSpacing(ref.legs[k], interval_m);
+    for (std::size_t i = 1; i + 1 < points.size(); ++i) {
+      const model::TetherChain taut = model::TautChain(held, points[i]);
+      Chain chain;
+      for (std::size_t j = 0; j < ids.size(); ++j) chain.push_back({ids[j], taut.contacts[j]});
+      add(points[i], std::move(chain));
+    }
+    add(ref.points[k + 1], ref.chains[k + 1]);
+  }
+  // Modes: the paper's by controller, the composite's near-apex legs about their own reel.
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    control::Primitive mode = control::Primitive::kVelocity;
+    if (controller == control::ControllerKind::kPosition) {
+      mode = control::Primitive::kPosition;
+    } else if (controller == control::ControllerKind::kComposite && i > 0) {
+      const Vec3 reel = out[i].contacts.empty() ? Vec3::Zero() : out[i].contacts.back().at;
+      if (control::LegNearApex(out[i - 1].position - reel, out[i].position - reel, guard))
+        mode = control::Primitive::kPosition;
+    }
+    out[i].mode = mode;
+  }
+  if (out.size() > 1) out[0].mode = out[1].mode;
+  return out;
+}
+
+}  // namespace tetherplan::planner
+
+// ---------------------------------------------------------------------------------------------
+// MakePlan's contact route (planner.hpp).
+
+namespace tetherplan::planner {
+
+namespace {
+
+// The UAV's own limits at a corner whose tether needs contacts (CheckPoint without the tether).
+void CheckCornerForContacts(const Scene& scene, const Vec3& p, std::size_t i, const std::string& source) {
+  std::ostringstream os;
+  os.precision(4);
+  if (p.y() < scene.min_height_m) os << "waypoint is " << p.y() << " m high < min_height " << scene.min_height_m << " m";
+  for (std::size_t k = 0; k < scene.obstacles.size() && os.tellp() == 0; ++k) {
+    const double clearance = scene.obstacles[k].Distance(p);
+    if (clearance < scene.uav_radius_m)
+      os << "waypoint is " << clearance << " m from obstacles[" << k << "] < uav_radius " << scene.uav_radius_m << " m";
+  }
+  if (os.tellp() != 0)
+    throw Error(ErrorKind::kInfeasible,
+                source + ": waypoint " + std::to_string(i + 1) + " " + Coordinates(p) + ": " + os.str());
+}
+
+// The reference the metrics measure against: the legs end to end.
+model::Polyline ReferenceLine(const ContactReference& ref) {
+  model::Polyline line = {ref.points.front()};
+  for (const model::Polyline& leg : ref.legs) line.insert(line.end(), leg.begin() + 1, leg.end());
+  return line;
+}
+
+// The verification flights over SafetyBand, judged with the wrapped tether: any collision refuses
+// the plan (Error(kNoPlan)); else the plan's safety record and a warning for flights that did not
+// complete.
+void VerifyContactPlan(const PlanRequest& request, PlanResult& result) {
+  Plan& plan = result.plan;
+  SafetyRecord& safety = plan.safety;
+  const std::vector<model::PlantParams> band = SafetyBand(request);
+  FlightBatch batch;
+  batch.plans.push_back({&plan.waypoints, request.controller, nullptr, 0.0, &plan.scene});
+  batch.plants = band;
+  batch.told = request.plant;
+  batch.options = request.flight;
+  batch.flights = TrialsOverBand(0, static_cast<int>(band.size()), request.safety.trials,
+                                 model::DeriveSeed(request.seed, 71), 0);
+  const std::vector<FlownFlight> flown = FlyBatch(batch);
+  int completed = 0;
+  std::vector<double> uav, tether, height;
+  for (std::size_t t = 0; t < flown.size(); ++t) {
+    const FlownFlight& f = flown[t];
+    if (f.safety.collided)
+      throw Error(ErrorKind::kNoPlan, request.source + ": the contact plan's safety flight " + std::to_string(t) +
+                                          " (plant " + std::to_string(t % band.size()) +
+                                          "): " + f.safety.Describe());
+    completed += f.record.completed() ? 1 : 0;
+    uav.push_back(f.safety.uav_clearance_m);
+    tether.push_back(f.safety.tether_clearance_m);
+    height.push_back(f.safety.height_margin_m);
+  }
+  safety.trials = request.safety.trials;
+  safety.plants = static_cast<int>(band.size());
+  safety.band_fraction = request.optimizer.band.fraction;
+  safety.completion_rate = static_cast<double>(completed) / static_cast<double>(flown.size());
+  auto quantiles = [](const std::vector<double>& v) {
+    ClearanceQuantiles q;
+    q.min = *std::min_element(v.begin(), v.end());
+    q.q01 = Quantile(v, 0.01);
+    q.q05 = Quantile(v, 0.05);
+    q.q50 = Quantile(v, 0.5);
+    return q;
+  };
+  safety.uav = quantiles(uav);
+  safety.tether = quantiles(tether);
+  safety.height = quantiles(height);
+  if (completed < static_cast<int>(flown.size()))
+    result.warnings.push_back(request.source + ": the contact plan completed " +
+                              internal::FormatNumber(100.0 * safety.completion_rate) + " % of its " +
+                              std::to_string(flown.size()) +
+                              " safety flights (none collided; simulate --metrics names how each ended)");
+}
+
+}  // namespace
+
+PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& corners) {
+  if (request.plant.model == model::PlantModel::kDynamic)
+    throw Error(ErrorKind::kUsage, "--tether-contact allow: " + request.source +
+                                       " needs tether contacts, and plans with contacts fly in the kinematic plant "
+                                       "only (the dynamic plant's tension over contacts is not modelled yet)");
+  for (std::size_t i = 0; i < corners.size(); ++i) CheckCornerForContacts(request.scene, corners[i], i, request.source);
+  ContactReferenceOptions options;
+  options.detour = request.detour;
+  options.detour.seed = model::DeriveSeed(request.seed, 70);
+  const ContactReference ref = BuildContactReference(request.scene, corners, request.source, options);
+
+  PlanResult result;
+  Plan& plan = result.plan;
+  plan.controller = request.controller;
+  plan.has_scene = true;
+  plan.scene = request.scene;
+  plan.reference = ReferenceLine(ref);
+  plan.smoothness_weight_m_per_deg = request.smoothness_weight_m_per_deg;
+  plan.planning = request.planning;
+  plan.seed = request.seed;
+  plan.spacing.kind = SpacingSpec::Kind::kUniform;
+  plan.spacing.interval_m =
+      request.spacing.kind == SpacingSpec::Kind::kUniform ? request.spacing.interval_m : kContactSpacingM;
+  if (request.spacing.kind == SpacingSpec::Kind::kOptimized)
+    result.warnings.push_back(request.source + ": the optimiser does not model tether contacts yet; the contact plan "
+                                               "is spaced uniform:" +
+                              internal::FormatNumber(kContactSpacingM) + " with the paper's modes");
+  plan.waypoints = SpaceContactReference(ref, request.scene, plan.spacing.interval_m, request.acceptance_radius_m,
+                                         request.speed_mps, request.controller, request.flight.executor.guard);
+  plan.solver.status = "not_run";
+  plan.solver.message = "tether contacts: uniform spacing, no optimisation";
+  plan.predicted = Predict(plan, request.plant, request.flight, request.prediction_trials, request.seed);
+
+  // The verification: every flight over the band judged with the wrapped tether.
+  plan.safety.has = true;
+  plan.safety.rounds = 1;
+  for (std::size_t l = 0; l + 1 < corners.size(); ++l) {
+    LegSafety leg;
+    leg.leg = static_cast<int>(l) + 1;
+    leg.margin_m = ref.margin_m;  // the least margin any of the contact plan's legs and via points has
+    plan.safety.legs.push_back(leg);
+  }
+  plan.safety.tail_probability = request.safety.tail_probability;
+  if (request.safety.trials <= 0)
+    result.warnings.push_back(request.source + ": --safety-trials 0: the contact plan is written without flying it");
+  else
+    VerifyContactPlan(request, result);
+  return result;
+}
+
+}  // namespace tetherplan::planner

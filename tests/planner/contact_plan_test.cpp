@@ -1,0 +1,201 @@
+// Plans whose tether wraps round obstacle edges (contact_plan.hpp), planned and flown: behind a
+// box, the plan's chains change by one contact per leg, every flight in the kinematic plant
+// wraps round the planned edges only and completes; a plan file keeps its chains; what forbid,
+// the dynamic plant and a chain that jumps do instead.
+#include "tetherplan/planner/contact_plan.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "tetherplan/model/error.hpp"
+#include "tetherplan/model/kinematic_plant.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
+#include "tetherplan/planner/plan.hpp"
+#include "tetherplan/planner/planner.hpp"
+
+namespace tetherplan::planner {
+namespace {
+
+// A box 3-4 m in front of the reel; the goal 2 m behind it, the start beside it.
+Scene BoxScene() {
+  Scene s;
+  s.max_length_m = 12.0;
+  s.obstacles.push_back(Obstacle::Box(Vec3(-0.5, 0.0, 3.0), Vec3(0.5, 3.0, 4.0)));
+  return s;
+}
+
+PlanRequest BehindTheBox(TetherContactMode contacts) {
+  PlanRequest r;
+  r.path = {Vec3(2.0, 2.0, 3.5), Vec3(0.0, 2.0, 6.0)};
+  r.scene = BoxScene();
+  r.tether_contact = contacts;
+  r.spacing = ParseSpacingSpec("uniform:0.5");
+  r.safety.trials = 0;
+  r.prediction_trials = 0;
+  r.seed = 3;
+  return r;
+}
+
+TEST(ContactPlan, ForbidIsTheDefaultAndRefusesTheGoalBehindTheBox) {
+  PlanRequest r = BehindTheBox(TetherContactMode::kForbid);
+  EXPECT_EQ(PlanRequest{}.tether_contact, TetherContactMode::kForbid);
+  try {
+    MakePlan(r);
+    FAIL() << "planned behind the box with a straight tether";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInfeasible);
+    EXPECT_NE(std::string(e.what()).find("tether"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ContactPlan, BehindTheBoxEachLegWrapsOrUnwrapsAtMostOnceAndEndsOnTheGoalsChain) {
+  const Plan plan = MakePlan(BehindTheBox(TetherContactMode::kAllow)).plan;
+  ASSERT_TRUE(HasContacts(plan.waypoints));
+  EXPECT_TRUE(plan.waypoints.front().contacts.empty());  // the start sees the reel
+  const ContactGraph::Chain goal = ContactGraph(BoxScene()).ShortestTo(Vec3(0.0, 2.0, 6.0));
+  ASSERT_TRUE(goal.found);
+  const auto& last = plan.waypoints.back().contacts;
+  ASSERT_EQ(last.size(), goal.edge_ids.size());
+  for (std::size_t i = 0; i < last.size(); ++i) EXPECT_EQ(last[i].edge, goal.edge_ids[i]);
+  const std::vector<model::ContactEdge> edges = ContactEdges(BoxScene());
+  for (std::size_t k = 1; k < plan.waypoints.size(); ++k) {
+    const auto& a = plan.waypoints[k - 1].contacts;
+    const auto& b = plan.waypoints[k].contacts;
+    EXPECT_LE(std::max(a.size(), b.size()) - std::min(a.size(), b.size()), 1u) << "waypoint " << k;
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) EXPECT_EQ(a[i].edge, b[i].edge);
+    // Each contact on its edge, its virtual reel's last segment outside the obstacle's solid.
+    for (const control::TetherContact& c : b) {
+      const model::ContactEdge& e = edges[static_cast<std::size_t>(c.edge)];
+      const Vec3 d = e.b - e.a;
+      const double s = (c.at - e.a).dot(d) / d.squaredNorm();
+      EXPECT_NEAR((e.a + s * d - c.at).norm(), 0.0, 1e-9);
+      EXPECT_GE(s, -1e-9);
+      EXPECT_LE(s, 1.0 + 1e-9);
+    }
+  }
+}
+
+TEST(ContactPlan, EveryFlightInTheKinematicPlantCompletesWrappingRoundThePlannedEdgesOnly) {
+  const Plan plan = MakePlan(BehindTheBox(TetherContactMode::kAllow)).plan;
+  FlightBatch batch;
+  batch.plans.push_back({&plan.waypoints, plan.controller, &plan.reference, 0.01, &plan.scene});
+  batch.plants = {model::PlantParams{}};
+  batch.flights = TrialsOverBand(0, 1, 40, 11, 0);
+  for (BatchFlight& f : batch.flights) f.keep_samples = true;
+  const std::vector<FlownFlight> flown = FlyBatch(batch);
+  const std::vector<int> planned = PlannedEdges(plan.waypoints);
+  for (std::size_t t = 0; t < flown.size(); ++t) {
+    const FlownFlight& f = flown[t];
+    EXPECT_TRUE(f.record.completed()) << "flight " << t << ": " << control::ToString(f.record.status) << " "
+                                      << f.record.fault;
+    EXPECT_FALSE(f.safety.collided) << f.safety.Describe();
+    // The tether wrapped, round planned edges, and held the goal's chain at the end.
+    int wraps = 0;
+    for (const control::ContactEvent& e : f.record.contact_events) {
+      wraps += e.wrapped;
+      EXPECT_TRUE(std::find(planned.begin(), planned.end(), e.edge) != planned.end()) << "edge " << e.edge;
+    }
+    std::string events;
+    for (const control::ContactEvent& e : f.record.contact_events)
+      events += (e.wrapped ? " +" : " -") + std::to_string(e.edge) + "@" + std::to_string(e.t_s);
+    EXPECT_GE(wraps, static_cast<int>(plan.waypoints.back().contacts.size())) << "flight " << t << ":" << events;
+    // Regression: with too little hysteresis a drifting flight confirmed a wrap its tether never
+    // made and "completed" believing it was at the goal.  The ground truth ends there, holding
+    // the goal's chain, within the acceptance radius and four standard deviations of the
+    // localiser's drift (0.4 + 4 * 0.14 m) of it.
+    ASSERT_FALSE(f.record.samples.empty());
+    EXPECT_LT((f.record.samples.back().position - plan.waypoints.back().position).norm(), 0.96) << "flight " << t;
+    EXPECT_EQ(f.record.samples.back().contacts, static_cast<int>(plan.waypoints.back().contacts.size()));
+  }
+  // Judged as if nothing had been planned, the same wraps are collisions of the tether.
+  const JudgedFlights kept = FlyJudged(plan, plan.scene, model::PlantParams{}, control::FlightOptions{}, 1, 11, true);
+  const FlightSafety unplanned = AssessFlight(kept.records.front(), plan.scene, {});
+  EXPECT_TRUE(unplanned.collided);
+  EXPECT_EQ(unplanned.collision_by, "tether");
+  EXPECT_GE(unplanned.unplanned_edge, 0);
+  EXPECT_NE(unplanned.Describe().find("which the plan does not"), std::string::npos) << unplanned.Describe();
+}
+
+TEST(ContactPlan, TheVerifiedPlanIsWrittenWithItsChainsAndReadBackByteForByte) {
+  PlanRequest r = BehindTheBox(TetherContactMode::kAllow);
+  r.safety.trials = 24;
+  const PlanResult result = MakePlan(r);
+  EXPECT_EQ(result.plan.safety.trials, 24);
+  EXPECT_EQ(result.plan.safety.collisions, 0);
+  const std::string json = PlanToJson(result.plan);
+  EXPECT_NE(json.find("\"contacts\""), std::string::npos);
+  const Plan back = ParsePlanJson(json, "plan.json");
+  EXPECT_EQ(PlanToJson(back), json);
+  ASSERT_EQ(back.waypoints.size(), result.plan.waypoints.size());
+  for (std::size_t k = 0; k < back.waypoints.size(); ++k)
+    ASSERT_EQ(back.waypoints[k].contacts.size(), result.plan.waypoints[k].contacts.size());
+  // The same request, the same bytes.
+  EXPECT_EQ(PlanToJson(MakePlan(r).plan), json);
+}
+
+TEST(ContactPlan, APlanWithoutContactsWritesNoContactsKey) {
+  PlanRequest r = BehindTheBox(TetherContactMode::kAllow);
+  r.path = {Vec3(2.0, 2.0, 3.5), Vec3(2.0, 2.0, 5.0)};  // beside the box: the straight tether is clear
+  const Plan plan = MakePlan(r).plan;
+  EXPECT_FALSE(HasContacts(plan.waypoints));
+  EXPECT_EQ(PlanToJson(plan).find("contacts"), std::string::npos);
+  r.tether_contact = TetherContactMode::kForbid;
+  EXPECT_EQ(PlanToJson(MakePlan(r).plan), PlanToJson(plan));
+}
+
+TEST(ContactPlan, TheDynamicPlantIsAUsageErrorThatSaysWhy) {
+  PlanRequest r = BehindTheBox(TetherContactMode::kAllow);
+  r.plant.model = model::PlantModel::kDynamic;
+  try {
+    MakePlan(r);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_NE(std::string(e.what()).find("kinematic plant only"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ContactPlan, AChainThatJumpsOrAnEdgeTheSceneLacksIsMalformedInput) {
+  const Plan plan = MakePlan(BehindTheBox(TetherContactMode::kAllow)).plan;
+  const std::string json = PlanToJson(plan);
+  // The last waypoint's first contact's edge beyond the scene's edges.
+  const std::size_t at = json.rfind("\"edge\":");
+  ASSERT_NE(at, std::string::npos);
+  std::string bad_edge = json;
+  bad_edge.replace(at, json.find(',', at) - at, "\"edge\":999");
+  try {
+    ParsePlanJson(bad_edge, "plan.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kMalformedInput);
+    EXPECT_NE(std::string(e.what()).find("contact edges"), std::string::npos) << e.what();
+  }
+  // A waypoint that drops every contact at once after one holding two.
+  Plan jump = plan;
+  ASSERT_GE(jump.waypoints.back().contacts.size(), 2u);
+  control::Waypoint w = jump.waypoints.back();
+  w.contacts.clear();
+  w.position += Vec3(0.0, 0.0, 0.5);
+  jump.waypoints.push_back(w);
+  try {
+    ParsePlanJson(PlanToJson(jump), "plan.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kMalformedInput);
+    EXPECT_NE(std::string(e.what()).find("one wrap or unwrap per leg"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SceneAbout, TranslatesTheSceneAndTakesTheWrappedLengthOffTheLimit) {
+  const Scene s = SceneAbout(BoxScene(), Vec3(-0.51, 1.0, 2.99), 3.2, 0);
+  EXPECT_DOUBLE_EQ(s.max_length_m, 12.0 - 3.2);
+  EXPECT_DOUBLE_EQ(s.tracking.ground_y_m, -1.0);
+  EXPECT_EQ(s.tracking.reel_holder, 0);
+  // The holder shrunk by 3 cm, then moved with the reel.
+  EXPECT_NEAR(s.obstacles[0].min.x(), -0.47 + 0.51, 1e-12);
+  EXPECT_NEAR(s.obstacles[0].min.z(), 3.03 - 2.99, 1e-12);
+}
+
+}  // namespace
+}  // namespace tetherplan::planner
