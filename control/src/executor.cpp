@@ -127,12 +127,9 @@ void Executor::ResetContacts(const std::vector<model::ContactEdge>* edges) {
   invalid_chain_ = false;
   if (!contacts_) return;
   for (std::size_t k = 0; k < n; ++k) {
-    Vec3 previous = Vec3::Zero();
-    for (const TetherContact& c : waypoints_[k].contacts) {
-      wrapped_at_[k] += (c.at - previous).norm();
-      previous = c.at;
-    }
-    reel_at_[k] = previous;
+    const ChainReel r = ReelOf(waypoints_[k].contacts);
+    reel_at_[k] = r.reel;
+    wrapped_at_[k] = r.wrapped_m;
   }
   // The switch each leg plans: its ends' chains the same edges but for one at the end.
   auto same_edges = [&](const std::vector<TetherContact>& a, const std::vector<TetherContact>& b, std::size_t count) {

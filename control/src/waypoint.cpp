@@ -4,6 +4,15 @@
 
 namespace tetherplan::control {
 
+ChainReel ReelOf(const std::vector<TetherContact>& chain) {
+  ChainReel r;
+  for (const TetherContact& c : chain) {
+    r.wrapped_m += (c.at - r.reel).norm();
+    r.reel = c.at;
+  }
+  return r;
+}
+
 const char* ToString(Primitive p) { return p == Primitive::kPosition ? "position" : "velocity"; }
 
 bool ParsePrimitive(const char* text, Primitive* out) {

@@ -87,10 +87,9 @@ struct Frame {
 };
 Frame FrameOf(const Chain& chain, const std::vector<int>& owner) {
   Frame f;
-  for (const TetherContact& c : chain) {
-    f.wrapped_m += (c.at - f.reel).norm();
-    f.reel = c.at;
-  }
+  const control::ChainReel r = control::ReelOf(chain);
+  f.reel = r.reel;
+  f.wrapped_m = r.wrapped_m;
   if (!chain.empty()) f.holder = owner[static_cast<std::size_t>(chain.back().edge)];
   return f;
 }

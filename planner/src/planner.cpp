@@ -104,12 +104,9 @@ void CheckPlanWithinLimits(const Plan& plan, const Scene& scene, const model::Pl
     const std::string where = source + ": waypoints[" + std::to_string(i) + "] " + Coordinates(p) + ": ";
     // A waypoint with contacts: its limits about its virtual reel, the whole chain's length.
     const auto& chain = plan.waypoints[i].contacts;
-    Vec3 reel = Vec3::Zero();
-    double wrapped = 0.0;
-    for (const control::TetherContact& c : chain) {
-      wrapped += (c.at - reel).norm();
-      reel = c.at;
-    }
+    const control::ChainReel end = control::ReelOf(chain);
+    const Vec3& reel = end.reel;
+    const double wrapped = end.wrapped_m;
     const Scene about = chain.empty() ? Scene{} : SceneAbout(scene, reel, wrapped, -1);
     if (chain.empty()) {
       if (auto v = CheckPoint(scene, p, false)) throw Error(ErrorKind::kInfeasible, where + v->message);

@@ -117,6 +117,47 @@ TEST(Executor, NoProgressEndsStuck) {
   EXPECT_NEAR(t, o.stuck_time_s, 0.05);
 }
 
+// A contact plan whose leg wraps round an edge: while the sensed tether stays on the near side of
+// the line through the contact the wrap is not confirmed, the leg's end is not reached, and the
+// flight ends stuck with contact_unconfirmed; past the line (a sensed direction turned beyond it)
+// the executor flies about the contact, its sensed position the contact plus the last segment.
+TEST(Executor, AWrapNotConfirmedHoldsAndSaysSoAndAConfirmedOneFliesAboutTheContact) {
+  ExecutorOptions o;
+  o.recovery.enabled = false;
+  WaypointList plan = Line({2.0, 1.0, 2.0}, {0.2, 1.0, 4.0});
+  const Vec3 contact(0.5, 0.5, 2.5);
+  plan[1].contacts = {{0, contact}};
+  const std::vector<model::ContactEdge> edges = {{Vec3(0.5, 0.0, 2.5), Vec3(0.5, 3.0, 2.5)}};
+  {
+    Executor ex(o);
+    ex.Reset(plan, &edges);
+    model::Rng rng(3);
+    ExecutorOutput out;
+    ExecutorState s = ExecutorState::kRunning;
+    const model::TetherState held = model::ToTether(Vec3(2.0, 1.0, 2.0)).state;  // the start: not past the line
+    for (int k = 0; k < 2000 && s == ExecutorState::kRunning; ++k)
+      s = ex.Step(Reading(0.02 * k, {held.length + 0.001 * rng.StandardNormal(), held.elevation, held.azimuth}), out);
+    EXPECT_EQ(s, ExecutorState::kStuck);
+    EXPECT_TRUE(ex.contact_unconfirmed());
+  }
+  {
+    // The UAV at the leg's end, its tether wrapped: the reading is the chain's length and the
+    // last segment's direction; the executor takes the contact as its reel and is there.
+    Executor ex(o);
+    ex.Reset(plan, &edges);
+    ExecutorOutput out;
+    const Vec3 uav(0.2, 1.0, 4.0);
+    const model::TetherState last = model::ToTether(uav - contact).state;
+    const model::TetherState reading{contact.norm() + last.length, last.elevation, last.azimuth};
+    EXPECT_EQ(ex.Step(Reading(0.0, model::ToTether(Vec3(2.0, 1.0, 2.0)).state), out), ExecutorState::kRunning);
+    EXPECT_EQ(out.waypoint, 1);  // the start reached: on the leg that wraps
+    const ExecutorState s = ex.Step(Reading(0.02, reading), out);
+    EXPECT_EQ(s, ExecutorState::kCompleted);
+    EXPECT_NEAR((out.sensed_position - uav).norm(), 0.0, 1e-9);
+    EXPECT_FALSE(ex.contact_unconfirmed());
+  }
+}
+
 TEST(Executor, CompositeSwitchesWithHysteresisAndDoesNotChatter) {
   // Elevation readings oscillating between the exit and enter thresholds: one switch in, none out.
   // (No progress either, which would start the apex recovery: off, to see the guard alone.)

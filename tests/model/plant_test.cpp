@@ -8,6 +8,7 @@
 
 #include "alloc_counter.hpp"
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/tether_chain.hpp"
 
 namespace tetherplan::model {
 namespace {
@@ -208,6 +209,75 @@ TEST(Plant, InvalidParamsAreRejectedNamingTheField) {
     EXPECT_NE(std::string(e.what()).find("min_length_m = 50"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("max_length_m = 45"), std::string::npos) << e.what();
   }
+}
+
+// Round an edge (issue 22): a vertical edge 2 m in front of the reel; the UAV swept across the
+// line from the reel through it by a constant azimuth rate.  The tether wraps once, the UAV does
+// not jump when the state is re-expressed about the edge, the encoder reads the whole chain and
+// the reading's direction is the last segment's, and no step allocates.
+TEST(KinematicPlantContacts, WrapsRoundAnEdgeWithoutAJumpReadingTheWholeChainAndAllocatingNothing) {
+  PlantParams p;
+  p.gust_std_mps = 0.0;
+  p.length_noise_std_m = 0.0;
+  p.direction_noise_std_deg = 0.0;
+  p.localisation_drift_std_m = 0.0;
+  KinematicPlant plant(p);
+  const ContactEdge edge{Vec3(0.3, 0.0, 2.0), Vec3(0.3, 3.0, 2.0)};
+  plant.SetContactEdges({edge});
+  plant.Reset(ToTether(Vec3(1.5, 1.0, 3.0)).state, 7);
+  plant.Command(TetherState{0.0, 0.0, -0.3});  // azimuth decreasing: towards the edge's side
+  Vec3 last = plant.Position();
+  double largest_step = 0.0;
+  std::size_t allocations = 0;
+  bool wrapped = false;
+  for (int k = 0; k < 6000 && !wrapped; ++k) {
+    const std::size_t before = tetherplan::testing::AllocationCount();
+    plant.Step();
+    allocations += tetherplan::testing::AllocationCount() - before;
+    largest_step = std::max(largest_step, (plant.Position() - last).norm());
+    last = plant.Position();
+    wrapped = !plant.tether_chain().wrapped().empty();
+  }
+  ASSERT_TRUE(wrapped) << "the sweep never met the edge";
+  EXPECT_EQ(allocations, 0u);
+  // The UAV moves at most its speed times the step: no jump at the re-expression.
+  for (int k = 0; k < 500; ++k) {
+    plant.Step();
+    largest_step = std::max(largest_step, (plant.Position() - last).norm());
+    last = plant.Position();
+  }
+  EXPECT_LT(largest_step, 5e-3);
+  const Vec3 reel = plant.virtual_reel();
+  EXPECT_NEAR(reel.x(), 0.3, 1e-9);
+  EXPECT_NEAR(reel.z(), 2.0, 1e-9);
+  const Vec3 uav = plant.Position();
+  const double chain = reel.norm() + (uav - reel).norm();
+  const SensorReading r = plant.Sense();
+  EXPECT_NEAR(r.tether.length, chain, 1e-9);
+  const TetherState last_segment = ToTether(uav - reel).state;
+  EXPECT_NEAR(r.tether.elevation, last_segment.elevation, 1e-9);
+  EXPECT_NEAR(r.tether.azimuth, last_segment.azimuth, 1e-9);
+  EXPECT_NEAR(plant.wrapped_length_m(), reel.norm(), 1e-9);
+}
+
+// Without contact edges the plant is the straight-tether plant, bit for bit.
+TEST(KinematicPlantContacts, NoEdgesIsTheStraightPlantBitForBit) {
+  PlantParams p;
+  KinematicPlant a(p), b(p);
+  b.SetContactEdges({});
+  a.Reset(ToTether(Vec3(1.0, 2.0, 3.0)).state, 5);
+  b.Reset(ToTether(Vec3(1.0, 2.0, 3.0)).state, 5);
+  for (int k = 0; k < 3000; ++k) {
+    const TetherState u{0.1 * std::sin(0.01 * k), 0.05, -0.1};
+    a.Command(u);
+    b.Command(u);
+    a.Step();
+    b.Step();
+  }
+  const Vec3 pa = a.Position(), pb = b.Position();
+  EXPECT_EQ(std::memcmp(&pa, &pb, sizeof pa), 0);
+  const SensorReading ra = a.Sense(), rb = b.Sense();
+  EXPECT_EQ(std::memcmp(&ra.tether, &rb.tether, sizeof ra.tether), 0);
 }
 
 }  // namespace

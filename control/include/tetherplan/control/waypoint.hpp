@@ -30,6 +30,14 @@ struct TetherContact {
   Vec3 at = Vec3::Zero();  // where the plan puts the contact, reel frame
 };
 
+// A chain's virtual reel (its last contact, or the reel) and the tether wrapped up to it (the
+// lengths from the reel through every contact).
+struct ChainReel {
+  Vec3 reel = Vec3::Zero();
+  double wrapped_m = 0.0;
+};
+ChainReel ReelOf(const std::vector<TetherContact>& chain);
+
 struct Waypoint {
   Vec3 position = Vec3::Zero();  // reel frame, m
   Primitive mode = Primitive::kVelocity;
