@@ -77,6 +77,21 @@ Scene SceneAbout(const Scene& scene, const Vec3& reel, double wrapped_m, int hol
   return s;
 }
 
+std::optional<Violation> CheckPointOnChain(const Scene& scene, const Vec3& p, const Chain& chain) {
+  const control::ChainReel end = control::ReelOf(chain);
+  Scene open = scene;
+  open.obstacles.clear();
+  if (auto v = CheckPoint(SceneAbout(open, end.reel, end.wrapped_m, -1), p - end.reel, false)) return v;
+  for (std::size_t k = 0; k < scene.obstacles.size(); ++k) {
+    const double clearance = scene.obstacles[k].Distance(p);
+    if (clearance < scene.uav_radius_m)
+      return Violation{Violation::Kind::kObstacle, "waypoint is " + internal::FormatNumber(clearance) +
+                                                       " m from obstacles[" + std::to_string(k) + "] < uav_radius " +
+                                                       internal::FormatNumber(scene.uav_radius_m) + " m"};
+  }
+  return std::nullopt;
+}
+
 namespace {
 
 // A chain's virtual reel, the length wrapped up to it, and the obstacle that holds it.
@@ -133,11 +148,9 @@ bool ViaPointWithMargin(const Scene& scene, const Chain& chain, std::size_t j, c
 void AddStations(const Scene& scene, const model::Polyline& corners, const std::vector<Chain>& corner_chains,
                  const std::vector<int>& owner, const std::string& source, const ContactReferenceOptions& options,
                  ContactReference& ref) {
-  auto add_point = [&](const Vec3& p, const Chain& chain, int corner) {
+  auto add_point = [&](const Vec3& p, const Chain& chain) {
     ref.points.push_back(p);
     ref.chains.push_back(chain);
-    ref.corner.push_back(corner);
-    ref.contacts_max = std::max(ref.contacts_max, static_cast<int>(chain.size()));
   };
   auto via = [&](const Chain& chain, std::size_t j, std::size_t leg, const char* what) {
     Vec3 p;
@@ -146,9 +159,9 @@ void AddStations(const Scene& scene, const model::Polyline& corners, const std::
       throw Error(ErrorKind::kNoPlan, source + ": leg " + std::to_string(leg + 1) + ": no point beyond the contact at " +
                                           Coordinates(chain[j].at) + " to " + what + " the tether from is clear");
     ref.margin_m = std::min(ref.margin_m, margin);
-    add_point(p, Chain(chain.begin(), chain.begin() + static_cast<long>(j)), 0);
+    add_point(p, Chain(chain.begin(), chain.begin() + static_cast<long>(j)));
   };
-  add_point(corners.front(), corner_chains.front(), 1);
+  add_point(corners.front(), corner_chains.front());
   for (std::size_t i = 0; i + 1 < corners.size(); ++i) {
     const Chain& a = corner_chains[i];
     const Chain& b = corner_chains[i + 1];
@@ -157,7 +170,7 @@ void AddStations(const Scene& scene, const model::Polyline& corners, const std::
     // Unwrap a's contacts beyond the common ones, the last first; then wrap b's.
     for (std::size_t j = a.size(); j-- > common;) via(a, j, i, "unwrap");
     for (std::size_t j = common; j < b.size(); ++j) via(b, j, i, "wrap");
-    add_point(corners[i + 1], b, static_cast<int>(i) + 2);
+    add_point(corners[i + 1], b);
   }
 }
 
@@ -190,7 +203,6 @@ model::Polyline PlanLeg(const Scene& scene, const std::vector<int>& owner, const
       }
       leg.clear();
       for (const Vec3& p : r.path) leg.push_back(p + f.reel);
-      ++ref.detours;
     }
     ref.margin_m = std::min(ref.margin_m, margin);
     ref.frames.push_back(frame);
@@ -283,21 +295,6 @@ namespace tetherplan::planner {
 
 namespace {
 
-// The UAV's own limits at a corner whose tether needs contacts (CheckPoint without the tether).
-void CheckCornerForContacts(const Scene& scene, const Vec3& p, std::size_t i, const std::string& source) {
-  std::ostringstream os;
-  os.precision(4);
-  if (p.y() < scene.min_height_m) os << "waypoint is " << p.y() << " m high < min_height " << scene.min_height_m << " m";
-  for (std::size_t k = 0; k < scene.obstacles.size() && os.tellp() == 0; ++k) {
-    const double clearance = scene.obstacles[k].Distance(p);
-    if (clearance < scene.uav_radius_m)
-      os << "waypoint is " << clearance << " m from obstacles[" << k << "] < uav_radius " << scene.uav_radius_m << " m";
-  }
-  if (os.tellp() != 0)
-    throw Error(ErrorKind::kInfeasible,
-                source + ": waypoint " + std::to_string(i + 1) + " " + Coordinates(p) + ": " + os.str());
-}
-
 // The reference the metrics measure against: the legs end to end.
 model::Polyline ReferenceLine(const ContactReference& ref) {
   model::Polyline line = {ref.points.front()};
@@ -362,7 +359,10 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
     throw Error(ErrorKind::kUsage, "--tether-contact allow: " + request.source +
                                        " needs tether contacts, and plans with contacts fly in the kinematic plant "
                                        "only (the dynamic plant's tension over contacts is not modelled yet)");
-  for (std::size_t i = 0; i < corners.size(); ++i) CheckCornerForContacts(request.scene, corners[i], i, request.source);
+  for (std::size_t i = 0; i < corners.size(); ++i)
+    if (auto v = CheckPointOnChain(request.scene, corners[i], {}))
+      throw Error(ErrorKind::kInfeasible, request.source + ": waypoint " + std::to_string(i + 1) + " " +
+                                              Coordinates(corners[i]) + ": " + v->message);
   ContactReferenceOptions options;
   options.detour = request.detour;
   options.detour.seed = model::DeriveSeed(request.seed, 70);

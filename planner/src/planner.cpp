@@ -104,23 +104,10 @@ void CheckPlanWithinLimits(const Plan& plan, const Scene& scene, const model::Pl
     const std::string where = source + ": waypoints[" + std::to_string(i) + "] " + Coordinates(p) + ": ";
     // A waypoint with contacts: its limits about its virtual reel, the whole chain's length.
     const auto& chain = plan.waypoints[i].contacts;
+    if (auto v = chain.empty() ? CheckPoint(scene, p, false) : CheckPointOnChain(scene, p, chain))
+      throw Error(ErrorKind::kInfeasible, where + v->message);
     const control::ChainReel end = control::ReelOf(chain);
-    const Vec3& reel = end.reel;
-    const double wrapped = end.wrapped_m;
-    const Scene about = chain.empty() ? Scene{} : SceneAbout(scene, reel, wrapped, -1);
-    if (chain.empty()) {
-      if (auto v = CheckPoint(scene, p, false)) throw Error(ErrorKind::kInfeasible, where + v->message);
-    } else {
-      Scene open = about;  // the UAV's own limits there; its tether is the chain, judged in flight
-      open.obstacles.clear();
-      if (auto v = CheckPoint(open, p - reel, false)) throw Error(ErrorKind::kInfeasible, where + v->message);
-      for (std::size_t k = 0; k < scene.obstacles.size(); ++k)
-        if (scene.obstacles[k].Distance(p) < scene.uav_radius_m)
-          throw Error(ErrorKind::kInfeasible, where + "waypoint is " + internal::FormatNumber(scene.obstacles[k].Distance(p)) +
-                                                  " m from obstacles[" + std::to_string(k) + "] < uav_radius " +
-                                                  internal::FormatNumber(scene.uav_radius_m) + " m");
-    }
-    const double length = wrapped + (p - reel).norm();
+    const double length = end.wrapped_m + (p - end.reel).norm();
     std::ostringstream os;
     os.precision(4);
     if (length > plant.max_length_m)

@@ -49,8 +49,8 @@ class ContactGraph {
   Chain ShortestTo(const Vec3& goal) const;
 
   std::size_t points() const { return points_.size(); }
-  const std::vector<model::ContactEdge>& edges() const { return edges_; }
 
+ private:
   // A segment is clear when it touches no obstacle and enters no contact solid: the convex solid
   // the obstacle's edges bound (a box grown by the edges' offset, a cylinder's octagonal prism),
   // 2 mm inside its edges.  The plant's tether wraps round those edges (model::WrappedTether), so
@@ -61,7 +61,6 @@ class ContactGraph {
   };
   static Solid ContactSolid(const Obstacle& o, double offset);
 
- private:
   Scene scene_;
   struct Point {
     Vec3 at;

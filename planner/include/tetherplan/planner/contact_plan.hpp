@@ -14,6 +14,7 @@
 // docs/planner.md, "Tether contacts", argues the design and gives the measured figures.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,13 @@ Scene SceneAbout(const Scene& scene, const Vec3& reel, double wrapped_m, int hol
 // contacts yet): dense, the paper's finding for accurate position control.
 inline constexpr double kContactSpacingM = 0.5;
 
+// A point's own limits when its tether is `chain` (empty: straight, its chain not found yet): the
+// length limits about the chain's virtual reel with the whole chain counted, min_height, and the
+// UAV's sphere clear of every obstacle; not the tether (the chain round the edges is what it is,
+// judged in flight) nor the cone (as CheckPoint's check_cone false).
+std::optional<Violation> CheckPointOnChain(const Scene& scene, const Vec3& p,
+                                           const std::vector<control::TetherContact>& chain);
+
 struct ContactReferenceOptions {
   // Via points: this far beyond the contact on the tether's line, the first of these that is valid.
   std::vector<double> standoffs_m = {1.0, 0.75, 1.5, 2.0, 0.5, 2.5, 3.0};
@@ -66,15 +74,12 @@ struct ContactReferenceOptions {
 
 struct ContactReference {
   model::Polyline points;  // the corners and the via points, in order
-  // Per point: its planned chain, and the input corner it is (1-based) or 0 for a via point.
+  // Per point: its planned chain.
   std::vector<std::vector<control::TetherContact>> chains;
-  std::vector<int> corner;
   // Per leg of `points` (points.size() - 1): its path (a straight leg's two ends, or a detour),
   // and the chain whose last contact is its virtual reel.
   std::vector<model::Polyline> legs;
   std::vector<std::vector<control::TetherContact>> frames;
-  int detours = 0;
-  int contacts_max = 0;  // the most contacts any point holds
   double margin_m = 0.0;  // the least tracking margin of its legs and via points
 };
 
