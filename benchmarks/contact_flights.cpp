@@ -9,9 +9,15 @@
 //     stretches with 0, 1, 2, ... contacts held, against the plan's reference.
 //
 // Usage: tetherplan_contact_flights [--goals N] [--flights F] [--seed S] [--scene FILE.json]...
-//        [--held-out K]
+//        [--held-out K] [--contact-offset M] [--verbose 1|2]
 // (default: 20 goals behind obstacles per scene, 50 flights per written plan and plant kind, seed 1,
-// data/scenes/cluttered.json and one generated scene).
+// data/scenes/cluttered.json and one generated scene, obstacles 0.03 m off the map).
+//
+// --contact-offset M: each written plan is also flown in the default plant among obstacles that
+// are not where its map (the plan's scene) has them — each moved M horizontally in its own seeded
+// direction, four such worlds a quarter of the flights each — so that every real contact is off
+// where the plan put it: the plant wraps round the real edges and the flights are judged among
+// the real obstacles, while the executor and its localiser keep the plan's contacts.  0: not flown.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +33,7 @@
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/path_io.hpp"
+#include "tetherplan/planner/contact_chain.hpp"
 #include "tetherplan/planner/planner.hpp"
 
 #include "scene_draws.hpp"
@@ -62,11 +69,19 @@ void PerSegment(const tp::control::FlightRecord& record, const tp::model::Polyli
   }
 }
 
+// `world`: the scene as it really is (null: the plan's): the plant wraps round its edges and the
+// flights are judged in it, while the executor and the localiser keep the plan's.
 void Fly(const tp::planner::Plan& plan, const std::vector<tp::model::PlantParams>& plants, int flights,
-         std::uint64_t seed, Tally& t) {
+         std::uint64_t seed, Tally& t, const tp::planner::Scene* world = nullptr) {
   tp::planner::FlightBatch batch;
   batch.plans.push_back({&plan.waypoints, plan.controller, &plan.reference, plan.smoothness_weight_m_per_deg,
-                         &plan.scene});
+                         world ? world : &plan.scene});
+  if (world) {
+    batch.options.contact_edges =
+        std::make_shared<const std::vector<tp::model::ContactEdge>>(tp::planner::ContactEdges(plan.scene));
+    batch.options.world_contact_edges =
+        std::make_shared<const std::vector<tp::model::ContactEdge>>(tp::planner::ContactEdges(*world));
+  }
   batch.plants = plants;
   batch.told = tp::model::PlantParams{};
   batch.flights = tp::planner::TrialsOverBand(0, static_cast<int>(plants.size()), flights, seed, 0);
@@ -86,6 +101,22 @@ void Fly(const tp::planner::Plan& plan, const std::vector<tp::model::PlantParams
 }
 
 int verbose = 0;
+double contact_offset_m = 0.03;
+
+// The scene with every obstacle moved `offset` horizontally, each in its own seeded direction: a
+// map a few centimetres off, so that every real contact is off where the plan put it.
+tp::planner::Scene Moved(const tp::planner::Scene& scene, double offset, std::uint64_t seed) {
+  tp::planner::Scene moved = scene;
+  tp::model::Rng rng(seed);
+  for (tp::planner::Obstacle& o : moved.obstacles) {
+    const double a = 2.0 * M_PI * rng.Uniform01();
+    const Vec3 d(offset * std::cos(a), 0.0, offset * std::sin(a));
+    o.min += d;
+    o.max += d;
+    o.base += d;
+  }
+  return moved;
+}
 
 std::size_t MostContacts(const tp::planner::Plan& plan) {
   std::size_t most = 0;
@@ -114,6 +145,16 @@ void Print(const std::string& scene, const char* plants, int plans, const Tally&
 }
 
 void Measure(const std::string& name, const tp::planner::Scene& scene, int goals, int flights, std::uint64_t seed) {
+  if (verbose >= 2) {
+    // The scene, for `tetherplan plan --scene` to plan a refused goal again.
+    std::string file = "contact_flights_scene_" + name;
+    if (file.size() < 5 || file.compare(file.size() - 5, 5, ".json") != 0) file += ".json";
+    for (char& c : file) c = c == ' ' ? '_' : c;
+    if (std::FILE* out = std::fopen(file.c_str(), "w")) {
+      std::fputs(tp::planner::SceneToJson(scene).c_str(), out);
+      std::fclose(out);
+    }
+  }
   const std::vector<Vec3> drawn = scene_draws::DrawGoals(scene, 20 * goals, seed);
   tp::model::PlantBandOptions band;
   band.plants = 9;
@@ -121,7 +162,7 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int goals
   band.seed = seed;
   std::vector<tp::model::PlantParams> off = tp::model::PlantBand(tp::model::PlantParams{}, band);
   off.erase(off.begin());  // the nominal plant is the first
-  Tally nominal, perturbed;
+  Tally nominal, perturbed, off_map;
   int plans = 0, refused = 0, refused_by_flights = 0;
   double slowest_s = 0.0;
   int attempted = 0;
@@ -154,14 +195,23 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int goals
     const int before = nominal.completed + perturbed.completed;
     nominal.first_failure.clear();
     perturbed.first_failure.clear();
+    off_map.first_failure.clear();
     Fly(plan, {tp::model::PlantParams{}}, flights, tp::model::DeriveSeed(seed, 1000 + k), nominal);
     Fly(plan, off, flights, tp::model::DeriveSeed(seed, 2000 + k), perturbed);
+    if (contact_offset_m > 0.0) {
+      // Four maps off, each flown by a quarter of the flights in the default plant.
+      for (int m = 0; m < 4; ++m) {
+        const tp::planner::Scene world = Moved(scene, contact_offset_m, tp::model::DeriveSeed(tp::model::DeriveSeed(seed, 4000), 4 * k + m));
+        Fly(plan, {tp::model::PlantParams{}}, std::max(1, flights / 4), tp::model::DeriveSeed(tp::model::DeriveSeed(seed, 3000), 4 * k + m),
+            off_map, &world);
+      }
+    }
     if (verbose)
       std::fprintf(stderr, "%s: goal (%.2f, %.2f, %.2f): %zu waypoints, up to %zu contacts, margin %.2f m: %d of %d completed\n",
                    name.c_str(), g.x(), g.y(), g.z(), plan.waypoints.size(), MostContacts(plan),
                    plan.safety.legs.empty() ? 0.0 : plan.safety.legs.front().margin_m,
                    nominal.completed + perturbed.completed - before, 2 * flights);
-    if (verbose >= 2 && !(nominal.first_failure + perturbed.first_failure).empty()) {
+    if (verbose >= 2 && !(nominal.first_failure + perturbed.first_failure + off_map.first_failure).empty()) {
       // The plan, for `tetherplan simulate` to fly again.
       const std::string file = "contact_flights_" + std::to_string(plans) + ".json";
       if (std::FILE* out = std::fopen(file.c_str(), "w")) {
@@ -169,12 +219,20 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int goals
         std::fclose(out);
       }
     }
-    if (verbose && !(nominal.first_failure + perturbed.first_failure).empty())
+    if (verbose && !(nominal.first_failure + perturbed.first_failure + off_map.first_failure).empty())
       std::fprintf(stderr, "    first failure: %s\n",
-                   (nominal.first_failure.empty() ? perturbed.first_failure : nominal.first_failure).c_str());
+                   (!nominal.first_failure.empty()     ? nominal.first_failure
+                    : !perturbed.first_failure.empty() ? perturbed.first_failure
+                                                       : "map off: " + off_map.first_failure)
+                       .c_str());
   }
   Print(name, "default", plans, nominal);
   Print(name, "30 % off", plans, perturbed);
+  if (contact_offset_m > 0.0) {
+    char what[64];
+    std::snprintf(what, sizeof what, "default, obstacles %.0f cm off the map", 100.0 * contact_offset_m);
+    Print(name, what, plans, off_map);
+  }
   std::fprintf(stderr, "%s: of %d goals behind obstacles, %d planned, %d refused (%d of them by the verification's "
                "flights), slowest plan written %.2f s\n",
                name.c_str(), attempted, plans, refused, refused_by_flights, slowest_s);
@@ -193,6 +251,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--scene")) scene_files.push_back(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--held-out")) held_out = std::max(0, std::atoi(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--verbose")) verbose = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--contact-offset")) contact_offset_m = std::max(0.0, std::atof(argv[i + 1]));
   }
   if (scene_files.empty()) scene_files.push_back(std::string(TETHERPLAN_SOURCE_DIR) + "/data/scenes/cluttered.json");
   tp::planner::ConfigureOmpl(seed);

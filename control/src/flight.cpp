@@ -155,7 +155,13 @@ void FlyInto(const WaypointList& waypoints, const model::PlantParams& plant_para
       throw Error(ErrorKind::kUsage,
                   "flight: a plan with tether contacts flies in the kinematic plant only (the dynamic plant's "
                   "tension over contacts is not modelled yet)");
-    kinematic->SetContactEdges(*options.contact_edges);
+    const std::vector<model::ContactEdge>& world =
+        options.world_contact_edges ? *options.world_contact_edges : *options.contact_edges;
+    if (world.size() != options.contact_edges->size())
+      throw Error(ErrorKind::kUsage, "flight: the world's " + std::to_string(world.size()) +
+                                         " contact edges are not the map's " +
+                                         std::to_string(options.contact_edges->size()));
+    kinematic->SetContactEdges(world);
     std::vector<int> wrapped;
     if (!waypoints.empty())
       for (const TetherContact& c : waypoints.front().contacts) wrapped.push_back(c.edge);

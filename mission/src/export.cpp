@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <cmath>
@@ -11,6 +12,7 @@
 
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/json_document.hpp"
+#include "tetherplan/planner/contact_plan.hpp"
 
 namespace tetherplan::mission {
 
@@ -35,6 +37,14 @@ struct Item {
   double speed_mps = 0.0;
   std::string comment;
 };
+
+std::string Number(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  std::string out = buf;
+  if (out == "-0" || out.find_first_not_of("-0.") == std::string::npos) out = out[0] == '-' ? out.substr(1) : out;
+  return out;
+}
 
 // The mission as MAVLink items: a speed change before the first waypoint and wherever the speed
 // changes, then each waypoint.
@@ -62,6 +72,19 @@ std::vector<Item> Items(const planner::Plan& plan, const SiteFrame& frame) {
        << (w.mode == control::Primitive::kVelocity ? " (the paper's Eq. 8-10)" : " (three PD loops on L, theta, phi)")
        << " at " << w.speed_mps << " m/s; reel frame (" << w.position.x() << ", " << w.position.y() << ", "
        << w.position.z() << ") m. MAVLink has no tether-coordinate primitive: the mode is not carried";
+    // A contact plan (issue 22): where this waypoint's planned tether touches obstacle edges.
+    if (!w.contacts.empty()) {
+      os << ". The tether wraps round " << w.contacts.size() << " obstacle edge" << (w.contacts.size() > 1 ? "s" : "")
+         << ", reel side first:";
+      for (std::size_t k = 0; k < w.contacts.size(); ++k) {
+        const control::TetherContact& c = w.contacts[k];
+        const Geodetic g = frame.ToGeodetic(c.at);
+        os << (k ? "; edge " : " edge ") << c.edge << " at (" << c.at.x() << ", " << c.at.y() << ", " << c.at.z() << ") m, lat "
+           << Number(g.latitude_deg, 8) << " lon " << Number(g.longitude_deg, 8) << ", "
+           << Number(g.altitude_m - frame.site().altitude_m, 2) << " m above home";
+      }
+      os << ". MAVLink has no tether contacts either: they are not carried";
+    }
     it.comment = os.str();
     items.push_back(it);
   }
@@ -125,14 +148,6 @@ std::string Qgc(const planner::Plan& plan, const ExportOptions& o, const SiteFra
   return doc.dump(4) + "\n";
 }
 
-std::string Number(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  std::string out = buf;
-  if (out == "-0" || out.find_first_not_of("-0.") == std::string::npos) out = out[0] == '-' ? out.substr(1) : out;
-  return out;
-}
-
 std::string MavlinkCsv(const planner::Plan& plan, const ExportOptions& o, const SiteFrame& frame) {
   std::ostringstream os;
   os << "QGC WPL 110\n";
@@ -153,6 +168,38 @@ std::string MavlinkCsv(const planner::Plan& plan, const ExportOptions& o, const 
       row(index++, 0, kFrameMission, kDoChangeSpeed, kSpeedTypeGround, it.speed_mps, -1, 0, 0, 0, 0);
   }
   return os.str();
+}
+
+// A contact plan's tether contacts (issue 22), one feature per obstacle edge it wraps: where the
+// contact slides along that edge over the waypoints that hold it (a LineString in waypoint
+// order, or a Point where it does not move), with the first and last of those waypoints.
+Json ContactFeatures(const planner::Plan& plan, const SiteFrame& frame) {
+  std::vector<int> edges;
+  for (const control::Waypoint& w : plan.waypoints)
+    for (const control::TetherContact& c : w.contacts)
+      if (std::find(edges.begin(), edges.end(), c.edge) == edges.end()) edges.push_back(c.edge);
+  Json features = Json::array();
+  for (int edge : edges) {
+    Json coordinates = Json::array();
+    std::size_t first = 0, last = 0;
+    for (std::size_t i = 0; i < plan.waypoints.size(); ++i)
+      for (const control::TetherContact& c : plan.waypoints[i].contacts) {
+        if (c.edge != edge) continue;
+        const Geodetic g = frame.ToGeodetic(c.at);
+        const Json point = Json::array({g.longitude_deg, g.latitude_deg, g.altitude_m});
+        if (coordinates.empty()) first = i;
+        last = i;
+        if (coordinates.empty() || coordinates.back() != point) coordinates.push_back(point);
+      }
+    Json f;
+    f["type"] = "Feature";
+    f["geometry"] = coordinates.size() == 1 ? Json{{"type", "Point"}, {"coordinates", coordinates[0]}}
+                                            : Json{{"type", "LineString"}, {"coordinates", coordinates}};
+    f["properties"] = {{"role", "tether_contact"}, {"edge", edge}, {"first_waypoint", first + 1},
+                       {"last_waypoint", last + 1}};
+    features.push_back(f);
+  }
+  return features;
 }
 
 std::string GeoJson(const planner::Plan& plan, const ExportOptions& o, const SiteFrame& frame) {
@@ -194,6 +241,12 @@ std::string GeoJson(const planner::Plan& plan, const ExportOptions& o, const Sit
                        {"x_m", w.position.x()},
                        {"y_m", w.position.y()},
                        {"z_m", w.position.z()}};
+    if (!w.contacts.empty()) {
+      Json contacts = Json::array();
+      for (const control::TetherContact& c : w.contacts)
+        contacts.push_back({{"edge", c.edge}, {"x_m", c.at.x()}, {"y_m", c.at.y()}, {"z_m", c.at.z()}});
+      p["properties"]["tether_contacts"] = contacts;
+    }
     points.push_back(p);
   }
   lines.push_back(line);
@@ -204,6 +257,7 @@ std::string GeoJson(const planner::Plan& plan, const ExportOptions& o, const Sit
   path["properties"] = {{"role", "path"}, {"waypoints", plan.waypoints.size()}, {"controller", control::ToString(plan.controller)}};
   Json features = Json::array({path});
   for (const Json& p : points) features.push_back(p);
+  for (const Json& c : ContactFeatures(plan, frame)) features.push_back(c);
   Json doc;
   doc["type"] = "FeatureCollection";
   doc["features"] = features;
@@ -212,14 +266,24 @@ std::string GeoJson(const planner::Plan& plan, const ExportOptions& o, const Sit
 
 std::string Csv(const planner::Plan& plan, const SiteFrame& frame) {
   std::ostringstream os;
-  os << "index,x,y,z,lat,lon,alt,mode,acceptance_radius,speed\n";
+  // A contact plan's file has one more column: each waypoint's contacts, "edge:x:y:z" in the reel
+  // frame, reel side first, separated by ';' (a plan without contacts is written as it always was).
+  const bool contacts = planner::HasContacts(plan.waypoints);
+  os << "index,x,y,z,lat,lon,alt,mode,acceptance_radius,speed" << (contacts ? ",contacts" : "") << "\n";
   for (std::size_t i = 0; i < plan.waypoints.size(); ++i) {
     const control::Waypoint& w = plan.waypoints[i];
     const Geodetic g = frame.ToGeodetic(w.position);
     os << i + 1 << ',' << Number(w.position.x(), 6) << ',' << Number(w.position.y(), 6) << ','
        << Number(w.position.z(), 6) << ',' << Number(g.latitude_deg, 10) << ',' << Number(g.longitude_deg, 10) << ','
        << Number(g.altitude_m, 6) << ',' << control::ToString(w.mode) << ',' << Number(w.acceptance_radius_m, 6) << ','
-       << Number(w.speed_mps, 6) << '\n';
+       << Number(w.speed_mps, 6);
+    if (contacts) {
+      os << ',';
+      for (std::size_t k = 0; k < w.contacts.size(); ++k)
+        os << (k ? ";" : "") << w.contacts[k].edge << ':' << Number(w.contacts[k].at.x(), 6) << ':'
+           << Number(w.contacts[k].at.y(), 6) << ':' << Number(w.contacts[k].at.z(), 6);
+    }
+    os << '\n';
   }
   return os.str();
 }

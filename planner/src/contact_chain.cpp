@@ -178,6 +178,13 @@ ContactGraph::Chain ContactGraph::ShortestTo(const Vec3& goal) const {
     out.why = "no chain of contacts within max_length reaches it";
     return out;
   }
+  return ChainThrough(best, goal, best_length);
+}
+
+ContactGraph::Chain ContactGraph::ChainThrough(int best, const Vec3& goal, double best_length) const {
+  Chain out;
+  const model::SingularCone cone = scene_.cone();
+  auto outside_cone = [&](const Vec3& reel) { return !cone.Contains(goal - reel); };
   // The graph's chain, reel side first; consecutive points on one edge are one contact.
   std::vector<int> path;
   for (int i = best; i >= 0; i = previous_[static_cast<std::size_t>(i)]) path.push_back(i);
@@ -215,6 +222,78 @@ ContactGraph::Chain ContactGraph::ShortestTo(const Vec3& goal) const {
     }
   }
   out.found = true;
+  return out;
+}
+
+namespace {
+
+// A chain's tether, reel to goal, at `n` points equally spaced along it.
+std::vector<Vec3> Resampled(const model::TetherChain& chain, const Vec3& goal, int n) {
+  std::vector<Vec3> corners = {Vec3::Zero()};
+  corners.insert(corners.end(), chain.contacts.begin(), chain.contacts.end());
+  corners.push_back(goal);
+  double total = 0.0;
+  for (std::size_t k = 1; k < corners.size(); ++k) total += (corners[k] - corners[k - 1]).norm();
+  std::vector<Vec3> out;
+  std::size_t k = 1;
+  double before = 0.0;  // the length up to corners[k - 1]
+  for (int i = 0; i < n; ++i) {
+    const double s = total * i / (n - 1);
+    while (k + 1 < corners.size() && before + (corners[k] - corners[k - 1]).norm() < s) {
+      before += (corners[k] - corners[k - 1]).norm();
+      ++k;
+    }
+    const double piece = (corners[k] - corners[k - 1]).norm();
+    const double u = piece > 0.0 ? std::clamp((s - before) / piece, 0.0, 1.0) : 0.0;
+    out.push_back(corners[k - 1] + u * (corners[k] - corners[k - 1]));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<ContactGraph::Chain> ContactGraph::ChainsTo(const Vec3& goal, std::size_t most, double apart_m) const {
+  std::vector<Chain> out;
+  const Chain first = ShortestTo(goal);
+  if (!first.found || most == 0) return out;
+  out.push_back(first);
+  if (first.edge_ids.empty() || most == 1) return out;
+  // Every other last contact in order of length; the first of each other way round kept.  (The
+  // graph's shortest path to a point need not be taut on through it to the goal: checked below.)
+  const model::SingularCone cone = scene_.cone();
+  std::vector<std::pair<double, int>> order;
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const double length = distance_[i] + (goal - points_[i].at).norm();
+    if (length <= scene_.max_length_m && !cone.Contains(goal - points_[i].at))
+      order.push_back({length, static_cast<int>(i)});
+  }
+  std::sort(order.begin(), order.end());
+  constexpr int kSamples = 16;
+  std::vector<std::vector<Vec3>> kept = {Resampled(first.tether, goal, kSamples)};
+  for (const auto& [length, i] : order) {
+    if (out.size() >= most) break;
+    if (!Clear(points_[static_cast<std::size_t>(i)].at, goal)) continue;
+    Chain c = ChainThrough(i, goal, length);
+    // Taut: each contact holds the tether (the shortcut past it is blocked), else the tether
+    // would slip off that edge onto another way round.
+    bool taut = true;
+    for (std::size_t k = 0; k < c.tether.contacts.size() && taut; ++k) {
+      const Vec3 before = k == 0 ? Vec3::Zero() : c.tether.contacts[k - 1];
+      const Vec3 after = k + 1 < c.tether.contacts.size() ? c.tether.contacts[k + 1] : goal;
+      taut = !Clear(before, after);
+    }
+    if (!taut) continue;
+    const std::vector<Vec3> shape = Resampled(c.tether, goal, kSamples);
+    bool distinct = true;
+    for (const std::vector<Vec3>& k : kept) {
+      double farthest = 0.0;
+      for (int j = 0; j < kSamples; ++j) farthest = std::max(farthest, (shape[static_cast<std::size_t>(j)] - k[static_cast<std::size_t>(j)]).norm());
+      distinct = distinct && farthest >= apart_m;
+    }
+    if (!distinct) continue;
+    kept.push_back(shape);
+    out.push_back(std::move(c));
+  }
   return out;
 }
 

@@ -222,11 +222,11 @@ ContactReference BuildContactReference(const Scene& scene, const model::Polyline
   ContactEdges(scene, {}, &owner);
   std::vector<Chain> corner_chains;
   for (std::size_t i = 0; i < corners.size(); ++i) {
-    const ContactGraph::Chain c = graph.ShortestTo(corners[i]);
-    if (!c.found)
+    const std::vector<ContactGraph::Chain> ways = graph.ChainsTo(corners[i], options.way + 1);
+    if (ways.empty())
       throw Error(ErrorKind::kInfeasible, source + ": waypoint " + std::to_string(i + 1) + " " +
-                                              Coordinates(corners[i]) + ": " + c.why);
-    corner_chains.push_back(ContactsOf(c));
+                                              Coordinates(corners[i]) + ": " + graph.ShortestTo(corners[i]).why);
+    corner_chains.push_back(ContactsOf(ways[std::min(options.way, ways.size() - 1)]));
   }
   // Each via point and each leg with the largest margin that leaves it (the tight places alone
   // get the small ones); the reference's margin is the least of them.
@@ -302,10 +302,11 @@ model::Polyline ReferenceLine(const ContactReference& ref) {
   return line;
 }
 
-// The verification flights over SafetyBand, judged with the wrapped tether: any collision refuses
-// the plan (Error(kNoPlan)); else the plan's safety record and a warning for flights that did not
-// complete.
-void VerifyContactPlan(const PlanRequest& request, PlanResult& result) {
+// The verification flights over SafetyBand, judged with the wrapped tether, 50 at a time: the
+// first that touched anything, described (its index and plant), or "" when none did — then the
+// plan's safety record and a warning for flights that did not complete.  The flights are the
+// same whether or not an earlier batch stopped it, so the first collision named is too.
+std::string VerifyContactPlan(const PlanRequest& request, PlanResult& result) {
   Plan& plan = result.plan;
   SafetyRecord& safety = plan.safety;
   const std::vector<model::PlantParams> band = SafetyBand(request);
@@ -314,17 +315,24 @@ void VerifyContactPlan(const PlanRequest& request, PlanResult& result) {
   batch.plants = band;
   batch.told = request.plant;
   batch.options = request.flight;
-  batch.flights = TrialsOverBand(0, static_cast<int>(band.size()), request.safety.trials,
-                                 model::DeriveSeed(request.seed, 71), 0);
-  const std::vector<FlownFlight> flown = FlyBatch(batch);
+  const std::vector<BatchFlight> all = TrialsOverBand(0, static_cast<int>(band.size()), request.safety.trials,
+                                                      model::DeriveSeed(request.seed, 71), 0);
+  constexpr std::size_t kBatch = 50;
+  std::vector<FlownFlight> flown;
+  for (std::size_t from = 0; from < all.size(); from += kBatch) {
+    batch.flights.assign(all.begin() + static_cast<long>(from),
+                         all.begin() + static_cast<long>(std::min(all.size(), from + kBatch)));
+    for (FlownFlight& f : FlyBatch(batch)) {
+      const std::size_t t = flown.size();
+      if (f.safety.collided)
+        return "the contact plan's safety flight " + std::to_string(t) + " (plant " + std::to_string(t % band.size()) +
+               "): " + f.safety.Describe();
+      flown.push_back(std::move(f));
+    }
+  }
   int completed = 0;
   std::vector<double> uav, tether, height;
-  for (std::size_t t = 0; t < flown.size(); ++t) {
-    const FlownFlight& f = flown[t];
-    if (f.safety.collided)
-      throw Error(ErrorKind::kNoPlan, request.source + ": the contact plan's safety flight " + std::to_string(t) +
-                                          " (plant " + std::to_string(t % band.size()) +
-                                          "): " + f.safety.Describe());
+  for (const FlownFlight& f : flown) {
     completed += f.record.completed() ? 1 : 0;
     uav.push_back(f.safety.uav_clearance_m);
     tether.push_back(f.safety.tether_clearance_m);
@@ -350,24 +358,11 @@ void VerifyContactPlan(const PlanRequest& request, PlanResult& result) {
                               internal::FormatNumber(100.0 * safety.completion_rate) + " % of its " +
                               std::to_string(flown.size()) +
                               " safety flights (none collided; simulate --metrics names how each ended)");
+  return "";
 }
 
-}  // namespace
-
-PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& corners) {
-  if (request.plant.model == model::PlantModel::kDynamic)
-    throw Error(ErrorKind::kUsage, "--tether-contact allow: " + request.source +
-                                       " needs tether contacts, and plans with contacts fly in the kinematic plant "
-                                       "only (the dynamic plant's tension over contacts is not modelled yet)");
-  for (std::size_t i = 0; i < corners.size(); ++i)
-    if (auto v = CheckPointOnChain(request.scene, corners[i], {}))
-      throw Error(ErrorKind::kInfeasible, request.source + ": waypoint " + std::to_string(i + 1) + " " +
-                                              Coordinates(corners[i]) + ": " + v->message);
-  ContactReferenceOptions options;
-  options.detour = request.detour;
-  options.detour.seed = model::DeriveSeed(request.seed, 70);
-  const ContactReference ref = BuildContactReference(request.scene, corners, request.source, options);
-
+// The plan of one reference: spaced, its modes, its (unverified) safety block.
+PlanResult ContactPlanOf(const PlanRequest& request, const model::Polyline& corners, const ContactReference& ref) {
   PlanResult result;
   Plan& plan = result.plan;
   plan.controller = request.controller;
@@ -388,9 +383,6 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
                                          request.speed_mps, request.controller, request.flight.executor.guard);
   plan.solver.status = "not_run";
   plan.solver.message = "tether contacts: uniform spacing, no optimisation";
-  plan.predicted = Predict(plan, request.plant, request.flight, request.prediction_trials, request.seed);
-
-  // The verification: every flight over the band judged with the wrapped tether.
   plan.safety.has = true;
   plan.safety.rounds = 1;
   for (std::size_t l = 0; l + 1 < corners.size(); ++l) {
@@ -400,11 +392,103 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
     plan.safety.legs.push_back(leg);
   }
   plan.safety.tail_probability = request.safety.tail_probability;
-  if (request.safety.trials <= 0)
-    result.warnings.push_back(request.source + ": --safety-trials 0: the contact plan is written without flying it");
-  else
-    VerifyContactPlan(request, result);
   return result;
+}
+
+// A reference's chains, for telling two ways round apart.
+std::vector<std::vector<int>> EdgesOf(const ContactReference& ref) {
+  std::vector<std::vector<int>> out;
+  for (const Chain& chain : ref.chains) {
+    out.emplace_back();
+    for (const TetherContact& c : chain) out.back().push_back(c.edge);
+  }
+  return out;
+}
+
+// One way round the obstacles (ContactGraph::ChainsTo's `way`), its reference.
+struct Way {
+  std::size_t way = 0;
+  ContactReference ref;
+};
+
+// The ways that leave a reference, distinct, in order of their references' margins (the
+// shorter first where equal); `refused` gets why each other one left none.  Throws the shortest
+// way's Error when none leaves one.
+std::vector<Way> WaysRound(const PlanRequest& request, const model::Polyline& corners,
+                           std::vector<std::string>& refused) {
+  std::vector<Way> ways;
+  std::optional<Error> shortest;
+  for (std::size_t w = 0; w < kContactWays; ++w) {
+    ContactReferenceOptions options;
+    options.detour = request.detour;
+    options.detour.seed = model::DeriveSeed(request.seed, w == 0 ? 70 : 7000 + w);
+    options.way = w;
+    try {
+      ContactReference ref = BuildContactReference(request.scene, corners, request.source, options);
+      const auto edges = EdgesOf(ref);
+      if (std::none_of(ways.begin(), ways.end(), [&](const Way& k) { return EdgesOf(k.ref) == edges; }))
+        ways.push_back({w, std::move(ref)});
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::kNoPlan) throw;  // no chain reaches a corner: none will
+      if (w == 0) shortest = e;
+      refused.push_back("way " + std::to_string(w + 1) + ": " + e.what());
+    }
+  }
+  if (ways.empty()) throw *shortest;
+  std::stable_sort(ways.begin(), ways.end(), [](const Way& a, const Way& b) { return a.ref.margin_m > b.ref.margin_m; });
+  return ways;
+}
+
+}  // namespace
+
+PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& corners) {
+  if (request.plant.model == model::PlantModel::kDynamic)
+    throw Error(ErrorKind::kUsage, "--tether-contact allow: " + request.source +
+                                       " needs tether contacts, and plans with contacts fly in the kinematic plant "
+                                       "only (the dynamic plant's tension over contacts is not modelled yet)");
+  for (std::size_t i = 0; i < corners.size(); ++i)
+    if (auto v = CheckPointOnChain(request.scene, corners[i], {}))
+      throw Error(ErrorKind::kInfeasible, request.source + ": waypoint " + std::to_string(i + 1) + " " +
+                                              Coordinates(corners[i]) + ": " + v->message);
+  // Each way round with the largest margins it leaves, flown in order of that margin: the first
+  // whose verification flights all keep clear is written.
+  // A way whose flights all keep clear but not all complete (stuck where a wrap is not confirmed,
+  // say) is kept while the others are tried: the first that completes kContactCompletion of them
+  // is written, else the one that completed most.
+  std::vector<std::string> refused;
+  const std::vector<Way> ways = WaysRound(request, corners, refused);
+  std::optional<PlanResult> most_complete;
+  for (const Way& way : ways) {
+    PlanResult result = ContactPlanOf(request, corners, way.ref);
+    const std::string which = "way " + std::to_string(way.way + 1) + " round the obstacles (margin " +
+                              internal::FormatNumber(way.ref.margin_m) + " m)";
+    if (request.safety.trials <= 0) {
+      result.warnings.push_back(request.source + ": --safety-trials 0: the contact plan is written without flying it");
+    } else if (const std::string why = VerifyContactPlan(request, result); !why.empty()) {
+      if (request.log) request.log("contacts: " + which + " refused: " + why);
+      refused.push_back(which + ": " + why);
+      continue;
+    } else if (result.plan.safety.completion_rate < kContactCompletion) {
+      if (request.log)
+        request.log("contacts: " + which + " kept clear in every flight but completed " +
+                    internal::FormatNumber(100.0 * result.plan.safety.completion_rate) + " %: the others tried first");
+      if (!most_complete || result.plan.safety.completion_rate > most_complete->plan.safety.completion_rate)
+        most_complete = std::move(result);
+      continue;
+    }
+    result.plan.predicted = Predict(result.plan, request.plant, request.flight, request.prediction_trials, request.seed);
+    return result;
+  }
+  if (most_complete) {
+    PlanResult& result = *most_complete;
+    result.plan.predicted = Predict(result.plan, request.plant, request.flight, request.prediction_trials, request.seed);
+    return std::move(result);
+  }
+  std::string all;
+  for (const std::string& r : refused) all += (all.empty() ? "" : "; ") + r;
+  throw Error(ErrorKind::kNoPlan, request.source + ": no way round the obstacles passed its safety flights (" +
+                                      std::to_string(ways.size()) + " planned of " + std::to_string(kContactWays) +
+                                      " tried): " + all);
 }
 
 }  // namespace tetherplan::planner

@@ -44,6 +44,30 @@ SampleClearance ClearanceAt(const Scene& scene, const Vec3& p, const Vec3& reel,
   return c;
 }
 
+namespace {
+
+// The edges a contact flight may wrap round: the planned ones, and every edge of a pillar the plan
+// wraps.  A pillar is round; the octagonal prism of its contact edges (ContactEdges) stands in for
+// its surface, and where a round pillar holds a tether (its silhouette) moves round it as the
+// tether moves: a tether on it that slides round onto the next facets wraps their edges (or more
+// of its rim) while touching nothing but the pillar it was planned to touch.  A box's edges are
+// its own: any other one is a new contact.
+std::vector<int> WrappableEdges(const Scene& scene, const std::vector<int>& planned, const std::vector<int>& owner) {
+  std::vector<int> out = planned;
+  for (int p : planned) {
+    if (p < 0 || static_cast<std::size_t>(p) >= owner.size()) continue;
+    const int o = owner[static_cast<std::size_t>(p)];
+    if (scene.obstacles[static_cast<std::size_t>(o)].type != Obstacle::Type::kCylinder) continue;
+    for (std::size_t e = 0; e < owner.size(); ++e)
+      if (owner[e] == o) out.push_back(static_cast<int>(e));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+}  // namespace
+
 FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scene,
                           const std::vector<int>& planned_edges) {
   FlightSafety s;
@@ -53,13 +77,17 @@ FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scen
   // (replayed from its events), and the first wrap the plan did not plan.
   const bool contacts = !record.contact_events.empty();
   std::vector<int> owner;
-  if (contacts) ContactEdges(scene, {}, &owner);
+  std::vector<int> wrappable;
+  if (contacts) {
+    ContactEdges(scene, {}, &owner);
+    wrappable = WrappableEdges(scene, planned_edges, owner);
+  }
   std::vector<int> held;
   std::size_t next_event = 0;
   double unplanned_time = FlightSafety::kNone;
   int unplanned_edge = -1;
   for (const control::ContactEvent& e : record.contact_events)
-    if (e.wrapped && std::find(planned_edges.begin(), planned_edges.end(), e.edge) == planned_edges.end()) {
+    if (e.wrapped && !std::binary_search(wrappable.begin(), wrappable.end(), e.edge)) {
       unplanned_time = e.t_s;
       unplanned_edge = e.edge;
       break;

@@ -281,6 +281,50 @@ TEST(ExportOptions, TheReelsPlaceIsCheckedJustInsideAndOutside) {
   EXPECT_FALSE(ParseExportFormat("kml", &f));
 }
 
+// A contact plan (issue 22): where each waypoint's tether touches obstacle edges, in every file
+// that has room for it, and a plan without contacts written as before.
+TEST(Export, AContactPlansContactsAreInTheCommentsTheGeoJsonAndTheCsv) {
+  ExportOptions options;
+  options.site = {10.0, 20.0, 5.0, 0.0};
+  planner::Plan plan = PlanThrough({{1, 1, 1}, {2, 2, 2}, {3, 1, 0}, {3, 1.5, -1}});
+  const std::string straight_csv = ExportPlan(plan, options, ExportFormat::kCsv);
+  plan.waypoints[2].contacts = {{7, Vec3(2.5, 0.5, 0.5)}};
+  plan.waypoints[3].contacts = {{7, Vec3(2.5, 0.7, 0.5)}, {9, Vec3(2.8, 0.7, -0.5)}};
+
+  const Json qgc = Json::parse(ExportPlan(plan, options, ExportFormat::kQgc));
+  std::vector<std::string> comments;
+  for (const Json& it : qgc["mission"]["items"])
+    if (it["command"] == 16) comments.push_back(it["comment"]);
+  ASSERT_EQ(comments.size(), 4u);
+  EXPECT_EQ(comments[1].find("wraps"), std::string::npos);
+  EXPECT_NE(comments[2].find("wraps round 1 obstacle edge, reel side first: edge 7 at (2.5, 0.5, 0.5) m"),
+            std::string::npos) << comments[2];
+  EXPECT_NE(comments[3].find("edge 7 at (2.5, 0.7, 0.5) m"), std::string::npos) << comments[3];
+  EXPECT_NE(comments[3].find("; edge 9 at (2.8, 0.7, -0.5) m"), std::string::npos) << comments[3];
+
+  const Json geo = Json::parse(ExportPlan(plan, options, ExportFormat::kGeoJson));
+  std::vector<Json> contacts;
+  for (const Json& f : geo["features"])
+    if (f["properties"]["role"] == "tether_contact") contacts.push_back(f);
+  ASSERT_EQ(contacts.size(), 2u);
+  EXPECT_EQ(contacts[0]["properties"]["edge"], 7);
+  EXPECT_EQ(contacts[0]["geometry"]["type"], "LineString");  // it slides from waypoint 3 to 4
+  EXPECT_EQ(contacts[0]["properties"]["first_waypoint"], 3);
+  EXPECT_EQ(contacts[0]["properties"]["last_waypoint"], 4);
+  EXPECT_EQ(contacts[1]["geometry"]["type"], "Point");
+  EXPECT_NEAR(contacts[1]["geometry"]["coordinates"][2].get<double>(), 5.7, 1e-6);  // the reel's 5 m + 0.7 m
+  EXPECT_EQ(geo["features"][5]["properties"]["tether_contacts"].size(), 2u);
+
+  const std::string csv = ExportPlan(plan, options, ExportFormat::kCsv);
+  std::istringstream lines(csv);
+  std::string header, row;
+  std::getline(lines, header);
+  EXPECT_EQ(header, "index,x,y,z,lat,lon,alt,mode,acceptance_radius,speed,contacts");
+  for (int i = 0; i < 4; ++i) std::getline(lines, row);
+  EXPECT_EQ(row.substr(row.rfind(',') + 1), "7:2.500000:0.700000:0.500000;9:2.800000:0.700000:-0.500000");
+  EXPECT_EQ(straight_csv.substr(0, straight_csv.find('\n')), "index,x,y,z,lat,lon,alt,mode,acceptance_radius,speed");
+}
+
 TEST(Export, IsDeterministic) {
   ExportOptions o;
   o.site = {47.0, 8.0, 400.0, 45.0};

@@ -89,6 +89,61 @@ TEST(ContactGraph, EveryChainInTheClutteredSceneIsClearWithinTheLimitAndOutsideT
   EXPECT_GT(bent, 60);
 }
 
+// The other ways round (ChainsTo): behind a lone pillar both its sides; over random goals in the
+// cluttered scene the first is ShortestTo's and every other one clear, taut (the shortcut past each
+// contact blocked), within the limit, outside the cone, no shorter than the one before, and its
+// tether at least 0.5 m from every chain before it somewhere.
+TEST(ContactGraph, TheOtherWaysRoundAPillarAreItsOtherSideAndEveryOneIsClearAndTaut) {
+  Scene pillar;
+  pillar.max_length_m = 12.0;
+  pillar.obstacles.push_back(Obstacle::Cylinder(Vec3(0.0, 0.0, 3.0), 0.3, 4.0));
+  const Vec3 behind(0.1, 1.5, 6.0);
+  const std::vector<ContactGraph::Chain> sides = ContactGraph(pillar).ChainsTo(behind, 3);
+  ASSERT_GE(sides.size(), 2u);
+  // One passes the pillar to the east (+x), the other to the west.
+  ASSERT_FALSE(sides[0].tether.contacts.empty());
+  ASSERT_FALSE(sides[1].tether.contacts.empty());
+  EXPECT_LT(sides[0].tether.contacts.front().x() * sides[1].tether.contacts.front().x(), 0.0);
+
+  const Scene scene = LoadScene("cluttered.json");
+  const ContactGraph graph(scene);
+  model::Rng rng(37);
+  int tried = 0, with_others = 0;
+  const double cone = 90.0 - scene.singular_cone_half_angle_deg;
+  while (tried < 120) {
+    const Vec3 g(6.0 * (2.0 * rng.Uniform01() - 1.0), 0.55 + 4.0 * rng.Uniform01(), 6.0 * (2.0 * rng.Uniform01() - 1.0));
+    bool inside = false;
+    for (const Obstacle& o : scene.obstacles) inside = inside || o.Distance(g) < scene.uav_radius_m;
+    if (inside || g.norm() > scene.max_length_m || SegmentClear(scene, Vec3::Zero(), g)) continue;
+    ++tried;
+    const std::vector<ContactGraph::Chain> ways = graph.ChainsTo(g, 3);
+    const ContactGraph::Chain shortest = graph.ShortestTo(g);
+    ASSERT_EQ(ways.empty(), !shortest.found);
+    if (ways.empty()) continue;
+    EXPECT_EQ(ways[0].edge_ids, shortest.edge_ids);
+    EXPECT_EQ(ways[0].tether.length_m, shortest.tether.length_m);
+    with_others += ways.size() > 1;
+    for (std::size_t w = 1; w < ways.size(); ++w) {
+      const model::TetherChain& t = ways[w].tether;
+      EXPECT_GE(t.length_m, ways[w - 1].tether.length_m - 0.3);  // in the graph's order (its points 0.25 m apart)
+      EXPECT_LE(t.length_m, scene.max_length_m + 1e-12);
+      EXPECT_LE(model::LastSegmentState(t, g).elevation * model::kRadToDeg, cone + 1e-9);
+      Vec3 from = Vec3::Zero();
+      for (std::size_t k = 0; k < t.contacts.size(); ++k) {
+        EXPECT_TRUE(SegmentClear(scene, from, t.contacts[k]));
+        const Vec3 after = k + 1 < t.contacts.size() ? t.contacts[k + 1] : g;
+        // (The graph's solids are the obstacles' edges' hull, within 4 cm of the obstacle.)
+        bool blocked = false;
+        for (const Obstacle& o : scene.obstacles) blocked = blocked || o.Grown(0.04).IntersectsSegment(from, after);
+        EXPECT_TRUE(blocked) << "contact " << k << " holds nothing";
+        from = t.contacts[k];
+      }
+      EXPECT_TRUE(SegmentClear(scene, from, g));
+    }
+  }
+  EXPECT_GT(with_others, 40);
+}
+
 TEST(ContactGraph, AGoalBeyondTheLengthRoundTheObstaclesIsNotFoundAndSaysWhy) {
   Scene scene = LoadScene("tether_wall.json");
   scene.max_length_m = 2.3;  // the goal is 2.15 m away in a straight line, 2.55 m over the wall

@@ -117,6 +117,58 @@ TEST(ContactPlan, EveryFlightInTheKinematicPlantCompletesWrappingRoundThePlanned
   EXPECT_NE(unplanned.Describe().find("which the plan does not"), std::string::npos) << unplanned.Describe();
 }
 
+// A map a few centimetres off (FlightOptions::world_contact_edges): the plant wraps round the
+// real edges, the executor keeps the plan's.  The map itself as the world changes nothing, bit for
+// bit; a world without the map's edges is a usage error; the box 3 cm off still flies, its flown
+// contacts on the real edges, not the planned ones.
+TEST(ContactPlan, TheTetherWrapsRoundTheRealEdgesWhenTheMapIsOffAndTheFlightStillCompletes) {
+  const Plan plan = MakePlan(BehindTheBox(TetherContactMode::kAllow)).plan;
+  Scene world = plan.scene;
+  const Vec3 off(0.03, 0.0, 0.0);
+  world.obstacles[0].min += off;
+  world.obstacles[0].max += off;
+  auto fly = [&](const Scene* real, int trials, bool keep) {
+    FlightBatch batch;
+    batch.plans.push_back({&plan.waypoints, plan.controller, &plan.reference, 0.01, real ? real : &plan.scene});
+    if (real) {
+      batch.options.contact_edges = std::make_shared<const std::vector<model::ContactEdge>>(ContactEdges(plan.scene));
+      batch.options.world_contact_edges = std::make_shared<const std::vector<model::ContactEdge>>(ContactEdges(*real));
+    }
+    batch.plants = {model::PlantParams{}};
+    batch.flights = TrialsOverBand(0, 1, trials, 5, 0);
+    for (BatchFlight& f : batch.flights) f.keep_samples = keep;
+    return FlyBatch(batch);
+  };
+  const std::vector<FlownFlight> as_planned = fly(nullptr, 2, true);
+  const std::vector<FlownFlight> map_as_world = fly(&plan.scene, 2, true);
+  for (std::size_t t = 0; t < as_planned.size(); ++t) {
+    ASSERT_EQ(as_planned[t].record.samples.size(), map_as_world[t].record.samples.size());
+    EXPECT_EQ(as_planned[t].record.samples.back().position, map_as_world[t].record.samples.back().position);
+  }
+  const std::vector<FlownFlight> flown = fly(&world, 20, true);
+  const std::vector<model::ContactEdge> real = ContactEdges(world);
+  for (const FlownFlight& f : flown) {
+    EXPECT_TRUE(f.record.completed()) << control::ToString(f.record.status) << " " << f.record.fault;
+    EXPECT_FALSE(f.safety.collided) << f.safety.Describe();
+    for (const control::ContactEvent& e : f.record.contact_events) {
+      if (!e.wrapped) continue;
+      const model::ContactEdge& edge = real[static_cast<std::size_t>(e.edge)];
+      const Vec3 d = edge.b - edge.a;
+      const double s = std::clamp((e.at - edge.a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      EXPECT_LT((edge.a + s * d - e.at).norm(), 1e-6) << "a contact off the real edge " << e.edge;
+      EXPECT_NEAR(std::abs(e.at.x() - plan.waypoints.back().contacts.front().at.x()), 0.03, 1e-6);
+    }
+  }
+  Scene fewer = world;
+  fewer.obstacles.push_back(Obstacle::Box(Vec3(5.0, 0.0, 5.0), Vec3(6.0, 1.0, 6.0)));
+  try {
+    fly(&fewer, 1, false);
+    FAIL() << "flew with a world whose edges are not the map's";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+  }
+}
+
 TEST(ContactPlan, TheVerifiedPlanIsWrittenWithItsChainsAndReadBackByteForByte) {
   PlanRequest r = BehindTheBox(TetherContactMode::kAllow);
   r.safety.trials = 24;

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+
+#include "tetherplan/planner/contact_chain.hpp"
 
 #include "tetherplan/model/random.hpp"
 
@@ -62,6 +65,51 @@ TEST(AssessFlight, TetherThroughALowBoxIsACollisionTheUavAloneWouldNotSee) {
   EXPECT_TRUE(s.collided);
   EXPECT_EQ(s.collision_by, "tether");
   EXPECT_DOUBLE_EQ(s.tether_clearance_m, 0.0);
+}
+
+// A contact flight's wraps: round a planned edge nothing; round any other edge of a planned pillar
+// (its octagonal prism stands in for a round surface the tether slides round) nothing; round a
+// box's edge next to a planned one, or an edge of a pillar the plan does not wrap, a collision of
+// the tether with that obstacle.
+TEST(AssessFlight, AWrapRoundAPlannedPillarIsTheSameContactAndABoxsNextEdgeIsNot) {
+  Scene scene;
+  scene.obstacles = {Obstacle::Cylinder({0.0, 0.0, 3.0}, 0.3, 3.0), Box({3.0, 0.0, 3.0}, {4.0, 2.0, 4.0}),
+                     Obstacle::Cylinder({-3.0, 0.0, 3.0}, 0.3, 3.0)};
+  std::vector<int> owner;
+  const std::vector<model::ContactEdge> edges = ContactEdges(scene, {}, &owner);
+  auto first_of = [&](int obstacle) {
+    return static_cast<int>(std::find(owner.begin(), owner.end(), obstacle) - owner.begin());
+  };
+  const int pillar = first_of(0), box = first_of(1), other_pillar = first_of(2);
+  const int pillar_last = first_of(1) - 1;  // the pillar's last edge, across its prism from its first
+  int box_next = -1;  // a box edge that shares an end with the planned one
+  for (std::size_t e = 0; e < edges.size() && box_next < 0; ++e) {
+    const auto& x = edges[static_cast<std::size_t>(box)];
+    const auto& y = edges[e];
+    if (owner[e] == 1 && static_cast<int>(e) != box &&
+        std::min({(x.a - y.a).norm(), (x.a - y.b).norm(), (x.b - y.a).norm(), (x.b - y.b).norm()}) < 1e-9)
+      box_next = static_cast<int>(e);
+  }
+  ASSERT_GE(box_next, 0);
+  ASSERT_EQ(owner[static_cast<std::size_t>(pillar_last)], 0);
+  auto judged = [&](int wrapped, const std::vector<int>& planned) {
+    control::FlightRecord r = Line({-2.0, 1.5, 1.0}, {2.0, 1.5, 1.0});  // clear of every obstacle
+    r.contact_events.push_back({0.5, wrapped, true, edges[static_cast<std::size_t>(wrapped)].a});
+    return AssessFlight(r, scene, planned);
+  };
+  EXPECT_FALSE(judged(pillar, {pillar}).collided);
+  EXPECT_FALSE(judged(pillar_last, {pillar}).collided) << judged(pillar_last, {pillar}).Describe();
+  const FlightSafety other = judged(other_pillar, {pillar});
+  EXPECT_TRUE(other.collided);
+  EXPECT_EQ(other.collision_obstacle, 2);
+  EXPECT_EQ(other.unplanned_edge, other_pillar);
+  EXPECT_FALSE(judged(box, {box}).collided);
+  const FlightSafety next = judged(box_next, {box});
+  EXPECT_TRUE(next.collided);
+  EXPECT_EQ(next.collision_obstacle, 1);
+  EXPECT_EQ(next.collision_by, "tether");
+  // Planned round the box, a wrap round the pillar is a collision too.
+  EXPECT_TRUE(judged(pillar, {box}).collided);
 }
 
 TEST(AssessFlight, MarginsToTheGroundTheTetherLimitsAndTheCone) {

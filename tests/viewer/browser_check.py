@@ -32,6 +32,14 @@ except ImportError:
     sys.exit(77)
 
 
+def segment_distance(p, a, b):
+    """The distance from point p to the segment [a, b]."""
+    d = [y - x for x, y in zip(a, b)]
+    dd = sum(c * c for c in d)
+    t = 0.0 if dd == 0 else max(0.0, min(1.0, sum((pc - ac) * dc for pc, ac, dc in zip(p, a, d)) / dd))
+    return sum((pc - ac - t * dc) ** 2 for pc, ac, dc in zip(p, a, d)) ** 0.5
+
+
 class Browser:
     """Chromium headless with one page, driven over the DevTools protocol."""
 
@@ -125,6 +133,8 @@ def main():
     parser.add_argument("--screenshot")
     parser.add_argument("--chromium", default=shutil.which("chromium") or "/usr/bin/chromium")
     parser.add_argument("--timing", action="store_true", help="print load and frame times as JSON")
+    parser.add_argument("--wrapped", action="store_true",
+                        help="a contact plan: every flight's tether ends wrapped round the planned contacts")
     parser.add_argument("--shot-view", default="fit", choices=["fit", "top", "side", "reel"],
                         help="the view the screenshot is taken from")
     args = parser.parse_args()
@@ -180,6 +190,21 @@ def main():
                         failures.append(f"trial {k}: the tether does not start at the reel: {ends[0]}")
                     if max(abs(a - b) for a, b in zip(ends[1], at_middle[k])) > 1e-4:
                         failures.append(f"trial {k}: the tether ends at {ends[1]}, the UAV is at {at_middle[k]}")
+                if args.wrapped:
+                    # A contact plan's flights end wrapped: the tether runs reel, contact(s), UAV,
+                    # each contact on one of the edges the plan wraps (where contacts slide).
+                    browser.evaluate("tetherplanView.setTimeFromSlider(1000)")
+                    edges = browser.evaluate("tetherplanView.contactEdges()")
+                    if not edges:
+                        failures.append("a contact plan, but the page has none of its edges")
+                    for k in range(trials):
+                        points = browser.evaluate(f"tetherplanView.tetherPoints({k})")
+                        if len(points) < 3:
+                            failures.append(f"trial {k}: at the end the tether is straight ({len(points)} points), the plan wraps it")
+                        for c in points[1:-1]:
+                            near = min(segment_distance(c, a, b) for a, b in edges) if edges else float("inf")
+                            if near > 0.005:
+                                failures.append(f"trial {k}: a flown contact at {c} is {near:.3f} m from every planned edge")
                 if args.trajectory:
                     browser.evaluate("tetherplanView.setTimeFromSlider(1000)")
                     for k, want in enumerate(last_positions(args.trajectory)[:trials]):

@@ -83,4 +83,22 @@ browse "100 trials" "$work/big.html" "$work/p1.json" "$work/bigm.json" "$work/bi
 if "${check[@]}" "$work/plan_only.html" --expect trial=0 --expect obstacle=2 --expect "waypoint=$(count "$work/box.json" 'len(d["waypoints"])')" \
   >"$work/po.out" 2>&1; then pass "a plan alone"; else fail "a plan alone: $(cat "$work/po.out")"; fi
 
+# 7. A contact plan (issue 22): a goal behind a box, the tether round its edge; the contact points
+# drawn, the planned tether where its chain changes, every flight's tether through its contact.
+printf '{"tether": {"max_length": 12}, "obstacles": [{"type": "box", "min": [-0.5, 0, 3], "max": [0.5, 3, 4]}]}\n' >"$work/wall.json"
+printf 'x,y,z\n2,2,3.5\n0,2,6\n' >"$work/behind.csv"
+"$bin" plan "$work/behind.csv" --scene "$work/wall.json" --tether-contact allow --spacing uniform:0.5 --seed 1 \
+  --safety-trials 0 -o "$work/wrap.json" 2>/dev/null
+"$bin" simulate "$work/wrap.json" --trials 4 --seed 2 --trajectory "$work/wrapt.csv" --metrics "$work/wrapm.json" \
+  --view "$work/wrap.html" 2>/dev/null
+contacts=$(count "$work/wrap.json" 'sum(len(w.get("contacts", [])) for w in d["waypoints"])')
+changes=$(count "$work/wrap.json" 'sum(1 for i, w in enumerate(d["waypoints"]) if w.get("contacts") and (i + 1 == len(d["waypoints"]) or len(d["waypoints"][i + 1].get("contacts", [])) != len(w["contacts"])))')
+edges=$(count "$work/wrap.json" 'len({c["edge"] for w in d["waypoints"] for c in w.get("contacts", [])})')
+browse "a contact plan (simulate --view)" "$work/wrap.html" "$work/wrap.json" "$work/wrapm.json" "$work/wrapt.csv" \
+  --expect "contact=$contacts" --expect "planned-tether=$changes" --expect "contact-edge=$edges" --wrapped
+# The same flights read back from the trajectory alone: the chain replayed, judged wrapped.
+"$bin" view "$work/wrap.json" --trajectory "$work/wrapt.csv" -o "$work/wrapv.html" 2>/dev/null
+browse "a contact plan (view, trajectory alone)" "$work/wrapv.html" "$work/wrap.json" "$work/wrapm.json" "$work/wrapt.csv" \
+  --expect "contact=$contacts" --expect "planned-tether=$changes" --expect "contact-edge=$edges" --wrapped
+
 exit $failed

@@ -8,7 +8,10 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/contact_plan.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/flight_judgement.hpp"
+#include "tetherplan/planner/planner.hpp"
 #include "tetherplan/viewer/flight_files.hpp"
 #include "tetherplan/viewer/view_page.hpp"
 #include "tetherplan/viewer/flight_files.hpp"
@@ -105,6 +108,68 @@ TEST(ViewPage, HoldsThePlanTheSceneAndEveryTrialAndTheSameBytesTwice) {
   EXPECT_NEAR(truth[3].get<double>(), in.trials[0].record.samples[1].position.x(), 5e-4);
   EXPECT_NEAR(data["trials"][0]["sensed"][5].get<double>(), in.trials[0].record.samples[1].sensed_position.z(), 5e-4);
   EXPECT_EQ(data["trials"][0]["t"].size(), in.trials[0].record.samples.size());
+}
+
+// A contact plan (issue 22): a goal behind a wall-like box, the tether round its edges.
+planner::Plan BehindTheBox() {
+  planner::PlanRequest r;
+  r.path = {Vec3(2.0, 2.0, 3.5), Vec3(0.0, 2.0, 6.0)};
+  r.scene.max_length_m = 12.0;
+  planner::Obstacle box;
+  box.type = planner::Obstacle::Type::kBox;
+  box.min = Vec3(-0.5, 0.0, 3.0);
+  box.max = Vec3(0.5, 3.0, 4.0);
+  r.scene.obstacles.push_back(box);
+  r.tether_contact = planner::TetherContactMode::kAllow;
+  r.spacing.kind = planner::SpacingSpec::Kind::kUniform;
+  r.spacing.interval_m = 0.5;
+  r.safety.trials = 0;
+  r.prediction_trials = 0;
+  r.seed = 1;
+  return planner::MakePlan(r).plan;
+}
+
+TEST(ViewPage, AContactPlansFlightsReadFromATrajectoryAreJudgedAndDrawnWrappedAsFlown) {
+  const planner::Plan plan = BehindTheBox();
+  ASSERT_TRUE(planner::HasContacts(plan.waypoints));
+  const planner::JudgedFlights flown = planner::FlyJudged(plan, plan.scene, {}, {}, 3, 7, true);
+  ViewInput as_flown;
+  as_flown.plan = plan;
+  as_flown.scene = plan.scene;
+  as_flown.trials = TrialViewsOf(flown);
+  // The same flights as a trajectory file gives them: positions alone, no contacts.
+  ViewInput as_read = as_flown;
+  for (TrialView& t : as_read.trials) {
+    t.has_metrics = false;
+    t.uav_clearance_m = t.tether_clearance_m = planner::ClearanceQuantiles::kNone;
+    t.record.contact_events.clear();
+    for (control::FlightSample& s : t.record.samples) {
+      s.reel = Vec3::Zero();
+      s.contacts = 0;
+    }
+  }
+  ComputeMissingFigures(as_read);
+  for (std::size_t k = 0; k < flown.safety.size(); ++k) {
+    ASSERT_FALSE(flown.safety[k].collided) << flown.safety[k].Describe();
+    // Judged straight, the tether would cut the box; replayed round its edges, it clears it as flown.
+    EXPECT_GT(as_read.trials[k].tether_clearance_m, 0.0);
+    EXPECT_NEAR(as_read.trials[k].tether_clearance_m, flown.safety[k].tether_clearance_m, 5e-3);
+    EXPECT_NEAR(as_read.trials[k].uav_clearance_m, flown.safety[k].uav_clearance_m, 1e-9);
+  }
+  const auto data = PageData(ViewPageHtml(as_read));
+  ASSERT_TRUE(data["plan"].contains("contact_edges"));
+  EXPECT_EQ(data["plan"]["contact_edges"].size(), planner::PlannedEdges(plan.waypoints).size());
+  EXPECT_TRUE(data["plan"]["waypoints"].back().contains("contacts"));
+  EXPECT_FALSE(data["plan"]["waypoints"].front().contains("contacts"));
+  for (const auto& t : data["trials"]) {
+    ASSERT_EQ(t["chain"].size(), t["t"].size());
+    EXPECT_TRUE(t["chain"].front().empty());  // straight at the start
+    EXPECT_FALSE(t["chain"].back().empty());  // wrapped at the goal
+  }
+  // A plan without contacts has none of these keys.
+  const auto straight = PageData(ViewPageHtml(Input(2, 3.0)));
+  EXPECT_FALSE(straight["plan"].contains("contact_edges"));
+  EXPECT_FALSE(straight["trials"][0].contains("chain"));
 }
 
 TEST(ViewPage, ComputedFiguresAreTheMetricsOfTheSamples) {

@@ -8,6 +8,9 @@
 #include <vector>
 
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/tether_chain.hpp"
+#include "tetherplan/planner/contact_chain.hpp"
+#include "tetherplan/planner/contact_plan.hpp"
 #include "tetherplan/planner/flight_judgement.hpp"
 #include "tetherplan/version.hpp"
 
@@ -125,7 +128,7 @@ Json SceneJson(const planner::Scene& s) {
   return j;
 }
 
-Json PlanJson(const planner::Plan& plan) {
+Json PlanJson(const planner::Plan& plan, const planner::Scene& scene) {
   Json j;
   j["controller"] = control::ToString(plan.controller);
   j["spacing"] = plan.spacing.kind == planner::SpacingSpec::Kind::kOptimized
@@ -138,12 +141,32 @@ Json PlanJson(const planner::Plan& plan) {
     for (int k = 0; k < 3; ++k) reference.push_back(Milli(p[k]));
   j["reference"] = reference;
   Json waypoints = Json::array();
-  for (const auto& w : plan.waypoints)
-    waypoints.push_back({{"p", Point(w.position)},
-                         {"mode", control::ToString(w.mode)},
-                         {"acceptance_radius", Milli(w.acceptance_radius_m)},
-                         {"speed", Milli(w.speed_mps)}});
+  for (const auto& w : plan.waypoints) {
+    Json wj = {{"p", Point(w.position)},
+               {"mode", control::ToString(w.mode)},
+               {"acceptance_radius", Milli(w.acceptance_radius_m)},
+               {"speed", Milli(w.speed_mps)}};
+    // A contact plan's waypoint: its planned chain, the reel's side first (only where it has one,
+    // so that a page without contacts is as it was).
+    if (!w.contacts.empty()) {
+      Json chain = Json::array();
+      for (const control::TetherContact& c : w.contacts)
+        for (int k = 0; k < 3; ++k) chain.push_back(Milli(c.at[k]));
+      wj["contacts"] = chain;
+    }
+    waypoints.push_back(std::move(wj));
+  }
   j["waypoints"] = waypoints;
+  // The edges the plan wraps round (where its contacts slide), only for a plan with contacts.
+  if (planner::HasContacts(plan.waypoints)) {
+    const std::vector<model::ContactEdge> edges = planner::ContactEdges(scene);
+    Json wrapped = Json::array();
+    for (int e : planner::PlannedEdges(plan.waypoints))
+      if (e >= 0 && static_cast<std::size_t>(e) < edges.size())
+        wrapped.push_back({{"edge", e}, {"a", Point(edges[static_cast<std::size_t>(e)].a)},
+                           {"b", Point(edges[static_cast<std::size_t>(e)].b)}});
+    j["contact_edges"] = wrapped;
+  }
   const auto& p = plan.predicted;
   j["predicted"] = {{"cross_track_error_m", NumberOrNull(p.cross_track_error_m)},
                     {"angular_difference_deg", NumberOrNull(p.angular_difference_deg)},
@@ -155,6 +178,67 @@ Json PlanJson(const planner::Plan& plan) {
   j["safety_uav_clearance_min_m"] = plan.safety.has ? NumberOrNull(plan.safety.uav.min) : Json(nullptr);
   j["safety_tether_clearance_min_m"] = plan.safety.has ? NumberOrNull(plan.safety.tether.min) : Json(nullptr);
   return j;
+}
+
+// A contact plan's flight replayed through the plant's tether model (model::WrappedTether round
+// the scene's edges), from the plan's first chain along the flown positions: `each` is called
+// with every sample's index and the tether's contacts there.  A record read from a trajectory
+// file has no contacts of its own; the view draws and judges the ones this gives (the plant
+// follows the tether every physics step, this every logged sample: the same wraps but for a
+// sweep shorter than a sample's).
+template <typename Each>
+void ReplayTether(const control::FlightRecord& record, const planner::Plan& plan, const planner::Scene& scene,
+                  Each&& each) {
+  const auto& samples = record.samples;
+  if (samples.empty()) return;
+  model::WrappedTether tether(planner::ContactEdges(scene));
+  std::vector<int> first;
+  for (const control::TetherContact& c : plan.waypoints.front().contacts) first.push_back(c.edge);
+  const std::size_t edges = tether.edges().size();
+  if (std::all_of(first.begin(), first.end(), [&](int e) { return e >= 0 && static_cast<std::size_t>(e) < edges; }))
+    tether.ResetWrapped(samples.front().position, first);
+  else
+    tether.Reset(samples.front().position);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    if (k > 0) tether.MoveTo(samples[k].position);
+    each(k, tether);
+  }
+}
+
+// The contacts at each of the samples kept: flat [x, y, z, ...] per sample, the reel's side first.
+Json FlownChains(const control::FlightRecord& record, const planner::Plan& plan, const planner::Scene& scene,
+                 int stride) {
+  Json chains = Json::array();
+  const std::size_t last = record.samples.size() - 1;
+  ReplayTether(record, plan, scene, [&](std::size_t k, const model::WrappedTether& tether) {
+    if (k % static_cast<std::size_t>(stride) != 0 && k != last) return;
+    Json flat = Json::array();
+    for (const Vec3& c : tether.chain().contacts)
+      for (int i = 0; i < 3; ++i) flat.push_back(Milli(c[i]));
+    chains.push_back(std::move(flat));
+  });
+  return chains;
+}
+
+// A record without contacts of its own (read from a trajectory file) given the replayed ones:
+// each sample's virtual reel and count, and the wraps and unwraps as events, so that
+// planner::AssessFlight judges it with the wrapped tether.
+void AddReplayedContacts(control::FlightRecord& record, const planner::Plan& plan, const planner::Scene& scene) {
+  std::vector<int> held;
+  std::vector<Vec3> at;
+  ReplayTether(record, plan, scene, [&](std::size_t k, const model::WrappedTether& tether) {
+    control::FlightSample& sample = record.samples[k];
+    const std::vector<int>& now = tether.wrapped();
+    std::size_t common = 0;
+    while (common < held.size() && common < now.size() && held[common] == now[common]) ++common;
+    for (std::size_t i = held.size(); i-- > common;) record.contact_events.push_back({sample.t_s, held[i], false, at[i]});
+    for (std::size_t i = common; i < now.size(); ++i)
+      record.contact_events.push_back({sample.t_s, now[i], true, tether.chain().contacts[i]});
+    held = now;
+    at = tether.chain().contacts;
+    sample.reel = tether.chain().VirtualReel();
+    sample.contacts = static_cast<int>(now.size());
+  });
 }
 
 }  // namespace
@@ -206,9 +290,12 @@ void ComputeMissingFigures(ViewInput& input) {
       t.metrics.time_s = t.record.samples.back().t_s - t.record.samples.front().t_s;
       t.has_metrics = true;
     }
+    const bool contacts = !input.plan.waypoints.empty() && planner::HasContacts(input.plan.waypoints);
+    if (contacts && t.record.contact_events.empty()) AddReplayedContacts(t.record, input.plan, input.scene);
     if (t.uav_clearance_m == planner::ClearanceQuantiles::kNone &&
         t.tether_clearance_m == planner::ClearanceQuantiles::kNone && !input.scene.obstacles.empty()) {
-      const planner::FlightSafety s = planner::AssessFlight(t.record, input.scene);
+      const planner::FlightSafety s = planner::AssessFlight(
+          t.record, input.scene, contacts ? planner::PlannedEdges(input.plan.waypoints) : std::vector<int>{});
       t.uav_clearance_m = s.uav_clearance_m;
       t.tether_clearance_m = s.tether_clearance_m;
     }
@@ -227,10 +314,11 @@ std::string ViewPageHtml(const ViewInput& input, const ViewOptions& options, Vie
   data["subtitle"] = input.subtitle;
   data["frame"] = "reel frame: x east, y up, z north (m)";
   data["scene"] = SceneJson(input.scene);
-  data["plan"] = PlanJson(input.plan);
+  data["plan"] = PlanJson(input.plan, input.scene);
 
   Json trials = Json::array();
   Json notes = Json::array();
+  const bool contacts = !input.plan.waypoints.empty() && planner::HasContacts(input.plan.waypoints);
   int with_status = 0, completed = 0, with_metrics = 0;
   double cte = 0.0, cte_max = 0.0, ang = 0.0, objective = 0.0;
   double uav_min = planner::ClearanceQuantiles::kNone, tether_min = planner::ClearanceQuantiles::kNone;
@@ -258,6 +346,7 @@ std::string ViewPageHtml(const ViewInput& input, const ViewOptions& options, Vie
     j["t"] = time;
     j["truth"] = truth;
     j["sensed"] = sensed;
+    if (contacts) j["chain"] = FlownChains(t.record, input.plan, input.scene, sum.stride);
     trials.push_back(j);
 
     if (t.has_status) {
@@ -293,6 +382,9 @@ std::string ViewPageHtml(const ViewInput& input, const ViewOptions& options, Vie
                         {"stride", sum.stride},
                         {"rate_hz", 120.0 / sum.stride}};
   if (input.scene.obstacles.empty()) notes.push_back("No obstacles in the scene: the clearances are empty.");
+  if (contacts)
+    notes.push_back("The plan's tether wraps round obstacle edges: its contact points are drawn at each waypoint, and "
+                    "each flight's tether through the contacts the plant's tether model gives its flown positions.");
   if (with_status < static_cast<int>(input.trials.size()))
     notes.push_back("Trials without a status were read from a trajectory alone (add --metrics).");
   data["notes"] = notes;

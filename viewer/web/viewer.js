@@ -25,7 +25,7 @@ function flatToThree(flat) {
 const COLORS = {
   reference: 0x111111, position: 0xe66101, velocity: 0x1f78b4, acceptance: 0x999999,
   obstacle: 0x7f7f7f, cone: 0xd62728, limits: 0x6a3d9a, reel: 0x333333, incomplete: 0xdd0000,
-  tether: 0x444444,
+  tether: 0x444444, contact: 0xff7f00,
 };
 // Trials: hues a golden angle apart, so neighbours differ however many there are.
 const trialColor = (k) => new THREE.Color().setHSL(((k * 0.381966) % 1 + 1) % 1, 0.75, 0.45);
@@ -180,6 +180,26 @@ for (const w of data.plan.waypoints) {
   groups.acceptance.add(tag('acceptance', sphere));
 }
 
+// A contact plan: the points where each waypoint's planned tether touches an obstacle's edge, and
+// that tether (reel, contacts, waypoint) where its chain changes and at the end.
+const contactDot = new THREE.SphereGeometry(Math.max(0.035, extent / 120), 12, 8);
+const contactMaterial = new THREE.MeshLambertMaterial({ color: COLORS.contact });
+data.plan.waypoints.forEach((w, i) => {
+  const chain = w.contacts || [];
+  for (let k = 0; k < chain.length; k += 3) {
+    const mesh = new THREE.Mesh(contactDot, contactMaterial);
+    mesh.position.copy(toThree(chain[k], chain[k + 1], chain[k + 2]));
+    scene.add(tag('contact', mesh));
+  }
+  const next = data.plan.waypoints[i + 1];
+  const changes = !next || (next.contacts || []).length !== chain.length;
+  if (chain.length && changes)
+    scene.add(line(flatToThree([0, 0, 0, ...chain, ...w.p]), COLORS.contact, 'planned-tether', true));
+});
+for (const e of data.plan.contact_edges || [])
+  scene.add(line(flatToThree([...e.a, ...e.b]), COLORS.contact, 'contact-edge'));
+const mostContacts = Math.max(0, ...data.trials.map((t) => Math.max(0, ...(t.chain || []).map((c) => c.length / 3))));
+
 // The flights: the ground truth (and the sensed one, on a toggle); the UAV and its straight
 // tether at the slider's time; where a trial did not complete, a marker with its status.
 const uavGeometry = new THREE.SphereGeometry(s.uav_radius_m, 20, 12);
@@ -193,7 +213,8 @@ const flights = data.trials.map((t, k) => {
   const uav = tag('uav', new THREE.Mesh(uavGeometry, new THREE.MeshLambertMaterial({ color, transparent: true, opacity: 0.55 })));
   g.add(uav);
   const tetherGeometry = new THREE.BufferGeometry();
-  tetherGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(6), 3));
+  // Reel, the contacts it holds (a contact plan's flights), UAV.
+  tetherGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3 * (mostContacts + 2)), 3));
   const tether = tag('tether', new THREE.Line(tetherGeometry, new THREE.LineBasicMaterial({ color: COLORS.tether })));
   g.add(tether);
   // A trial the metrics list but the trajectory does not: nothing to draw but its table row.
@@ -214,6 +235,20 @@ const flights = data.trials.map((t, k) => {
 });
 const duration = Math.max(0, ...data.trials.map((t) => (t.t.length ? t.t[t.t.length - 1] : 0)));
 
+// The last logged sample at or before `time` (0 before the first).
+function sampleAt(f, time) {
+  const ts = f.data.t;
+  const last = ts.length - 1;
+  if (last <= 0 || time <= ts[0]) return 0;
+  if (time >= ts[last]) return last;
+  let lo = 0, hi = last;
+  while (hi - lo > 1) {
+    const mid = (lo + hi) >> 1;
+    if (ts[mid] <= time) lo = mid; else hi = mid;
+  }
+  return lo;
+}
+
 // The UAV at time `time`: linear between logged samples, held at the last one after the end.
 function positionAt(f, time) {
   const ts = f.data.t, p = f.truth;
@@ -221,11 +256,7 @@ function positionAt(f, time) {
   if (time <= ts[0]) return new THREE.Vector3(p[0], p[1], p[2]);
   const last = ts.length - 1;
   if (time >= ts[last]) return new THREE.Vector3(p[3 * last], p[3 * last + 1], p[3 * last + 2]);
-  let lo = 0, hi = last;
-  while (hi - lo > 1) {
-    const mid = (lo + hi) >> 1;
-    if (ts[mid] <= time) lo = mid; else hi = mid;
-  }
+  const lo = sampleAt(f, time), hi = lo + 1;
   const u = (time - ts[lo]) / (ts[hi] - ts[lo]);
   const a = new THREE.Vector3(p[3 * lo], p[3 * lo + 1], p[3 * lo + 2]);
   return a.lerp(new THREE.Vector3(p[3 * hi], p[3 * hi + 1], p[3 * hi + 2]), u);
@@ -240,8 +271,13 @@ function setTime(time) {
     const at = positionAt(f, now);
     f.uav.position.copy(at);
     const pos = f.tether.geometry.attributes.position;
-    pos.setXYZ(0, 0, 0, 0);  // the tether leaves the reel at the origin, taut and straight
-    pos.setXYZ(1, at.x, at.y, at.z);
+    pos.setXYZ(0, 0, 0, 0);  // the tether leaves the reel at the origin, taut
+    // Through the contacts it holds at the sample before (none: straight).
+    const chain = f.data.chain ? f.data.chain[sampleAt(f, now)] || [] : [];
+    let n = 1;
+    for (let k = 0; k < chain.length; k += 3) pos.setXYZ(n++, chain[k], chain[k + 1], -chain[k + 2]);
+    pos.setXYZ(n++, at.x, at.y, at.z);
+    f.tether.geometry.setDrawRange(0, n);
     pos.needsUpdate = true;
     f.tether.geometry.computeBoundingSphere();
   }
@@ -369,7 +405,10 @@ legendItem(hex(COLORS.velocity), 'waypoint, velocity-control leg');
 legendItem('#e8eef2', 'acceptance sphere (the waypoint\'s colour, faint)');
 legendItem('linear-gradient(90deg,' + [0, 1, 2, 3].map((k) => hex(trialColor(k))).join(',') + ')',
   'ground-truth flight, one colour a trial (dashed: sensed)');
-legendItem(hex(COLORS.tether), 'UAV (its radius) and straight tether at the slider time');
+legendItem(hex(COLORS.tether), 'UAV (its radius) and its taut tether at the slider time');
+if (data.plan.waypoints.some((w) => w.contacts))
+  legendItem(hex(COLORS.contact), 'the edges the plan wraps the tether round, its contact points on them ' +
+    '(dashed: the planned tether where its chain changes)');
 legendItem(hex(COLORS.incomplete), 'where a trial that did not complete ended');
 legendItem(hex(COLORS.obstacle), 'obstacle');
 legendItem(hex(COLORS.cone), 'singular cone (elevation > ' + (90 - s.singular_cone_half_angle_deg).toFixed(1) + '\u00b0)');
@@ -423,15 +462,28 @@ function count(kind) {
 }
 Object.assign(api, {
   counts: () => Object.fromEntries(['waypoint', 'acceptance', 'obstacle', 'trial', 'sensed', 'uav', 'tether',
-    'incomplete', 'reference', 'singular-cone', 'length-limit', 'reel', 'ground'].map((k) => [k, count(k)])),
+    'incomplete', 'reference', 'singular-cone', 'length-limit', 'reel', 'ground', 'contact', 'planned-tether', 'contact-edge']
+    .map((k) => [k, count(k)])),
   duration,
   setTime: (t) => { setTime(t); renderer.render(scene, camera); return now; },
   setTimeFromSlider: (value) => { slider.value = value; slider.dispatchEvent(new Event('input')); return now; },
   time: () => now,
   uavPosition: (k) => reelFrame(flights[k].uav.position),
+  // Every contact point the plan's waypoints carry (reel frame).
+  // The edges the plan wraps round, [a, b] each (reel frame).
+  contactEdges: () => (data.plan.contact_edges || []).map((e) => [e.a, e.b]),
+  // The tether drawn at the slider time: reel, contacts, UAV (reel frame).
+  tetherPoints: (k) => {
+    const t = flights[k].tether.geometry;
+    const a = t.attributes.position;
+    const n = Math.min(a.count, t.drawRange.count);
+    return Array.from({ length: n }, (_, i) => [a.getX(i), a.getY(i), -a.getZ(i)]);
+  },
   tetherEnds: (k) => {
-    const a = flights[k].tether.geometry.attributes.position;
-    return [[a.getX(0), a.getY(0), -a.getZ(0)], [a.getX(1), a.getY(1), -a.getZ(1)]];
+    const t = flights[k].tether.geometry;
+    const a = t.attributes.position;
+    const last = Math.min(a.count, t.drawRange.count) - 1;
+    return [[a.getX(0), a.getY(0), -a.getZ(0)], [a.getX(last), a.getY(last), -a.getZ(last)]];
   },
   setView: (name) => { setView(name); renderer.render(scene, camera); return reelFrame(camera.position); },
   // Where a reel-frame point lands on the screen: [x right, y up] in -1..1.

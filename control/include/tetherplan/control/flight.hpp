@@ -28,6 +28,11 @@ struct FlightOptions {
   // round (planner::ContactEdges), which the waypoints' contacts index.  Null or empty: the
   // straight tether.  The kinematic plant only, so far (docs/planner.md).
   std::shared_ptr<const std::vector<model::ContactEdge>> contact_edges;
+  // Where the edges really are, when the map the plan and the executor use (contact_edges) is off
+  // (the same edges, in the same order, moved): the plant's tether wraps round these.  Null: the
+  // map is right.  What a contact a few centimetres from where the plan put it does to a flight
+  // (benchmarks/contact_flights.cpp --contact-offset).
+  std::shared_ptr<const std::vector<model::ContactEdge>> world_contact_edges;
 
   std::string Validate() const;
 };

@@ -6,9 +6,9 @@
 // by a polygon a little longer than the circle), each edge held 1 cm outside the solid so that a
 // tether bent round it does not touch it, none under the ground.
 //
-// This is the contact chain a plan with contacts would fly (docs/planner.md, "The design for
-// tether contacts"); today it measures how much of a scene contacts would open
-// (benchmarks/reachability.cpp).  Motions along it are not planned yet.
+// These are the chains a plan with contacts flies (contact_plan.hpp; docs/planner.md, "Tether
+// contacts"): the shortest, and other ways round the obstacles (ChainsTo) for when the shortest
+// cannot be flown clear.
 #pragma once
 
 #include <string>
@@ -47,6 +47,13 @@ class ContactGraph {
   // The shortest chain to `goal` within the scene's max_length whose last segment is outside the
   // singular cone above its virtual reel.  Without contacts when the straight tether is clear.
   Chain ShortestTo(const Vec3& goal) const;
+  // Up to `most` chains to `goal` that go different ways round the obstacles, the shortest
+  // first (ShortestTo's is the first): each the graph's shortest through another last contact,
+  // kept when its tether (reel, contacts, goal, compared at 16 points spaced alike along each) is
+  // at least `apart_m` from every chain kept before it somewhere — a pillar's other side, say, not
+  // the next vertex of its prism.  Empty when ShortestTo finds none; the straight tether alone
+  // when it is clear.
+  std::vector<Chain> ChainsTo(const Vec3& goal, std::size_t most, double apart_m = 0.5) const;
 
   std::size_t points() const { return points_.size(); }
 
@@ -60,6 +67,9 @@ class ContactGraph {
     std::vector<std::pair<Vec3, double>> planes;  // n . x <= d inside
   };
   static Solid ContactSolid(const Obstacle& o, double offset);
+  // The chain whose last contact is point `last`, `length` long on the graph: tightened on its
+  // edges where that keeps it clear.
+  Chain ChainThrough(int last, const Vec3& goal, double length) const;
 
   Scene scene_;
   struct Point {

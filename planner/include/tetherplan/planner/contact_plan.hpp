@@ -1,7 +1,7 @@
 // Plans whose tether wraps round obstacle edges (issue 22; `plan --tether-contact allow`).
 //
-// Each corner of the input gets its chain: the shortest taut tether to it round the scene's edges
-// (ContactGraph).  A leg whose ends hold different chains goes through one via point for each
+// Each corner of the input gets its chain: a taut tether to it round the scene's edges
+// (ContactGraph: the shortest, or another way round, ContactReferenceOptions::way).  A leg whose ends hold different chains goes through one via point for each
 // contact it loses and then each it gains: on the line from the contact before through that
 // contact, a standoff beyond it, where the tether runs straight through the edge (the moment it
 // wraps or unwraps).  So every leg of the reference changes the chain by at most one contact, at
@@ -10,6 +10,8 @@
 // longer of its ends' chains): straight where that motion is valid in the scene seen from the
 // reel (translated, the length limit less the length wrapped up to it, the ground below it),
 // else an OMPL detour there (PlanDetour, the same planner as the straight tether's).
+// PlanWithContacts (planner.hpp) plans up to kContactWays ways round and writes the first, in
+// order of their margins, whose verification flights keep clear.
 //
 // docs/planner.md, "Tether contacts", argues the design and gives the measured figures.
 #pragma once
@@ -55,6 +57,13 @@ Scene SceneAbout(const Scene& scene, const Vec3& reel, double wrapped_m, int hol
 // contacts yet): dense, the paper's finding for accurate position control.
 inline constexpr double kContactSpacingM = 0.5;
 
+// The ways round the obstacles a contact plan tries (ContactGraph::ChainsTo): the shortest and up
+// to two more, each planned, then flown in order of the margin its reference keeps.
+inline constexpr std::size_t kContactWays = 3;
+// A way whose verification flights all keep clear is written at once if this share of them
+// completes; else the next way is tried, and the most complete of those that kept clear written.
+inline constexpr double kContactCompletion = 0.99;
+
 // A point's own limits when its tether is `chain` (empty: straight, its chain not found yet): the
 // length limits about the chain's virtual reel with the whole chain counted, min_height, and the
 // UAV's sphere clear of every obstacle; not the tether (the chain round the edges is what it is,
@@ -70,6 +79,9 @@ struct ContactReferenceOptions {
   // the localiser's drift are 0.1-0.4 m).
   std::vector<double> margins_m = {0.8, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.0};
   DetourOptions detour;
+  // Which way round the obstacles each corner's tether goes: an index into
+  // ContactGraph::ChainsTo's chains (0, the shortest; a corner with fewer takes its last).
+  std::size_t way = 0;
 };
 
 struct ContactReference {
