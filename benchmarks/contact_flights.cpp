@@ -9,7 +9,7 @@
 //     stretches with 0, 1, 2, ... contacts held, against the plan's reference.
 //
 // Usage: tetherplan_contact_flights [--goals N] [--flights F] [--seed S] [--scene FILE.json]...
-//        [--held-out K] [--contact-offset M] [--verbose 1|2]
+//        [--held-out K] [--contact-offset M] [--dynamic 0|1] [--verbose 1|2]
 // (default: 20 goals behind obstacles per scene, 50 flights per written plan and plant kind, seed 1,
 // data/scenes/cluttered.json and one generated scene, obstacles 0.03 m off the map).
 //
@@ -18,6 +18,8 @@
 // direction, four such worlds a quarter of the flights each — so that every real contact is off
 // where the plan put it: the plant wraps round the real edges and the flights are judged among
 // the real obstacles, while the executor and its localiser keep the plan's contacts.  0: not flown.
+// --dynamic 1: every plan made for the dynamic plant (`plan --plant data/plants/dynamic.json`) and
+// every flight, verification included, in dynamic plants (its nominal, its band 30 % off).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -42,6 +44,9 @@ namespace tp = tetherplan;
 using tp::model::Vec3;
 
 namespace {
+
+// The plant the plans are made for and flown in (--dynamic 1: the dynamic model's).
+tp::model::PlantParams nominal_plant;
 
 struct Tally {
   int flights = 0, completed = 0, collided = 0, unplanned = 0, stuck = 0, unconfirmed = 0, timeout = 0;
@@ -83,7 +88,7 @@ void Fly(const tp::planner::Plan& plan, const std::vector<tp::model::PlantParams
         std::make_shared<const std::vector<tp::model::ContactEdge>>(tp::planner::ContactEdges(*world));
   }
   batch.plants = plants;
-  batch.told = tp::model::PlantParams{};
+  batch.told = nominal_plant;
   batch.flights = tp::planner::TrialsOverBand(0, static_cast<int>(plants.size()), flights, seed, 0);
   for (auto& f : batch.flights) f.keep_samples = true;
   for (const tp::planner::FlownFlight& f : tp::planner::FlyBatch(batch)) {
@@ -102,6 +107,7 @@ void Fly(const tp::planner::Plan& plan, const std::vector<tp::model::PlantParams
 
 int verbose = 0;
 double contact_offset_m = 0.03;
+
 
 // The scene with every obstacle moved `offset` horizontally, each in its own seeded direction: a
 // map a few centimetres off, so that every real contact is off where the plan put it.
@@ -160,7 +166,7 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int goals
   band.plants = 9;
   band.fraction = 0.3;
   band.seed = seed;
-  std::vector<tp::model::PlantParams> off = tp::model::PlantBand(tp::model::PlantParams{}, band);
+  std::vector<tp::model::PlantParams> off = tp::model::PlantBand(nominal_plant, band);
   off.erase(off.begin());  // the nominal plant is the first
   Tally nominal, perturbed, off_map;
   int plans = 0, refused = 0, refused_by_flights = 0;
@@ -175,6 +181,7 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int goals
     r.path = {scene_draws::kStart, g};
     r.scene = scene;
     r.tether_contact = tp::planner::TetherContactMode::kAllow;
+    r.plant = nominal_plant;
     r.spacing.kind = tp::planner::SpacingSpec::Kind::kUniform;
     r.spacing.interval_m = tp::planner::kContactSpacingM;
     r.prediction_trials = 0;  // the plan verified as `plan` verifies it (200 flights), then flown anew below
@@ -196,13 +203,13 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int goals
     nominal.first_failure.clear();
     perturbed.first_failure.clear();
     off_map.first_failure.clear();
-    Fly(plan, {tp::model::PlantParams{}}, flights, tp::model::DeriveSeed(seed, 1000 + k), nominal);
+    Fly(plan, {nominal_plant}, flights, tp::model::DeriveSeed(seed, 1000 + k), nominal);
     Fly(plan, off, flights, tp::model::DeriveSeed(seed, 2000 + k), perturbed);
     if (contact_offset_m > 0.0) {
       // Four maps off, each flown by a quarter of the flights in the default plant.
       for (int m = 0; m < 4; ++m) {
         const tp::planner::Scene world = Moved(scene, contact_offset_m, tp::model::DeriveSeed(tp::model::DeriveSeed(seed, 4000), 4 * k + m));
-        Fly(plan, {tp::model::PlantParams{}}, std::max(1, flights / 4), tp::model::DeriveSeed(tp::model::DeriveSeed(seed, 3000), 4 * k + m),
+        Fly(plan, {nominal_plant}, std::max(1, flights / 4), tp::model::DeriveSeed(tp::model::DeriveSeed(seed, 3000), 4 * k + m),
             off_map, &world);
       }
     }
@@ -252,6 +259,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--held-out")) held_out = std::max(0, std::atoi(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--verbose")) verbose = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--contact-offset")) contact_offset_m = std::max(0.0, std::atof(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--dynamic") && std::atoi(argv[i + 1]) != 0)
+      nominal_plant.model = tp::model::PlantModel::kDynamic;
   }
   if (scene_files.empty()) scene_files.push_back(std::string(TETHERPLAN_SOURCE_DIR) + "/data/scenes/cluttered.json");
   tp::planner::ConfigureOmpl(seed);

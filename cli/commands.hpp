@@ -16,6 +16,7 @@ struct PlanArgs {
   std::string spacing = "optimized";
   std::string planning = "auto";
   std::string tether_contact = "forbid";  // forbid|allow (issue 22)
+  double edge_friction = 0.0;             // the tether's friction at an edge (dynamic plant)
   double smoothness_weight = 0.01;
   std::uint64_t seed = 0;
   std::string planner = "rrtconnect";
@@ -41,6 +42,7 @@ struct SimulateArgs {
   std::string plant;
   std::string scene;  // judge the flights against this scene instead of the plan's own
   std::string velocity_form = "paper";  // paper | dls
+  double edge_friction = 0.0;           // the tether's friction at an edge (dynamic plant)
   std::string view;  // the 3-D page of the plan and these flights (docs/viewer.md)
 };
 int RunSimulate(const SimulateArgs& args);

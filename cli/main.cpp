@@ -31,6 +31,9 @@ CLI::App* AddPlan(CLI::App& app, tetherplan::cli::PlanArgs& plan, CLI::Option** 
   plan_cmd->add_option("--tether-contact", plan.tether_contact,
                        "forbid|allow: allow lets the tether wrap round obstacle edges to reach corners behind them")
       ->capture_default_str();
+  plan_cmd->add_option("--edge-friction", plan.edge_friction,
+                       "contact plans in the dynamic plant: the tether's friction coefficient at an edge, in [0, 2]")
+      ->capture_default_str();
   plan_cmd->add_option("--smoothness-weight", plan.smoothness_weight, "w of J = CTE + w * angle (m/deg)")
       ->capture_default_str();
   plan_cmd->add_option("--seed", plan.seed, "random seed")->capture_default_str();
@@ -67,6 +70,9 @@ CLI::App* AddSimulate(CLI::App& app, tetherplan::cli::SimulateArgs& sim) {
   sim_cmd
       ->add_option("--velocity-form", sim.velocity_form,
                    "paper (Eq. 10 exactly) | dls (damped least squares near the apex)")
+      ->capture_default_str();
+  sim_cmd->add_option("--edge-friction", sim.edge_friction,
+                      "contact plans in the dynamic plant: the tether's friction coefficient at an edge, in [0, 2]")
       ->capture_default_str();
   sim_cmd->add_option("--view", sim.view, "write the 3-D page of the plan and these flights (HTML)");
   return sim_cmd;

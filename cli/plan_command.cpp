@@ -95,6 +95,8 @@ int RunPlan(const PlanArgs& args) {
     throw Error(ErrorKind::kUsage, "--planning: '" + args.planning + "' is not auto or off");
   if (!planner::ParseTetherContactMode(args.tether_contact.c_str(), &request.tether_contact))
     throw Error(ErrorKind::kUsage, "--tether-contact: '" + args.tether_contact + "' is not forbid or allow");
+  request.flight.edge_friction = args.edge_friction;
+  if (const std::string why = request.flight.Validate(); !why.empty()) throw Error(ErrorKind::kUsage, "--" + why);
   request.spacing = planner::ParseSpacingSpec(args.spacing);
   if (!planner::ParsePlannerKind(args.planner, &request.detour.planner))
     throw Error(ErrorKind::kUsage, "--planner: '" + args.planner + "' is not rrtconnect, rrtstar, bitstar or prmstar");
@@ -113,10 +115,7 @@ int RunPlan(const PlanArgs& args) {
       throw Error(ErrorKind::kUsage, "--pareto needs --spacing optimized (the front is the optimiser's)");
     request.pareto_weights = ParetoWeights();
   }
-  {
-    const std::string why = request.Validate();
-    if (!why.empty()) throw Error(ErrorKind::kUsage, why);
-  }
+  if (const std::string why = request.Validate(); !why.empty()) throw Error(ErrorKind::kUsage, why);
   const std::vector<std::string> inputs{args.input, args.scene, args.plant, args.model};
   if (!args.output.empty()) CheckWritable(args.output, inputs);
   if (!args.pareto.empty()) {

@@ -137,16 +137,14 @@ int RunSimulate(const SimulateArgs& args) {
                                          " plans tether contacts on its own scene's obstacle edges, which this "
                                          "scene does not have");
   }
-  if (planner::HasContacts(plan.waypoints) && plant.model == model::PlantModel::kDynamic)
-    throw Error(ErrorKind::kUsage, "--plant " + args.plant + ": " + args.plan +
-                                       " plans tether contacts, which fly in the kinematic plant only (the dynamic "
-                                       "plant's tension over contacts is not modelled yet)");
   // Before anything flies: the plan's waypoints within the scene's and the plant's limits (exit 3).
   planner::CheckPlanWithinLimits(plan, scene, plant, args.plan);
   control::FlightOptions options;
   options.executor.controller = plan.controller;
   options.executor.limits = control::RateLimits::FromPlant(plant);
   options.executor.velocity.form = form;
+  options.edge_friction = args.edge_friction;
+  if (const std::string why = options.Validate(); !why.empty()) throw Error(ErrorKind::kUsage, "--" + why);
 
   const planner::JudgedFlights flights =
       planner::FlyJudged(plan, scene, plant, options, args.trials, args.seed,

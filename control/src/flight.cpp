@@ -37,6 +37,8 @@ std::string FlightOptions::Validate() const {
     os << "timeout_factor = " << timeout_factor << " must be finite and >= 1";
   else if (!(std::isfinite(timeout_margin_s) && timeout_margin_s >= 0.0))
     os << "timeout_margin_s = " << timeout_margin_s << " must be finite and >= 0";
+  else if (!(std::isfinite(edge_friction) && edge_friction >= 0.0 && edge_friction <= 2.0))
+    os << "edge-friction " << edge_friction << " must be within [0, 2]";
   return os.str();
 }
 
@@ -57,6 +59,8 @@ namespace {
 // inlined) rather than virtual.
 template <typename P>
 ExecutorState RunLoop(P& plant, Executor& executor, const FlightOptions& options, FlightRecord& record) {
+  // The plants that wrap their tether round contact edges.
+  constexpr bool kWraps = std::is_same_v<P, model::KinematicPlant> || std::is_same_v<P, model::DynamicPlant>;
   const double control_dt = 1.0 / options.executor.control_rate_hz;
   const double log_dt = 1.0 / options.log_rate_hz;
   record.samples.reserve(static_cast<std::size_t>(record.time_limit_s / log_dt) + 2);
@@ -74,7 +78,7 @@ ExecutorState RunLoop(P& plant, Executor& executor, const FlightOptions& options
     s.command = out.rates;
     s.mode = out.mode;
     s.waypoint = out.waypoint;
-    if constexpr (std::is_same_v<P, model::KinematicPlant>) {
+    if constexpr (kWraps) {
       if (plant.has_contacts()) {
         s.reel = plant.virtual_reel();
         s.contacts = static_cast<int>(plant.tether_chain().wrapped().size());
@@ -86,7 +90,7 @@ ExecutorState RunLoop(P& plant, Executor& executor, const FlightOptions& options
   // Contact flights: the tether's wraps and unwraps, seen at each control step.
   std::vector<int> held;
   auto note_contacts = [&] {
-    if constexpr (std::is_same_v<P, model::KinematicPlant>) {
+    if constexpr (kWraps) {
       if (!plant.has_contacts()) return;
       const model::WrappedTether& t = plant.tether_chain();
       const std::vector<int>& now = t.wrapped();
@@ -108,6 +112,11 @@ ExecutorState RunLoop(P& plant, Executor& executor, const FlightOptions& options
     if (out.status == StepStatus::kDegraded) ++record.degraded_steps;
     if (out.switched) record.switches.push_back({plant.time_s(), out.mode, out.waypoint});
     note_contacts();
+    // The dynamic plant's flight controller turns the rates into a velocity about the reel the
+    // executor believes the last segment is about (the kinematic plant's rates are its own).
+    if constexpr (std::is_same_v<P, model::DynamicPlant>) {
+      if (plant.has_contacts()) plant.CommandFrame(executor.virtual_reel(), executor.wrapped_m());
+    }
     plant.Command(out.rates);
     while (log_due()) log_sample();
     if (state != ExecutorState::kRunning) break;
@@ -151,17 +160,17 @@ void FlyInto(const WaypointList& waypoints, const model::PlantParams& plant_para
   const bool contacts = options.contact_edges && !options.contact_edges->empty();
   if (contacts) {
     auto* kinematic = dynamic_cast<model::KinematicPlant*>(&plant);
-    if (kinematic == nullptr)
-      throw Error(ErrorKind::kUsage,
-                  "flight: a plan with tether contacts flies in the kinematic plant only (the dynamic plant's "
-                  "tension over contacts is not modelled yet)");
+    auto* dynamic = dynamic_cast<model::DynamicPlant*>(&plant);
     const std::vector<model::ContactEdge>& world =
         options.world_contact_edges ? *options.world_contact_edges : *options.contact_edges;
     if (world.size() != options.contact_edges->size())
       throw Error(ErrorKind::kUsage, "flight: the world's " + std::to_string(world.size()) +
                                          " contact edges are not the map's " +
                                          std::to_string(options.contact_edges->size()));
-    kinematic->SetContactEdges(world);
+    if (kinematic)
+      kinematic->SetContactEdges(world);
+    else if (dynamic)
+      dynamic->SetContactEdges(world, options.edge_friction);
     std::vector<int> wrapped;
     if (!waypoints.empty())
       for (const TetherContact& c : waypoints.front().contacts) wrapped.push_back(c.edge);
@@ -170,7 +179,11 @@ void FlyInto(const WaypointList& waypoints, const model::PlantParams& plant_para
         throw Error(ErrorKind::kMalformedInput, "flight: waypoint 0's contact edge " + std::to_string(e) +
                                                     " is not one of the scene's " +
                                                     std::to_string(options.contact_edges->size()) + " edges");
-    kinematic->ResetWrapped(waypoints.empty() ? model::ToCartesian(start) : waypoints.front().position, wrapped, seed);
+    const Vec3 at = waypoints.empty() ? model::ToCartesian(start) : waypoints.front().position;
+    if (kinematic)
+      kinematic->ResetWrapped(at, wrapped, seed);
+    else if (dynamic)
+      dynamic->ResetWrapped(at, wrapped, seed);
   } else {
     plant.Reset(start, seed);
   }

@@ -36,6 +36,10 @@ constexpr double kReelMargin = 0.8;
 // 0.9 m above where it was, and the flight controller brought it down to the ground.
 constexpr double kSlackGuardStart = 0.5;
 constexpr double kSlackGuardStop = 0.25;
+// Contact flights with edge friction: the drum speed (m/s) over which the capstan factor turns
+// from holding (e^(+mu turn), winding in) to yielding (e^(-mu turn), paying out) — a tanh, so that
+// the drum at rest is neither.
+constexpr double kFrictionSpeed = 0.01;
 
 // The tangent's elevation at the upper end of a shallow catenary whose chord has elevation
 // `chord`: its slope exceeds the chord's by w s / (2 T) (w the weight per metre, s the length,
@@ -94,21 +98,51 @@ DynamicPlant::DynamicPlant(const PlantParams& params) : params_(params) {
   Reset(TetherState{std::max(params_.min_length_m, 2.0), 0.5, 0.0}, 0);
 }
 
+void DynamicPlant::SetContactEdges(std::vector<ContactEdge> edges, double edge_friction) {
+  contacts_ = !edges.empty();
+  tether_ = WrappedTether(std::move(edges));
+  friction_ = std::isfinite(edge_friction) ? std::max(0.0, edge_friction) : 0.0;
+}
+
 void DynamicPlant::Reset(const TetherState& start, std::uint64_t seed) {
-  const DynamicParams& d = params_.dynamic;
+  reel_ = Vec3::Zero();
+  wrapped_m_ = 0.0;
+  turn_rad_ = 0.0;
   TetherState q;
   q.length = std::clamp(FiniteOrZero(start.length), params_.min_length_m, params_.max_length_m);
   q.elevation = std::clamp(FiniteOrZero(start.elevation), 0.0, 0.5 * kPi);
   q.azimuth = WrapAngle(FiniteOrZero(start.azimuth));
-  position_ = ToCartesian(q);
+  ResetAbout(q, seed);
+  if (contacts_) tether_.Reset(position_);
+}
+
+void DynamicPlant::ResetWrapped(const Vec3& uav, const std::vector<int>& wrapped, std::uint64_t seed) {
+  if (!contacts_ || wrapped.empty()) {
+    Reset(ToTether(uav).state, seed);
+    return;
+  }
+  tether_.ResetWrapped(uav, wrapped);
+  reel_ = tether_.chain().VirtualReel();
+  const TetherState q = ToTether(uav - reel_).state;
+  wrapped_m_ = tether_.chain().length_m - q.length;
+  ResetAbout(q, seed);
+  FollowContacts();
+}
+
+void DynamicPlant::ResetAbout(const TetherState& q, std::uint64_t seed) {
+  const DynamicParams& d = params_.dynamic;
+  position_ = reel_ + ToCartesian(q);
   velocity_ = Vec3::Zero();
   // At rest the tether hangs with the excess length at which its catenary holds the reel's pull,
   // or taut at the stiff limit if that is shorter (a short or steep tether).
-  const double a = CatenaryFactor(d.tether_mass_kg_per_m * kGravity, position_, q.length);
+  const double a = CatenaryFactor(d.tether_mass_kg_per_m * kGravity, position_ - reel_, q.length);
   const double rest_excess = std::max(StiffLimit(a), (a / d.reel_tension_n) * (a / d.reel_tension_n));
-  reel_length_ = std::clamp(q.length + rest_excess, params_.min_length_m, params_.max_length_m);
+  reel_length_ = std::clamp(wrapped_m_ + q.length + rest_excess, params_.min_length_m, params_.max_length_m);
   // Near the end of the tether the airframe starts where the catenary still reaches.
-  if (q.length > reel_length_ - rest_excess) position_ *= std::max(reel_length_ - rest_excess, 1e-3) / q.length;
+  const double free = reel_length_ - wrapped_m_;
+  if (q.length > free - rest_excess) position_ = reel_ + (position_ - reel_) * (std::max(free - rest_excess, 1e-3) / q.length);
+  frame_reel_ = reel_;
+  frame_wrapped_m_ = wrapped_m_;
   reel_speed_ = 0.0;
   tension_ = d.reel_tension_n;
   stiff_cache_ = {};
@@ -125,8 +159,8 @@ void DynamicPlant::Reset(const TetherState& start, std::uint64_t seed) {
   // Trimmed hover: the thrust balances the weight, half the tether's weight and the reel's pull,
   // and the velocity integrator already holds the part of it the controller does not model (the
   // tether's weight).  The estimate has converged on what the localiser believes.
-  const Vec3 e = position_.normalized();
-  const double tether_load = 0.5 * d.tether_mass_kg_per_m * kGravity * reel_length_;
+  const Vec3 e = (position_ - reel_).normalized();
+  const double tether_load = 0.5 * d.tether_mass_kg_per_m * kGravity * (reel_length_ - wrapped_m_);
   const Vec3 hover = (d.mass_kg * kGravity + tether_load) * Vec3::UnitY() + d.reel_tension_n * e;
   thrust_ = hover;
   thrust_mag_ = thrust_mag_cmd_ = hover.norm();
@@ -162,19 +196,24 @@ double DynamicPlant::CachedStiffLimit(double a) {
 double DynamicPlant::ChordLength() const {
   // What the localiser makes of the encoder: the paid-out length less the catenary's excess at the
   // tension it expects (the reel's setpoint).
-  const double d = position_.norm();
-  const double a = CatenaryFactor(params_.dynamic.tether_mass_kg_per_m * kGravity, position_, d);
+  // Contact flights: the sag is the last segment's, the length the whole chain's.
+  const Vec3 rel = position_ - reel_;
+  const double d = rel.norm();
+  const double a = CatenaryFactor(params_.dynamic.tether_mass_kg_per_m * kGravity, rel, d);
   const double expected = a / params_.dynamic.reel_tension_n, sag = expected * expected;
   return reel_length_ - (sag >= StiffLimitBound(a) ? sag : std::max(StiffLimit(a), sag));
 }
 
 TetherState DynamicPlant::Seen() const {
-  TetherState q = ToTether(position_).state;
+  // Contact flights: the last segment's tangent, hanging from the virtual reel; the localiser
+  // takes the length hanging there to be the paid-out length less what it believes wrapped.
+  TetherState q = ToTether(position_ - reel_).state;
   const double w = params_.dynamic.tether_mass_kg_per_m * kGravity;
   if (w > 0.0) {
-    const double actual = TangentElevation(q.elevation, w * reel_length_ / (2.0 * std::max(tension_, 1e-9)));
+    const double actual =
+        TangentElevation(q.elevation, w * (reel_length_ - wrapped_m_) / (2.0 * std::max(tension_, 1e-9)));
     // The localiser inverts the same catenary with the tension it expects.
-    const double expected = w * reel_length_ / (2.0 * params_.dynamic.reel_tension_n);
+    const double expected = w * (reel_length_ - frame_wrapped_m_) / (2.0 * params_.dynamic.reel_tension_n);
     q.elevation = std::atan2(std::sin(actual) - expected * std::cos(actual), std::cos(actual));
   }
   return q;
@@ -216,13 +255,17 @@ void DynamicPlant::FlightController() {
   if (std::isfinite(reading.tether.length) && std::isfinite(reading.tether.elevation) &&
       std::isfinite(reading.tether.azimuth)) {
     const double w = d.observer_bandwidth_radps;
-    const Vec3 innovation = ToCartesian(reading.tether) - est_position_;
+    // About the frame it is told (contact flights): the reading's length less the length wrapped.
+    TetherState about = reading.tether;
+    about.length -= frame_wrapped_m_;
+    const Vec3 innovation = frame_reel_ + ToCartesian(about) - est_position_;
     est_position_ += (2.0 * kObserverDamping * w * h) * innovation;
     est_velocity_ += (w * w * h) * innovation;
   }
 
   // The commanded velocity: Eq. 6 at the estimated tether state, the command within the FC's limits.
-  const TetherState q = ToTether(est_position_).state;
+  const Vec3 from_reel = est_position_ - frame_reel_;
+  const TetherState q = ToTether(from_reel).state;
   const TetherBasis b = Basis(q);
   const double l_rate = std::clamp(command_.length, -p.max_length_rate_mps, p.max_length_rate_mps);
   const double e_rate = std::clamp(command_.elevation, -p.max_elevation_rate_radps, p.max_elevation_rate_radps);
@@ -230,8 +273,8 @@ void DynamicPlant::FlightController() {
   Vec3 v_ref = l_rate * b.radial + q.length * e_rate * b.elevation + q.length * std::cos(q.elevation) * a_rate * b.azimuth;
   const double speed = v_ref.norm();
   if (speed > d.max_speed_mps) v_ref *= d.max_speed_mps / speed;
-  const double l_est = est_position_.norm();
-  const Vec3 chord = l_est > 1e-9 ? Vec3(est_position_ / l_est) : Vec3::UnitY();
+  const double l_est = from_reel.norm();
+  const Vec3 chord = l_est > 1e-9 ? Vec3(from_reel / l_est) : Vec3::UnitY();
   // The tension the FC measures (the true one and the sensor's noise): the thrust compensates it,
   // and a tether that has lost most of it is going slack.
   const double measured = std::max(0.0, tension_ + d.tension_noise_std_n * imu_rng_.StandardNormal());
@@ -281,30 +324,38 @@ void DynamicPlant::Step() {
   thrust_ = thrust_mag_ * thrust_dir_;
 
   // The tether's chord, and the catenary's tension when it hangs longer than its stiff limit.
-  const double chord = position_.norm();
-  const Vec3 e = chord > 1e-9 ? Vec3(position_ / chord) : Vec3::UnitY();
-  const double a = CatenaryFactor(d.tether_mass_kg_per_m * kGravity, position_, chord);
+  // Contact flights: the last segment from the virtual reel, the length paid out beyond it.
+  const Vec3 rel = position_ - reel_;
+  const double chord = rel.norm();
+  const Vec3 e = chord > 1e-9 ? Vec3(rel / chord) : Vec3::UnitY();
+  const double free = reel_length_ - wrapped_m_;
+  const double a = CatenaryFactor(d.tether_mass_kg_per_m * kGravity, rel, chord);
   // The stiff limit matters only where the tether is within it of taut.  Elsewhere an upper bound
   // of it decides every comparison below the same way, and the cube root is not taken: the step is
   // bit for bit the one with the exact limit (each expression is monotone in the limit).
   const double bound = StiffLimitBound(a);
   double limit = -1.0;  // not yet computed
   auto stiff = [&] { return limit >= 0.0 ? limit : (limit = CachedStiffLimit(a)); };
-  const double slack = reel_length_ - chord;
+  const double slack = free - chord;
   const double excess = slack >= bound ? slack : std::max(slack, stiff());
   const double catenary = a > 0.0 ? a / std::sqrt(excess) : 0.0;
 
   // The airframe's forces other than the taut tether's constraint.
   const Vec3 relative_air = velocity_ - (mean_wind_ + gust_.value());
   const Vec3 drag = -drag_coefficient_ * relative_air.norm() * relative_air;
-  const double tether_load = 0.5 * d.tether_mass_kg_per_m * kGravity * reel_length_;
+  const double tether_load = 0.5 * d.tether_mass_kg_per_m * kGravity * free;
   const Vec3 force = thrust_ + drag - (d.mass_kg * kGravity + tether_load) * Vec3::UnitY() - catenary * e;
   Vec3 v = velocity_ + force * step_.dt_over_mass;
 
   // The drum: the motor pulls in with the setpoint, the catenary pulls out, friction resists.  Its
   // speed after this step is bounded by the motor's speed and acceleration and by the length stops.
+  // Round contacts with friction the drum feels the airframe's pull by the capstan factor, less
+  // while it pays out (the tether slides out over the edges), more while it winds in.
+  const double capstan = friction_ > 0.0 && turn_rad_ > 0.0
+                             ? std::exp(-friction_ * turn_rad_ * std::tanh(reel_speed_ / kFrictionSpeed))
+                             : 1.0;
   double r = reel_speed_ +
-             (catenary - d.reel_tension_n - d.reel_damping_ns_per_m * reel_speed_) * step_.dt_over_drum;
+             (capstan * catenary - d.reel_tension_n - d.reel_damping_ns_per_m * reel_speed_) * step_.dt_over_drum;
   const double accel_step = p.max_length_accel_mps2 * dt_;
   const double to_max = (p.max_length_m - reel_length_) * step_.inverse_dt,
                to_min = (p.min_length_m - reel_length_) * step_.inverse_dt;
@@ -322,12 +373,15 @@ void DynamicPlant::Step() {
   // this step, an impulse along it stops that, shared between the airframe and the drum; if the
   // drum cannot take its share within its bounds, it is held at the bound and the airframe alone
   // takes the impulse.
-  auto separation_at = [&](double l) { return (chord - (reel_length_ - l)) * step_.inverse_dt + e.dot(v) - r; };
+  // (Round contacts the whole chain's length grows at e . v, the last segment's rate: the taut
+  // chain is the shortest on its edges, so the contacts' sliding changes it at second order.)
+  auto separation_at = [&](double l) { return (chord - (free - l)) * step_.inverse_dt + e.dot(v) - r; };
   double impulse = 0.0;
   if (separation_at(bound) > 0.0 && separation_at(stiff()) > 0.0) {
-    const double taut_length = reel_length_ - stiff(), separation = separation_at(stiff());
-    impulse = step_.effective_mass * separation;
-    const double r_shared = r + impulse * step_.inverse_drum;
+    const double taut_length = free - stiff(), separation = separation_at(stiff());
+    impulse = capstan == 1.0 ? step_.effective_mass * separation
+                             : separation / (step_.inverse_mass + capstan * step_.inverse_drum);
+    const double r_shared = r + capstan * impulse * step_.inverse_drum;
     if (r_shared > hi || r_shared < lo) {
       r = std::clamp(r_shared, lo, hi);
       impulse = std::max(0.0, d.mass_kg * ((chord - taut_length) * step_.inverse_dt + e.dot(v) - r));
@@ -345,16 +399,34 @@ void DynamicPlant::Step() {
   reel_speed_ = r;
   position_ += velocity_ * dt_;
   reel_length_ += reel_speed_ * dt_;
-  const double new_chord = position_.norm();
-  if (new_chord > reel_length_ - bound && new_chord > reel_length_ - stiff())
-    position_ *= (reel_length_ - stiff()) / new_chord;
+  const double new_free = reel_length_ - wrapped_m_;
+  if (contacts_) {
+    const Vec3 new_rel = position_ - reel_;
+    const double new_chord = new_rel.norm();
+    if (new_chord > new_free - bound && new_chord > new_free - stiff())
+      position_ = reel_ + new_rel * ((new_free - stiff()) / new_chord);
+  } else {
+    const double new_chord = position_.norm();
+    if (new_chord > reel_length_ - bound && new_chord > reel_length_ - stiff())
+      position_ *= (reel_length_ - stiff()) / new_chord;
+  }
   // The ground: an inelastic floor.
   if (position_.y() < 0.0) {
     position_.y() = 0.0;
     if (velocity_.y() < 0.0) velocity_.y() = 0.0;
   }
+  if (contacts_) FollowContacts();
   ++step_count_;
   time_s_ = static_cast<double>(step_count_) * dt_;
+}
+
+void DynamicPlant::FollowContacts() {
+  tether_.MoveTo(position_);
+  const TetherChain& chain = tether_.chain();
+  reel_ = chain.VirtualReel();
+  wrapped_m_ = chain.length_m - (position_ - reel_).norm();
+  turn_rad_ = 0.0;
+  for (std::size_t i = 0; i < chain.contacts.size(); ++i) turn_rad_ += BendAngle(chain, position_, i);
 }
 
 }  // namespace tetherplan::model

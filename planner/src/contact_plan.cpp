@@ -442,10 +442,6 @@ std::vector<Way> WaysRound(const PlanRequest& request, const model::Polyline& co
 }  // namespace
 
 PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& corners) {
-  if (request.plant.model == model::PlantModel::kDynamic)
-    throw Error(ErrorKind::kUsage, "--tether-contact allow: " + request.source +
-                                       " needs tether contacts, and plans with contacts fly in the kinematic plant "
-                                       "only (the dynamic plant's tension over contacts is not modelled yet)");
   for (std::size_t i = 0; i < corners.size(); ++i)
     if (auto v = CheckPointOnChain(request.scene, corners[i], {}))
       throw Error(ErrorKind::kInfeasible, request.source + ": waypoint " + std::to_string(i + 1) + " " +

@@ -210,7 +210,7 @@ check "no collisions in 200 flights" python3 -c "import json; assert json.load(o
 expect 64 "--safety-trials out of range" -- "$bin" plan boxpath.csv --scene box.json --safety-trials -1 -o neg.json
 check "safety-trials limit named" grep -q "safety-trials -1 must be within \[0, 100000\]" err.txt
 # Tether contacts (issue 22): a goal behind a box, refused by default, planned round its edges with
-# --tether-contact allow, the chain on the waypoints, flown in the kinematic plant only.
+# --tether-contact allow, the chain on the waypoints, flown in either plant.
 printf '{"tether": {"max_length": 12}, "obstacles": [{"type": "box", "min": [-0.5, 0, 3], "max": [0.5, 3, 4]}]}' > wall_box.json
 printf 'x,y,z\n2,2,3.5\n0,2,6\n' > behind_box.csv
 expect 3 "a goal behind the box, contacts forbidden (the default)" -- "$bin" plan behind_box.csv --scene wall_box.json --spacing uniform:0.5
@@ -226,8 +226,11 @@ expect 0 "the same contact plan again" -- "$bin" plan behind_box.csv --scene wal
 check "byte-identical contact plans" cmp contact.json contact2.json
 expect 0 "simulate the contact plan" -- "$bin" simulate contact.json --trials 20 --seed 9 --metrics mcontact.json
 check "its flights complete" python3 -c "import json; a = json.load(open('mcontact.json'))['aggregate']; assert a['collisions'] == 0 and a['completed'] == 1.0, a"
-expect 64 "a contact plan in the dynamic plant" -- "$bin" simulate contact.json --plant "$src/data/plants/dynamic.json"
-check "says why" grep -q "kinematic plant only" err.txt
+expect 0 "a contact plan in the dynamic plant" -- "$bin" simulate contact.json --trials 6 --seed 9 --plant "$src/data/plants/dynamic.json" --edge-friction 0.3 --metrics mcontactd.json
+check "its dynamic flights complete" python3 -c "import json; a = json.load(open('mcontactd.json'))['aggregate']; assert a['collisions'] == 0 and a['completed'] == 1.0, a"
+expect 64 "--edge-friction out of range" -- "$bin" simulate contact.json --plant "$src/data/plants/dynamic.json" --edge-friction 2.5
+check "edge-friction limit named" grep -q "edge-friction 2.5 must be within \[0, 2\]" err.txt
+expect 0 "a contact plan made for the dynamic plant" -- "$bin" plan behind_box.csv --scene wall_box.json --tether-contact allow --spacing uniform:0.5 --seed 1 --plant "$src/data/plants/dynamic.json" --safety-trials 40 -o contactd.json
 expect 64 "a contact plan among other obstacles" -- "$bin" simulate contact.json --scene box.json
 printf '{}' > empty_scene.json
 expect 0 "simulate --scene overrides the plan's" -- "$bin" simulate boxplan.json --trials 3 --seed 5 --scene empty_scene.json --metrics mnone.json

@@ -12,6 +12,7 @@
 
 #include "alloc_counter.hpp"
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/tether_chain.hpp"
 
 namespace tetherplan::model {
 namespace {
@@ -418,6 +419,119 @@ TEST(DynamicPlant, InvalidParamsAreRejectedNamingTheField) {
     EXPECT_NE(std::string(e.what()).find("thrust_to_weight = 1.2"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("reel_tension_n = 3"), std::string::npos) << e.what();
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The tether round an edge (issue 22): a vertical edge 2 m in front of the reel.
+
+const ContactEdge kPost{Vec3(0.3, 0.0, 2.0), Vec3(0.3, 3.0, 2.0)};
+
+// Without contact edges the plant is the straight-tether plant, bit for bit.
+TEST(DynamicPlantContacts, NoEdgesIsTheStraightPlantBitForBit) {
+  const PlantParams p = Dynamic();
+  DynamicPlant a(p), b(p);
+  b.SetContactEdges({}, 0.5);
+  a.Reset({3.0, 0.6, 0.4}, 5);
+  b.Reset({3.0, 0.6, 0.4}, 5);
+  for (int k = 0; k < 6000; ++k) {
+    const TetherState u{0.1 * std::sin(0.01 * k), 0.05, -0.1};
+    a.Command(u);
+    b.Command(u);
+    a.Step();
+    b.Step();
+  }
+  const Vec3 pa = a.Position(), pb = b.Position();
+  EXPECT_EQ(std::memcmp(&pa, &pb, sizeof pa), 0);
+  const SensorReading ra = a.Sense(), rb = b.Sense();
+  EXPECT_EQ(std::memcmp(&ra.tether, &rb.tether, sizeof ra.tether), 0);
+  EXPECT_EQ(a.tension_n(), b.tension_n());
+}
+
+// Started wrapped round the post and told so, it hovers: the tension along the last segment at the
+// reel's setpoint, the whole chain within the paid-out length, the encoder reading the whole chain.
+TEST(DynamicPlantContacts, WrappedItHoversTheWholeChainWithinThePaidOutLength) {
+  const PlantParams params = QuietDynamic();
+  DynamicPlant plant{params};
+  plant.SetContactEdges({kPost});
+  const Vec3 uav(-0.6, 1.4, 3.6);
+  plant.ResetWrapped(uav, {0}, 3);
+  ASSERT_EQ(plant.tether_chain().wrapped().size(), 1u);
+  const Vec3 reel = plant.virtual_reel();
+  EXPECT_NEAR(reel.x(), 0.3, 1e-12);
+  plant.CommandFrame(reel, plant.wrapped_length_m());
+  plant.Command({0.0, 0.0, 0.0});
+  double worst = -1.0;
+  for (int k = 0; k < 10000; ++k) {
+    plant.Step();
+    worst = std::max(worst, plant.wrapped_length_m() + (plant.Position() - plant.virtual_reel()).norm() -
+                                plant.reel_length_m());
+  }
+  EXPECT_LE(worst, 1e-9);
+  EXPECT_LT((plant.Position() - uav).norm(), 0.02);
+  EXPECT_NEAR(plant.tension_n(), params.dynamic.reel_tension_n, 0.05);
+  EXPECT_EQ(plant.tether_chain().wrapped().size(), 1u);
+  const double chain = plant.virtual_reel().norm() + (plant.Position() - plant.virtual_reel()).norm();
+  EXPECT_NEAR(plant.Sense().tether.length, chain, 0.02);  // the localiser's sag correction aside
+  const TetherState last = ToTether(plant.Position() - plant.virtual_reel()).state;
+  EXPECT_NEAR(plant.Tether().azimuth, last.azimuth, 1e-12);
+}
+
+// Flown sideways across the post, the tether wraps round it: no jump, the reel moved to the post.
+TEST(DynamicPlantContacts, SweptAcrossTheEdgeTheTetherWrapsWithoutAJump) {
+  DynamicPlant plant{QuietDynamic()};
+  plant.SetContactEdges({kPost});
+  plant.Reset(ToTether(Vec3(1.5, 1.0, 3.0)).state, 7);
+  plant.Command({0.0, 0.0, -0.25});  // azimuth decreasing: towards the edge's side
+  Vec3 last = plant.Position();
+  double largest_step = 0.0;
+  bool wrapped = false;
+  for (int k = 0; k < 20000 && !wrapped; ++k) {
+    plant.Step();
+    largest_step = std::max(largest_step, (plant.Position() - last).norm());
+    last = plant.Position();
+    wrapped = !plant.tether_chain().wrapped().empty();
+  }
+  ASSERT_TRUE(wrapped) << "the sweep never met the edge";
+  for (int k = 0; k < 2000; ++k) {
+    plant.Step();
+    largest_step = std::max(largest_step, (plant.Position() - last).norm());
+    last = plant.Position();
+  }
+  EXPECT_LT(largest_step, 5e-3);
+  EXPECT_NEAR(plant.virtual_reel().x(), 0.3, 1e-9);
+  EXPECT_NEAR(plant.virtual_reel().z(), 2.0, 1e-9);
+  EXPECT_GT(plant.wrapped_length_m(), 1.9);
+}
+
+// Friction at the edge: paying out, the airframe pulls the tether out over the post against it,
+// so it feels the drum's pull times the capstan factor e^(mu turn); without friction, the pull.
+TEST(DynamicPlantContacts, EdgeFrictionRaisesTheTensionTheAirframeFeelsByTheCapstanFactor) {
+  const PlantParams params = QuietDynamic();
+  auto paying_out = [&](double mu, double* turn) {
+    DynamicPlant plant{params};
+    plant.SetContactEdges({kPost}, mu);
+    plant.ResetWrapped(Vec3(-1.2, 1.4, 3.0), {0}, 3);
+    plant.CommandFrame(plant.virtual_reel(), plant.wrapped_length_m());
+    plant.Command({0.15, 0.0, 0.0});  // straight out along the last segment
+    double tension = 0.0;
+    int n = 0;
+    for (int k = 0; k < 4000; ++k) {
+      plant.Step();
+      if (k >= 2000) {
+        tension += plant.tension_n();
+        ++n;
+      }
+    }
+    EXPECT_GT(plant.reel_speed_mps(), 0.1);
+    *turn = BendAngle(plant.tether_chain().chain(), plant.Position(), 0);
+    return tension / n;
+  };
+  double turn0 = 0.0, turn = 0.0;
+  const double free = paying_out(0.0, &turn0);
+  const double rubbing = paying_out(0.5, &turn);
+  ASSERT_GT(turn, 0.2);
+  EXPECT_NEAR(turn, turn0, 0.02);
+  EXPECT_NEAR(rubbing / free, std::exp(0.5 * turn), 0.05 * std::exp(0.5 * turn));
 }
 
 }  // namespace

@@ -196,15 +196,41 @@ TEST(ContactPlan, APlanWithoutContactsWritesNoContactsKey) {
   EXPECT_EQ(PlanToJson(MakePlan(r).plan), PlanToJson(plan));
 }
 
-TEST(ContactPlan, TheDynamicPlantIsAUsageErrorThatSaysWhy) {
+// Planned for the dynamic plant (its tension and the tether's weight over the contact), verified
+// there, and flown there: every flight completes, wraps round planned edges only, and ends at the
+// goal holding its chain; with friction at the edges too.
+TEST(ContactPlan, TheDynamicPlantFliesItRoundThePlannedEdgesWithAndWithoutFriction) {
   PlanRequest r = BehindTheBox(TetherContactMode::kAllow);
   r.plant.model = model::PlantModel::kDynamic;
-  try {
-    MakePlan(r);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
-    EXPECT_NE(std::string(e.what()).find("kinematic plant only"), std::string::npos) << e.what();
+  r.safety.trials = 40;
+  const PlanResult made = MakePlan(r);
+  const Plan& plan = made.plan;
+  ASSERT_TRUE(HasContacts(plan.waypoints));
+  EXPECT_EQ(plan.safety.trials, 40);
+  EXPECT_EQ(plan.safety.collisions, 0);
+  const std::vector<int> planned = PlannedEdges(plan.waypoints);
+  for (double friction : {0.0, 0.5}) {
+    FlightBatch batch;
+    batch.plans.push_back({&plan.waypoints, plan.controller, &plan.reference, 0.01, &plan.scene});
+    batch.plants = {r.plant};
+    batch.told = r.plant;
+    batch.options.edge_friction = friction;
+    batch.flights = TrialsOverBand(0, 1, 12, 21, 0);
+    for (BatchFlight& f : batch.flights) f.keep_samples = true;
+    for (const FlownFlight& f : FlyBatch(batch)) {
+      EXPECT_TRUE(f.record.completed()) << "friction " << friction << ": " << control::ToString(f.record.status) << " "
+                                        << f.record.fault;
+      EXPECT_FALSE(f.safety.collided) << f.safety.Describe();
+      int wraps = 0;
+      for (const control::ContactEvent& e : f.record.contact_events) {
+        wraps += e.wrapped;
+        EXPECT_TRUE(std::find(planned.begin(), planned.end(), e.edge) != planned.end()) << "edge " << e.edge;
+      }
+      EXPECT_GE(wraps, static_cast<int>(plan.waypoints.back().contacts.size()));
+      ASSERT_FALSE(f.record.samples.empty());
+      EXPECT_EQ(f.record.samples.back().contacts, static_cast<int>(plan.waypoints.back().contacts.size()));
+      EXPECT_LT((f.record.samples.back().position - plan.waypoints.back().position).norm(), 0.96);
+    }
   }
 }
 

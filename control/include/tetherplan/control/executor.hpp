@@ -143,6 +143,7 @@ class Executor {
   // Contact plans: the virtual reel the executor believes the last segment is about, and whether
   // a stuck trial was held on a leg whose planned wrap or unwrap it never confirmed.
   const Vec3& virtual_reel() const { return reel_; }
+  double wrapped_m() const { return wrapped_; }  // the length it believes wrapped up to that reel
   bool contact_unconfirmed() const { return unconfirmed_; }
 
  private:

@@ -26,13 +26,17 @@ struct FlightOptions {
   double timeout_margin_s = 15.0;
   // Plans with tether contacts (Waypoint::contacts): the scene's edges the plant's tether may wrap
   // round (planner::ContactEdges), which the waypoints' contacts index.  Null or empty: the
-  // straight tether.  The kinematic plant only, so far (docs/planner.md).
+  // straight tether.  Both plants wrap round them (docs/model.md, "The tether round an edge").
   std::shared_ptr<const std::vector<model::ContactEdge>> contact_edges;
   // Where the edges really are, when the map the plan and the executor use (contact_edges) is off
   // (the same edges, in the same order, moved): the plant's tether wraps round these.  Null: the
   // map is right.  What a contact a few centimetres from where the plan put it does to a flight
   // (benchmarks/contact_flights.cpp --contact-offset).
   std::shared_ptr<const std::vector<model::ContactEdge>> world_contact_edges;
+  // The dynamic plant's friction coefficient where the tether bends round an edge (the capstan
+  // equation: model::DynamicPlant::SetContactEdges), within [0, 2]; 0 passes the tension on
+  // unchanged.  The kinematic plant has no tension and ignores it.
+  double edge_friction = 0.0;
 
   std::string Validate() const;
 };

@@ -35,8 +35,11 @@
 
 #include <cstdint>
 
+#include <vector>
+
 #include "tetherplan/model/ou_process.hpp"
 #include "tetherplan/model/plant.hpp"
+#include "tetherplan/model/tether_chain.hpp"
 
 namespace tetherplan::model {
 
@@ -56,7 +59,8 @@ class DynamicPlant final : public Plant {
   SensorReading Sense() override;
 
   Vec3 Position() const override { return position_; }
-  TetherState Tether() const override { return ToTether(position_).state; }
+  // The last segment's, about the virtual reel (the reel itself without contacts).
+  TetherState Tether() const override { return ToTether(position_ - reel_).state; }
   double time_s() const override { return time_s_; }
   double dt_s() const override { return dt_; }
   const PlantParams& params() const override { return params_; }
@@ -73,6 +77,32 @@ class DynamicPlant final : public Plant {
   const Vec3& estimated_position_m() const { return est_position_; }
   const Vec3& estimated_velocity_mps() const { return est_velocity_; }
 
+  // Contact flights (issue 22; docs/model.md, "The tether round an edge"): the edges the tether
+  // wraps round as the airframe moves (model::WrappedTether, followed every physics step), and the
+  // tether's friction coefficient at an edge (>= 0).  The tether then runs taut from the drum
+  // round its contacts, and hangs, heavy, only beyond the last of them (the virtual reel): the
+  // catenary, its tension and half its weight are the last segment's, the chord is the last
+  // segment, and the taut constraint holds the whole chain's length (wrapped + chord) within the
+  // paid-out length.  Friction: the tension changes across the contacts by the capstan factor
+  // e^(mu * total turn), against the way the tether slides over them (the drum feels less of the
+  // airframe's pull while paying out, more while winding in; smoothed over 1 cm/s of drum speed);
+  // 0, the default, passes it unchanged.  Without edges the plant is bit for bit the one without.
+  void SetContactEdges(std::vector<ContactEdge> edges, double edge_friction = 0.0);
+  // Starts at `uav` wrapped round `wrapped` (indices into the edges, reel side first), trimmed as
+  // Reset does about the virtual reel.
+  void ResetWrapped(const Vec3& uav, const std::vector<int>& wrapped, std::uint64_t seed);
+  // The frame of the commands and of the localiser's corrections: the virtual reel the executor
+  // believes the last segment is about and the length it believes wrapped up to it (what the
+  // onboard flight controller is told with each command; the origin and 0 without contacts).
+  void CommandFrame(const Vec3& reel, double wrapped_m) {
+    frame_reel_ = reel;
+    frame_wrapped_m_ = wrapped_m;
+  }
+  bool has_contacts() const { return contacts_; }
+  const WrappedTether& tether_chain() const { return tether_; }
+  const Vec3& virtual_reel() const { return reel_; }
+  double wrapped_length_m() const { return wrapped_m_; }
+
   // Stops every controller: the thrust vector and the reel motor's pull stay as they are.  With
   // drag, gusts and the tether's weight off, what is left is conservative; the tests measure the
   // integrator's energy drift this way.
@@ -80,6 +110,10 @@ class DynamicPlant final : public Plant {
 
  private:
   void SlowUpdate();
+  // Reset's work about the virtual reel reel_ with wrapped_m_ wrapped up to it.
+  void ResetAbout(const TetherState& start, std::uint64_t seed);
+  // After a move: the chain followed, its virtual reel, wrapped length and total turn.
+  void FollowContacts();
   // The catenary's excess length below which the tether counts as taut, for a factor `a`.
   double StiffLimit(double a) const;
   // An upper bound of StiffLimit(a) from the last exact one (remembered in stiff_cache_), or
@@ -132,6 +166,15 @@ class DynamicPlant final : public Plant {
   Vec3 velocity_integral_ = Vec3::Zero();
   Vec3 velocity_at_last_tick_ = Vec3::Zero();
   bool frozen_ = false;
+
+  // Contact flights: the tether round the edges, its virtual reel, the length wrapped up to it, its
+  // total turn over the contacts, the edges' friction; the executor's frame (CommandFrame).
+  bool contacts_ = false;
+  WrappedTether tether_;
+  Vec3 reel_ = Vec3::Zero();
+  double wrapped_m_ = 0.0, turn_rad_ = 0.0, friction_ = 0.0;
+  Vec3 frame_reel_ = Vec3::Zero();
+  double frame_wrapped_m_ = 0.0;
 
   OuProcess3 gust_;
   double time_s_ = 0.0;

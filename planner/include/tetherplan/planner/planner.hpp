@@ -97,8 +97,8 @@ std::vector<model::PlantParams> SafetyBand(const PlanRequest& request);
 // (contact_plan.hpp): the contact reference, uniform waypoints on it (the optimiser does not model
 // contacts yet: optimized spacing is flown uniform:0.5, with a warning), the prediction, and the
 // verification flights over SafetyBand, every one judged with the wrapped tether; a plan any of
-// them collided in is refused (Error(kNoPlan)).  The kinematic plant only (Error(kUsage) for a
-// dynamic one).  `corners` merged and checked as MakePlan checks them, but for their tethers.
+// them collided in is refused (Error(kNoPlan)).  In either plant model (request.plant's: the
+// verification flies its band).  `corners` merged and checked as MakePlan checks them, but for their tethers.
 PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& corners);
 
 // The optimiser's request for a reference, as MakePlan makes it from a plan request.
