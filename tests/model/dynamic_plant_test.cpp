@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "same_flight.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/tether_chain.hpp"
 
@@ -433,17 +434,7 @@ TEST(DynamicPlantContacts, NoEdgesIsTheStraightPlantBitForBit) {
   b.SetContactEdges({}, 0.5);
   a.Reset({3.0, 0.6, 0.4}, 5);
   b.Reset({3.0, 0.6, 0.4}, 5);
-  for (int k = 0; k < 6000; ++k) {
-    const TetherState u{0.1 * std::sin(0.01 * k), 0.05, -0.1};
-    a.Command(u);
-    b.Command(u);
-    a.Step();
-    b.Step();
-  }
-  const Vec3 pa = a.Position(), pb = b.Position();
-  EXPECT_EQ(std::memcmp(&pa, &pb, sizeof pa), 0);
-  const SensorReading ra = a.Sense(), rb = b.Sense();
-  EXPECT_EQ(std::memcmp(&ra.tether, &rb.tether, sizeof ra.tether), 0);
+  ExpectTheSameFlightBitForBit(a, b, 6000);
   EXPECT_EQ(a.tension_n(), b.tension_n());
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "same_flight.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/tether_chain.hpp"
 
@@ -267,17 +268,7 @@ TEST(KinematicPlantContacts, NoEdgesIsTheStraightPlantBitForBit) {
   b.SetContactEdges({});
   a.Reset(ToTether(Vec3(1.0, 2.0, 3.0)).state, 5);
   b.Reset(ToTether(Vec3(1.0, 2.0, 3.0)).state, 5);
-  for (int k = 0; k < 3000; ++k) {
-    const TetherState u{0.1 * std::sin(0.01 * k), 0.05, -0.1};
-    a.Command(u);
-    b.Command(u);
-    a.Step();
-    b.Step();
-  }
-  const Vec3 pa = a.Position(), pb = b.Position();
-  EXPECT_EQ(std::memcmp(&pa, &pb, sizeof pa), 0);
-  const SensorReading ra = a.Sense(), rb = b.Sense();
-  EXPECT_EQ(std::memcmp(&ra.tether, &rb.tether, sizeof ra.tether), 0);
+  ExpectTheSameFlightBitForBit(a, b, 3000);
 }
 
 }  // namespace

@@ -76,6 +76,28 @@ TEST(ContactPlan, BehindTheBoxEachLegWrapsOrUnwrapsAtMostOnceAndEndsOnTheGoalsCh
   }
 }
 
+// A contact plan's flight as it should be: completed, clear, every wrap round a planned edge, and
+// (regression: with too little hysteresis a drifting flight confirmed a wrap its tether never made
+// and "completed" believing it was at the goal) the ground truth at the goal holding its chain,
+// within the acceptance radius and four standard deviations of the localiser's drift (0.4 + 4 *
+// 0.14 m) of it.
+void ExpectFlownRoundThePlannedEdges(const FlownFlight& f, const Plan& plan, const std::string& which) {
+  const std::vector<int> planned = PlannedEdges(plan.waypoints);
+  EXPECT_TRUE(f.record.completed()) << which << ": " << control::ToString(f.record.status) << " " << f.record.fault;
+  EXPECT_FALSE(f.safety.collided) << which << ": " << f.safety.Describe();
+  int wraps = 0;
+  std::string events;
+  for (const control::ContactEvent& e : f.record.contact_events) {
+    wraps += e.wrapped;
+    EXPECT_TRUE(std::find(planned.begin(), planned.end(), e.edge) != planned.end()) << which << ": edge " << e.edge;
+    events += (e.wrapped ? " +" : " -") + std::to_string(e.edge) + "@" + std::to_string(e.t_s);
+  }
+  EXPECT_GE(wraps, static_cast<int>(plan.waypoints.back().contacts.size())) << which << ":" << events;
+  ASSERT_FALSE(f.record.samples.empty());
+  EXPECT_LT((f.record.samples.back().position - plan.waypoints.back().position).norm(), 0.96) << which;
+  EXPECT_EQ(f.record.samples.back().contacts, static_cast<int>(plan.waypoints.back().contacts.size())) << which;
+}
+
 TEST(ContactPlan, EveryFlightInTheKinematicPlantCompletesWrappingRoundThePlannedEdgesOnly) {
   const Plan plan = MakePlan(BehindTheBox(TetherContactMode::kAllow)).plan;
   FlightBatch batch;
@@ -84,30 +106,7 @@ TEST(ContactPlan, EveryFlightInTheKinematicPlantCompletesWrappingRoundThePlanned
   batch.flights = TrialsOverBand(0, 1, 40, 11, 0);
   for (BatchFlight& f : batch.flights) f.keep_samples = true;
   const std::vector<FlownFlight> flown = FlyBatch(batch);
-  const std::vector<int> planned = PlannedEdges(plan.waypoints);
-  for (std::size_t t = 0; t < flown.size(); ++t) {
-    const FlownFlight& f = flown[t];
-    EXPECT_TRUE(f.record.completed()) << "flight " << t << ": " << control::ToString(f.record.status) << " "
-                                      << f.record.fault;
-    EXPECT_FALSE(f.safety.collided) << f.safety.Describe();
-    // The tether wrapped, round planned edges, and held the goal's chain at the end.
-    int wraps = 0;
-    for (const control::ContactEvent& e : f.record.contact_events) {
-      wraps += e.wrapped;
-      EXPECT_TRUE(std::find(planned.begin(), planned.end(), e.edge) != planned.end()) << "edge " << e.edge;
-    }
-    std::string events;
-    for (const control::ContactEvent& e : f.record.contact_events)
-      events += (e.wrapped ? " +" : " -") + std::to_string(e.edge) + "@" + std::to_string(e.t_s);
-    EXPECT_GE(wraps, static_cast<int>(plan.waypoints.back().contacts.size())) << "flight " << t << ":" << events;
-    // Regression: with too little hysteresis a drifting flight confirmed a wrap its tether never
-    // made and "completed" believing it was at the goal.  The ground truth ends there, holding
-    // the goal's chain, within the acceptance radius and four standard deviations of the
-    // localiser's drift (0.4 + 4 * 0.14 m) of it.
-    ASSERT_FALSE(f.record.samples.empty());
-    EXPECT_LT((f.record.samples.back().position - plan.waypoints.back().position).norm(), 0.96) << "flight " << t;
-    EXPECT_EQ(f.record.samples.back().contacts, static_cast<int>(plan.waypoints.back().contacts.size()));
-  }
+  for (std::size_t t = 0; t < flown.size(); ++t) ExpectFlownRoundThePlannedEdges(flown[t], plan, "flight " + std::to_string(t));
   // Judged as if nothing had been planned, the same wraps are collisions of the tether.
   const JudgedFlights kept = FlyJudged(plan, plan.scene, model::PlantParams{}, control::FlightOptions{}, 1, 11, true);
   const FlightSafety unplanned = AssessFlight(kept.records.front(), plan.scene, {});
@@ -208,7 +207,6 @@ TEST(ContactPlan, TheDynamicPlantFliesItRoundThePlannedEdgesWithAndWithoutFricti
   ASSERT_TRUE(HasContacts(plan.waypoints));
   EXPECT_EQ(plan.safety.trials, 40);
   EXPECT_EQ(plan.safety.collisions, 0);
-  const std::vector<int> planned = PlannedEdges(plan.waypoints);
   for (double friction : {0.0, 0.5}) {
     FlightBatch batch;
     batch.plans.push_back({&plan.waypoints, plan.controller, &plan.reference, 0.01, &plan.scene});
@@ -217,20 +215,8 @@ TEST(ContactPlan, TheDynamicPlantFliesItRoundThePlannedEdgesWithAndWithoutFricti
     batch.options.edge_friction = friction;
     batch.flights = TrialsOverBand(0, 1, 12, 21, 0);
     for (BatchFlight& f : batch.flights) f.keep_samples = true;
-    for (const FlownFlight& f : FlyBatch(batch)) {
-      EXPECT_TRUE(f.record.completed()) << "friction " << friction << ": " << control::ToString(f.record.status) << " "
-                                        << f.record.fault;
-      EXPECT_FALSE(f.safety.collided) << f.safety.Describe();
-      int wraps = 0;
-      for (const control::ContactEvent& e : f.record.contact_events) {
-        wraps += e.wrapped;
-        EXPECT_TRUE(std::find(planned.begin(), planned.end(), e.edge) != planned.end()) << "edge " << e.edge;
-      }
-      EXPECT_GE(wraps, static_cast<int>(plan.waypoints.back().contacts.size()));
-      ASSERT_FALSE(f.record.samples.empty());
-      EXPECT_EQ(f.record.samples.back().contacts, static_cast<int>(plan.waypoints.back().contacts.size()));
-      EXPECT_LT((f.record.samples.back().position - plan.waypoints.back().position).norm(), 0.96);
-    }
+    for (const FlownFlight& f : FlyBatch(batch))
+      ExpectFlownRoundThePlannedEdges(f, plan, "friction " + std::to_string(friction));
   }
 }
 
