@@ -411,33 +411,50 @@ struct Way {
   ContactReference ref;
 };
 
-// The ways that leave a reference, distinct, in order of their references' margins (the
-// shorter first where equal); `refused` gets why each other one left none.  Throws the shortest
-// way's Error when none leaves one.
-std::vector<Way> WaysRound(const PlanRequest& request, const model::Polyline& corners,
-                           std::vector<std::string>& refused) {
-  std::vector<Way> ways;
-  std::optional<Error> shortest;
-  for (std::size_t w = 0; w < kContactWays; ++w) {
-    ContactReferenceOptions options;
-    options.detour = request.detour;
-    options.detour.seed = model::DeriveSeed(request.seed, w == 0 ? 70 : 7000 + w);
-    options.way = w;
-    try {
-      ContactReference ref = BuildContactReference(request.scene, corners, request.source, options);
-      const auto edges = EdgesOf(ref);
-      if (std::none_of(ways.begin(), ways.end(), [&](const Way& k) { return EdgesOf(k.ref) == edges; }))
-        ways.push_back({w, std::move(ref)});
-    } catch (const Error& e) {
-      if (e.kind() != ErrorKind::kNoPlan) throw;  // no chain reaches a corner: none will
-      if (w == 0) shortest = e;
-      refused.push_back("way " + std::to_string(w + 1) + ": " + e.what());
+// The ways round the obstacles that leave a reference, distinct, built as they are asked for.
+class WaysRound {
+ public:
+  WaysRound(const PlanRequest& request, const model::Polyline& corners) : request_(request), corners_(corners) {}
+
+  // Ways [next, to) built, those that leave a reference and differ from every one before returned
+  // in order of their references' margins (the shorter first where equal); why each other one left
+  // none in refused().  Throws a corner's Error(kInfeasible) (no chain reaches it: no way will).
+  std::vector<Way> Build(std::size_t to) {
+    std::vector<Way> out;
+    for (; next_ < to && next_ < kContactWays; ++next_) {
+      ContactReferenceOptions options;
+      options.detour = request_.detour;
+      options.detour.seed = model::DeriveSeed(request_.seed, next_ == 0 ? 70 : 7000 + next_);
+      options.way = next_;
+      try {
+        ContactReference ref = BuildContactReference(request_.scene, corners_, request_.source, options);
+        const auto edges = EdgesOf(ref);
+        if (std::find(seen_.begin(), seen_.end(), edges) != seen_.end()) continue;
+        seen_.push_back(edges);
+        out.push_back({next_, std::move(ref)});
+      } catch (const Error& e) {
+        if (e.kind() != ErrorKind::kNoPlan) throw;
+        if (next_ == 0) shortest_ = e;
+        refused_.push_back("way " + std::to_string(next_ + 1) + ": " + e.what());
+      }
     }
+    std::stable_sort(out.begin(), out.end(), [](const Way& a, const Way& b) { return a.ref.margin_m > b.ref.margin_m; });
+    return out;
   }
-  if (ways.empty()) throw *shortest;
-  std::stable_sort(ways.begin(), ways.end(), [](const Way& a, const Way& b) { return a.ref.margin_m > b.ref.margin_m; });
-  return ways;
-}
+  bool exhausted() const { return next_ >= kContactWays; }
+  std::size_t planned() const { return seen_.size(); }
+  // The shortest way's own refusal, when no way left a reference.
+  const std::optional<Error>& shortest_refusal() const { return shortest_; }
+  std::vector<std::string>& refused() { return refused_; }
+
+ private:
+  const PlanRequest& request_;
+  const model::Polyline& corners_;
+  std::size_t next_ = 0;
+  std::vector<std::vector<std::vector<int>>> seen_;
+  std::optional<Error> shortest_;
+  std::vector<std::string> refused_;
+};
 
 }  // namespace
 
@@ -447,33 +464,51 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
       throw Error(ErrorKind::kInfeasible, request.source + ": waypoint " + std::to_string(i + 1) + " " +
                                               Coordinates(corners[i]) + ": " + v->message);
   // Each way round with the largest margins it leaves, flown in order of that margin: the first
-  // whose verification flights all keep clear is written.
+  // whose verification flights all keep clear is written.  The shortest way is planned first; the
+  // others only when its margin is not already the largest a way can have, or when it is refused
+  // (the order is the same as if all were planned at once: a tie keeps the shorter first).
   // A way whose flights all keep clear but not all complete (stuck where a wrap is not confirmed,
   // say) is kept while the others are tried: the first that completes kContactCompletion of them
   // is written, else the one that completed most.
-  std::vector<std::string> refused;
-  const std::vector<Way> ways = WaysRound(request, corners, refused);
+  WaysRound ways(request, corners);
+  std::vector<Way> queue = ways.Build(1);
+  const double top = ContactReferenceOptions{}.margins_m.front();
+  if (queue.empty() || queue.front().ref.margin_m < top) {
+    std::vector<Way> more = ways.Build(kContactWays);
+    queue.insert(queue.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+    std::stable_sort(queue.begin(), queue.end(), [](const Way& a, const Way& b) { return a.ref.margin_m > b.ref.margin_m; });
+  }
+  if (queue.empty() && ways.shortest_refusal()) throw *ways.shortest_refusal();
+  std::vector<std::string>& refused = ways.refused();
   std::optional<PlanResult> most_complete;
-  for (const Way& way : ways) {
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const Way& way = queue[q];
     PlanResult result = ContactPlanOf(request, corners, way.ref);
     const std::string which = "way " + std::to_string(way.way + 1) + " round the obstacles (margin " +
                               internal::FormatNumber(way.ref.margin_m) + " m)";
+    bool written = true;
     if (request.safety.trials <= 0) {
       result.warnings.push_back(request.source + ": --safety-trials 0: the contact plan is written without flying it");
     } else if (const std::string why = VerifyContactPlan(request, result); !why.empty()) {
       if (request.log) request.log("contacts: " + which + " refused: " + why);
       refused.push_back(which + ": " + why);
-      continue;
+      written = false;
     } else if (result.plan.safety.completion_rate < kContactCompletion) {
       if (request.log)
         request.log("contacts: " + which + " kept clear in every flight but completed " +
                     internal::FormatNumber(100.0 * result.plan.safety.completion_rate) + " %: the others tried first");
       if (!most_complete || result.plan.safety.completion_rate > most_complete->plan.safety.completion_rate)
         most_complete = std::move(result);
-      continue;
+      written = false;
     }
-    result.plan.predicted = Predict(result.plan, request.plant, request.flight, request.prediction_trials, request.seed);
-    return result;
+    if (written) {
+      result.plan.predicted = Predict(result.plan, request.plant, request.flight, request.prediction_trials, request.seed);
+      return result;
+    }
+    if (q + 1 == queue.size() && !ways.exhausted()) {
+      std::vector<Way> more = ways.Build(kContactWays);
+      queue.insert(queue.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+    }
   }
   if (most_complete) {
     PlanResult& result = *most_complete;
@@ -483,7 +518,7 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
   std::string all;
   for (const std::string& r : refused) all += (all.empty() ? "" : "; ") + r;
   throw Error(ErrorKind::kNoPlan, request.source + ": no way round the obstacles passed its safety flights (" +
-                                      std::to_string(ways.size()) + " planned of " + std::to_string(kContactWays) +
+                                      std::to_string(ways.planned()) + " planned of " + std::to_string(kContactWays) +
                                       " tried): " + all);
 }
 
