@@ -140,7 +140,8 @@ void DynamicPlant::ResetAbout(const TetherState& q, std::uint64_t seed) {
   reel_length_ = std::clamp(wrapped_m_ + q.length + rest_excess, params_.min_length_m, params_.max_length_m);
   // Near the end of the tether the airframe starts where the catenary still reaches.
   const double free = reel_length_ - wrapped_m_;
-  if (q.length > free - rest_excess) position_ = reel_ + (position_ - reel_) * (std::max(free - rest_excess, 1e-3) / q.length);
+  if (q.length > free - rest_excess)
+    position_ = reel_ + (position_ - reel_) * (std::max(free - rest_excess, 1e-3) / q.length);
   frame_reel_ = reel_;
   frame_wrapped_m_ = wrapped_m_;
   reel_speed_ = 0.0;
@@ -425,8 +426,10 @@ void DynamicPlant::FollowContacts() {
   const TetherChain& chain = tether_.chain();
   reel_ = chain.VirtualReel();
   wrapped_m_ = chain.length_m - (position_ - reel_).norm();
+  // The total turn is the capstan's exponent: only friction reads it.
   turn_rad_ = 0.0;
-  for (std::size_t i = 0; i < chain.contacts.size(); ++i) turn_rad_ += BendAngle(chain, position_, i);
+  if (friction_ > 0.0)
+    for (std::size_t i = 0; i < chain.contacts.size(); ++i) turn_rad_ += BendAngle(chain, position_, i);
 }
 
 }  // namespace tetherplan::model

@@ -342,17 +342,9 @@ std::string VerifyContactPlan(const PlanRequest& request, PlanResult& result) {
   safety.plants = static_cast<int>(band.size());
   safety.band_fraction = request.optimizer.band.fraction;
   safety.completion_rate = static_cast<double>(completed) / static_cast<double>(flown.size());
-  auto quantiles = [](const std::vector<double>& v) {
-    ClearanceQuantiles q;
-    q.min = *std::min_element(v.begin(), v.end());
-    q.q01 = Quantile(v, 0.01);
-    q.q05 = Quantile(v, 0.05);
-    q.q50 = Quantile(v, 0.5);
-    return q;
-  };
-  safety.uav = quantiles(uav);
-  safety.tether = quantiles(tether);
-  safety.height = quantiles(height);
+  safety.uav = QuantilesOf(uav);
+  safety.tether = QuantilesOf(tether);
+  safety.height = QuantilesOf(height);
   if (completed < static_cast<int>(flown.size()))
     result.warnings.push_back(request.source + ": the contact plan completed " +
                               internal::FormatNumber(100.0 * safety.completion_rate) + " % of its " +
@@ -502,15 +494,15 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
       written = false;
     }
     if (written) {
-      result.plan.predicted = Predict(result.plan, request.plant, request.flight, request.prediction_trials, request.seed);
-      return result;
+      most_complete = std::move(result);
+      break;
     }
     if (q + 1 == queue.size() && !ways.exhausted()) {
       std::vector<Way> more = ways.Build(kContactWays);
       queue.insert(queue.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
     }
   }
-  if (most_complete) {
+  if (most_complete) {  // the way written, or the most complete of those that kept clear
     PlanResult& result = *most_complete;
     result.plan.predicted = Predict(result.plan, request.plant, request.flight, request.prediction_trials, request.seed);
     return std::move(result);

@@ -85,9 +85,7 @@ double TailExtrapolation(std::vector<double> values, double probability, bool up
   return upper ? -out : out;
 }
 
-namespace {
-
-ClearanceQuantiles Quantiles(const std::vector<double>& v) {
+ClearanceQuantiles QuantilesOf(const std::vector<double>& v) {
   ClearanceQuantiles q;
   q.min = Quantile(v, 0.0);
   q.q01 = Quantile(v, 0.01);
@@ -95,8 +93,6 @@ ClearanceQuantiles Quantiles(const std::vector<double>& v) {
   q.q50 = Quantile(v, 0.5);
   return q;
 }
-
-}  // namespace
 
 std::string SafetyOptions::Validate() const {
   std::ostringstream os;
@@ -291,13 +287,13 @@ void Tally(const std::vector<TrialSafety>& results, int legs, const Scene& scene
     out.least_fitted_m = std::min(out.least_fitted_m, TailExtrapolation(corner[c], tail_probability, false, 0.0));
   }
   if (!scene.obstacles.empty()) {
-    out.uav = Quantiles(uav);
-    out.tether = Quantiles(tether);
+    out.uav = QuantilesOf(uav);
+    out.tether = QuantilesOf(tether);
     const bool by_uav = least.uav_m <= least.tether_m;
     out.closest_obstacle = by_uav ? least.uav_obstacle : least.tether_obstacle;
     out.closest_by = by_uav ? "uav" : "tether";
   }
-  out.height = Quantiles(height);
+  out.height = QuantilesOf(height);
 }
 
 }  // namespace

@@ -187,15 +187,15 @@ Json PlanJson(const planner::Plan& plan, const planner::Scene& scene) {
 // follows the tether every physics step, this every logged sample: the same wraps but for a
 // sweep shorter than a sample's).
 template <typename Each>
-void ReplayTether(const control::FlightRecord& record, const planner::Plan& plan, const planner::Scene& scene,
-                  Each&& each) {
+void ReplayTether(const control::FlightRecord& record, const planner::Plan& plan,
+                  const std::vector<model::ContactEdge>& edges, Each&& each) {
   const auto& samples = record.samples;
   if (samples.empty()) return;
-  model::WrappedTether tether(planner::ContactEdges(scene));
+  model::WrappedTether tether(edges);
   std::vector<int> first;
   for (const control::TetherContact& c : plan.waypoints.front().contacts) first.push_back(c.edge);
-  const std::size_t edges = tether.edges().size();
-  if (std::all_of(first.begin(), first.end(), [&](int e) { return e >= 0 && static_cast<std::size_t>(e) < edges; }))
+  auto known = [&](int e) { return e >= 0 && static_cast<std::size_t>(e) < edges.size(); };
+  if (std::all_of(first.begin(), first.end(), known))
     tether.ResetWrapped(samples.front().position, first);
   else
     tether.Reset(samples.front().position);
@@ -206,11 +206,11 @@ void ReplayTether(const control::FlightRecord& record, const planner::Plan& plan
 }
 
 // The contacts at each of the samples kept: flat [x, y, z, ...] per sample, the reel's side first.
-Json FlownChains(const control::FlightRecord& record, const planner::Plan& plan, const planner::Scene& scene,
-                 int stride) {
+Json FlownChains(const control::FlightRecord& record, const planner::Plan& plan,
+                 const std::vector<model::ContactEdge>& edges, int stride) {
   Json chains = Json::array();
   const std::size_t last = record.samples.size() - 1;
-  ReplayTether(record, plan, scene, [&](std::size_t k, const model::WrappedTether& tether) {
+  ReplayTether(record, plan, edges, [&](std::size_t k, const model::WrappedTether& tether) {
     if (k % static_cast<std::size_t>(stride) != 0 && k != last) return;
     Json flat = Json::array();
     for (const Vec3& c : tether.chain().contacts)
@@ -223,10 +223,11 @@ Json FlownChains(const control::FlightRecord& record, const planner::Plan& plan,
 // A record without contacts of its own (read from a trajectory file) given the replayed ones:
 // each sample's virtual reel and count, and the wraps and unwraps as events, so that
 // planner::AssessFlight judges it with the wrapped tether.
-void AddReplayedContacts(control::FlightRecord& record, const planner::Plan& plan, const planner::Scene& scene) {
+void AddReplayedContacts(control::FlightRecord& record, const planner::Plan& plan,
+                         const std::vector<model::ContactEdge>& edges) {
   std::vector<int> held;
   std::vector<Vec3> at;
-  ReplayTether(record, plan, scene, [&](std::size_t k, const model::WrappedTether& tether) {
+  ReplayTether(record, plan, edges, [&](std::size_t k, const model::WrappedTether& tether) {
     control::FlightSample& sample = record.samples[k];
     const std::vector<int>& now = tether.wrapped();
     std::size_t common = 0;
@@ -278,6 +279,11 @@ std::vector<TrialView> TrialViewsOf(const planner::JudgedFlights& flights) {
 }
 
 void ComputeMissingFigures(ViewInput& input) {
+  // A contact plan's flights read without their contacts are judged with the replayed ones.
+  const bool contacts = !input.plan.waypoints.empty() && planner::HasContacts(input.plan.waypoints);
+  const std::vector<model::ContactEdge> edges =
+      contacts ? planner::ContactEdges(input.scene) : std::vector<model::ContactEdge>{};
+  const std::vector<int> planned = contacts ? planner::PlannedEdges(input.plan.waypoints) : std::vector<int>{};
   for (TrialView& t : input.trials) {
     if (t.record.samples.empty()) continue;
     if (!t.has_metrics && !input.plan.reference.empty()) {
@@ -290,12 +296,10 @@ void ComputeMissingFigures(ViewInput& input) {
       t.metrics.time_s = t.record.samples.back().t_s - t.record.samples.front().t_s;
       t.has_metrics = true;
     }
-    const bool contacts = !input.plan.waypoints.empty() && planner::HasContacts(input.plan.waypoints);
-    if (contacts && t.record.contact_events.empty()) AddReplayedContacts(t.record, input.plan, input.scene);
+    if (contacts && t.record.contact_events.empty()) AddReplayedContacts(t.record, input.plan, edges);
     if (t.uav_clearance_m == planner::ClearanceQuantiles::kNone &&
         t.tether_clearance_m == planner::ClearanceQuantiles::kNone && !input.scene.obstacles.empty()) {
-      const planner::FlightSafety s = planner::AssessFlight(
-          t.record, input.scene, contacts ? planner::PlannedEdges(input.plan.waypoints) : std::vector<int>{});
+      const planner::FlightSafety s = planner::AssessFlight(t.record, input.scene, planned);
       t.uav_clearance_m = s.uav_clearance_m;
       t.tether_clearance_m = s.tether_clearance_m;
     }
@@ -319,6 +323,8 @@ std::string ViewPageHtml(const ViewInput& input, const ViewOptions& options, Vie
   Json trials = Json::array();
   Json notes = Json::array();
   const bool contacts = !input.plan.waypoints.empty() && planner::HasContacts(input.plan.waypoints);
+  const std::vector<model::ContactEdge> edges =
+      contacts ? planner::ContactEdges(input.scene) : std::vector<model::ContactEdge>{};
   int with_status = 0, completed = 0, with_metrics = 0;
   double cte = 0.0, cte_max = 0.0, ang = 0.0, objective = 0.0;
   double uav_min = planner::ClearanceQuantiles::kNone, tether_min = planner::ClearanceQuantiles::kNone;
@@ -346,7 +352,7 @@ std::string ViewPageHtml(const ViewInput& input, const ViewOptions& options, Vie
     j["t"] = time;
     j["truth"] = truth;
     j["sensed"] = sensed;
-    if (contacts) j["chain"] = FlownChains(t.record, input.plan, input.scene, sum.stride);
+    if (contacts) j["chain"] = FlownChains(t.record, input.plan, edges, sum.stride);
     trials.push_back(j);
 
     if (t.has_status) {

@@ -123,5 +123,7 @@ double TailExtrapolation(std::vector<double> values, double probability, bool up
 
 // The q-quantile (linear interpolation between order statistics) of `values`; +inf if empty.
 double Quantile(std::vector<double> values, double q);
+// The least, 1 %, 5 % and 50 % quantiles of a set of flights' clearances.
+ClearanceQuantiles QuantilesOf(const std::vector<double>& values);
 
 }  // namespace tetherplan::planner
