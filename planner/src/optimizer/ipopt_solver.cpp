@@ -193,6 +193,11 @@ IpoptOutcome SolveWithIpopt(const SpacingProblem& problem, const std::vector<Leg
     options->SetNumericValue("max_cpu_time", settings.max_cpu_time_s);  // 3.11 has no max_wall_time
     options->SetStringValue("hessian_approximation", "exact");
     options->SetStringValue("mu_strategy", "adaptive");
+    // MUMPS sizes its workspace at the estimate plus this percentage (Ipopt's default, 1000, is
+    // eleven times the estimate: a fresh mmap and its page faults at every factorisation, 15 % of
+    // a 100-leg solve).  MUMPS asks for more when the estimate falls short and Ipopt retries with
+    // it, so the factors, and the plans, are the same bits (cmp on plans and bench --suite optimizer).
+    options->SetIntegerValue("mumps_mem_percent", 25);
     if (!settings.derivative_test_file.empty()) {
       options->SetStringValue("derivative_test", "second-order");
       options->SetNumericValue("derivative_test_perturbation", 1e-7);
