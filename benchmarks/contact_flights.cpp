@@ -9,7 +9,7 @@
 //     stretches with 0, 1, 2, ... contacts held, against the plan's reference.
 //
 // Usage: tetherplan_contact_flights [--goals N] [--flights F] [--seed S] [--scene FILE.json]...
-//        [--held-out K] [--contact-offset M] [--dynamic 0|1] [--verbose 1|2]
+//        [--held-out K] [--contact-offset M] [--dynamic 0|1] [--verbose 1|2|3]
 // (default: 20 goals behind obstacles per scene, 50 flights per written plan and plant kind, seed 1,
 // data/scenes/cluttered.json and one generated scene, obstacles 0.03 m off the map).
 //
@@ -20,6 +20,8 @@
 // the real obstacles, while the executor and its localiser keep the plan's contacts.  0: not flown.
 // --dynamic 1: every plan made for the dynamic plant (`plan --plant data/plants/dynamic.json`) and
 // every flight, verification included, in dynamic plants (its nominal, its band 30 % off).
+// --verbose 1 names each goal's plan or refusal, 2 also writes the scenes and the plans whose
+// flights failed, 3 also logs each way round as its verification flies it (`plan --verbose`).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -186,6 +188,10 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int goals
     r.spacing.interval_m = tp::planner::kContactSpacingM;
     r.prediction_trials = 0;  // the plan verified as `plan` verifies it (200 flights), then flown anew below
     r.seed = tp::model::DeriveSeed(seed, k);
+    if (verbose >= 3)
+      r.log = [](const std::string& m) {
+        if (m.rfind("contacts:", 0) == 0) std::fprintf(stderr, "    %s\n", m.c_str());
+      };
     tp::planner::Plan plan;
     const auto begin = std::chrono::steady_clock::now();
     try {

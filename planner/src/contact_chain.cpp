@@ -62,11 +62,15 @@ bool SegmentEntersPolytope(const Vec3& a, const Vec3& b, const std::vector<std::
 
 }  // namespace
 
+namespace {
+// How far inside its edges a contact solid's faces lie (ContactSolid).
+constexpr double kInsideM = 0.002;
+}  // namespace
+
 ContactGraph::Solid ContactGraph::ContactSolid(const Obstacle& o, double offset) {
   // The solid whose edges the tether wraps round (the box grown by the edges' offset, the
   // cylinder's octagonal prism), 2 mm inside them so that a tether leaving one of its edges does
   // not count as entering it.
-  constexpr double kInsideM = 0.002;
   Solid solid;
   if (o.type == Obstacle::Type::kBox) {
     const Vec3 lo = o.min - Vec3::Constant(offset - kInsideM), hi = o.max + Vec3::Constant(offset - kInsideM);
@@ -114,7 +118,8 @@ std::vector<ContactEdge> ContactEdges(const Scene& scene, const ContactChainOpti
 }
 
 ContactGraph::ContactGraph(const Scene& scene, const ContactChainOptions& options)
-    : scene_(scene), edges_(ContactEdges(scene, options)) {
+    : scene_(scene) {
+  edges_ = ContactEdges(scene, options, &owner_);
   for (const Obstacle& o : scene_.obstacles) solids_.push_back(ContactSolid(o, options.edge_offset_m));
   for (std::size_t e = 0; e < edges_.size(); ++e) {
     const Vec3 d = edges_[e].b - edges_[e].a;
@@ -163,22 +168,27 @@ ContactGraph::Chain ContactGraph::ShortestTo(const Vec3& goal) const {
     if (!out.found) out.why = "the straight tether is longer than max_length or inside the cone";
     return out;
   }
-  // The best last contact: the shortest way there and a clear last segment outside its cone.
-  int best = -1;
-  double best_length = std::numeric_limits<double>::infinity();
+  // The best last contact: the shortest way there, a clear last segment outside its cone, and
+  // every contact held by its own obstacle (Held).  The shortest is almost always held; the next
+  // ones are tried only when it is not.
+  std::vector<std::pair<double, int>> order;
   for (std::size_t i = 0; i < points_.size(); ++i) {
     const double length = distance_[i] + (goal - points_[i].at).norm();
-    if (length < best_length && length <= scene_.max_length_m && outside_cone(points_[i].at) &&
-        Clear(points_[i].at, goal)) {
-      best = static_cast<int>(i);
-      best_length = length;
-    }
+    if (length <= scene_.max_length_m && outside_cone(points_[i].at)) order.push_back({length, static_cast<int>(i)});
   }
-  if (best < 0) {
-    out.why = "no chain of contacts within max_length reaches it";
-    return out;
+  std::sort(order.begin(), order.end());
+  constexpr int kTries = 64;
+  int tried = 0;
+  for (const auto& [length, i] : order) {
+    if (tried >= kTries) break;
+    if (!Clear(points_[static_cast<std::size_t>(i)].at, goal)) continue;
+    ++tried;
+    Chain c = ChainThrough(i, goal, length);
+    if (Held(c, goal)) return c;
   }
-  return ChainThrough(best, goal, best_length);
+  out.why = tried == 0 ? "no chain of contacts within max_length reaches it"
+                       : "no chain of contacts within max_length that its edges hold reaches it";
+  return out;
 }
 
 ContactGraph::Chain ContactGraph::ChainThrough(int best, const Vec3& goal, double best_length) const {
@@ -223,6 +233,32 @@ ContactGraph::Chain ContactGraph::ChainThrough(int best, const Vec3& goal, doubl
   }
   out.found = true;
   return out;
+}
+
+bool ContactGraph::Held(const Chain& chain, const Vec3& goal) const {
+  // A frictionless edge holds the tether when the pull is within the wedge of the solid's inward
+  // face normals there (the octant at a box's vertex): then a probe 2 cm along the pull from the
+  // contact lies strictly inside the solid whose faces pass through the edges (the contact solid
+  // grown back by kInsideM).  A tether lying along a face (the next contact across it) still
+  // presses into the other face; one whose pull points out past a face is not held by this
+  // solid, however blocked its shortcut is by another.
+  constexpr double kProbeM = 0.02, kStrictM = 1e-6;
+  const std::vector<Vec3>& contacts = chain.tether.contacts;
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    const Vec3& c = contacts[k];
+    const Vec3 before = k == 0 ? Vec3::Zero() : contacts[k - 1];
+    const Vec3 after = k + 1 < contacts.size() ? contacts[k + 1] : goal;
+    const double to_before = (before - c).norm(), to_after = (after - c).norm();
+    if (!(to_before > 0.0 && to_after > 0.0)) return false;
+    const Vec3 pull = (before - c) / to_before + (after - c) / to_after;
+    const double n = pull.norm();
+    if (!(n > 1e-9)) return false;  // straight through: nothing bends round it
+    const Vec3 probe = c + (kProbeM / n) * pull;
+    const Solid& solid = solids_[static_cast<std::size_t>(owner_[static_cast<std::size_t>(chain.edge_ids[k])])];
+    for (const auto& [normal, offset] : solid.planes)
+      if (normal.dot(probe) > offset + kInsideM - kStrictM) return false;
+  }
+  return true;
 }
 
 namespace {
@@ -274,15 +310,16 @@ std::vector<ContactGraph::Chain> ContactGraph::ChainsTo(const Vec3& goal, std::s
     if (out.size() >= most) break;
     if (!Clear(points_[static_cast<std::size_t>(i)].at, goal)) continue;
     Chain c = ChainThrough(i, goal, length);
-    // Taut: each contact holds the tether (the shortcut past it is blocked), else the tether
-    // would slip off that edge onto another way round.
+    // Taut: each contact holds the tether (the shortcut past it is blocked, and its own solid
+    // is on the inside of the bend), else the tether would slip off that edge onto another way
+    // round.
     bool taut = true;
     for (std::size_t k = 0; k < c.tether.contacts.size() && taut; ++k) {
       const Vec3 before = k == 0 ? Vec3::Zero() : c.tether.contacts[k - 1];
       const Vec3 after = k + 1 < c.tether.contacts.size() ? c.tether.contacts[k + 1] : goal;
       taut = !Clear(before, after);
     }
-    if (!taut) continue;
+    if (!taut || !Held(c, goal)) continue;
     const std::vector<Vec3> shape = Resampled(c.tether, goal, kSamples);
     bool distinct = true;
     for (const std::vector<Vec3>& k : kept) {

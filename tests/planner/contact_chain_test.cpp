@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -142,6 +143,50 @@ TEST(ContactGraph, TheOtherWaysRoundAPillarAreItsOtherSideAndEveryOneIsClearAndT
     }
   }
   EXPECT_GT(with_others, 40);
+}
+
+// Every contact of every way round is held by its own obstacle: the tether's pull there (its
+// directions to the neighbouring points, summed) leads towards that obstacle, so a taut tether
+// presses on the edge rather than sliding off it.  A way whose shortcut past a contact is blocked
+// by some other obstacle is not held for that (regression: cluttered.json's goal (0.94, 2.10,
+// -4.49) had a way bent round a vertex of the box at x 1.6...2.6 with the pull pointing away from
+// it; every one of its flights kept the tether straight and swung it into the wall box beside).
+TEST(ContactGraph, EveryContactOfEveryWayIsHeldByItsOwnObstacle) {
+  const Scene scene = LoadScene("cluttered.json");
+  const ContactGraph graph(scene);
+  std::vector<int> owner;
+  const std::vector<model::ContactEdge> edges = ContactEdges(scene, {}, &owner);
+  auto check = [&](const Vec3& g) -> int {
+    int contacts = 0;
+    for (const ContactGraph::Chain& way : graph.ChainsTo(g, 3)) {
+      const model::TetherChain& t = way.tether;
+      EXPECT_EQ(t.contacts.size(), way.edge_ids.size());
+      for (std::size_t k = 0; k < std::min(t.contacts.size(), way.edge_ids.size()); ++k) {
+        const Vec3& c = t.contacts[k];
+        const Vec3 before = k == 0 ? Vec3::Zero() : t.contacts[k - 1];
+        const Vec3 after = k + 1 < t.contacts.size() ? t.contacts[k + 1] : g;
+        const Vec3 pull = (before - c).normalized() + (after - c).normalized();
+        const Obstacle& o = scene.obstacles[static_cast<std::size_t>(owner[static_cast<std::size_t>(way.edge_ids[k])])];
+        EXPECT_LT(o.Distance(c + 0.02 * pull.normalized()), o.Distance(c))
+            << "goal " << g.transpose() << ": contact " << k << " at " << c.transpose() << " (edge " << way.edge_ids[k]
+            << ") is pulled away from its obstacle";
+        ++contacts;
+      }
+    }
+    return contacts;
+  };
+  EXPECT_GT(check(Vec3(0.94, 2.10, -4.49)), 0);
+  model::Rng rng(41);
+  int tried = 0, contacts = 0;
+  while (tried < 120) {
+    const Vec3 g(6.0 * (2.0 * rng.Uniform01() - 1.0), 0.55 + 4.0 * rng.Uniform01(), 6.0 * (2.0 * rng.Uniform01() - 1.0));
+    bool inside = false;
+    for (const Obstacle& o : scene.obstacles) inside = inside || o.Distance(g) < scene.uav_radius_m;
+    if (inside || g.norm() > scene.max_length_m || SegmentClear(scene, Vec3::Zero(), g)) continue;
+    ++tried;
+    contacts += check(g);
+  }
+  EXPECT_GT(contacts, 150);
 }
 
 TEST(ContactGraph, AGoalBeyondTheLengthRoundTheObstaclesIsNotFoundAndSaysWhy) {

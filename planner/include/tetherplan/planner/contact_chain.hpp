@@ -70,6 +70,11 @@ class ContactGraph {
   // The chain whose last contact is point `last`, `length` long on the graph: tightened on its
   // edges where that keeps it clear.
   Chain ChainThrough(int last, const Vec3& goal, double length) const;
+  // Whether every contact of `chain` is held by its own obstacle: the tether's pull there (the
+  // sum of its directions to the neighbouring points) presses into the solid whose edge it lies
+  // on.  A contact whose shortcut is blocked by some other obstacle but whose own solid is on the
+  // outside of the bend holds nothing: the tether in flight never wraps it (docs/planner.md).
+  bool Held(const Chain& chain, const Vec3& goal) const;
 
   Scene scene_;
   struct Point {
@@ -77,6 +82,7 @@ class ContactGraph {
     int edge;  // into edges_
   };
   std::vector<model::ContactEdge> edges_;
+  std::vector<int> owner_;  // each edge's obstacle (into scene_.obstacles and solids_)
   std::vector<Solid> solids_;
   std::vector<Point> points_;
   std::vector<double> distance_;  // from the reel through the graph
