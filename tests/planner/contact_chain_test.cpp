@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <vector>
 
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/path_io.hpp"
@@ -26,6 +28,20 @@ bool SegmentClear(const Scene& scene, const Vec3& a, const Vec3& b) {
   for (const Obstacle& o : scene.obstacles)
     if (o.IntersectsSegment(a, b)) return false;
   return a.y() >= 0.0 && b.y() >= 0.0;
+}
+
+// `n` seeded random goals in `scene` clear of its obstacles, within its length, that a straight
+// tether cannot reach.
+std::vector<Vec3> GoalsBehindObstacles(const Scene& scene, std::uint64_t seed, int n) {
+  model::Rng rng(seed);
+  std::vector<Vec3> goals;
+  while (static_cast<int>(goals.size()) < n) {
+    const Vec3 g(6.0 * (2.0 * rng.Uniform01() - 1.0), 0.55 + 4.0 * rng.Uniform01(), 6.0 * (2.0 * rng.Uniform01() - 1.0));
+    bool inside = false;
+    for (const Obstacle& o : scene.obstacles) inside = inside || o.Distance(g) < scene.uav_radius_m;
+    if (!inside && g.norm() <= scene.max_length_m && !SegmentClear(scene, Vec3::Zero(), g)) goals.push_back(g);
+  }
+  return goals;
 }
 
 TEST(ContactGraph, AClearStraightTetherNeedsNoContact) {
@@ -108,15 +124,9 @@ TEST(ContactGraph, TheOtherWaysRoundAPillarAreItsOtherSideAndEveryOneIsClearAndT
 
   const Scene scene = LoadScene("cluttered.json");
   const ContactGraph graph(scene);
-  model::Rng rng(37);
-  int tried = 0, with_others = 0;
+  int with_others = 0;
   const double cone = 90.0 - scene.singular_cone_half_angle_deg;
-  while (tried < 120) {
-    const Vec3 g(6.0 * (2.0 * rng.Uniform01() - 1.0), 0.55 + 4.0 * rng.Uniform01(), 6.0 * (2.0 * rng.Uniform01() - 1.0));
-    bool inside = false;
-    for (const Obstacle& o : scene.obstacles) inside = inside || o.Distance(g) < scene.uav_radius_m;
-    if (inside || g.norm() > scene.max_length_m || SegmentClear(scene, Vec3::Zero(), g)) continue;
-    ++tried;
+  for (const Vec3& g : GoalsBehindObstacles(scene, 37, 120)) {
     const std::vector<ContactGraph::Chain> ways = graph.ChainsTo(g, 3);
     const ContactGraph::Chain shortest = graph.ShortestTo(g);
     ASSERT_EQ(ways.empty(), !shortest.found);
@@ -176,16 +186,8 @@ TEST(ContactGraph, EveryContactOfEveryWayIsHeldByItsOwnObstacle) {
     return contacts;
   };
   EXPECT_GT(check(Vec3(0.94, 2.10, -4.49)), 0);
-  model::Rng rng(41);
-  int tried = 0, contacts = 0;
-  while (tried < 120) {
-    const Vec3 g(6.0 * (2.0 * rng.Uniform01() - 1.0), 0.55 + 4.0 * rng.Uniform01(), 6.0 * (2.0 * rng.Uniform01() - 1.0));
-    bool inside = false;
-    for (const Obstacle& o : scene.obstacles) inside = inside || o.Distance(g) < scene.uav_radius_m;
-    if (inside || g.norm() > scene.max_length_m || SegmentClear(scene, Vec3::Zero(), g)) continue;
-    ++tried;
-    contacts += check(g);
-  }
+  int contacts = 0;
+  for (const Vec3& g : GoalsBehindObstacles(scene, 41, 120)) contacts += check(g);
   EXPECT_GT(contacts, 150);
 }
 
