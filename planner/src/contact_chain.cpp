@@ -241,7 +241,8 @@ bool ContactGraph::Held(const Chain& chain, const Vec3& goal) const {
   // contact lies strictly inside the solid whose faces pass through the edges (the contact solid
   // grown back by kInsideM).  A tether lying along a face (the next contact across it) still
   // presses into the other face; one whose pull points out past a face is not held by this
-  // solid, however blocked its shortcut is by another.
+  // solid, however blocked its shortcut is by another.  And a contact at the end of a box's edge
+  // is held only when the pull does not lead on past that end.
   constexpr double kProbeM = 0.02, kStrictM = 1e-6;
   const std::vector<Vec3>& contacts = chain.tether.contacts;
   for (std::size_t k = 0; k < contacts.size(); ++k) {
@@ -254,9 +255,21 @@ bool ContactGraph::Held(const Chain& chain, const Vec3& goal) const {
     const double n = pull.norm();
     if (!(n > 1e-9)) return false;  // straight through: nothing bends round it
     const Vec3 probe = c + (kProbeM / n) * pull;
-    const Solid& solid = solids_[static_cast<std::size_t>(owner_[static_cast<std::size_t>(chain.edge_ids[k])])];
+    const int e = chain.edge_ids[k];
+    const int o = owner_[static_cast<std::size_t>(e)];
+    const Solid& solid = solids_[static_cast<std::size_t>(o)];
     for (const auto& [normal, offset] : solid.planes)
       if (normal.dot(probe) > offset + kInsideM - kStrictM) return false;
+    // At a box's corner the pull leads on along the edge past its end (a taut tether never rests
+    // on a convex corner: it slides on round the next edge), unless it is square to the edge.  A
+    // pillar's prism stands in for a round surface and is not judged so.
+    if (scene_.obstacles[static_cast<std::size_t>(o)].type != Obstacle::Type::kBox) continue;
+    const model::ContactEdge& edge = edges_[static_cast<std::size_t>(e)];
+    const Vec3 along = (edge.b - edge.a).normalized();
+    constexpr double kAtEndM = 1e-3, kSquare = 0.05;  // within 3 deg of square to the edge
+    if (((c - edge.a).norm() <= kAtEndM && pull.dot(-along) > kSquare * n) ||
+        ((c - edge.b).norm() <= kAtEndM && pull.dot(along) > kSquare * n))
+      return false;
   }
   return true;
 }
@@ -310,6 +323,11 @@ std::vector<ContactGraph::Chain> ContactGraph::ChainsTo(const Vec3& goal, std::s
     if (out.size() >= most) break;
     if (!Clear(points_[static_cast<std::size_t>(i)].at, goal)) continue;
     Chain c = ChainThrough(i, goal, length);
+    // Tightened: left at the graph's points it is not the tether's shape, which slides on its
+    // edges to the tightened one — and that one touched something (or ChainThrough would have
+    // kept it).  19 % of the other ways round random goals in cluttered.json were so, none of
+    // the shortest.
+    if (!c.tightened) continue;
     // Taut: each contact holds the tether (the shortcut past it is blocked, and its own solid
     // is on the inside of the bend), else the tether would slip off that edge onto another way
     // round.

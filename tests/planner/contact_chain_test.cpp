@@ -157,11 +157,12 @@ TEST(ContactGraph, TheOtherWaysRoundAPillarAreItsOtherSideAndEveryOneIsClearAndT
 
 // Every contact of every way round is held by its own obstacle: the tether's pull there (its
 // directions to the neighbouring points, summed) leads towards that obstacle, so a taut tether
-// presses on the edge rather than sliding off it.  A way whose shortcut past a contact is blocked
+// presses on the edge rather than sliding off it; and every way is tightened on its edges (the
+// tether's own shape, not the graph's points).  A way whose shortcut past a contact is blocked
 // by some other obstacle is not held for that (regression: cluttered.json's goal (0.94, 2.10,
 // -4.49) had a way bent round a vertex of the box at x 1.6...2.6 with the pull pointing away from
 // it; every one of its flights kept the tether straight and swung it into the wall box beside).
-TEST(ContactGraph, EveryContactOfEveryWayIsHeldByItsOwnObstacle) {
+TEST(ContactGraph, EveryWayIsTightenedAndEachOfItsContactsHeldByItsOwnObstacle) {
   const Scene scene = LoadScene("cluttered.json");
   const ContactGraph graph(scene);
   std::vector<int> owner;
@@ -170,6 +171,7 @@ TEST(ContactGraph, EveryContactOfEveryWayIsHeldByItsOwnObstacle) {
     int contacts = 0;
     for (const ContactGraph::Chain& way : graph.ChainsTo(g, 3)) {
       const model::TetherChain& t = way.tether;
+      EXPECT_TRUE(way.tightened) << "goal " << g.transpose() << ": a way left at the graph's points";
       EXPECT_EQ(t.contacts.size(), way.edge_ids.size());
       for (std::size_t k = 0; k < std::min(t.contacts.size(), way.edge_ids.size()); ++k) {
         const Vec3& c = t.contacts[k];
