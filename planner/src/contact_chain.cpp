@@ -60,11 +60,9 @@ bool SegmentEntersPolytope(const Vec3& a, const Vec3& b, const std::vector<std::
   return true;
 }
 
-}  // namespace
-
-namespace {
 // How far inside its edges a contact solid's faces lie (ContactSolid).
 constexpr double kInsideM = 0.002;
+
 }  // namespace
 
 ContactGraph::Solid ContactGraph::ContactSolid(const Obstacle& o, double offset) {

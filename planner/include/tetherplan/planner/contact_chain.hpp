@@ -45,14 +45,16 @@ class ContactGraph {
     std::string why;                        // when not found
   };
   // The shortest chain to `goal` within the scene's max_length whose last segment is outside the
-  // singular cone above its virtual reel.  Without contacts when the straight tether is clear.
+  // singular cone above its virtual reel and whose every contact is held by its own obstacle
+  // (Held).  Without contacts when the straight tether is clear.
   Chain ShortestTo(const Vec3& goal) const;
   // Up to `most` chains to `goal` that go different ways round the obstacles, the shortest
   // first (ShortestTo's is the first): each the graph's shortest through another last contact,
-  // kept when its tether (reel, contacts, goal, compared at 16 points spaced alike along each) is
-  // at least `apart_m` from every chain kept before it somewhere — a pillar's other side, say, not
-  // the next vertex of its prism.  Empty when ShortestTo finds none; the straight tether alone
-  // when it is clear.
+  // kept when it is tightened on its edges, taut and held (every contact's shortcut blocked, its
+  // pull into its own obstacle), and its tether (reel, contacts, goal, compared at 16 points
+  // spaced alike along each) is at least `apart_m` from every chain kept before it somewhere — a
+  // pillar's other side, say, not the next vertex of its prism.  Empty when ShortestTo finds none;
+  // the straight tether alone when it is clear.
   std::vector<Chain> ChainsTo(const Vec3& goal, std::size_t most, double apart_m = 0.5) const;
 
   std::size_t points() const { return points_.size(); }
