@@ -403,6 +403,12 @@ struct Way {
   ContactReference ref;
 };
 
+// Ways in order of their references' margins, the widest first (a stable sort keeps the shorter
+// way first where they are equal).
+void SortWidestFirst(std::vector<Way>& ways) {
+  std::stable_sort(ways.begin(), ways.end(), [](const Way& a, const Way& b) { return a.ref.margin_m > b.ref.margin_m; });
+}
+
 // The ways round the obstacles that leave a reference, distinct, built as they are asked for.
 class WaysRound {
  public:
@@ -430,7 +436,7 @@ class WaysRound {
         refused_.push_back("way " + std::to_string(next_ + 1) + ": " + e.what());
       }
     }
-    std::stable_sort(out.begin(), out.end(), [](const Way& a, const Way& b) { return a.ref.margin_m > b.ref.margin_m; });
+    SortWidestFirst(out);
     return out;
   }
   bool exhausted() const { return next_ >= kContactWays; }
@@ -468,7 +474,7 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
   if (queue.empty() || queue.front().ref.margin_m < top) {
     std::vector<Way> more = ways.Build(kContactWays);
     queue.insert(queue.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
-    std::stable_sort(queue.begin(), queue.end(), [](const Way& a, const Way& b) { return a.ref.margin_m > b.ref.margin_m; });
+    SortWidestFirst(queue);
   }
   if (queue.empty() && ways.shortest_refusal()) throw *ways.shortest_refusal();
   std::vector<std::string>& refused = ways.refused();
