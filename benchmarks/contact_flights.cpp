@@ -21,7 +21,9 @@
 // --dynamic 1: every plan made for the dynamic plant (`plan --plant data/plants/dynamic.json`) and
 // every flight, verification included, in dynamic plants (its nominal, its band 30 % off).
 // --verbose 1 names each goal's plan or refusal, 2 also writes the scenes and the plans whose
-// flights failed, 3 also logs each way round as its verification flies it (`plan --verbose`).
+// flights failed and names every unplanned contact's flight (its seed and index: `simulate PLAN
+// --seed S --trials I+1` flies it again), 3 also logs each way round as its verification flies it,
+// with its narrowest place (`plan --verbose`).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -78,6 +80,9 @@ void PerSegment(const tp::control::FlightRecord& record, const tp::model::Polyli
 
 // `world`: the scene as it really is (null: the plan's): the plant wraps round its edges and the
 // flights are judged in it, while the executor and the localiser keep the plan's.
+int verbose = 0;
+double contact_offset_m = 0.03;
+
 void Fly(const tp::planner::Plan& plan, const std::vector<tp::model::PlantParams>& plants, int flights,
          std::uint64_t seed, Tally& t, const tp::planner::Scene* world = nullptr) {
   tp::planner::FlightBatch batch;
@@ -102,13 +107,16 @@ void Fly(const tp::planner::Plan& plan, const std::vector<tp::model::PlantParams
     t.unconfirmed += f.record.fault.rfind("contact_unconfirmed", 0) == 0;
     t.timeout += f.record.status == tp::control::TrialStatus::kTimeout;
     PerSegment(f.record, plan.reference, t);
+    // Every unplanned contact named (its flight: the batch's seed and index), to fly it again.
+    if (verbose >= 2 && f.safety.collided && f.safety.unplanned_edge >= 0)
+      std::fprintf(stderr, "    unplanned contact: flight %d of seed %llu (plant %d): %s\n", f.metrics.trial,
+                   static_cast<unsigned long long>(seed), f.metrics.trial % static_cast<int>(plants.size()),
+                   f.record.fault.c_str());
     if (!f.record.completed() && t.first_failure.empty())
       t.first_failure = std::string(tp::control::ToString(f.record.status)) + ": " + f.record.fault;
   }
 }
 
-int verbose = 0;
-double contact_offset_m = 0.03;
 
 
 // The scene with every obstacle moved `offset` horizontally, each in its own seeded direction: a

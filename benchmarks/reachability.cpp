@@ -15,6 +15,10 @@
 //     points and detours about each virtual reel, uniform spacing, no safety flights), and how
 //     long that plan took at most.
 // The free-flying UAV is what issue 22 measures a planner with tether contacts against (>= 95 %).
+// A second table compares them like for like on the goals behind obstacles: a plan's flights need
+// room for the localiser's drift, so the free-flying UAV is also held 0.5 m and 0.8 m clear of the
+// obstacles, against the contact plans whose way round keeps as much (its margin): what the tether
+// costs, apart from what the drift costs any UAV that localises as this one does.
 //
 // Usage: tetherplan_reachability [--goals N] [--seed S] [--scene FILE.json]... [--held-out K] [--crowded 0|1]
 // (default: 100 goals per scene, seed 1, data/scenes/cluttered.json, one generated scene and one
@@ -24,6 +28,7 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -53,8 +58,18 @@ using scene_draws::DrawGoals;
 using scene_draws::GeneratedScene;
 using scene_draws::kStart;
 
+// The clearances beyond the UAV's radius a plan's flights need from the obstacles, for the
+// like-for-like reach (below): 0.5 m is the least any written contact plan's way keeps (the
+// localiser's drift, 0.14 m per axis, reaches 0.4-0.8 m in a flight's tail), 0.8 m the most the
+// contact planner asks for (ContactReferenceOptions::margins_m).
+constexpr double kMarginsM[] = {0.5, 0.8};
+constexpr int kMargins = 2;
+
 // A free-flying UAV, the same length limit (its distance from the reel), the tether ignored.
-bool UntetheredReaches(const tp::planner::Scene& scene, const Vec3& goal, double time_limit_s) {
+// With margin_m > 0 it keeps its sphere that much further from every obstacle, relieved near the
+// start and the goal as `plan` relieves a leg's ends (TrackingMargin: what keeps the end valid, less
+// 5 cm, plus half the distance from it), so that a goal near an obstacle stays reachable.
+bool UntetheredReaches(const tp::planner::Scene& scene, const Vec3& goal, double time_limit_s, double margin_m = 0.0) {
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
   const double r = scene.max_length_m;
@@ -65,13 +80,20 @@ bool UntetheredReaches(const tp::planner::Scene& scene, const Vec3& goal, double
   bounds.setLow(2, -r);
   bounds.setHigh(2, r);
   space->setBounds(bounds);
+  auto relief = [&](const Vec3& end) {
+    double room = margin_m;
+    for (const auto& o : scene.obstacles) room = std::min(room, o.Distance(end) - scene.uav_radius_m - 0.05);
+    return std::max(0.0, room);
+  };
+  tp::planner::TrackingMargin margin{margin_m, {{kStart, relief(kStart)}, {goal, relief(goal)}}};
   og::SimpleSetup setup(space);
   setup.setStateValidityChecker([&](const ob::State* s) {
     const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
     const Vec3 p(v->values[0], v->values[1], v->values[2]);
     if (p.norm() > scene.max_length_m || p.y() < scene.min_height_m + scene.uav_radius_m) return false;
+    const double keep = scene.uav_radius_m + (margin_m > 0.0 ? margin.At(p) : 0.0);
     for (const auto& o : scene.obstacles)
-      if (o.Distance(p) < scene.uav_radius_m) return false;
+      if (o.Distance(p) < keep) return false;
     return true;
   });
   // Motions checked every 2 cm: thinner than any obstacle here.
@@ -87,8 +109,10 @@ bool UntetheredReaches(const tp::planner::Scene& scene, const Vec3& goal, double
 }
 
 // `plan` from the start to the goal, the tether straight: the straight leg or an OMPL detour.
+// A contact plan's margin: the least its way keeps from the obstacles (its safety record's).
 bool PlanReaches(const tp::planner::Scene& scene, const Vec3& goal, std::uint64_t seed, std::string* why,
-                 tp::planner::TetherContactMode contacts = tp::planner::TetherContactMode::kForbid) {
+                 tp::planner::TetherContactMode contacts = tp::planner::TetherContactMode::kForbid,
+                 double* margin_m = nullptr) {
   tp::planner::PlanRequest r;
   r.tether_contact = contacts;
   r.path = {kStart, goal};
@@ -100,7 +124,8 @@ bool PlanReaches(const tp::planner::Scene& scene, const Vec3& goal, std::uint64_
   r.prediction_trials = 0;
   r.seed = seed;
   try {
-    tp::planner::MakePlan(r);
+    const tp::planner::Plan plan = tp::planner::MakePlan(r).plan;
+    if (margin_m) *margin_m = plan.safety.legs.empty() ? 0.0 : plan.safety.legs.front().margin_m;
     return true;
   } catch (const tp::Error& e) {
     *why = e.what();
@@ -108,7 +133,18 @@ bool PlanReaches(const tp::planner::Scene& scene, const Vec3& goal, std::uint64_
   }
 }
 
-void Measure(const std::string& name, const tp::planner::Scene& scene, int n, std::uint64_t seed) {
+// Behind the obstacles (the goals whose straight tether is not clear), like for like: a free-flying
+// UAV keeping each margin against the contact plans whose way keeps at least it.
+struct BehindObstacles {
+  std::string scene;
+  int goals = 0, free = 0, planned = 0;
+  int free_at[kMargins] = {}, planned_at[kMargins] = {};
+  std::vector<double> plan_s;  // each contact plan's time, `plan --tether-contact allow` without its flights
+};
+
+BehindObstacles Measure(const std::string& name, const tp::planner::Scene& scene, int n, std::uint64_t seed) {
+  BehindObstacles behind;
+  behind.scene = name;
   const auto begin = std::chrono::steady_clock::now();
   const std::vector<Vec3> goals = DrawGoals(scene, n, seed);
   const tp::planner::ContactGraph graph(scene);
@@ -134,14 +170,27 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int n, st
     // With contacts allowed: the same as `plan` where the straight tether is clear.
     const auto allow_begin = std::chrono::steady_clock::now();
     std::string allow_why;
+    double way_margin_m = 0.0;
     const bool allow = plan || (!clear && PlanReaches(scene, g, tp::model::DeriveSeed(seed, static_cast<std::uint64_t>(k)),
-                                                      &allow_why, tp::planner::TetherContactMode::kAllow));
-    if (!clear)
-      slowest_allow_s = std::max(slowest_allow_s, std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                                                allow_begin).count());
+                                                      &allow_why, tp::planner::TetherContactMode::kAllow,
+                                                      &way_margin_m));
+    if (!clear) {
+      const double allow_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - allow_begin).count();
+      slowest_allow_s = std::max(slowest_allow_s, allow_s);
+      behind.plan_s.push_back(allow_s);
+    }
     if (free && !allow && allowed_refused_shown++ < 3)
       std::fprintf(stderr, "%s: goal (%.2f, %.2f, %.2f) refused with contacts allowed: %s\n", name.c_str(), g.x(),
                    g.y(), g.z(), (clear ? why : allow_why).c_str());
+    if (!clear) {
+      ++behind.goals;
+      behind.free += free;
+      behind.planned += allow;
+      for (int m = 0; m < kMargins; ++m) {
+        behind.free_at[m] += free && UntetheredReaches(scene, g, 0.5, kMarginsM[m]);
+        behind.planned_at[m] += allow && way_margin_m >= kMarginsM[m] - 1e-9;
+      }
+    }
     allowed += allow;
     straight_clear += clear;
     planned += plan;
@@ -157,6 +206,7 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int n, st
               100.0 * allowed / n, untethered > 0 ? 100.0 * allowed / untethered : 0.0, slowest_allow_s, graph.points(),
               graph_s, seconds);
   std::fflush(stdout);
+  return behind;
 }
 
 }  // namespace
@@ -180,14 +230,35 @@ int main(int argc, char** argv) {
       "reaches | `plan` / free-flying | `plan` only | a chain of contacts reaches (of free-flying) | "
       "`plan --tether-contact allow` reaches (of free-flying) | its graph | time |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<BehindObstacles> behind;
   for (const std::string& file : scene_files) {
     const tp::planner::Scene scene = tp::planner::ParseSceneJson(tp::planner::ReadTextFile(file, 1u << 20), file);
-    Measure(file.substr(file.find_last_of('/') + 1), scene, goals, seed);
+    behind.push_back(Measure(file.substr(file.find_last_of('/') + 1), scene, goals, seed));
   }
   for (int k = 0; k < held_out; ++k)
-    Measure("generated " + std::to_string(k), GeneratedScene(tp::model::DeriveSeed(0x7265616368, k), 6.0), goals,
-            seed);
+    behind.push_back(Measure("generated " + std::to_string(k), GeneratedScene(tp::model::DeriveSeed(0x7265616368, k), 6.0),
+                             goals, seed));
   // Issue 22's time target is on 20 obstacles.
-  if (crowded) Measure("generated, 20 obstacles", GeneratedScene(tp::model::DeriveSeed(0x7265616368, 99), 6.0, 20), goals, seed);
+  if (crowded)
+    behind.push_back(
+        Measure("generated, 20 obstacles", GeneratedScene(tp::model::DeriveSeed(0x7265616368, 99), 6.0, 20), goals, seed));
+  // A flight needs room for its drift: the free-flying UAV held to the same clearance as the
+  // contact plans' ways (geometry only, no flights on either side).
+  std::printf("\n| scene | goals behind obstacles | free-flying UAV | `plan --tether-contact allow` (of free-flying)");
+  for (double m : kMarginsM) std::printf(" | free-flying, %.1f m clear | contact plans whose way keeps %.1f m (of free-flying)", m, m);
+  std::printf(" | contact plan time: median, 90th percentile, slowest |\n|---|---|---|---|");
+  for (int m = 0; m < kMargins; ++m) std::printf("---|---|");
+  std::printf("---|");
+  std::printf("\n");
+  auto percent = [](int a, int b) { return b > 0 ? 100.0 * a / b : 0.0; };
+  for (const BehindObstacles& b : behind) {
+    std::printf("| %s | %d | %d | %d (%.1f %%)", b.scene.c_str(), b.goals, b.free, b.planned, percent(b.planned, b.free));
+    for (int m = 0; m < kMargins; ++m)
+      std::printf(" | %d | %d (%.1f %%)", b.free_at[m], b.planned_at[m], percent(b.planned_at[m], b.free_at[m]));
+    std::vector<double> t = b.plan_s;
+    std::sort(t.begin(), t.end());
+    auto at = [&](double q) { return t.empty() ? 0.0 : t[std::min(t.size() - 1, static_cast<std::size_t>(q * static_cast<double>(t.size())))]; };
+    std::printf(" | %.2f, %.2f, %.2f s |\n", at(0.5), at(0.9), t.empty() ? 0.0 : t.back());
+  }
   return 0;
 }

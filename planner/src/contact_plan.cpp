@@ -144,6 +144,26 @@ bool ViaPointWithMargin(const Scene& scene, const Chain& chain, std::size_t j, c
   return false;
 }
 
+// Why the via point `via` beyond chain[j] would not be valid at `margin_m`.
+std::string ViaPointWhy(const Scene& scene, const Chain& chain, std::size_t j, const std::vector<int>& owner,
+                        const Vec3& via, double margin_m) {
+  const Chain upto(chain.begin(), chain.begin() + static_cast<long>(j) + 1);
+  const Frame f = FrameOf(upto, owner);
+  Scene about = SceneAbout(scene, f.reel, f.wrapped_m, f.holder);
+  about.tracking.margin_m = margin_m;
+  const auto v = CheckPoint(about, via - f.reel);
+  return v ? v->message : "no standoff on the tether's line valid";
+}
+
+// The next larger margin than `margin_m` in the options' list (the one that did not leave the
+// place), or a negative number when it is the largest.
+double NextLarger(const ContactReferenceOptions& options, double margin_m) {
+  double next = -1.0;
+  for (double m : options.margins_m)
+    if (m > margin_m && (next < 0.0 || m < next)) next = m;
+  return next;
+}
+
 // The corners and the via points, each with its chain.  Throws Error(kNoPlan).
 void AddStations(const Scene& scene, const model::Polyline& corners, const std::vector<Chain>& corner_chains,
                  const std::vector<int>& owner, const std::string& source, const ContactReferenceOptions& options,
@@ -158,6 +178,13 @@ void AddStations(const Scene& scene, const model::Polyline& corners, const std::
     if (!ViaPointWithMargin(scene, chain, j, owner, options, &p, &margin))
       throw Error(ErrorKind::kNoPlan, source + ": leg " + std::to_string(leg + 1) + ": no point beyond the contact at " +
                                           Coordinates(chain[j].at) + " to " + what + " the tether from is clear");
+    if (margin < ref.margin_m) {
+      const double larger = NextLarger(options, margin);
+      ref.narrowest = "the point beyond the contact at " + Coordinates(chain[j].at) + " to " + what + " the tether from";
+      if (larger > 0.0)
+        ref.narrowest += " (at " + internal::FormatNumber(larger) + " m no standoff on the tether's line was clear; this one: " +
+                         ViaPointWhy(scene, chain, j, owner, p, larger) + ")";
+    }
     ref.margin_m = std::min(ref.margin_m, margin);
     add_point(p, Chain(chain.begin(), chain.begin() + static_cast<long>(j)));
   };
@@ -187,22 +214,32 @@ model::Polyline PlanLeg(const Scene& scene, const std::vector<int>& owner, const
   if (k + 2 < ref.points.size() && ref.chains[k + 2].size() > ref.chains[k + 1].size())
     target = owner[static_cast<std::size_t>(ref.chains[k + 2].back().edge)];
   const Scene seen = SceneAbout(scene, f.reel, f.wrapped_m, f.holder, target);
-  std::string why;
+  std::string why, straight_why;
   for (std::size_t m = 0; m < options.margins_m.size(); ++m) {
     const double margin = options.margins_m[m];
     const Scene about = InflateScene(seen, margin, a, b);
     model::Polyline leg = {ref.points[k], ref.points[k + 1]};
-    if (CheckMotion(about, a, b)) {
+    const std::optional<Violation> straight = CheckMotion(about, a, b);
+    if (straight) {
       DetourOptions d = options.detour;
       d.seed = model::DeriveSeed(options.detour.seed, 7000 + k);
       if (m + 1 < options.margins_m.size()) d.time_limit_s = std::min(d.time_limit_s, 0.3);
       const DetourResult r = PlanDetour(about, a, b, d);
       if (r.status != DetourStatus::kFound) {
         why = std::string(ToString(r.status)) + ": " + r.message;
+        straight_why = straight->message;
         continue;
       }
       leg.clear();
       for (const Vec3& p : r.path) leg.push_back(p + f.reel);
+    }
+    if (margin < ref.margin_m) {
+      ref.narrowest = "the motion " + Coordinates(ref.points[k]) + " -> " + Coordinates(ref.points[k + 1]) +
+                      (frame.empty() ? std::string(" (the tether straight from the reel)")
+                                     : " about the contact at " + Coordinates(f.reel));
+      if (m > 0)
+        ref.narrowest += " (at " + internal::FormatNumber(options.margins_m[m - 1]) +
+                         " m no detour was found; the straight motion: " + straight_why + ")";
     }
     ref.margin_m = std::min(ref.margin_m, margin);
     ref.frames.push_back(frame);
@@ -484,6 +521,8 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
     PlanResult result = ContactPlanOf(request, corners, way.ref);
     const std::string which = "way " + std::to_string(way.way + 1) + " round the obstacles (margin " +
                               internal::FormatNumber(way.ref.margin_m) + " m)";
+    if (request.log && !way.ref.narrowest.empty())
+      request.log("contacts: " + which + " is narrowest at " + way.ref.narrowest);
     bool written = true;
     if (request.safety.trials <= 0) {
       result.warnings.push_back(request.source + ": --safety-trials 0: the contact plan is written without flying it");

@@ -1,7 +1,7 @@
 // Plans whose tether wraps round obstacle edges (contact_plan.hpp), planned and flown: behind a
 // box, the plan's chains change by one contact per leg, every flight in the kinematic plant
 // wraps round the planned edges only and completes; a plan file keeps its chains; what forbid,
-// the dynamic plant and a chain that jumps do instead.
+// the dynamic plant and a chain that jumps do instead; a reference names its narrowest place.
 #include "tetherplan/planner/contact_plan.hpp"
 
 #include <gtest/gtest.h>
@@ -249,6 +249,33 @@ TEST(ContactPlan, AChainThatJumpsOrAnEdgeTheSceneLacksIsMalformedInput) {
     EXPECT_EQ(e.kind(), ErrorKind::kMalformedInput);
     EXPECT_NE(std::string(e.what()).find("one wrap or unwrap per leg"), std::string::npos) << e.what();
   }
+}
+
+TEST(ContactReference, ItsNarrowestPlaceIsNamedWhereTheMarginIsLessThanTheLargest) {
+  // Behind the box alone every piece keeps the largest margin, and nothing is named.
+  const ContactReferenceOptions options;
+  const model::Polyline corners = BehindTheBox(TetherContactMode::kAllow).path;
+  const ContactReference open = BuildContactReference(BoxScene(), corners, "open");
+  EXPECT_EQ(open.margin_m, options.margins_m.front());
+  EXPECT_TRUE(open.narrowest.empty()) << open.narrowest;
+  // With a pillar 0.3 m in radius added at `base`: a narrower reference, its narrowest place named.
+  auto with_pillar = [&](const Vec3& base) {
+    Scene scene = BoxScene();
+    scene.obstacles.push_back(Obstacle::Cylinder(base, 0.3, 3.0));
+    const ContactReference ref = BuildContactReference(scene, corners, "pillar");
+    EXPECT_LT(ref.margin_m, options.margins_m.front());
+    return ref.narrowest;
+  };
+  // Beside the box where the first leg's detour runs: that leg, flown with the tether straight
+  // from the reel, is the narrowest place, and the box is what its tether sweeps into.
+  const std::string leg = with_pillar(Vec3(-1.6, 0.0, 5.0));
+  EXPECT_EQ(leg.rfind("the motion (2, 2, 3.5) -> ", 0), 0u) << leg;
+  EXPECT_NE(leg.find("(the tether straight from the reel)"), std::string::npos) << leg;
+  EXPECT_NE(leg.find("the tether sweeps through obstacles[0]"), std::string::npos) << leg;
+  // Beyond the box's edge: the point the tether wraps from is the narrowest, the pillar named.
+  const std::string via = with_pillar(Vec3(-1.3, 0.0, 5.6));
+  EXPECT_EQ(via.rfind("the point beyond the contact at", 0), 0u) << via;
+  EXPECT_NE(via.find("obstacles[1]"), std::string::npos) << via;
 }
 
 TEST(SceneAbout, TranslatesTheSceneAndTakesTheWrappedLengthOffTheLimit) {

@@ -93,6 +93,9 @@ struct ContactReference {
   std::vector<model::Polyline> legs;
   std::vector<std::vector<control::TetherContact>> frames;
   double margin_m = 0.0;  // the least tracking margin of its legs and via points
+  // Where that least margin is set, and why no larger one was left there (for `plan --verbose`:
+  // what a crew would move or accept to get a wider way).
+  std::string narrowest;
 };
 
 // The reference through `corners` with their chains.  Throws Error(kInfeasible) for a corner no
