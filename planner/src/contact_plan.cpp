@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "text_util.hpp"
@@ -92,6 +93,17 @@ std::optional<Violation> CheckPointOnChain(const Scene& scene, const Vec3& p, co
   return std::nullopt;
 }
 
+double ContactSlidePerMetre(const Vec3& before, const Vec3& contact, const Vec3& uav, const Vec3& along) {
+  const Vec3 d = along.normalized(), ca = before - contact, cu = uav - contact;
+  const double la = ca.norm(), lu = cu.norm();
+  if (la < 1e-9 || lu < 1e-9) return 0.0;
+  const double da = d.dot(ca) / la, du = d.dot(cu) / lu;
+  const double stiffness = (1.0 - da * da) / la + (1.0 - du * du) / lu;
+  if (!(stiffness > 1e-12)) return std::numeric_limits<double>::infinity();
+  return std::sqrt(std::max(0.0, 1.0 - du * du)) / (lu * stiffness);
+}
+
+
 namespace {
 
 // A chain's virtual reel, the length wrapped up to it, and the obstacle that holds it.
@@ -164,10 +176,39 @@ double NextLarger(const ContactReferenceOptions& options, double margin_m) {
   return next;
 }
 
+// How close a contact on a box's edge comes to slipping off it while the UAV drifts: its distance
+// from the edge's nearer end less the slide a drift of `drift_m` would make, kept in the reference
+// where it is the least so far (`slide_spare_m`, `slide_note`).  Nearer the end than the slide,
+// the tether slips past the box's corner onto the next edge, a contact the plan does not hold.
+// A pillar's prism edges are not counted: its contact slides round it as one (AssessFlight).
+void NoteSlideRoom(const Scene& scene, const std::vector<model::ContactEdge>& edges, const std::vector<int>& owner,
+                   const Vec3& before, const TetherContact& contact, const Vec3& uav, double drift_m,
+                   const std::string& where, ContactReference& ref) {
+  const int o = owner[static_cast<std::size_t>(contact.edge)];
+  if (scene.obstacles[static_cast<std::size_t>(o)].type != Obstacle::Type::kBox) return;
+  const model::ContactEdge& e = edges[static_cast<std::size_t>(contact.edge)];
+  const Vec3 ab = e.b - e.a;
+  const double length = ab.norm();
+  const double t = std::clamp((contact.at - e.a).dot(ab) / length, 0.0, length);
+  const double room = std::min(t, length - t);
+  const double slide = drift_m * ContactSlidePerMetre(before, contact.at, uav, ab);
+  if (room - slide >= ref.slide_spare_m) return;
+  ref.slide_spare_m = room - slide;
+  ref.slide_note = where + ", the contact at " + Coordinates(contact.at) + " is " + internal::FormatNumber(room) +
+                   " m from the end of its edge of obstacles[" + std::to_string(o) + "]; a drift of " +
+                   internal::FormatNumber(drift_m) + " m would slide it " + internal::FormatNumber(slide) + " m";
+}
+
 // The corners and the via points, each with its chain.  Throws Error(kNoPlan).
 void AddStations(const Scene& scene, const model::Polyline& corners, const std::vector<Chain>& corner_chains,
                  const std::vector<int>& owner, const std::string& source, const ContactReferenceOptions& options,
                  ContactReference& ref) {
+  const std::vector<model::ContactEdge> edges = ContactEdges(scene);
+  const double drift = options.margins_m.empty() ? 0.0 : options.margins_m.front();
+  // Each point's last contact, with the UAV there.
+  auto slide_room = [&](const Chain& chain, std::size_t j, const Vec3& uav, const std::string& where) {
+    NoteSlideRoom(scene, edges, owner, j == 0 ? Vec3::Zero() : chain[j - 1].at, chain[j], uav, drift, where, ref);
+  };
   auto add_point = [&](const Vec3& p, const Chain& chain) {
     ref.points.push_back(p);
     ref.chains.push_back(chain);
@@ -186,8 +227,12 @@ void AddStations(const Scene& scene, const model::Polyline& corners, const std::
                          ViaPointWhy(scene, chain, j, owner, p, larger) + ")";
     }
     ref.margin_m = std::min(ref.margin_m, margin);
+    slide_room(chain, j, p, "at leg " + std::to_string(leg + 1) + "'s point to " + std::string(what) + " the tether");
     add_point(p, Chain(chain.begin(), chain.begin() + static_cast<long>(j)));
   };
+  for (std::size_t i = 0; i < corners.size(); ++i)
+    if (!corner_chains[i].empty())
+      slide_room(corner_chains[i], corner_chains[i].size() - 1, corners[i], "at waypoint " + std::to_string(i + 1));
   add_point(corners.front(), corner_chains.front());
   for (std::size_t i = 0; i + 1 < corners.size(); ++i) {
     const Chain& a = corner_chains[i];
@@ -523,6 +568,9 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
                               internal::FormatNumber(way.ref.margin_m) + " m)";
     if (request.log && !way.ref.narrowest.empty())
       request.log("contacts: " + which + " is narrowest at " + way.ref.narrowest);
+    if (request.log && way.ref.slide_spare_m < 0.0)
+      request.log("contacts: " + which + " may slip off an edge: " + way.ref.slide_note +
+                  ", past the corner onto the next edge");
     bool written = true;
     if (request.safety.trials <= 0) {
       result.warnings.push_back(request.source + ": --safety-trials 0: the contact plan is written without flying it");

@@ -7,10 +7,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/kinematic_plant.hpp"
+#include "tetherplan/model/random.hpp"
+#include "tetherplan/model/tether_chain.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
+#include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/plan.hpp"
 #include "tetherplan/planner/planner.hpp"
 
@@ -276,6 +280,57 @@ TEST(ContactReference, ItsNarrowestPlaceIsNamedWhereTheMarginIsLessThanTheLarges
   const std::string via = with_pillar(Vec3(-1.3, 0.0, 5.6));
   EXPECT_EQ(via.rfind("the point beyond the contact at", 0), 0u) << via;
   EXPECT_NE(via.find("obstacles[1]"), std::string::npos) << via;
+}
+
+TEST(ContactReference, NamesTheContactADriftWouldSlideOffItsBoxEdge) {
+  // cluttered.json's goal (2.38, 4.31, 3.22) is wrapped round box 0's top edge 0.49 m from the
+  // box's corner, and 2 of that plan's 1 200 flights (in the default plant and among obstacles
+  // 3 cm off the map) slid the tether past the corner onto the next edge: the only unplanned
+  // contacts in 10 800 kinematic flights (2026-12-22).  Its reference says so; behind the box the
+  // contacts keep their room.
+  const char* root = std::getenv("TETHERPLAN_SOURCE_DIR");
+  ASSERT_NE(root, nullptr) << "TETHERPLAN_SOURCE_DIR is not set";
+  const std::string file = std::string(root) + "/data/scenes/cluttered.json";
+  const Scene cluttered = ParseSceneJson(ReadTextFile(file), file);
+  const ContactReference slips = BuildContactReference(cluttered, {Vec3(0.0, 1.5, 1.0), Vec3(2.38, 4.31, 3.22)}, "slips");
+  EXPECT_LT(slips.slide_spare_m, 0.0);
+  EXPECT_NE(slips.slide_note.find("at leg 1's point to wrap the tether, the contact at (0.79, 2.51, 1.683) is 0.4935 m "
+                                  "from the end of its edge of obstacles[0]; a drift of 0.8 m would slide it 0.5275 m"),
+            std::string::npos)
+      << slips.slide_note;
+  const ContactReference holds = BuildContactReference(BoxScene(), BehindTheBox(TetherContactMode::kAllow).path, "holds");
+  EXPECT_GE(holds.slide_spare_m, 0.0) << holds.slide_note;
+}
+
+TEST(ContactSlide, IsTheTautContactsDerivativeAlongItsEdge) {
+  // Over seeded random single-edge chains whose contact is well inside its edge: the slide per
+  // metre against central differences of the taut chain's contact (model::TautChain), in the
+  // direction that moves it most (the gradient's norm).
+  model::Rng rng(11);
+  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); };
+  int checked = 0;
+  for (int trial = 0; trial < 400 && checked < 100; ++trial) {
+    const model::ContactEdge edge{Vec3(uniform(-2, 2), uniform(0, 3), uniform(2, 4)), Vec3(uniform(-2, 2), uniform(0, 3), uniform(2, 4))};
+    const Vec3 uav(uniform(-3, 3), uniform(0.5, 4), uniform(5, 8));
+    if ((edge.b - edge.a).norm() < 0.5) continue;
+    const double length = (edge.b - edge.a).norm();
+    auto along = [&](const Vec3& u) { return model::TautChain({edge}, u).at.front() * length; };
+    const model::TetherChain chain = model::TautChain({edge}, uav);
+    if (chain.at.front() < 0.2 || chain.at.front() > 0.8) continue;
+    const double h = 1e-5;
+    Vec3 gradient;
+    for (int k = 0; k < 3; ++k) {
+      Vec3 step = Vec3::Zero();
+      step[k] = h;
+      gradient[k] = (along(uav + step) - along(uav - step)) / (2.0 * h);
+    }
+    const double slide = ContactSlidePerMetre(Vec3::Zero(), chain.contacts.front(), uav, edge.b - edge.a);
+    EXPECT_NEAR(slide, gradient.norm(), 1e-4 * std::max(1.0, gradient.norm())) << "trial " << trial;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 100);
+  // Square across the edge: the lever from the reel, |CA| / (|CA| + |CU|).
+  EXPECT_NEAR(ContactSlidePerMetre(Vec3::Zero(), Vec3(0, 0, 3), Vec3(0, 0, 5), Vec3(1, 0, 0)), 3.0 / 5.0, 1e-12);
 }
 
 TEST(SceneAbout, TranslatesTheSceneAndTakesTheWrappedLengthOffTheLimit) {

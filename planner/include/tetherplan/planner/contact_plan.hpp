@@ -16,6 +16,7 @@
 // docs/planner.md, "Tether contacts", argues the design and gives the measured figures.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -71,6 +72,15 @@ inline constexpr double kContactCompletion = 0.99;
 std::optional<Violation> CheckPointOnChain(const Scene& scene, const Vec3& p,
                                            const std::vector<control::TetherContact>& chain);
 
+// How far a tether's contact on an edge slides along it per metre the UAV moves across the
+// tether (the magnitude of d(contact)/d(UAV) along the edge): the taut chain's contact C on the edge
+// (direction `along`) makes |C - A| + |C - U| stationary, A the point before it on the reel's side
+// (the reel or the contact before) and U the UAV; differentiated in U, the slide is
+// sqrt(1 - (d.u)^2) / (|CU| ((1 - (d.a)^2) / |CA| + (1 - (d.u)^2) / |CU|)), a and u the unit
+// directions from C to A and U: |CA| / (|CA| + |CU|) where the tether crosses the edge square (a
+// lever from the reel), more where it runs along the edge.  Infinite when it runs along it.
+double ContactSlidePerMetre(const Vec3& before, const Vec3& contact, const Vec3& uav, const Vec3& along);
+
 struct ContactReferenceOptions {
   // Via points: this far beyond the contact on the tether's line, the first of these that is valid.
   std::vector<double> standoffs_m = {1.0, 0.75, 1.5, 2.0, 0.5, 2.5, 3.0};
@@ -96,6 +106,13 @@ struct ContactReference {
   // Where that least margin is set, and why no larger one was left there (for `plan --verbose`:
   // what a crew would move or accept to get a wider way).
   std::string narrowest;
+  // The box edge contact nearest to slipping off its edge (ContactSlidePerMetre): its distance from
+  // the edge's nearer end less the slide a drift of the largest margin would make, of each point's
+  // last contact (a corner's, or the one a via point wraps or unwraps); negative: it may slip past
+  // the corner onto the next edge.  `plan --verbose` names it; it does not refuse the way (a rule
+  // that did was tried and not kept: docs/planner.md).
+  double slide_spare_m = std::numeric_limits<double>::infinity();
+  std::string slide_note;
 };
 
 // The reference through `corners` with their chains.  Throws Error(kInfeasible) for a corner no
