@@ -20,15 +20,18 @@
 // the real obstacles, while the executor and its localiser keep the plan's contacts.  0: not flown.
 // --dynamic 1: every plan made for the dynamic plant (`plan --plant data/plants/dynamic.json`) and
 // every flight, verification included, in dynamic plants (its nominal, its band 30 % off).
-// --verbose 1 names each goal's plan or refusal, 2 also writes the scenes and the plans whose
+// --verbose 1 names each goal's plan or refusal, and each plan's least "slip room" per flight (how
+// near a held contact came to the end of its planned box edge: LeastSlipRoom), 2 also writes the scenes and the plans whose
 // flights failed and names every unplanned contact's flight (its seed and index: `simulate PLAN
 // --seed S --trials I+1` flies it again), 3 also logs each way round as its verification flies it,
 // with its narrowest place (`plan --verbose`).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -37,10 +40,13 @@
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/plant_band.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/model/tether_chain.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/contact_chain.hpp"
+#include "tetherplan/planner/contact_plan.hpp"
 #include "tetherplan/planner/planner.hpp"
+#include "tetherplan/planner/safety_verification.hpp"
 
 #include "scene_draws.hpp"
 
@@ -58,7 +64,43 @@ struct Tally {
   std::map<int, double> cte_sum, angle_sum;
   std::map<int, int> stretches;
   std::string first_failure;
+  std::vector<double> slip_room;  // per flight of the plan flown last (LeastSlipRoom)
 };
+
+// How near a flight's tether came to slipping off a planned box edge: over its samples, the least
+// distance of a held contact on a planned box edge from that edge's nearer end, the chain made
+// taut on the edges held at that instant (the flight's wrap and unwrap events) through the ground
+// truth.  +inf when no such contact was held.
+double LeastSlipRoom(const tp::control::FlightRecord& record, const tp::planner::Scene& scene,
+                     const std::vector<tp::model::ContactEdge>& edges, const std::vector<int>& owner,
+                     const std::vector<int>& planned) {
+  double least = std::numeric_limits<double>::infinity();
+  std::vector<int> held;
+  std::size_t next = 0;
+  for (const tp::control::FlightSample& sample : record.samples) {
+    for (; next < record.contact_events.size() && record.contact_events[next].t_s <= sample.t_s + 1e-9; ++next) {
+      const tp::control::ContactEvent& e = record.contact_events[next];
+      if (e.wrapped)
+        held.push_back(e.edge);
+      else if (!held.empty())
+        held.pop_back();
+    }
+    if (held.empty()) continue;
+    std::vector<tp::model::ContactEdge> chain_edges;
+    for (int e : held) chain_edges.push_back(edges[static_cast<std::size_t>(e)]);
+    const tp::model::TetherChain chain = tp::model::TautChain(chain_edges, sample.position);
+    for (std::size_t k = 0; k < held.size(); ++k) {
+      const int e = held[k];
+      if (std::find(planned.begin(), planned.end(), e) == planned.end()) continue;
+      if (scene.obstacles[static_cast<std::size_t>(owner[static_cast<std::size_t>(e)])].type !=
+          tp::planner::Obstacle::Type::kBox)
+        continue;
+      const double length = (edges[static_cast<std::size_t>(e)].b - edges[static_cast<std::size_t>(e)].a).norm();
+      least = std::min(least, length * std::min(chain.at[k], 1.0 - chain.at[k]));
+    }
+  }
+  return least;
+}
 
 // The flight cut where the number of contacts held changes; each piece's metrics.
 void PerSegment(const tp::control::FlightRecord& record, const tp::model::Polyline& reference, Tally& t) {
@@ -98,7 +140,11 @@ void Fly(const tp::planner::Plan& plan, const std::vector<tp::model::PlantParams
   batch.told = nominal_plant;
   batch.flights = tp::planner::TrialsOverBand(0, static_cast<int>(plants.size()), flights, seed, 0);
   for (auto& f : batch.flights) f.keep_samples = true;
+  std::vector<int> owner;  // the same obstacles in the plan's scene and the world (moved, not renumbered)
+  const std::vector<tp::model::ContactEdge> edges = tp::planner::ContactEdges(world ? *world : plan.scene, {}, &owner);
+  const std::vector<int> planned = tp::planner::PlannedEdges(plan.waypoints);
   for (const tp::planner::FlownFlight& f : tp::planner::FlyBatch(batch)) {
+    t.slip_room.push_back(LeastSlipRoom(f.record, plan.scene, edges, owner, planned));
     ++t.flights;
     t.completed += f.record.completed();
     t.collided += f.safety.collided;
@@ -217,6 +263,9 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int goals
     nominal.first_failure.clear();
     perturbed.first_failure.clear();
     off_map.first_failure.clear();
+    nominal.slip_room.clear();
+    perturbed.slip_room.clear();
+    off_map.slip_room.clear();
     Fly(plan, {nominal_plant}, flights, tp::model::DeriveSeed(seed, 1000 + k), nominal);
     Fly(plan, off, flights, tp::model::DeriveSeed(seed, 2000 + k), perturbed);
     if (contact_offset_m > 0.0) {
@@ -232,6 +281,19 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int goals
                    name.c_str(), g.x(), g.y(), g.z(), plan.waypoints.size(), MostContacts(plan),
                    plan.safety.legs.empty() ? 0.0 : plan.safety.legs.front().margin_m,
                    nominal.completed + perturbed.completed - before, 2 * flights);
+    if (verbose) {
+      // How near the plan's flights came to slipping off a planned box edge: the flights' least
+      // room, its quantiles and its lower tail at one flight in 33 333 (as the clearances are read).
+      std::vector<double> room;
+      for (const Tally* t : {&nominal, &perturbed, &off_map})
+        for (double least : t->slip_room)
+          if (std::isfinite(least)) room.push_back(least);
+      if (!room.empty())
+        std::fprintf(stderr, "    slip room on planned box edges (%zu flights): least %.3f m, 1 %% %.3f m, median %.3f m; "
+                     "tail at one flight in 33 333 %.3f m\n",
+                     room.size(), *std::min_element(room.begin(), room.end()), tp::planner::Quantile(room, 0.01),
+                     tp::planner::Quantile(room, 0.5), tp::planner::TailExtrapolation(room, 3e-5, false));
+    }
     if (verbose >= 2 && !(nominal.first_failure + perturbed.first_failure + off_map.first_failure).empty()) {
       // The plan, for `tetherplan simulate` to fly again.
       const std::string file = "contact_flights_" + std::to_string(plans) + ".json";
