@@ -1,7 +1,7 @@
 // Flights of contact plans (issue 22's flight targets): the first N random goals behind obstacles
-// (a straight tether to them is blocked), and of those the ones `plan --tether-contact allow` writes a plan for (verified by
-// its 200 flights over the band, as `plan` does), each plan flown again on other seeds in the
-// kinematic plant and judged with the wrapped tether:
+// (a straight tether to them is blocked), and of those the ones `plan --tether-contact allow` writes a plan for
+// (verified by its 200 flights over the band, as `plan` does), each plan flown again on other seeds in the kinematic
+// plant and judged with the wrapped tether:
 //   - in the default plant, and in plants 30 % off it (model::PlantBand, its nominal left out);
 //   - completed, collided (of which by a wrap round an edge the plan did not plan), ended stuck
 //     or timed out (of which contact_unconfirmed: a planned wrap or unwrap never confirmed);
@@ -21,8 +21,8 @@
 // --dynamic 1: every plan made for the dynamic plant (`plan --plant data/plants/dynamic.json`) and
 // every flight, verification included, in dynamic plants (its nominal, its band 30 % off).
 // --verbose 1 names each goal's plan or refusal, and each plan's least "slip room" per flight (how
-// near a held contact came to the end of its planned box edge: LeastSlipRoom), 2 also writes the scenes and the plans whose
-// flights failed and names every unplanned contact's flight (its seed and index: `simulate PLAN
+// near a held contact came to the end of its planned box edge: LeastSlipRoom), 2 also writes the scenes and the plans
+// whose flights failed and names every unplanned contact's flight (its seed and index: `simulate PLAN
 // --seed S --trials I+1` flies it again), 3 also logs each way round as its verification flies it,
 // with its narrowest place (`plan --verbose`).
 #include <algorithm>
@@ -41,10 +41,10 @@
 #include "tetherplan/model/plant_band.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/model/tether_chain.hpp"
-#include "tetherplan/planner/flight_batch.hpp"
-#include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/contact_chain.hpp"
 #include "tetherplan/planner/contact_plan.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
+#include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/planner.hpp"
 #include "tetherplan/planner/safety_verification.hpp"
 
@@ -162,8 +162,6 @@ void Fly(const tp::planner::Plan& plan, const std::vector<tp::model::PlantParams
       t.first_failure = std::string(tp::control::ToString(f.record.status)) + ": " + f.record.fault;
   }
 }
-
-
 
 // The scene with every obstacle moved `offset` horizontally, each in its own seeded direction: a
 // map a few centimetres off, so that every real contact is off where the plan put it.
@@ -289,7 +287,8 @@ void Measure(const std::string& name, const tp::planner::Scene& scene, int goals
         for (double least : t->slip_room)
           if (std::isfinite(least)) room.push_back(least);
       if (!room.empty())
-        std::fprintf(stderr, "    slip room on planned box edges (%zu flights): least %.3f m, 1 %% %.3f m, median %.3f m; "
+        std::fprintf(stderr,
+                     "    slip room on planned box edges (%zu flights): least %.3f m, 1 %% %.3f m, median %.3f m; "
                      "tail at one flight in 33 333 %.3f m\n",
                      room.size(), *std::min_element(room.begin(), room.end()), tp::planner::Quantile(room, 0.01),
                      tp::planner::Quantile(room, 0.5), tp::planner::TailExtrapolation(room, 3e-5, false));

@@ -171,9 +171,9 @@ BehindObstacles Measure(const std::string& name, const tp::planner::Scene& scene
     const auto allow_begin = std::chrono::steady_clock::now();
     std::string allow_why;
     double way_margin_m = 0.0;
-    const bool allow = plan || (!clear && PlanReaches(scene, g, tp::model::DeriveSeed(seed, static_cast<std::uint64_t>(k)),
-                                                      &allow_why, tp::planner::TetherContactMode::kAllow,
-                                                      &way_margin_m));
+    const bool allow =
+        plan || (!clear && PlanReaches(scene, g, tp::model::DeriveSeed(seed, static_cast<std::uint64_t>(k)), &allow_why,
+                                       tp::planner::TetherContactMode::kAllow, &way_margin_m));
     if (!clear) {
       const double allow_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - allow_begin).count();
       slowest_allow_s = std::max(slowest_allow_s, allow_s);
@@ -236,28 +236,32 @@ int main(int argc, char** argv) {
     behind.push_back(Measure(file.substr(file.find_last_of('/') + 1), scene, goals, seed));
   }
   for (int k = 0; k < held_out; ++k)
-    behind.push_back(Measure("generated " + std::to_string(k), GeneratedScene(tp::model::DeriveSeed(0x7265616368, k), 6.0),
-                             goals, seed));
+    behind.push_back(Measure("generated " + std::to_string(k),
+                             GeneratedScene(tp::model::DeriveSeed(0x7265616368, k), 6.0), goals, seed));
   // Issue 22's time target is on 20 obstacles.
   if (crowded)
-    behind.push_back(
-        Measure("generated, 20 obstacles", GeneratedScene(tp::model::DeriveSeed(0x7265616368, 99), 6.0, 20), goals, seed));
+    behind.push_back(Measure("generated, 20 obstacles",
+                             GeneratedScene(tp::model::DeriveSeed(0x7265616368, 99), 6.0, 20), goals, seed));
   // A flight needs room for its drift: the free-flying UAV held to the same clearance as the
   // contact plans' ways (geometry only, no flights on either side).
   std::printf("\n| scene | goals behind obstacles | free-flying UAV | `plan --tether-contact allow` (of free-flying)");
-  for (double m : kMarginsM) std::printf(" | free-flying, %.1f m clear | contact plans whose way keeps %.1f m (of free-flying)", m, m);
+  for (double m : kMarginsM)
+    std::printf(" | free-flying, %.1f m clear | contact plans whose way keeps %.1f m (of free-flying)", m, m);
   std::printf(" | contact plan time: median, 90th percentile, slowest |\n|---|---|---|---|");
   for (int m = 0; m < kMargins; ++m) std::printf("---|---|");
   std::printf("---|");
   std::printf("\n");
   auto percent = [](int a, int b) { return b > 0 ? 100.0 * a / b : 0.0; };
   for (const BehindObstacles& b : behind) {
-    std::printf("| %s | %d | %d | %d (%.1f %%)", b.scene.c_str(), b.goals, b.free, b.planned, percent(b.planned, b.free));
+    std::printf("| %s | %d | %d | %d (%.1f %%)", b.scene.c_str(), b.goals, b.free, b.planned,
+                percent(b.planned, b.free));
     for (int m = 0; m < kMargins; ++m)
       std::printf(" | %d | %d (%.1f %%)", b.free_at[m], b.planned_at[m], percent(b.planned_at[m], b.free_at[m]));
     std::vector<double> t = b.plan_s;
     std::sort(t.begin(), t.end());
-    auto at = [&](double q) { return t.empty() ? 0.0 : t[std::min(t.size() - 1, static_cast<std::size_t>(q * static_cast<double>(t.size())))]; };
+    auto at = [&](double q) {
+      return t.empty() ? 0.0 : t[std::min(t.size() - 1, static_cast<std::size_t>(q * static_cast<double>(t.size())))];
+    };
     std::printf(" | %.2f, %.2f, %.2f s |\n", at(0.5), at(0.9), t.empty() ? 0.0 : t.back());
   }
   return 0;

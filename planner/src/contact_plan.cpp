@@ -103,7 +103,6 @@ double ContactSlidePerMetre(const Vec3& before, const Vec3& contact, const Vec3&
   return std::sqrt(std::max(0.0, 1.0 - du * du)) / (lu * stiffness);
 }
 
-
 namespace {
 
 // A chain's virtual reel, the length wrapped up to it, and the obstacle that holds it.
@@ -221,9 +220,11 @@ void AddStations(const Scene& scene, const model::Polyline& corners, const std::
                                           Coordinates(chain[j].at) + " to " + what + " the tether from is clear");
     if (margin < ref.margin_m) {
       const double larger = NextLarger(options, margin);
-      ref.narrowest = "the point beyond the contact at " + Coordinates(chain[j].at) + " to " + what + " the tether from";
+      ref.narrowest =
+          "the point beyond the contact at " + Coordinates(chain[j].at) + " to " + what + " the tether from";
       if (larger > 0.0)
-        ref.narrowest += " (at " + internal::FormatNumber(larger) + " m no standoff on the tether's line was clear; this one: " +
+        ref.narrowest += " (at " + internal::FormatNumber(larger) +
+                         " m no standoff on the tether's line was clear; this one: " +
                          ViaPointWhy(scene, chain, j, owner, p, larger) + ")";
     }
     ref.margin_m = std::min(ref.margin_m, margin);

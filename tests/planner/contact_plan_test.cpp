@@ -292,13 +292,15 @@ TEST(ContactReference, NamesTheContactADriftWouldSlideOffItsBoxEdge) {
   ASSERT_NE(root, nullptr) << "TETHERPLAN_SOURCE_DIR is not set";
   const std::string file = std::string(root) + "/data/scenes/cluttered.json";
   const Scene cluttered = ParseSceneJson(ReadTextFile(file), file);
-  const ContactReference slips = BuildContactReference(cluttered, {Vec3(0.0, 1.5, 1.0), Vec3(2.38, 4.31, 3.22)}, "slips");
+  const ContactReference slips =
+      BuildContactReference(cluttered, {Vec3(0.0, 1.5, 1.0), Vec3(2.38, 4.31, 3.22)}, "slips");
   EXPECT_LT(slips.slide_spare_m, 0.0);
   EXPECT_NE(slips.slide_note.find("at leg 1's point to wrap the tether, the contact at (0.79, 2.51, 1.683) is 0.4935 m "
                                   "from the end of its edge of obstacles[0]; a drift of 0.8 m would slide it 0.5275 m"),
             std::string::npos)
       << slips.slide_note;
-  const ContactReference holds = BuildContactReference(BoxScene(), BehindTheBox(TetherContactMode::kAllow).path, "holds");
+  const ContactReference holds =
+      BuildContactReference(BoxScene(), BehindTheBox(TetherContactMode::kAllow).path, "holds");
   EXPECT_GE(holds.slide_spare_m, 0.0) << holds.slide_note;
 }
 
@@ -310,7 +312,8 @@ TEST(ContactSlide, IsTheTautContactsDerivativeAlongItsEdge) {
   auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); };
   int checked = 0;
   for (int trial = 0; trial < 400 && checked < 100; ++trial) {
-    const model::ContactEdge edge{Vec3(uniform(-2, 2), uniform(0, 3), uniform(2, 4)), Vec3(uniform(-2, 2), uniform(0, 3), uniform(2, 4))};
+    const model::ContactEdge edge{Vec3(uniform(-2, 2), uniform(0, 3), uniform(2, 4)),
+                                  Vec3(uniform(-2, 2), uniform(0, 3), uniform(2, 4))};
     const Vec3 uav(uniform(-3, 3), uniform(0.5, 4), uniform(5, 8));
     if ((edge.b - edge.a).norm() < 0.5) continue;
     const double length = (edge.b - edge.a).norm();
