@@ -120,19 +120,31 @@ Frame FrameOf(const Chain& chain, const std::vector<int>& owner) {
   return f;
 }
 
+// The scene a via point beyond chain[j] is checked in: about that contact's virtual reel, the
+// margin asked everywhere (a point of the plan's own choosing: no relief).
+struct ViaScene {
+  Scene about;
+  Vec3 reel = Vec3::Zero();
+};
+ViaScene ViaSceneOf(const Scene& scene, const Chain& chain, std::size_t j, const std::vector<int>& owner,
+                    double margin_m) {
+  const Chain upto(chain.begin(), chain.begin() + static_cast<long>(j) + 1);
+  const Frame f = FrameOf(upto, owner);
+  ViaScene v{SceneAbout(scene, f.reel, f.wrapped_m, f.holder), f.reel};
+  v.about.tracking.margin_m = margin_m;
+  return v;
+}
+
 // The point where the tether, coming from the contact before `chain[j]`, runs straight through it
 // `standoff` beyond: the first standoff valid for the UAV about that contact.
 bool ViaPoint(const Scene& scene, const Chain& chain, std::size_t j, const std::vector<int>& owner,
               const ContactReferenceOptions& options, double margin_m, Vec3* via) {
   const Vec3 before = j == 0 ? Vec3::Zero() : chain[j - 1].at;
   const Vec3 direction = (chain[j].at - before).normalized();
-  const Chain upto(chain.begin(), chain.begin() + static_cast<long>(j) + 1);
-  const Frame f = FrameOf(upto, owner);
-  Scene about = SceneAbout(scene, f.reel, f.wrapped_m, f.holder);
-  about.tracking.margin_m = margin_m;  // a point of the plan's own choosing: no relief
+  const ViaScene v = ViaSceneOf(scene, chain, j, owner, margin_m);
   for (double d : options.standoffs_m) {
     const Vec3 p = chain[j].at + d * direction;
-    if (!CheckPoint(about, p - f.reel)) {
+    if (!CheckPoint(v.about, p - v.reel)) {
       *via = p;
       return true;
     }
@@ -158,12 +170,9 @@ bool ViaPointWithMargin(const Scene& scene, const Chain& chain, std::size_t j, c
 // Why the via point `via` beyond chain[j] would not be valid at `margin_m`.
 std::string ViaPointWhy(const Scene& scene, const Chain& chain, std::size_t j, const std::vector<int>& owner,
                         const Vec3& via, double margin_m) {
-  const Chain upto(chain.begin(), chain.begin() + static_cast<long>(j) + 1);
-  const Frame f = FrameOf(upto, owner);
-  Scene about = SceneAbout(scene, f.reel, f.wrapped_m, f.holder);
-  about.tracking.margin_m = margin_m;
-  const auto v = CheckPoint(about, via - f.reel);
-  return v ? v->message : "no standoff on the tether's line valid";
+  const ViaScene v = ViaSceneOf(scene, chain, j, owner, margin_m);
+  const auto broken = CheckPoint(v.about, via - v.reel);
+  return broken ? broken->message : "no standoff on the tether's line valid";
 }
 
 // The next larger margin than `margin_m` in the options' list (the one that did not leave the
@@ -200,9 +209,8 @@ void NoteSlideRoom(const Scene& scene, const std::vector<model::ContactEdge>& ed
 
 // The corners and the via points, each with its chain.  Throws Error(kNoPlan).
 void AddStations(const Scene& scene, const model::Polyline& corners, const std::vector<Chain>& corner_chains,
-                 const std::vector<int>& owner, const std::string& source, const ContactReferenceOptions& options,
-                 ContactReference& ref) {
-  const std::vector<model::ContactEdge> edges = ContactEdges(scene);
+                 const std::vector<model::ContactEdge>& edges, const std::vector<int>& owner, const std::string& source,
+                 const ContactReferenceOptions& options, ContactReference& ref) {
   const double drift = options.margins_m.empty() ? 0.0 : options.margins_m.front();
   // Each point's last contact, with the UAV there.
   auto slide_room = [&](const Chain& chain, std::size_t j, const Vec3& uav, const std::string& where) {
@@ -302,7 +310,7 @@ ContactReference BuildContactReference(const Scene& scene, const model::Polyline
                                        const ContactReferenceOptions& options) {
   const ContactGraph graph(scene);
   std::vector<int> owner;
-  ContactEdges(scene, {}, &owner);
+  const std::vector<model::ContactEdge> edges = ContactEdges(scene, {}, &owner);
   std::vector<Chain> corner_chains;
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const std::vector<ContactGraph::Chain> ways = graph.ChainsTo(corners[i], options.way + 1);
@@ -315,7 +323,7 @@ ContactReference BuildContactReference(const Scene& scene, const model::Polyline
   // get the small ones); the reference's margin is the least of them.
   ContactReference ref;
   ref.margin_m = options.margins_m.empty() ? 0.0 : options.margins_m.front();
-  AddStations(scene, corners, corner_chains, owner, source, options, ref);
+  AddStations(scene, corners, corner_chains, edges, owner, source, options, ref);
   for (std::size_t k = 0; k + 1 < ref.points.size(); ++k) ref.legs.push_back(PlanLeg(scene, owner, source, options, k, ref));
   return ref;
 }
