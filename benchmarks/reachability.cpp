@@ -21,8 +21,11 @@
 // costs, apart from what the drift costs any UAV that localises as this one does.
 //
 // Usage: tetherplan_reachability [--goals N] [--seed S] [--scene FILE.json]... [--held-out K] [--crowded 0|1]
+//        [--write DIR]
 // (default: 100 goals per scene, seed 1, data/scenes/cluttered.json, one generated scene and one
-// generated with 20 obstacles).
+// generated with 20 obstacles).  --write DIR: each scene as DIR/scene_K.json and its goals behind
+// the obstacles as DIR/goals_K.csv (x,y,z), so that any plan timed here can be made again as a
+// command: `tetherplan plan` of the start and the goal, `--scene DIR/scene_K.json --tether-contact allow`.
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -38,6 +41,7 @@
 #include <vector>
 
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/file_output.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/contact_chain.hpp"
 #include "tetherplan/planner/detour.hpp"
@@ -142,8 +146,13 @@ struct BehindObstacles {
   std::vector<double> plan_s;  // each contact plan's time, `plan --tether-contact allow` without its flights
 };
 
+// --write DIR: the scenes measured and their goals behind the obstacles, numbered in order.
+std::string write_dir;
+int scenes_written = 0;
+
 BehindObstacles Measure(const std::string& name, const tp::planner::Scene& scene, int n, std::uint64_t seed) {
   BehindObstacles behind;
+  std::string goals_csv = "x,y,z\n";
   behind.scene = name;
   const auto begin = std::chrono::steady_clock::now();
   const std::vector<Vec3> goals = DrawGoals(scene, n, seed);
@@ -183,6 +192,9 @@ BehindObstacles Measure(const std::string& name, const tp::planner::Scene& scene
       std::fprintf(stderr, "%s: goal (%.2f, %.2f, %.2f) refused with contacts allowed: %s\n", name.c_str(), g.x(),
                    g.y(), g.z(), (clear ? why : allow_why).c_str());
     if (!clear) {
+      char line[96];
+      std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g\n", g.x(), g.y(), g.z());
+      goals_csv += line;
       ++behind.goals;
       behind.free += free;
       behind.planned += allow;
@@ -198,6 +210,13 @@ BehindObstacles Measure(const std::string& name, const tp::planner::Scene& scene
     planned_not_untethered += plan && !free;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  if (!write_dir.empty()) {
+    const std::string k = std::to_string(scenes_written++);
+    tp::model::WriteFileAtomically(write_dir + "/scene_" + k + ".json", tp::planner::SceneToJson(scene));
+    tp::model::WriteFileAtomically(write_dir + "/goals_" + k + ".csv", goals_csv);
+    std::fprintf(stderr, "%s: written as %s/scene_%s.json, its goals behind obstacles %s/goals_%s.csv\n", name.c_str(),
+                 write_dir.c_str(), k.c_str(), write_dir.c_str(), k.c_str());
+  }
   std::printf("| %s | %zu | %d | %.1f %% | %.1f %% | %.1f %% | %.1f %% | %d | %.1f %% (%.1f %%, up to %d contacts) | "
               "%.1f %% (%.1f %%), slowest %.2f s | %zu points, %.2f s | %.0f s |\n",
               name.c_str(), scene.obstacles.size(), n, 100.0 * straight_clear / n, 100.0 * planned / n,
@@ -222,6 +241,8 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--scene")) scene_files.push_back(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--held-out")) held_out = std::max(0, std::atoi(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--crowded")) crowded = std::atoi(argv[i + 1]) != 0;
+    else if (!std::strcmp(argv[i], "--write"))
+      write_dir = argv[i + 1];
   }
   if (scene_files.empty()) scene_files.push_back(std::string(TETHERPLAN_SOURCE_DIR) + "/data/scenes/cluttered.json");
   tp::planner::ConfigureOmpl(seed);

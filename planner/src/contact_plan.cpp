@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "text_util.hpp"
 
 #include "tetherplan/control/executor.hpp"
+#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
@@ -160,7 +162,7 @@ namespace {
 bool ViaPointWithMargin(const Scene& scene, const Chain& chain, std::size_t j, const std::vector<int>& owner,
                         const ContactReferenceOptions& options, Vec3* via, double* margin_m) {
   for (double m : options.margins_m)
-    if (ViaPoint(scene, chain, j, owner, options, m, via)) {
+    if (m >= options.least_margin_m && ViaPoint(scene, chain, j, owner, options, m, via)) {
       *margin_m = m;
       return true;
     }
@@ -173,6 +175,16 @@ std::string ViaPointWhy(const Scene& scene, const Chain& chain, std::size_t j, c
   const ViaScene v = ViaSceneOf(scene, chain, j, owner, margin_m);
   const auto broken = CheckPoint(v.about, via - v.reel);
   return broken ? broken->message : "no standoff on the tether's line valid";
+}
+
+// What a refusal says when the margins stopped short of 0 (ContactReferenceOptions::least_margin_m).
+std::string LeastNote(const ContactReferenceOptions& options) {
+  if (!(options.least_margin_m > 0.0)) return "";
+  double least = std::numeric_limits<double>::infinity();
+  for (double m : options.margins_m)
+    if (m >= options.least_margin_m) least = std::min(least, m);
+  return " keeping " + internal::FormatNumber(least) + " m, the least margin flown (the localiser's 95 % error in " +
+         "the plant planned for is " + internal::FormatNumber(options.least_margin_m) + " m)";
 }
 
 // The next larger margin than `margin_m` in the options' list (the one that did not leave the
@@ -224,8 +236,9 @@ void AddStations(const Scene& scene, const model::Polyline& corners, const std::
     Vec3 p;
     double margin = 0.0;
     if (!ViaPointWithMargin(scene, chain, j, owner, options, &p, &margin))
-      throw Error(ErrorKind::kNoPlan, source + ": leg " + std::to_string(leg + 1) + ": no point beyond the contact at " +
-                                          Coordinates(chain[j].at) + " to " + what + " the tether from is clear");
+      throw Error(ErrorKind::kNoPlan, source + ": leg " + std::to_string(leg + 1) +
+                                          ": no point beyond the contact at " + Coordinates(chain[j].at) + " to " +
+                                          what + " the tether from is clear" + LeastNote(options));
     if (margin < ref.margin_m) {
       const double larger = NextLarger(options, margin);
       ref.narrowest =
@@ -255,11 +268,22 @@ void AddStations(const Scene& scene, const model::Polyline& corners, const std::
   }
 }
 
+// One leg of the reference, planned on its own (PlanLeg): its path, the margin it keeps, the chain
+// whose last contact is its virtual reel, where it is narrow and why the next larger margin failed.
+struct PlannedLeg {
+  model::Polyline path;
+  double margin_m = 0.0;
+  Chain frame;
+  std::string narrowest;       // "the motion a -> b ..." with why the margin above failed (when not the largest)
+  std::optional<Error> error;  // no margin left one: Error(kNoPlan)
+};
+
 // Leg k of the reference about its virtual reel: straight where valid, else a detour in the reel's
 // scene, with the largest of the margins that leaves one (a detour at a margin that may not be
-// the last tries for at most 0.3 s).  Throws Error(kNoPlan).
-model::Polyline PlanLeg(const Scene& scene, const std::vector<int>& owner, const std::string& source,
-                        const ContactReferenceOptions& options, std::size_t k, ContactReference& ref) {
+// the last tries for at most 0.3 s).  It reads only the reference's points and chains, so the legs
+// can be planned at once, each on its own seed (7000 + k).
+PlannedLeg PlanLeg(const Scene& scene, const std::vector<int>& owner, const std::string& source,
+                   const ContactReferenceOptions& options, std::size_t k, const ContactReference& ref) {
   const Chain& frame = ref.chains[k].size() > ref.chains[k + 1].size() ? ref.chains[k] : ref.chains[k + 1];
   const Frame f = FrameOf(frame, owner);
   const Vec3 a = ref.points[k] - f.reel, b = ref.points[k + 1] - f.reel;
@@ -271,6 +295,7 @@ model::Polyline PlanLeg(const Scene& scene, const std::vector<int>& owner, const
   std::string why, straight_why;
   for (std::size_t m = 0; m < options.margins_m.size(); ++m) {
     const double margin = options.margins_m[m];
+    if (margin < options.least_margin_m) continue;
     const Scene about = InflateScene(seen, margin, a, b);
     model::Polyline leg = {ref.points[k], ref.points[k + 1]};
     const std::optional<Violation> straight = CheckMotion(about, a, b);
@@ -287,30 +312,45 @@ model::Polyline PlanLeg(const Scene& scene, const std::vector<int>& owner, const
       leg.clear();
       for (const Vec3& p : r.path) leg.push_back(p + f.reel);
     }
-    if (margin < ref.margin_m) {
-      ref.narrowest = "the motion " + Coordinates(ref.points[k]) + " -> " + Coordinates(ref.points[k + 1]) +
-                      (frame.empty() ? std::string(" (the tether straight from the reel)")
-                                     : " about the contact at " + Coordinates(f.reel));
-      if (m > 0)
-        ref.narrowest += " (at " + internal::FormatNumber(options.margins_m[m - 1]) +
-                         " m no detour was found; the straight motion: " + straight_why + ")";
-    }
-    ref.margin_m = std::min(ref.margin_m, margin);
-    ref.frames.push_back(frame);
-    return leg;
+    PlannedLeg out;
+    out.path = std::move(leg);
+    out.margin_m = margin;
+    out.frame = frame;
+    out.narrowest = "the motion " + Coordinates(ref.points[k]) + " -> " + Coordinates(ref.points[k + 1]) +
+                    (frame.empty() ? std::string(" (the tether straight from the reel)")
+                                   : " about the contact at " + Coordinates(f.reel));
+    if (m > 0)
+      out.narrowest += " (at " + internal::FormatNumber(options.margins_m[m - 1]) +
+                       " m no detour was found; the straight motion: " + straight_why + ")";
+    return out;
   }
-  throw Error(ErrorKind::kNoPlan, source + ": the motion " + Coordinates(ref.points[k]) + " -> " +
-                                      Coordinates(ref.points[k + 1]) + " about the contact at " + Coordinates(f.reel) +
-                                      ": no detour (" + why + ")");
+  PlannedLeg out;
+  const std::string about =
+      frame.empty() ? " (the tether straight from the reel)" : " about the contact at " + Coordinates(f.reel);
+  out.error = Error(ErrorKind::kNoPlan, source + ": the motion " + Coordinates(ref.points[k]) + " -> " +
+                                            Coordinates(ref.points[k + 1]) + about + ": no detour" +
+                                            LeastNote(options) + " (" + why + ")");
+  return out;
 }
 
 }  // namespace
 
-ContactReference BuildContactReference(const Scene& scene, const model::Polyline& corners, const std::string& source,
-                                       const ContactReferenceOptions& options) {
-  const ContactGraph graph(scene);
+namespace {
+
+// A reference with its via points placed and its legs not yet planned (BuildContactReference in
+// two steps, so that the legs of several ways round can be planned on the cores together).
+struct StationedReference {
+  ContactReference ref;
   std::vector<int> owner;
-  const std::vector<model::ContactEdge> edges = ContactEdges(scene, {}, &owner);
+};
+
+// The corners' chains (the options' way round) and the via points.  Throws Error(kInfeasible) for
+// a corner no chain reaches, Error(kNoPlan) for a via point that is nowhere clear.
+StationedReference PlaceStations(const Scene& scene, const model::Polyline& corners, const std::string& source,
+                                 const ContactReferenceOptions& options) {
+  const ContactGraph graph(scene);
+  StationedReference out;
+  const std::vector<model::ContactEdge> edges = ContactEdges(scene, {}, &out.owner);
   std::vector<Chain> corner_chains;
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const std::vector<ContactGraph::Chain> ways = graph.ChainsTo(corners[i], options.way + 1);
@@ -321,11 +361,84 @@ ContactReference BuildContactReference(const Scene& scene, const model::Polyline
   }
   // Each via point and each leg with the largest margin that leaves it (the tight places alone
   // get the small ones); the reference's margin is the least of them.
-  ContactReference ref;
-  ref.margin_m = options.margins_m.empty() ? 0.0 : options.margins_m.front();
-  AddStations(scene, corners, corner_chains, edges, owner, source, options, ref);
-  for (std::size_t k = 0; k + 1 < ref.points.size(); ++k) ref.legs.push_back(PlanLeg(scene, owner, source, options, k, ref));
-  return ref;
+  out.ref.margin_m = options.margins_m.empty() ? 0.0 : options.margins_m.front();
+  AddStations(scene, corners, corner_chains, edges, out.owner, source, options, out.ref);
+  return out;
+}
+
+// The legs taken in order, as planning them one after another would: the first left without a
+// way refuses the reference (throws its Error(kNoPlan)), the first at a new least margin is where
+// the reference is narrowest.
+ContactReference TakeLegs(StationedReference&& stationed, std::vector<PlannedLeg>&& legs) {
+  ContactReference& ref = stationed.ref;
+  for (PlannedLeg& leg : legs) {
+    if (leg.error) throw *leg.error;
+    if (leg.margin_m < ref.margin_m) ref.narrowest = std::move(leg.narrowest);
+    ref.margin_m = std::min(ref.margin_m, leg.margin_m);
+    ref.frames.push_back(std::move(leg.frame));
+    ref.legs.push_back(std::move(leg.path));
+  }
+  return std::move(ref);
+}
+
+// The legs of several stationed references (each with its options), planned together on the
+// available cores (inside a worker, one after another): each leg is independent of the others, its
+// own seed and scene, and most of its time is its OMPL detours' time limits.  legs[r][k] is leg k
+// of reference r.
+std::vector<std::vector<PlannedLeg>> PlanLegs(const Scene& scene, const std::string& source,
+                                              const std::vector<const StationedReference*>& refs,
+                                              const std::vector<const ContactReferenceOptions*>& options) {
+  std::vector<std::vector<PlannedLeg>> legs(refs.size());
+  std::vector<std::pair<std::size_t, std::size_t>> jobs;
+  for (std::size_t r = 0; r < refs.size(); ++r) {
+    legs[r].resize(refs[r]->ref.points.size() - 1);
+    for (std::size_t k = 0; k < legs[r].size(); ++k) jobs.emplace_back(r, k);
+  }
+  control::ParallelFor(static_cast<int>(jobs.size()), [&](int j) {
+    const auto [r, k] = jobs[static_cast<std::size_t>(j)];
+    legs[r][k] = PlanLeg(scene, refs[r]->owner, source, *options[r], k, refs[r]->ref);
+  });
+  return legs;
+}
+
+}  // namespace
+
+std::vector<std::vector<int>> ContactEdgesOf(const ContactReference& ref) {
+  std::vector<std::vector<int>> out;
+  for (const Chain& chain : ref.chains) {
+    out.emplace_back();
+    for (const TetherContact& c : chain) out.back().push_back(c.edge);
+  }
+  return out;
+}
+
+double LeastFlownMarginM(const model::PlantParams& plant) { return 2.7955 * plant.localisation_drift_std_m; }
+
+std::vector<std::size_t> FlightOrder(const std::vector<const ContactReference*>& flown,
+                                     const std::vector<const ContactReference*>& pending) {
+  std::vector<std::size_t> order(pending.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return pending[a]->margin_m > pending[b]->margin_m; });
+  std::vector<const ContactReference*> queued = flown;
+  std::vector<std::size_t> out;
+  for (std::size_t i : order) {
+    const auto edges = ContactEdgesOf(*pending[i]);
+    const bool covered = std::any_of(queued.begin(), queued.end(), [&](const ContactReference* q) {
+      return q->margin_m >= pending[i]->margin_m && ContactEdgesOf(*q) == edges;
+    });
+    if (covered) continue;
+    queued.push_back(pending[i]);
+    out.push_back(i);
+  }
+  return out;
+}
+
+ContactReference BuildContactReference(const Scene& scene, const model::Polyline& corners, const std::string& source,
+                                       const ContactReferenceOptions& options) {
+  StationedReference stationed = PlaceStations(scene, corners, source, options);
+  std::vector<std::vector<PlannedLeg>> legs = PlanLegs(scene, source, {&stationed}, {&options});
+  return TakeLegs(std::move(stationed), std::move(legs.front()));
 }
 
 control::WaypointList SpaceContactReference(const ContactReference& ref, const Scene& scene, double interval_m,
@@ -478,59 +591,72 @@ PlanResult ContactPlanOf(const PlanRequest& request, const model::Polyline& corn
   return result;
 }
 
-// A reference's chains, for telling two ways round apart.
-std::vector<std::vector<int>> EdgesOf(const ContactReference& ref) {
-  std::vector<std::vector<int>> out;
-  for (const Chain& chain : ref.chains) {
-    out.emplace_back();
-    for (const TetherContact& c : chain) out.back().push_back(c.edge);
-  }
-  return out;
-}
-
 // One way round the obstacles (ContactGraph::ChainsTo's `way`), its reference.
 struct Way {
   std::size_t way = 0;
   ContactReference ref;
 };
 
-// Ways in order of their references' margins, the widest first (a stable sort keeps the shorter
-// way first where they are equal).
-void SortWidestFirst(std::vector<Way>& ways) {
-  std::stable_sort(ways.begin(), ways.end(), [](const Way& a, const Way& b) { return a.ref.margin_m > b.ref.margin_m; });
-}
-
 // The ways round the obstacles that leave a reference, distinct, built as they are asked for.
 class WaysRound {
  public:
   WaysRound(const PlanRequest& request, const model::Polyline& corners) : request_(request), corners_(corners) {}
 
-  // Ways [next, to) built, those that leave a reference and differ from every one before returned
-  // in order of their references' margins (the shorter first where equal); why each other one left
-  // none in refused().  Throws a corner's Error(kInfeasible) (no chain reaches it: no way will).
+  // Ways [next, to) built, those that leave a reference returned in order (QueueWays puts them in
+  // FlightOrder); why each other one left none in refused().  Throws a corner's Error(kInfeasible)
+  // (no chain reaches it: no way will).
   std::vector<Way> Build(std::size_t to) {
-    std::vector<Way> out;
-    for (; next_ < to && next_ < kContactWays; ++next_) {
+    // Every way's via points first, then all their legs on the cores together, then each way taken
+    // in order as building them one after another would.
+    struct Pending {
+      std::size_t way = 0;
       ContactReferenceOptions options;
-      options.detour = request_.detour;
-      options.detour.seed = model::DeriveSeed(request_.seed, next_ == 0 ? 70 : 7000 + next_);
-      options.way = next_;
+      std::optional<StationedReference> stationed;
+      std::optional<Error> refusal;  // Error(kNoPlan) placing its via points
+    };
+    std::vector<Pending> pending;
+    for (; next_ < to && next_ < kContactWays; ++next_) {
+      Pending p;
+      p.way = next_;
+      p.options.detour = request_.detour;
+      p.options.detour.seed = model::DeriveSeed(request_.seed, next_ == 0 ? 70 : 7000 + next_);
+      p.options.way = next_;
+      if (request_.safety.trials > 0) p.options.least_margin_m = LeastFlownMarginM(request_.plant);
       try {
-        ContactReference ref = BuildContactReference(request_.scene, corners_, request_.source, options);
-        const auto edges = EdgesOf(ref);
-        if (std::find(seen_.begin(), seen_.end(), edges) != seen_.end()) continue;
-        seen_.push_back(edges);
-        out.push_back({next_, std::move(ref)});
+        p.stationed = PlaceStations(request_.scene, corners_, request_.source, p.options);
       } catch (const Error& e) {
         if (e.kind() != ErrorKind::kNoPlan) throw;
-        if (next_ == 0) shortest_ = e;
-        refused_.push_back("way " + std::to_string(next_ + 1) + ": " + e.what());
+        p.refusal = e;
+      }
+      pending.push_back(std::move(p));
+    }
+    std::vector<const StationedReference*> refs;
+    std::vector<const ContactReferenceOptions*> options;
+    for (const Pending& p : pending)
+      if (p.stationed) {
+        refs.push_back(&*p.stationed);
+        options.push_back(&p.options);
+      }
+    std::vector<std::vector<PlannedLeg>> legs = PlanLegs(request_.scene, request_.source, refs, options);
+    std::vector<Way> out;
+    std::size_t r = 0;
+    for (Pending& p : pending) {
+      try {
+        if (p.refusal) throw *p.refusal;
+        ContactReference ref = TakeLegs(std::move(*p.stationed), std::move(legs[r++]));
+        const auto edges = ContactEdgesOf(ref);
+        if (std::find(seen_.begin(), seen_.end(), edges) == seen_.end()) seen_.push_back(edges);
+        out.push_back({p.way, std::move(ref)});
+      } catch (const Error& e) {
+        if (e.kind() != ErrorKind::kNoPlan) throw;
+        if (p.way == 0) shortest_ = e;
+        refused_.push_back("way " + std::to_string(p.way + 1) + ": " + e.what());
       }
     }
-    SortWidestFirst(out);
     return out;
   }
   bool exhausted() const { return next_ >= kContactWays; }
+  // How many different ways round (their contacts' edges) left a reference.
   std::size_t planned() const { return seen_.size(); }
   // The shortest way's own refusal, when no way left a reference.
   const std::optional<Error>& shortest_refusal() const { return shortest_; }
@@ -544,6 +670,18 @@ class WaysRound {
   std::optional<Error> shortest_;
   std::vector<std::string> refused_;
 };
+
+// The ways not yet flown (queue[flown...]) and `more` queued after the ways flown, in FlightOrder.
+void QueueWays(std::vector<Way>& queue, std::size_t flown, std::vector<Way>&& more) {
+  std::vector<Way> pending(std::make_move_iterator(queue.begin() + static_cast<long>(flown)),
+                           std::make_move_iterator(queue.end()));
+  queue.resize(flown);
+  pending.insert(pending.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+  std::vector<const ContactReference*> flown_refs, pending_refs;
+  for (const Way& w : queue) flown_refs.push_back(&w.ref);
+  for (const Way& w : pending) pending_refs.push_back(&w.ref);
+  for (std::size_t i : FlightOrder(flown_refs, pending_refs)) queue.push_back(std::move(pending[i]));
+}
 
 }  // namespace
 
@@ -560,13 +698,10 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
   // say) is kept while the others are tried: the first that completes kContactCompletion of them
   // is written, else the one that completed most.
   WaysRound ways(request, corners);
-  std::vector<Way> queue = ways.Build(1);
+  std::vector<Way> queue;
+  QueueWays(queue, 0, ways.Build(1));
   const double top = ContactReferenceOptions{}.margins_m.front();
-  if (queue.empty() || queue.front().ref.margin_m < top) {
-    std::vector<Way> more = ways.Build(kContactWays);
-    queue.insert(queue.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
-    SortWidestFirst(queue);
-  }
+  if (queue.empty() || queue.front().ref.margin_m < top) QueueWays(queue, 0, ways.Build(kContactWays));
   if (queue.empty() && ways.shortest_refusal()) throw *ways.shortest_refusal();
   std::vector<std::string>& refused = ways.refused();
   std::optional<PlanResult> most_complete;
@@ -599,10 +734,7 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
       most_complete = std::move(result);
       break;
     }
-    if (q + 1 == queue.size() && !ways.exhausted()) {
-      std::vector<Way> more = ways.Build(kContactWays);
-      queue.insert(queue.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
-    }
+    if (q + 1 == queue.size() && !ways.exhausted()) QueueWays(queue, queue.size(), ways.Build(kContactWays));
   }
   if (most_complete) {  // the way written, or the most complete of those that kept clear
     PlanResult& result = *most_complete;

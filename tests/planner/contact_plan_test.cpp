@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <optional>
 
+#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/kinematic_plant.hpp"
 #include "tetherplan/model/random.hpp"
@@ -302,6 +304,109 @@ TEST(ContactReference, NamesTheContactADriftWouldSlideOffItsBoxEdge) {
   const ContactReference holds =
       BuildContactReference(BoxScene(), BehindTheBox(TetherContactMode::kAllow).path, "holds");
   EXPECT_GE(holds.slide_spare_m, 0.0) << holds.slide_note;
+}
+
+// Behind the box and on along it (four corners; legs with the tether from the reel and about the
+// box's edge, some of them detours): planned with its legs on the cores (the default) and inside a
+// worker, where they are planned one after another; the same reference either way.  (The box alone
+// leaves every leg a quick detour or a straight motion at the largest margin: nothing here is near a
+// detour's time limit, which a loaded machine could cross.)
+TEST(ContactReference, PlannedOnTheCoresItIsTheReferencePlannedOneLegAfterAnother) {
+  const model::Polyline corners = {Vec3(2.0, 2.0, 3.5), Vec3(0.0, 2.0, 6.0), Vec3(-1.0, 2.0, 7.0), Vec3(1.0, 2.5, 8.0)};
+  const ContactReference together = BuildContactReference(BoxScene(), corners, "box");
+  std::optional<ContactReference> alone;
+  control::ParallelFor(1, [&](int) { alone = BuildContactReference(BoxScene(), corners, "box"); });
+  ASSERT_TRUE(alone);
+  ASSERT_GE(together.legs.size(), 4u);
+  EXPECT_TRUE(std::any_of(together.legs.begin(), together.legs.end(),
+                          [](const model::Polyline& leg) { return leg.size() > 2; }));  // a detour
+  EXPECT_EQ(together.points, alone->points);
+  EXPECT_EQ(ContactEdgesOf(together), ContactEdgesOf(*alone));
+  EXPECT_EQ(together.legs, alone->legs);
+  ASSERT_EQ(together.frames.size(), alone->frames.size());
+  for (std::size_t k = 0; k < together.frames.size(); ++k)
+    EXPECT_EQ(together.frames[k].size(), alone->frames[k].size());
+  EXPECT_EQ(together.margin_m, alone->margin_m);
+  EXPECT_EQ(together.narrowest, alone->narrowest);
+}
+
+// The pillar scenes above keep less than the localiser's 95 % error: 0.1 m on a leg beside the box,
+// 0.3 m at the point the tether wraps from.  A way that will be flown is refused there, naming the
+// least margin flown; the point is flown with a localiser a quarter as drifty.
+TEST(ContactReference, NarrowerThanTheLeastMarginFlownItIsRefusedNamingThatMargin) {
+  const model::Polyline corners = BehindTheBox(TetherContactMode::kAllow).path;
+  const double least = LeastFlownMarginM(model::PlantParams{});
+  struct Place {
+    Vec3 base;
+    const char* refusal;
+  };
+  for (const Place& place : {Place{Vec3(-1.6, 0.0, 5.0), "pillar: the motion (2, 2, 3.5) -> "},
+                             Place{Vec3(-1.3, 0.0, 5.6), "pillar: leg 1: no point beyond the contact at "}}) {
+    Scene scene = BoxScene();
+    scene.obstacles.push_back(Obstacle::Cylinder(place.base, 0.3, 3.0));
+    ContactReferenceOptions options;
+    EXPECT_LT(BuildContactReference(scene, corners, "pillar", options).margin_m, least);
+    options.least_margin_m = least;
+    try {
+      BuildContactReference(scene, corners, "pillar", options);
+      ADD_FAILURE() << "a way narrower than " << least << " m was planned to be flown";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(e.kind(), ErrorKind::kNoPlan);
+      EXPECT_EQ(what.rfind(place.refusal, 0), 0u) << what;
+      EXPECT_NE(what.find("keeping 0.4 m, the least margin flown (the localiser's 95 % error in the plant planned "
+                          "for is 0.3914 m)"),
+                std::string::npos)
+          << what;
+    }
+  }
+  // The point the tether wraps from keeps 0.3 m (a point check, no detour): a localiser whose 95 %
+  // error is 0.098 m flies it.
+  Scene scene = BoxScene();
+  scene.obstacles.push_back(Obstacle::Cylinder(Vec3(-1.3, 0.0, 5.6), 0.3, 3.0));
+  model::PlantParams precise;
+  precise.localisation_drift_std_m = 0.035;
+  ContactReferenceOptions options;
+  options.least_margin_m = LeastFlownMarginM(precise);
+  const ContactReference flown = BuildContactReference(scene, corners, "pillar", options);
+  EXPECT_GE(flown.margin_m, options.least_margin_m);
+  EXPECT_NE(flown.narrowest.find("the point beyond the contact at"), std::string::npos) << flown.narrowest;
+}
+
+// LeastFlownMarginM is the 95th percentile of the localiser's 3-D error: of 200 000 seeded draws of
+// an isotropic Gaussian offset with the plant's drift per axis, 95 % fall within it.
+TEST(ContactReference, TheLeastMarginFlownIsTheLocalisersNinetyFifthPercentile) {
+  const model::PlantParams plant;
+  const double least = LeastFlownMarginM(plant);
+  EXPECT_GT(least, 0.3);
+  EXPECT_LE(least, 0.4);  // the paper's 0.4 m, "the best localization accuracy achievable"
+  model::Rng rng(11);
+  int within = 0;
+  constexpr int kDraws = 200000;
+  for (int i = 0; i < kDraws; ++i) {
+    const Vec3 e(rng.StandardNormal(), rng.StandardNormal(), rng.StandardNormal());
+    within += e.norm() * plant.localisation_drift_std_m <= least;
+  }
+  EXPECT_NEAR(static_cast<double>(within) / kDraws, 0.95, 0.002);
+}
+
+// Two ways with the same contacts: the wider is flown, the narrower not; a way with other contacts
+// is flown in its turn; one flown already covers a narrower one with its contacts.
+TEST(ContactPlan, AWayIsFlownUnlessOneAsWideHoldsItsContacts) {
+  auto way = [](std::vector<int> edges, double margin_m) {
+    ContactReference r;
+    r.margin_m = margin_m;
+    r.chains.emplace_back();  // the start, seeing the reel
+    r.chains.emplace_back();
+    for (int e : edges) r.chains.back().push_back(control::TetherContact{e, Vec3::Zero()});
+    return r;
+  };
+  const ContactReference narrow = way({4}, 0.3), other = way({7}, 0.5), wide = way({4}, 0.6), top = way({4, 9}, 0.8);
+  EXPECT_EQ(FlightOrder({}, {&narrow, &other, &wide, &top}), (std::vector<std::size_t>{3, 2, 1}));
+  EXPECT_EQ(FlightOrder({&wide}, {&narrow, &other}), (std::vector<std::size_t>{1}));
+  EXPECT_EQ(FlightOrder({&narrow}, {&wide}), (std::vector<std::size_t>{0}));
+  const ContactReference same = way({7}, 0.5);
+  EXPECT_EQ(FlightOrder({}, {&other, &same}), (std::vector<std::size_t>{0}));  // equal: the earlier
 }
 
 TEST(ContactSlide, IsTheTautContactsDerivativeAlongItsEdge) {

@@ -23,6 +23,7 @@
 
 #include "tetherplan/control/executor.hpp"
 #include "tetherplan/control/waypoint.hpp"
+#include "tetherplan/model/plant_params.hpp"
 #include "tetherplan/model/polyline.hpp"
 #include "tetherplan/planner/contact_chain.hpp"
 #include "tetherplan/planner/detour.hpp"
@@ -88,6 +89,9 @@ struct ContactReferenceOptions {
   // for each via point and each leg, the first that leaves it (the primitives' tracking error and
   // the localiser's drift are 0.1-0.4 m).
   std::vector<double> margins_m = {0.8, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.0};
+  // The least of them tried: a via point or leg that keeps no margin this large refuses the way
+  // (Error(kNoPlan)).  0: every margin.  PlanWithContacts asks LeastFlownMarginM of the ways it will fly.
+  double least_margin_m = 0.0;
   DetourOptions detour;
   // Which way round the obstacles each corner's tether goes: an index into
   // ContactGraph::ChainsTo's chains (0, the shortest; a corner with fewer takes its last).
@@ -114,6 +118,28 @@ struct ContactReference {
   double slide_spare_m = std::numeric_limits<double>::infinity();
   std::string slide_note;
 };
+
+// The least margin PlanWithContacts plans a way with when its verification flights will fly it:
+// the 95th percentile of the localiser's 3-D error (2.7955 times its drift per axis, the square
+// root of chi-squared's 95 % point with 3 degrees of freedom): 0.39 m in the default plant, the
+// paper's "best localization accuracy achievable" of 0.4 m.  Narrower ways did not pass their
+// flights: of the ways the verification flew keeping 0.3 m or less, none passed, in either plant
+// (docs/planner.md); planning and flying them only delayed the refusal or the way that passes.
+// With no flights (`--safety-trials 0`) every margin is planned.
+double LeastFlownMarginM(const model::PlantParams& plant);
+
+// Each point's chain as its contacts' edges: two ways round the obstacles with the same edges hold
+// the same contacts.
+std::vector<std::vector<int>> ContactEdgesOf(const ContactReference& reference);
+
+// The order PlanWithContacts flies the ways in: of `pending` (indices into it), the widest first
+// (their margins; the earlier first where equal), each left out when a way already flown or
+// queued before it holds the same contacts with at least its margin.  Two ways can hold the same
+// contacts and differ in margin (each plans its detours on its own seed, and a detour one found in
+// its 0.3 s at a margin the other did not): the wider is flown, the narrower is not (before
+// 2026-12-22 the first built was kept, however narrow, and a wider one with its contacts dropped).
+std::vector<std::size_t> FlightOrder(const std::vector<const ContactReference*>& flown,
+                                     const std::vector<const ContactReference*>& pending);
 
 // The reference through `corners` with their chains.  Throws Error(kInfeasible) for a corner no
 // chain within the scene's limits reaches, Error(kNoPlan) for a leg neither straight nor by a
