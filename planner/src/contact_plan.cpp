@@ -59,7 +59,8 @@ std::vector<TetherContact> ContactsOf(const ContactGraph::Chain& chain) {
   return out;
 }
 
-Scene SceneAbout(const Scene& scene, const Vec3& reel, double wrapped_m, int holder, int wrap_target) {
+Scene SceneAbout(const Scene& scene, const Vec3& reel, double wrapped_m, int holder, int wrap_target,
+                 int unwrap_source) {
   Scene s = scene;
   s.max_length_m = scene.max_length_m - wrapped_m;
   s.min_height_m = scene.min_height_m - reel.y();
@@ -67,7 +68,8 @@ Scene SceneAbout(const Scene& scene, const Vec3& reel, double wrapped_m, int hol
   s.tracking.ground_y_m = -reel.y();
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
     Obstacle& o = s.obstacles[i];
-    if (static_cast<int>(i) == holder || static_cast<int>(i) == wrap_target) {
+    const int index = static_cast<int>(i);
+    if (index == holder || index == wrap_target || index == unwrap_source) {
       const double shrink = o.type == Obstacle::Type::kBox
                                 ? std::min(0.03, 0.25 * (o.max - o.min).minCoeff())
                                 : std::min(0.03, 0.25 * std::min(o.radius, 0.5 * o.height));
@@ -291,7 +293,11 @@ PlannedLeg PlanLeg(const Scene& scene, const std::vector<int>& owner, const std:
   int target = -1;
   if (k + 2 < ref.points.size() && ref.chains[k + 2].size() > ref.chains[k + 1].size())
     target = owner[static_cast<std::size_t>(ref.chains[k + 2].back().edge)];
-  const Scene seen = SceneAbout(scene, f.reel, f.wrapped_m, f.holder, target);
+  // A leg that starts where the tether unwraps: its tether leaves that edge there.
+  int unwrapped = -1;
+  if (k > 0 && ref.chains[k - 1].size() > ref.chains[k].size())
+    unwrapped = owner[static_cast<std::size_t>(ref.chains[k - 1].back().edge)];
+  const Scene seen = SceneAbout(scene, f.reel, f.wrapped_m, f.holder, target, unwrapped);
   std::string why, straight_why;
   for (std::size_t m = 0; m < options.margins_m.size(); ++m) {
     const double margin = options.margins_m[m];

@@ -104,14 +104,20 @@ void ExpectFlownRoundThePlannedEdges(const FlownFlight& f, const Plan& plan, con
   EXPECT_EQ(f.record.samples.back().contacts, static_cast<int>(plan.waypoints.back().contacts.size())) << which;
 }
 
-TEST(ContactPlan, EveryFlightInTheKinematicPlantCompletesWrappingRoundThePlannedEdgesOnly) {
-  const Plan plan = MakePlan(BehindTheBox(TetherContactMode::kAllow)).plan;
+// `flights` flights of the plan in the default kinematic plant, judged against its scene, their
+// samples kept.
+std::vector<FlownFlight> FlyInTheDefaultPlant(const Plan& plan, int flights, std::uint64_t seed) {
   FlightBatch batch;
   batch.plans.push_back({&plan.waypoints, plan.controller, &plan.reference, 0.01, &plan.scene});
   batch.plants = {model::PlantParams{}};
-  batch.flights = TrialsOverBand(0, 1, 40, 11, 0);
+  batch.flights = TrialsOverBand(0, 1, flights, seed, 0);
   for (BatchFlight& f : batch.flights) f.keep_samples = true;
-  const std::vector<FlownFlight> flown = FlyBatch(batch);
+  return FlyBatch(batch);
+}
+
+TEST(ContactPlan, EveryFlightInTheKinematicPlantCompletesWrappingRoundThePlannedEdgesOnly) {
+  const Plan plan = MakePlan(BehindTheBox(TetherContactMode::kAllow)).plan;
+  const std::vector<FlownFlight> flown = FlyInTheDefaultPlant(plan, 40, 11);
   for (std::size_t t = 0; t < flown.size(); ++t) ExpectFlownRoundThePlannedEdges(flown[t], plan, "flight " + std::to_string(t));
   // Judged as if nothing had been planned, the same wraps are collisions of the tether.
   const JudgedFlights kept = FlyJudged(plan, plan.scene, model::PlantParams{}, control::FlightOptions{}, 1, 11, true);
@@ -120,6 +126,27 @@ TEST(ContactPlan, EveryFlightInTheKinematicPlantCompletesWrappingRoundThePlanned
   EXPECT_EQ(unplanned.collision_by, "tether");
   EXPECT_GE(unplanned.unplanned_edge, 0);
   EXPECT_NE(unplanned.Describe().find("which the plan does not"), std::string::npos) << unplanned.Describe();
+}
+
+// Behind the box and out again on its other side: the tether wraps the box's edge and unwraps it.
+// Regression (2026-12-22): the leg after the unwrap was refused ("no detour ... (the tether
+// straight from the reel)"), the tether there leaving the edge 1 cm outside the box, which that
+// leg's scene did not shrink as it shrinks the edge a leg wraps onto.  Now planned, and every
+// flight wraps round the planned edge, unwraps it and completes.
+TEST(ContactPlan, BehindTheBoxAndOutAgainTheLegAfterTheUnwrapIsPlannedAndFlown) {
+  PlanRequest r = BehindTheBox(TetherContactMode::kAllow);
+  r.path.push_back(Vec3(-2.0, 2.0, 5.0));
+  const Plan plan = MakePlan(r).plan;
+  ASSERT_TRUE(HasContacts(plan.waypoints));
+  EXPECT_TRUE(plan.waypoints.back().contacts.empty());  // out again: the goal sees the reel
+  const std::vector<FlownFlight> flown = FlyInTheDefaultPlant(plan, 20, 13);
+  for (std::size_t t = 0; t < flown.size(); ++t) {
+    ExpectFlownRoundThePlannedEdges(flown[t], plan, "flight " + std::to_string(t));
+    int wraps = 0, unwraps = 0;
+    for (const control::ContactEvent& e : flown[t].record.contact_events) (e.wrapped ? wraps : unwraps)++;
+    EXPECT_GE(wraps, 1) << "flight " << t;
+    EXPECT_GE(unwraps, 1) << "flight " << t;
+  }
 }
 
 // A map a few centimetres off (FlightOptions::world_contact_edges): the plant wraps round the

@@ -53,7 +53,10 @@ std::vector<control::TetherContact> ContactsOf(const ContactGraph::Chain& chain)
 // `wrap_target` (-1: none): the obstacle whose edge the tether meets at the motion's end (a via
 // point where it wraps), shrunk alike, so that the tether through that edge's contact there does
 // not touch it; the margin from it is relieved near the via point as near any leg's end.
-Scene SceneAbout(const Scene& scene, const Vec3& reel, double wrapped_m, int holder, int wrap_target = -1);
+// `unwrap_source` (-1: none): the obstacle whose edge the tether leaves at the motion's start (a via
+// point where it unwraps), shrunk alike for the same reason at that end.
+Scene SceneAbout(const Scene& scene, const Vec3& reel, double wrapped_m, int holder, int wrap_target = -1,
+                 int unwrap_source = -1);
 
 // Contact plans' waypoint spacing when optimized spacing is asked for (the optimiser does not model
 // contacts yet): dense, the paper's finding for accurate position control.
