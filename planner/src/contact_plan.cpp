@@ -348,6 +348,7 @@ namespace {
 struct StationedReference {
   ContactReference ref;
   std::vector<int> owner;
+  ContactReferenceOptions options;  // what its legs are planned with
 };
 
 // The corners' chains (the options' way round) and the via points.  Throws Error(kInfeasible) for
@@ -356,6 +357,7 @@ StationedReference PlaceStations(const Scene& scene, const model::Polyline& corn
                                  const ContactReferenceOptions& options) {
   const ContactGraph graph(scene);
   StationedReference out;
+  out.options = options;
   const std::vector<model::ContactEdge> edges = ContactEdges(scene, {}, &out.owner);
   std::vector<Chain> corner_chains;
   for (std::size_t i = 0; i < corners.size(); ++i) {
@@ -387,13 +389,12 @@ ContactReference TakeLegs(StationedReference&& stationed, std::vector<PlannedLeg
   return std::move(ref);
 }
 
-// The legs of several stationed references (each with its options), planned together on the
+// The legs of several stationed references, planned together on the
 // available cores (inside a worker, one after another): each leg is independent of the others, its
 // own seed and scene, and most of its time is its OMPL detours' time limits.  legs[r][k] is leg k
 // of reference r.
 std::vector<std::vector<PlannedLeg>> PlanLegs(const Scene& scene, const std::string& source,
-                                              const std::vector<const StationedReference*>& refs,
-                                              const std::vector<const ContactReferenceOptions*>& options) {
+                                              const std::vector<const StationedReference*>& refs) {
   std::vector<std::vector<PlannedLeg>> legs(refs.size());
   std::vector<std::pair<std::size_t, std::size_t>> jobs;
   for (std::size_t r = 0; r < refs.size(); ++r) {
@@ -402,7 +403,7 @@ std::vector<std::vector<PlannedLeg>> PlanLegs(const Scene& scene, const std::str
   }
   control::ParallelFor(static_cast<int>(jobs.size()), [&](int j) {
     const auto [r, k] = jobs[static_cast<std::size_t>(j)];
-    legs[r][k] = PlanLeg(scene, refs[r]->owner, source, *options[r], k, refs[r]->ref);
+    legs[r][k] = PlanLeg(scene, refs[r]->owner, source, refs[r]->options, k, refs[r]->ref);
   });
   return legs;
 }
@@ -426,15 +427,17 @@ std::vector<std::size_t> FlightOrder(const std::vector<const ContactReference*>&
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return pending[a]->margin_m > pending[b]->margin_m; });
-  std::vector<const ContactReference*> queued = flown;
+  // Each queued way's margin and edges, the ways flown first.
+  std::vector<std::pair<double, std::vector<std::vector<int>>>> queued;
+  for (const ContactReference* q : flown) queued.emplace_back(q->margin_m, ContactEdgesOf(*q));
   std::vector<std::size_t> out;
   for (std::size_t i : order) {
-    const auto edges = ContactEdgesOf(*pending[i]);
-    const bool covered = std::any_of(queued.begin(), queued.end(), [&](const ContactReference* q) {
-      return q->margin_m >= pending[i]->margin_m && ContactEdgesOf(*q) == edges;
-    });
+    auto edges = ContactEdgesOf(*pending[i]);
+    const double margin = pending[i]->margin_m;
+    const bool covered = std::any_of(queued.begin(), queued.end(),
+                                     [&](const auto& q) { return q.first >= margin && q.second == edges; });
     if (covered) continue;
-    queued.push_back(pending[i]);
+    queued.emplace_back(margin, std::move(edges));
     out.push_back(i);
   }
   return out;
@@ -443,7 +446,7 @@ std::vector<std::size_t> FlightOrder(const std::vector<const ContactReference*>&
 ContactReference BuildContactReference(const Scene& scene, const model::Polyline& corners, const std::string& source,
                                        const ContactReferenceOptions& options) {
   StationedReference stationed = PlaceStations(scene, corners, source, options);
-  std::vector<std::vector<PlannedLeg>> legs = PlanLegs(scene, source, {&stationed}, {&options});
+  std::vector<std::vector<PlannedLeg>> legs = PlanLegs(scene, source, {&stationed});
   return TakeLegs(std::move(stationed), std::move(legs.front()));
 }
 
@@ -637,13 +640,9 @@ class WaysRound {
       pending.push_back(std::move(p));
     }
     std::vector<const StationedReference*> refs;
-    std::vector<const ContactReferenceOptions*> options;
     for (const Pending& p : pending)
-      if (p.stationed) {
-        refs.push_back(&*p.stationed);
-        options.push_back(&p.options);
-      }
-    std::vector<std::vector<PlannedLeg>> legs = PlanLegs(request_.scene, request_.source, refs, options);
+      if (p.stationed) refs.push_back(&*p.stationed);
+    std::vector<std::vector<PlannedLeg>> legs = PlanLegs(request_.scene, request_.source, refs);
     std::vector<Way> out;
     std::size_t r = 0;
     for (Pending& p : pending) {
