@@ -3,7 +3,8 @@
 // (verified by its 200 flights over the band, as `plan` does), each plan flown again on other seeds in the kinematic
 // plant and judged with the wrapped tether:
 //   - in the default plant, and in plants 30 % off it (model::PlantBand, its nominal left out);
-//   - completed, collided (of which by a wrap round an edge the plan did not plan), ended stuck
+//   - completed, collided (of which by a wrap round an edge the plan did not plan), slipped over a
+//     box's corner the plan holds with a contact near it (onto that corner's other edges), ended stuck
 //     or timed out (of which contact_unconfirmed: a planned wrap or unwrap never confirmed);
 //   - the paper's metrics per segment: cross-track error and angular difference of the flown
 //     stretches with 0, 1, 2, ... contacts held, against the plan's reference.
@@ -60,6 +61,7 @@ tp::model::PlantParams nominal_plant;
 
 struct Tally {
   int flights = 0, completed = 0, collided = 0, unplanned = 0, stuck = 0, unconfirmed = 0, timeout = 0;
+  int over_corner = 0;  // flights whose tether slipped over a planned corner onto its other edges
   // Per number of contacts held: the flown stretches' metrics, summed over stretches.
   std::map<int, double> cte_sum, angle_sum;
   std::map<int, int> stretches;
@@ -143,7 +145,16 @@ void Fly(const tp::planner::Plan& plan, const std::vector<tp::model::PlantParams
   std::vector<int> owner;  // the same obstacles in the plan's scene and the world (moved, not renumbered)
   const std::vector<tp::model::ContactEdge> edges = tp::planner::ContactEdges(world ? *world : plan.scene, {}, &owner);
   const std::vector<int> planned = tp::planner::PlannedEdges(plan.waypoints);
+  // The corners' edges the plan holds with its contacts near a box's corner (PlannedEdges with the
+  // scene), not on its chains: a wrap round one is the tether slipping over that corner.
+  std::vector<int> corner_edges;
+  const std::vector<int> with_corners = tp::planner::PlannedEdges(plan.waypoints, plan.scene);
+  std::set_difference(with_corners.begin(), with_corners.end(), planned.begin(), planned.end(),
+                      std::back_inserter(corner_edges));
   for (const tp::planner::FlownFlight& f : tp::planner::FlyBatch(batch)) {
+    t.over_corner += std::any_of(f.record.contact_events.begin(), f.record.contact_events.end(), [&](const auto& e) {
+      return e.wrapped && std::binary_search(corner_edges.begin(), corner_edges.end(), e.edge);
+    });
     t.slip_room.push_back(LeastSlipRoom(f.record, plan.scene, edges, owner, planned));
     ++t.flights;
     t.completed += f.record.completed();
@@ -198,9 +209,9 @@ void Print(const std::string& scene, const char* plants, int plans, const Tally&
                   t.angle_sum.at(c) / n);
     segments += buf;
   }
-  std::printf("| %s | %s | %d | %d | %s | %d (%d unplanned contacts) | %d (%d contact_unconfirmed) | %d | %s |\n",
-              scene.c_str(), plants, plans, t.flights, Percent(t.completed, t.flights).c_str(), t.collided,
-              t.unplanned, t.stuck, t.unconfirmed, t.timeout, segments.c_str());
+  std::printf("| %s | %s | %d | %d | %s | %d (%d unplanned contacts) | %d | %d (%d contact_unconfirmed) | %d | %s |\n",
+              scene.c_str(), plants, plans, t.flights, Percent(t.completed, t.flights).c_str(), t.collided, t.unplanned,
+              t.over_corner, t.stuck, t.unconfirmed, t.timeout, segments.c_str());
   std::fflush(stdout);
 }
 
@@ -340,8 +351,9 @@ int main(int argc, char** argv) {
   if (scene_files.empty()) scene_files.push_back(std::string(TETHERPLAN_SOURCE_DIR) + "/data/scenes/cluttered.json");
   tp::planner::ConfigureOmpl(seed);
   std::printf(
-      "| scene | plants | contact plans | flights | completed | collided | stuck | timed out | per segment "
-      "(contacts held: cross-track error, angular difference) |\n|---|---|---|---|---|---|---|---|---|\n");
+      "| scene | plants | contact plans | flights | completed | collided | over a planned corner | stuck | timed out | "
+      "per segment (contacts held: cross-track error, angular difference) "
+      "|\n|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& file : scene_files) {
     const tp::planner::Scene scene = tp::planner::ParseSceneJson(tp::planner::ReadTextFile(file, 1u << 20), file);
     Measure(file.substr(file.find_last_of('/') + 1), scene, goals, flights, seed);

@@ -141,8 +141,8 @@ ViaScene ViaSceneOf(const Scene& scene, const Chain& chain, std::size_t j, const
 
 // The point where the tether, coming from the contact before `chain[j]`, runs straight through it
 // `standoff` beyond: the first standoff valid for the UAV about that contact.
-bool ViaPoint(const Scene& scene, const Chain& chain, std::size_t j, const std::vector<int>& owner,
-              const ContactReferenceOptions& options, double margin_m, Vec3* via) {
+bool ViaPointThrough(const Scene& scene, const Chain& chain, std::size_t j, const std::vector<int>& owner,
+                     const ContactReferenceOptions& options, double margin_m, Vec3* via) {
   const Vec3 before = j == 0 ? Vec3::Zero() : chain[j - 1].at;
   const Vec3 direction = (chain[j].at - before).normalized();
   const ViaScene v = ViaSceneOf(scene, chain, j, owner, margin_m);
@@ -156,15 +156,100 @@ bool ViaPoint(const Scene& scene, const Chain& chain, std::size_t j, const std::
   return false;
 }
 
+// Other places on chain[j]'s edge for the tether to meet it at a via point, nearest chain[j]'s own
+// first: a tenth of the edge apart, none within 5 cm of chain[j] nor of the edge's ends.
+std::vector<Vec3> OtherPlacesOnEdge(const model::ContactEdge& e, const Vec3& at) {
+  const Vec3 ab = e.b - e.a;
+  const double length = ab.norm();
+  if (!(length > 0.2)) return {};
+  const double own = std::clamp((at - e.a).dot(ab) / (length * length), 0.0, 1.0);
+  std::vector<double> fractions;
+  for (int k = 1; k < 10; ++k) {
+    const double f = 0.1 * k;
+    if (std::abs(f - own) * length >= 0.05 && std::min(f, 1.0 - f) * length >= 0.05) fractions.push_back(f);
+  }
+  std::stable_sort(fractions.begin(), fractions.end(),
+                   [&](double x, double y) { return std::abs(x - own) < std::abs(y - own); });
+  std::vector<Vec3> out;
+  for (double f : fractions) out.push_back(e.a + f * ab);
+  return out;
+}
+
+// Where the UAV wraps (or unwraps) the tether on chain[j]'s edge, and where the tether meets the
+// edge there.
+struct Via {
+  Vec3 uav = Vec3::Zero();
+  Chain chain;  // the chain with chain[j] where the tether meets the edge at the via point
+};
+
+// A contact on a box's edge while the UAV drifts: its distance from the edge's nearer end, and the
+// slide a drift of `drift_m` would make (ContactSlidePerMetre).  Nearer the end than the slide, the
+// tether may slip past the box's corner onto the next edge.  A pillar's prism edges are not
+// counted: its contact slides round it as one (AssessFlight).
+struct EdgeSlide {
+  bool counted = false;  // a box's edge
+  double room_m = 0.0, slide_m = 0.0;
+  double spare_m() const { return counted ? room_m - slide_m : std::numeric_limits<double>::infinity(); }
+};
+EdgeSlide SlideOf(const Scene& scene, const std::vector<model::ContactEdge>& edges, const std::vector<int>& owner,
+                  const Vec3& before, const TetherContact& contact, const Vec3& uav, double drift_m) {
+  EdgeSlide out;
+  const int o = owner[static_cast<std::size_t>(contact.edge)];
+  if (scene.obstacles[static_cast<std::size_t>(o)].type != Obstacle::Type::kBox) return out;
+  const model::ContactEdge& e = edges[static_cast<std::size_t>(contact.edge)];
+  const Vec3 ab = e.b - e.a;
+  const double length = ab.norm();
+  const double t = std::clamp((contact.at - e.a).dot(ab) / length, 0.0, length);
+  out.counted = true;
+  out.room_m = std::min(t, length - t);
+  out.slide_m = drift_m * ContactSlidePerMetre(before, contact.at, uav, ab);
+  return out;
+}
+
+// A via point beyond chain[j] valid at `margin_m`: through chain[j]'s own place on its edge (where
+// the corner's taut chain holds it) when a standoff there is valid, else through another place on
+// the same edge that a drift of `drift_m` would not slide off a box's edge.  The tether wraps that
+// edge wherever it meets it and slides along it to the corner's place as the UAV flies on
+// (SpaceContactReference makes each waypoint's chain taut), so the via point need not lie on the
+// one line through the corner's contact.
+bool ViaPoint(const Scene& scene, const Chain& chain, std::size_t j, const std::vector<int>& owner,
+              const std::vector<model::ContactEdge>& edges, const ContactReferenceOptions& options, double margin_m,
+              double drift_m, Via* via) {
+  via->chain = chain;
+  if (ViaPointThrough(scene, chain, j, owner, options, margin_m, &via->uav)) return true;
+  // The legs either side of the via point are planned about the frames without chain[j] and with it
+  // where the corner's chain holds it (PlanLeg): the via point must be valid in both.
+  const int held = owner[static_cast<std::size_t>(chain[j].edge)];
+  const Frame without = FrameOf(Chain(chain.begin(), chain.begin() + static_cast<long>(j)), owner);
+  const Frame with = FrameOf(Chain(chain.begin(), chain.begin() + static_cast<long>(j) + 1), owner);
+  const Scene about_without = SceneAbout(scene, without.reel, without.wrapped_m, without.holder, held);
+  const Scene about_with = SceneAbout(scene, with.reel, with.wrapped_m, with.holder);
+  for (const Vec3& place : OtherPlacesOnEdge(edges[static_cast<std::size_t>(chain[j].edge)], chain[j].at)) {
+    Chain moved = chain;
+    moved[j].at = place;
+    Vec3 p;
+    if (ViaPointThrough(scene, moved, j, owner, options, margin_m, &p) &&
+        !CheckPoint(about_without, p - without.reel) && !CheckPoint(about_with, p - with.reel) &&
+        SlideOf(scene, edges, owner, without.reel, moved[j], p, drift_m).spare_m() >= 0.0) {
+      via->uav = p;
+      via->chain = std::move(moved);
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 namespace {
 
 // A via point beyond chain[j] with the largest of the margins that leaves one.
 bool ViaPointWithMargin(const Scene& scene, const Chain& chain, std::size_t j, const std::vector<int>& owner,
-                        const ContactReferenceOptions& options, Vec3* via, double* margin_m) {
+                        const std::vector<model::ContactEdge>& edges, const ContactReferenceOptions& options, Via* via,
+                        double* margin_m) {
   for (double m : options.margins_m)
-    if (m >= options.least_margin_m && ViaPoint(scene, chain, j, owner, options, m, via)) {
+    if (m >= options.least_margin_m &&
+        ViaPoint(scene, chain, j, owner, edges, options, m, options.margins_m.front(), via)) {
       *margin_m = m;
       return true;
     }
@@ -198,27 +283,18 @@ double NextLarger(const ContactReferenceOptions& options, double margin_m) {
   return next;
 }
 
-// How close a contact on a box's edge comes to slipping off it while the UAV drifts: its distance
-// from the edge's nearer end less the slide a drift of `drift_m` would make, kept in the reference
-// where it is the least so far (`slide_spare_m`, `slide_note`).  Nearer the end than the slide,
-// the tether slips past the box's corner onto the next edge, a contact the plan does not hold.
-// A pillar's prism edges are not counted: its contact slides round it as one (AssessFlight).
+// The contact a drift of `drift_m` would slide nearest off its box's edge, kept in the reference
+// where it is the least so far (`slide_spare_m`, `slide_note`; SlideOf).
 void NoteSlideRoom(const Scene& scene, const std::vector<model::ContactEdge>& edges, const std::vector<int>& owner,
                    const Vec3& before, const TetherContact& contact, const Vec3& uav, double drift_m,
                    const std::string& where, ContactReference& ref) {
-  const int o = owner[static_cast<std::size_t>(contact.edge)];
-  if (scene.obstacles[static_cast<std::size_t>(o)].type != Obstacle::Type::kBox) return;
-  const model::ContactEdge& e = edges[static_cast<std::size_t>(contact.edge)];
-  const Vec3 ab = e.b - e.a;
-  const double length = ab.norm();
-  const double t = std::clamp((contact.at - e.a).dot(ab) / length, 0.0, length);
-  const double room = std::min(t, length - t);
-  const double slide = drift_m * ContactSlidePerMetre(before, contact.at, uav, ab);
-  if (room - slide >= ref.slide_spare_m) return;
-  ref.slide_spare_m = room - slide;
-  ref.slide_note = where + ", the contact at " + Coordinates(contact.at) + " is " + internal::FormatNumber(room) +
-                   " m from the end of its edge of obstacles[" + std::to_string(o) + "]; a drift of " +
-                   internal::FormatNumber(drift_m) + " m would slide it " + internal::FormatNumber(slide) + " m";
+  const EdgeSlide s = SlideOf(scene, edges, owner, before, contact, uav, drift_m);
+  if (!s.counted || s.spare_m() >= ref.slide_spare_m) return;
+  ref.slide_spare_m = s.spare_m();
+  ref.slide_note = where + ", the contact at " + Coordinates(contact.at) + " is " + internal::FormatNumber(s.room_m) +
+                   " m from the end of its edge of obstacles[" +
+                   std::to_string(owner[static_cast<std::size_t>(contact.edge)]) + "]; a drift of " +
+                   internal::FormatNumber(drift_m) + " m would slide it " + internal::FormatNumber(s.slide_m) + " m";
 }
 
 // The corners and the via points, each with its chain.  Throws Error(kNoPlan).
@@ -235,23 +311,24 @@ void AddStations(const Scene& scene, const model::Polyline& corners, const std::
     ref.chains.push_back(chain);
   };
   auto via = [&](const Chain& chain, std::size_t j, std::size_t leg, const char* what) {
-    Vec3 p;
+    Via v;
     double margin = 0.0;
-    if (!ViaPointWithMargin(scene, chain, j, owner, options, &p, &margin))
+    if (!ViaPointWithMargin(scene, chain, j, owner, edges, options, &v, &margin))
       throw Error(ErrorKind::kNoPlan, source + ": leg " + std::to_string(leg + 1) +
                                           ": no point beyond the contact at " + Coordinates(chain[j].at) + " to " +
                                           what + " the tether from is clear" + LeastNote(options));
+    const Vec3& p = v.uav;
     if (margin < ref.margin_m) {
       const double larger = NextLarger(options, margin);
       ref.narrowest =
-          "the point beyond the contact at " + Coordinates(chain[j].at) + " to " + what + " the tether from";
+          "the point beyond the contact at " + Coordinates(v.chain[j].at) + " to " + what + " the tether from";
       if (larger > 0.0)
         ref.narrowest += " (at " + internal::FormatNumber(larger) +
-                         " m no standoff on the tether's line was clear; this one: " +
-                         ViaPointWhy(scene, chain, j, owner, p, larger) + ")";
+                         " m no standoff on the tether's line through its edge was clear; this one: " +
+                         ViaPointWhy(scene, v.chain, j, owner, p, larger) + ")";
     }
     ref.margin_m = std::min(ref.margin_m, margin);
-    slide_room(chain, j, p, "at leg " + std::to_string(leg + 1) + "'s point to " + std::string(what) + " the tether");
+    slide_room(v.chain, j, p, "at leg " + std::to_string(leg + 1) + "'s point to " + std::string(what) + " the tether");
     add_point(p, Chain(chain.begin(), chain.begin() + static_cast<long>(j)));
   };
   for (std::size_t i = 0; i < corners.size(); ++i)
@@ -427,19 +504,59 @@ std::vector<std::size_t> FlightOrder(const std::vector<const ContactReference*>&
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return pending[a]->margin_m > pending[b]->margin_m; });
-  // Each queued way's margin and edges, the ways flown first.
-  std::vector<std::pair<double, std::vector<std::vector<int>>>> queued;
-  for (const ContactReference* q : flown) queued.emplace_back(q->margin_m, ContactEdgesOf(*q));
+  // The ways queued so far, the ways flown first: a pending way that is one of them point for point
+  // and contact for contact is the same reference and is not flown twice.
+  std::vector<const ContactReference*> queued(flown.begin(), flown.end());
+  auto same = [](const ContactReference& a, const ContactReference& b) {
+    if (a.points.size() != b.points.size() || a.legs.size() != b.legs.size()) return false;
+    for (std::size_t k = 0; k < a.points.size(); ++k)
+      if (a.points[k] != b.points[k]) return false;
+    for (std::size_t k = 0; k < a.legs.size(); ++k)
+      if (a.legs[k] != b.legs[k]) return false;
+    return ContactEdgesOf(a) == ContactEdgesOf(b);
+  };
   std::vector<std::size_t> out;
   for (std::size_t i : order) {
-    auto edges = ContactEdgesOf(*pending[i]);
-    const double margin = pending[i]->margin_m;
-    const bool covered = std::any_of(queued.begin(), queued.end(),
-                                     [&](const auto& q) { return q.first >= margin && q.second == edges; });
-    if (covered) continue;
-    queued.emplace_back(margin, std::move(edges));
+    if (std::any_of(queued.begin(), queued.end(), [&](const ContactReference* q) { return same(*q, *pending[i]); }))
+      continue;
+    queued.push_back(pending[i]);
     out.push_back(i);
   }
+  return out;
+}
+
+std::vector<int> PlannedEdges(const control::WaypointList& waypoints, const Scene& scene,
+                              const std::vector<model::ContactEdge>* map_edges) {
+  std::vector<int> owner;
+  const std::vector<model::ContactEdge> scene_edges = ContactEdges(scene, {}, &owner);
+  const std::vector<model::ContactEdge>& edges =
+      map_edges && map_edges->size() == scene_edges.size() ? *map_edges : scene_edges;
+  std::vector<int> out = PlannedEdges(waypoints);
+  const double drift = ContactReferenceOptions{}.margins_m.front();
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    const control::Waypoint& w = waypoints[i];
+    for (std::size_t j = 0; j < w.contacts.size(); ++j) {
+      const TetherContact& c = w.contacts[j];
+      if (c.edge < 0 || static_cast<std::size_t>(c.edge) >= edges.size()) continue;
+      const Vec3 before = j == 0 ? Vec3::Zero() : w.contacts[j - 1].at;
+      // The last contact's lever is the UAV: at this waypoint, and at the one before, where the
+      // tether may have wrapped it (a via point's own chain is the one before the wrap).
+      const bool last = j + 1 == w.contacts.size();
+      const EdgeSlide here = SlideOf(scene, edges, owner, before, c, last ? w.position : w.contacts[j + 1].at, drift);
+      double spare = here.spare_m();
+      if (last && i > 0)
+        spare = std::min(spare, SlideOf(scene, edges, owner, before, c, waypoints[i - 1].position, drift).spare_m());
+      if (spare >= 0.0) continue;
+      const model::ContactEdge& e = edges[static_cast<std::size_t>(c.edge)];
+      const Vec3 vertex = (c.at - e.a).squaredNorm() < (c.at - e.b).squaredNorm() ? e.a : e.b;
+      const int o = owner[static_cast<std::size_t>(c.edge)];
+      for (std::size_t k = 0; k < edges.size(); ++k)
+        if (owner[k] == o && ((edges[k].a - vertex).norm() < 1e-9 || (edges[k].b - vertex).norm() < 1e-9))
+          out.push_back(static_cast<int>(k));
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
@@ -719,7 +836,7 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
       request.log("contacts: " + which + " is narrowest at " + way.ref.narrowest);
     if (request.log && way.ref.slide_spare_m < 0.0)
       request.log("contacts: " + which + " may slip off an edge: " + way.ref.slide_note +
-                  ", past the corner onto the next edge");
+                  ", past the corner onto the next edge (the corner's edges are planned with it)");
     bool written = true;
     if (request.safety.trials <= 0) {
       result.warnings.push_back(request.source + ": --safety-trials 0: the contact plan is written without flying it");

@@ -31,7 +31,7 @@ std::vector<FlownFlight> FlyBatch(const FlightBatch& batch) {
                                          " has tether contacts but no scene to take the edges from");
     if (!options[p].contact_edges)
       options[p].contact_edges = std::make_shared<const std::vector<model::ContactEdge>>(ContactEdges(*plan.scene));
-    planned_edges[p] = PlannedEdges(*plan.waypoints);
+    planned_edges[p] = PlannedEdges(*plan.waypoints, *plan.scene, options[p].contact_edges.get());
   }
   std::vector<FlownFlight> out(batch.flights.size());
   control::ParallelFor(

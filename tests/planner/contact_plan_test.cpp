@@ -15,6 +15,7 @@
 #include "tetherplan/model/kinematic_plant.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/model/tether_chain.hpp"
+#include "tetherplan/planner/contact_chain.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/path_io.hpp"
 #include "tetherplan/planner/plan.hpp"
@@ -300,15 +301,53 @@ TEST(ContactReference, ItsNarrowestPlaceIsNamedWhereTheMarginIsLessThanTheLarges
     return ref.narrowest;
   };
   // Beside the box where the first leg's detour runs: that leg, flown with the tether straight
-  // from the reel, is the narrowest place, and the box is what its tether sweeps into.
-  const std::string leg = with_pillar(Vec3(-1.6, 0.0, 5.0));
+  // from the reel, is the narrowest place, the box beside it what it comes close to.
+  const std::string leg = with_pillar(Vec3(-1.9, 0.0, 4.4));
   EXPECT_EQ(leg.rfind("the motion (2, 2, 3.5) -> ", 0), 0u) << leg;
   EXPECT_NE(leg.find("(the tether straight from the reel)"), std::string::npos) << leg;
-  EXPECT_NE(leg.find("the tether sweeps through obstacles[0]"), std::string::npos) << leg;
+  EXPECT_NE(leg.find("obstacles[0]"), std::string::npos) << leg;
   // Beyond the box's edge: the point the tether wraps from is the narrowest, the pillar named.
-  const std::string via = with_pillar(Vec3(-1.3, 0.0, 5.6));
+  const std::string via = with_pillar(Vec3(-1.3, 0.0, 4.6));
   EXPECT_EQ(via.rfind("the point beyond the contact at", 0), 0u) << via;
   EXPECT_NE(via.find("obstacles[1]"), std::string::npos) << via;
+}
+
+// The pillar at (-1.3, 5.6) stands on the line from the reel through the contact the goal's chain
+// holds on the box's edge: before 2026-12-22 every via point on that line kept 0.3 m at most.  The
+// tether wraps that edge wherever it meets it, so the via point now lies on the line through
+// another place on the same edge, keeping 0.5 m; the waypoints after it hold the edge where their
+// taut chains meet it, sliding to the goal's contact.
+TEST(ContactReference, AViaPointBlockedOnTheCornersLineLiesOnTheLineThroughAnotherPlaceOnTheEdge) {
+  Scene scene = BoxScene();
+  scene.obstacles.push_back(Obstacle::Cylinder(Vec3(-1.3, 0.0, 5.6), 0.3, 3.0));
+  const model::Polyline corners = BehindTheBox(TetherContactMode::kAllow).path;
+  const ContactReference ref = BuildContactReference(scene, corners, "pillar");
+  EXPECT_EQ(ref.margin_m, 0.5);
+  ASSERT_EQ(ref.points.size(), 4u);  // start, the via points to wrap the two edges, the goal
+  ASSERT_TRUE(ref.chains[1].empty());
+  const std::vector<model::ContactEdge> edges = ContactEdges(scene);
+  const control::TetherContact& goal_first = ref.chains.back().front();
+  const model::ContactEdge& e = edges[static_cast<std::size_t>(goal_first.edge)];
+  // The via point to wrap the first edge: the tether from the reel to it meets that edge, but not
+  // where the goal's chain holds it.
+  const Vec3 via = ref.points[1], ab = e.b - e.a;
+  const Vec3 n = via.cross(ab);  // the line reel -> via against the edge's line
+  const double gap = std::abs(e.a.dot(n)) / n.norm();
+  EXPECT_LT(gap, 1e-9);
+  const double s = (e.a.cross(via)).dot(n) / n.squaredNorm();  // where along the edge it meets it
+  EXPECT_GT(s, 0.0);
+  EXPECT_LT(s, 1.0);
+  const Vec3 meets = e.a + s * ab;
+  EXPECT_GT((meets - goal_first.at).norm(), 0.5);
+  EXPECT_LT(via.normalized().dot(meets.normalized()), 1.0);
+  EXPECT_GT(via.norm(), meets.norm());  // beyond the edge
+  // Spaced into waypoints, the chains after the via point hold that edge, made taut.
+  const control::WaypointList w = SpaceContactReference(ref, scene, 0.5, 0.4, 0.3, control::ControllerKind::kComposite,
+                                                        control::SingularityGuard{});
+  int held = 0;
+  for (const control::Waypoint& wp : w)
+    if (!wp.contacts.empty() && wp.contacts.front().edge == goal_first.edge) ++held;
+  EXPECT_GT(held, 2);
 }
 
 TEST(ContactReference, NamesTheContactADriftWouldSlideOffItsBoxEdge) {
@@ -331,6 +370,24 @@ TEST(ContactReference, NamesTheContactADriftWouldSlideOffItsBoxEdge) {
   const ContactReference holds =
       BuildContactReference(BoxScene(), BehindTheBox(TetherContactMode::kAllow).path, "holds");
   EXPECT_GE(holds.slide_spare_m, 0.0) << holds.slide_note;
+  // Where it slid, it wrapped box 0's edge 0 at that corner: planned with the contact now
+  // (PlannedEdges with the scene), though on no waypoint's chain.
+  const control::WaypointList w = SpaceContactReference(
+      slips, cluttered, 0.5, 0.4, 0.3, control::ControllerKind::kComposite, control::SingularityGuard{});
+  const std::vector<int> chains = PlannedEdges(w), judged = PlannedEdges(w, cluttered);
+  EXPECT_FALSE(std::binary_search(chains.begin(), chains.end(), 0));
+  EXPECT_TRUE(std::binary_search(judged.begin(), judged.end(), 0));
+  EXPECT_TRUE(std::includes(judged.begin(), judged.end(), chains.begin(), chains.end()));
+  // Flown among obstacles off the map (box 0 3 cm further from that corner's side: its flight 74
+  // of `tetherplan_contact_flights`), the slide is still the plan's, on the map's edges: measured on
+  // the world's, the contact would have 3 cm more room and hold no corner.
+  Scene world = cluttered;
+  world.obstacles[0].min.z() -= 0.03;
+  world.obstacles[0].max.z() -= 0.03;
+  const std::vector<model::ContactEdge> map_edges = ContactEdges(cluttered);
+  const std::vector<int> on_world = PlannedEdges(w, world), on_map = PlannedEdges(w, world, &map_edges);
+  EXPECT_FALSE(std::binary_search(on_world.begin(), on_world.end(), 0));
+  EXPECT_TRUE(std::binary_search(on_map.begin(), on_map.end(), 0));
 }
 
 // Behind the box and on along it (four corners; legs with the tether from the reel and about the
@@ -357,7 +414,7 @@ TEST(ContactReference, PlannedOnTheCoresItIsTheReferencePlannedOneLegAfterAnothe
   EXPECT_EQ(together.narrowest, alone->narrowest);
 }
 
-// The pillar scenes above keep less than the localiser's 95 % error: 0.1 m on a leg beside the box,
+// The pillar scenes above keep less than the localiser's 95 % error: 0.3 m on a leg beside the box,
 // 0.3 m at the point the tether wraps from.  A way that will be flown is refused there, naming the
 // least margin flown; the point is flown with a localiser a quarter as drifty.
 TEST(ContactReference, NarrowerThanTheLeastMarginFlownItIsRefusedNamingThatMargin) {
@@ -367,8 +424,8 @@ TEST(ContactReference, NarrowerThanTheLeastMarginFlownItIsRefusedNamingThatMargi
     Vec3 base;
     const char* refusal;
   };
-  for (const Place& place : {Place{Vec3(-1.6, 0.0, 5.0), "pillar: the motion (2, 2, 3.5) -> "},
-                             Place{Vec3(-1.3, 0.0, 5.6), "pillar: leg 1: no point beyond the contact at "}}) {
+  for (const Place& place : {Place{Vec3(-1.9, 0.0, 4.4), "pillar: the motion (2, 2, 3.5) -> "},
+                             Place{Vec3(-1.3, 0.0, 4.6), "pillar: leg 1: no point beyond the contact at "}}) {
     Scene scene = BoxScene();
     scene.obstacles.push_back(Obstacle::Cylinder(place.base, 0.3, 3.0));
     ContactReferenceOptions options;
@@ -390,7 +447,7 @@ TEST(ContactReference, NarrowerThanTheLeastMarginFlownItIsRefusedNamingThatMargi
   // The point the tether wraps from keeps 0.3 m (a point check, no detour): a localiser whose 95 %
   // error is 0.098 m flies it.
   Scene scene = BoxScene();
-  scene.obstacles.push_back(Obstacle::Cylinder(Vec3(-1.3, 0.0, 5.6), 0.3, 3.0));
+  scene.obstacles.push_back(Obstacle::Cylinder(Vec3(-1.3, 0.0, 4.6), 0.3, 3.0));
   model::PlantParams precise;
   precise.localisation_drift_std_m = 0.035;
   ContactReferenceOptions options;
@@ -417,23 +474,65 @@ TEST(ContactReference, TheLeastMarginFlownIsTheLocalisersNinetyFifthPercentile) 
   EXPECT_NEAR(static_cast<double>(within) / kDraws, 0.95, 0.002);
 }
 
-// Two ways with the same contacts: the wider is flown, the narrower not; a way with other contacts
-// is flown in its turn; one flown already covers a narrower one with its contacts.
-TEST(ContactPlan, AWayIsFlownUnlessOneAsWideHoldsItsContacts) {
-  auto way = [](std::vector<int> edges, double margin_m) {
+// The ways are flown widest first, ways with the same contacts too (two such ways differ in their
+// via points and detours, and where one slips or touches the other may not: 2026-12-22); a way that
+// is one already flown or queued, point for point and contact for contact, is not flown again.
+TEST(ContactPlan, TheWaysAreFlownWidestFirstAndNoneTwice) {
+  auto way = [](std::vector<int> edges, double margin_m, double via_x) {
     ContactReference r;
     r.margin_m = margin_m;
+    r.points = {Vec3(0.0, 1.0, 1.0), Vec3(via_x, 2.0, 3.0)};
+    r.legs = {r.points};
     r.chains.emplace_back();  // the start, seeing the reel
     r.chains.emplace_back();
     for (int e : edges) r.chains.back().push_back(control::TetherContact{e, Vec3::Zero()});
     return r;
   };
-  const ContactReference narrow = way({4}, 0.3), other = way({7}, 0.5), wide = way({4}, 0.6), top = way({4, 9}, 0.8);
-  EXPECT_EQ(FlightOrder({}, {&narrow, &other, &wide, &top}), (std::vector<std::size_t>{3, 2, 1}));
-  EXPECT_EQ(FlightOrder({&wide}, {&narrow, &other}), (std::vector<std::size_t>{1}));
-  EXPECT_EQ(FlightOrder({&narrow}, {&wide}), (std::vector<std::size_t>{0}));
-  const ContactReference same = way({7}, 0.5);
+  const ContactReference narrow = way({4}, 0.3, 0.0), other = way({7}, 0.5, 0.0), wide = way({4}, 0.6, 1.0),
+                         top = way({4, 9}, 0.8, 0.0);
+  EXPECT_EQ(FlightOrder({}, {&narrow, &other, &wide, &top}), (std::vector<std::size_t>{3, 2, 1, 0}));
+  EXPECT_EQ(FlightOrder({&wide}, {&narrow, &other}), (std::vector<std::size_t>{1, 0}));
+  const ContactReference again = way({4}, 0.6, 1.0);  // `wide`, point for point
+  EXPECT_EQ(FlightOrder({&wide}, {&again, &narrow}), (std::vector<std::size_t>{1}));
+  const ContactReference same = way({7}, 0.5, 0.0);
   EXPECT_EQ(FlightOrder({}, {&other, &same}), (std::vector<std::size_t>{0}));  // equal: the earlier
+  const ContactReference moved = way({7}, 0.5, 0.5);  // the same contacts and margin, another via point
+  EXPECT_EQ(FlightOrder({}, {&other, &moved}), (std::vector<std::size_t>{0, 1}));
+}
+
+// A contact on a box's edge nearer its end than a drift of 0.8 m would slide it holds the box's
+// corner there: the edges meeting at that corner are planned with it (a flight whose tether slips
+// over the corner onto one of them touches what the plan said it would), those at the other corner
+// and every other obstacle's are not.  A contact with room along its edge plans its edge alone.
+TEST(ContactPlan, AContactADriftWouldSlideOffItsBoxEdgePlansTheCornerItWouldSlipOver) {
+  const Scene scene = BoxScene();
+  std::vector<int> owner;
+  const std::vector<model::ContactEdge> edges = ContactEdges(scene, {}, &owner);
+  // The box's near top edge (along x at y 3, z 3), and the UAV behind the box near its +x end.
+  int top = -1;
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const model::ContactEdge& e = edges[k];
+    if (std::abs(e.a.y() - e.b.y()) < 1e-9 && e.a.y() > 2.9 && std::abs(e.a.z() - e.b.z()) < 1e-9 && e.a.z() < 3.5)
+      top = static_cast<int>(k);
+  }
+  ASSERT_GE(top, 0);
+  auto planned = [&](const Vec3& uav) {
+    const model::TetherChain taut = model::TautChain({edges[static_cast<std::size_t>(top)]}, uav);
+    control::Waypoint w;
+    w.position = uav;
+    w.contacts = {control::TetherContact{top, taut.contacts.front()}};
+    return PlannedEdges(control::WaypointList{w}, scene);
+  };
+  EXPECT_EQ(planned(Vec3(0.0, 4.0, 6.0)), (std::vector<int>{top}));  // mid-edge: room either side
+  const Vec3 near_end(0.46, 4.0, 6.0);
+  const model::ContactEdge& e = edges[static_cast<std::size_t>(top)];
+  const Vec3 corner = (e.a.x() > e.b.x()) ? e.a : e.b;  // the +x end
+  std::vector<int> expected;
+  for (std::size_t k = 0; k < edges.size(); ++k)
+    if ((edges[k].a - corner).norm() < 1e-9 || (edges[k].b - corner).norm() < 1e-9)
+      expected.push_back(static_cast<int>(k));
+  EXPECT_EQ(expected.size(), 3u);  // the corner's three edges, the planned one among them
+  EXPECT_EQ(planned(near_end), expected);
 }
 
 TEST(ContactSlide, IsTheTautContactsDerivativeAlongItsEdge) {

@@ -41,6 +41,15 @@ bool ParseTetherContactMode(const char* text, TetherContactMode* out);
 bool HasContacts(const control::WaypointList& waypoints);
 // The edges a plan's waypoints wrap round (indices into ContactEdges(scene)), sorted, each once.
 std::vector<int> PlannedEdges(const control::WaypointList& waypoints);
+// The edges a flight of the plan may wrap round without touching what the plan did not plan
+// (AssessFlight's `planned_edges`): those, and where a contact on a box's edge is nearer its end
+// than a drift of 0.8 m would slide it (ContactSlidePerMetre, with the UAV at its waypoint or at the
+// one before: a via point's chain is the one before its wrap), every edge of that box meeting at
+// that end: the tether slipping over the box's corner there touches what the plan said it would.
+// The slide is the plan's, on `map_edges` when given (a flight judged among obstacles that are not
+// where the map put them: FlightOptions::world_contact_edges), else on the scene's edges.
+std::vector<int> PlannedEdges(const control::WaypointList& waypoints, const Scene& scene,
+                              const std::vector<model::ContactEdge>* map_edges = nullptr);
 
 // The chain of contacts, as a plan carries it, of a taut tether found on the contact graph.
 std::vector<control::TetherContact> ContactsOf(const ContactGraph::Chain& chain);
