@@ -508,12 +508,7 @@ std::vector<std::size_t> FlightOrder(const std::vector<const ContactReference*>&
   // and contact for contact is the same reference and is not flown twice.
   std::vector<const ContactReference*> queued(flown.begin(), flown.end());
   auto same = [](const ContactReference& a, const ContactReference& b) {
-    if (a.points.size() != b.points.size() || a.legs.size() != b.legs.size()) return false;
-    for (std::size_t k = 0; k < a.points.size(); ++k)
-      if (a.points[k] != b.points[k]) return false;
-    for (std::size_t k = 0; k < a.legs.size(); ++k)
-      if (a.legs[k] != b.legs[k]) return false;
-    return ContactEdgesOf(a) == ContactEdgesOf(b);
+    return a.points == b.points && a.legs == b.legs && ContactEdgesOf(a) == ContactEdgesOf(b);
   };
   std::vector<std::size_t> out;
   for (std::size_t i : order) {

@@ -145,11 +145,10 @@ double LeastFlownMarginM(const model::PlantParams& plant);
 std::vector<std::vector<int>> ContactEdgesOf(const ContactReference& reference);
 
 // The order PlanWithContacts flies the ways in: of `pending` (indices into it), the widest first
-// (their margins; the earlier first where equal), each left out when a way already flown or
-// queued before it holds the same contacts with at least its margin.  Two ways can hold the same
-// contacts and differ in margin (each plans its detours on its own seed, and a detour one found in
-// its 0.3 s at a margin the other did not): the wider is flown, the narrower is not (before
-// 2026-12-22 the first built was kept, however narrow, and a wider one with its contacts dropped).
+// (their margins; the earlier first where equal), each left out only when it is a way already
+// flown or queued before it, point for point and contact for contact.  Ways that hold the same
+// contacts are each flown: they differ in their via points and detours, and where one slips or
+// touches the other may not (before 2026-12-22 only the widest of them was flown).
 std::vector<std::size_t> FlightOrder(const std::vector<const ContactReference*>& flown,
                                      const std::vector<const ContactReference*>& pending);
 
