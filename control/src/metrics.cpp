@@ -10,8 +10,9 @@ CrossTrackError ComputeCrossTrackError(const model::Polyline& trajectory, const 
   const model::Polyline samples = model::ResampleByArcLength(trajectory, kCrossTrackStepM);
   if (samples.empty() || reference.empty()) return out;
   double sum = 0.0;
+  model::PolylineDistance distance(reference);
   for (const auto& p : samples) {
-    const double d = model::DistanceToPolyline(p, reference);
+    const double d = distance(p);
     sum += d;
     out.max_m = std::max(out.max_m, d);
   }

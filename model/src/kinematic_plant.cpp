@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "tetherplan/model/dynamic_plant.hpp"
 #include "tetherplan/model/error.hpp"
@@ -94,7 +95,7 @@ void KinematicPlant::UpdateSlowProcesses() {
     gust_.Advance(wind_rng_);
     sensor_.AdvanceDrift();
   }
-  const TetherBasis b = Basis(state_);
+  const TetherBasis b = Basis(StateTrig());
   const double l = state_.length;
   const double horizontal = l * b.elevation.y();  // l cos(theta) > 0: elevation stops short of 90
   const Vec3& gust = gust_.value();
@@ -146,8 +147,16 @@ void KinematicPlant::Step() {
   time_s_ = static_cast<double>(step_count_) * dt_;
 }
 
+const TetherTrig& KinematicPlant::StateTrig() const {
+  std::uint64_t e = 0, a = 0;
+  std::memcpy(&e, &state_.elevation, sizeof e);
+  std::memcpy(&a, &state_.azimuth, sizeof a);
+  if (!trig_.valid || e != trig_.elevation_bits || a != trig_.azimuth_bits) trig_ = {true, e, a, TrigOf(state_)};
+  return trig_.trig;
+}
+
 void KinematicPlant::FollowContacts() {
-  const Vec3 p = reel_ + ToCartesian(state_);
+  const Vec3 p = reel_ + ToCartesian(state_.length, StateTrig());
   tether_.MoveTo(p);
   const Vec3& reel = tether_.chain().VirtualReel();
   if (reel != reel_) {
@@ -173,7 +182,12 @@ SensorReading KinematicPlant::Sense() {
   // a higher elevation; the localiser removes all but the residual fraction of that.
   TetherState seen = state_;
   seen.elevation += p.catenary_sag_deg_per_m * kDegToRad * state_.length * p.catenary_residual_fraction;
-  SensorReading reading = sensor_.Read(time_s_, state_.length, seen);
+  // Without sag `seen` is the state itself (compared bit for bit): its basis is the cached one.
+  std::uint64_t seen_bits = 0, state_bits = 0;
+  std::memcpy(&seen_bits, &seen.elevation, sizeof seen_bits);
+  std::memcpy(&state_bits, &state_.elevation, sizeof state_bits);
+  SensorReading reading = seen_bits == state_bits ? sensor_.Read(time_s_, state_.length, Basis(StateTrig()))
+                                                  : sensor_.Read(time_s_, state_.length, seen);
   // The encoder counts the whole chain; the localiser's reading of the last segment is about its reel.
   if (contacts_) reading.tether.length += wrapped_length_;
   return reading;

@@ -15,8 +15,7 @@ double WrapAngleSlow(double a) {
 
 Vec3 ToCartesian(const TetherState& q) {
   // Eq. 1.
-  const double c = std::cos(q.elevation);
-  return {q.length * c * std::sin(q.azimuth), q.length * std::sin(q.elevation), q.length * c * std::cos(q.azimuth)};
+  return ToCartesian(q.length, TrigOf(q));
 }
 
 TetherConversion ToTether(const Vec3& p) {
@@ -35,11 +34,7 @@ TetherConversion ToTether(const Vec3& p) {
   return out;
 }
 
-TetherBasis Basis(const TetherState& q) {
-  const double st = std::sin(q.elevation), ct = std::cos(q.elevation);
-  const double sp = std::sin(q.azimuth), cp = std::cos(q.azimuth);
-  return {Vec3(ct * sp, st, ct * cp), Vec3(-st * sp, ct, -st * cp), Vec3(cp, 0.0, -sp)};
-}
+TetherBasis Basis(const TetherState& q) { return Basis(TrigOf(q)); }
 
 Mat3 Jacobian(const TetherState& q) {
   // Eq. 6, column by column: d/dL, d/dtheta, d/dphi of Eq. 1.

@@ -49,4 +49,36 @@ double DistanceToPolyline(const Vec3& p, const Polyline& polyline) {
   return best;
 }
 
+PolylineDistance::PolylineDistance(const Polyline& polyline) : polyline_(polyline) {
+  for (std::size_t i = 1; i < polyline.size(); ++i) {
+    middle_.push_back(0.5 * (polyline[i - 1] + polyline[i]));
+    radius_.push_back(0.5 * (polyline[i] - polyline[i - 1]).norm());
+  }
+}
+
+double PolylineDistance::operator()(const Vec3& p) {
+  if (polyline_.size() < 2) return DistanceToPolyline(p, polyline_);
+  // As DistanceToPolyline's std::min: a segment replaces the least only when strictly nearer (a
+  // NaN never does).  A skipped segment is at least |p - middle| - radius away, and that exceeds
+  // the least by more than any rounding of the distances (1 um here, metres there).
+  constexpr double kSlackM = 1e-6;
+  double best = std::numeric_limits<double>::infinity();
+  auto measure = [&](std::size_t i) {
+    const double d = DistanceToSegment(p, polyline_[i], polyline_[i + 1]);
+    if (d < best) {
+      best = d;
+      hint_ = i;
+    }
+  };
+  const std::size_t start = std::min(hint_, middle_.size() - 1);
+  measure(start);
+  for (std::size_t i = 0; i < middle_.size(); ++i) {
+    if (i == start) continue;
+    const double reach = best + radius_[i] + kSlackM;
+    if ((p - middle_[i]).squaredNorm() > reach * reach) continue;
+    measure(i);
+  }
+  return best;
+}
+
 }  // namespace tetherplan::model

@@ -19,7 +19,7 @@ void TetherSensor::Reset(std::uint64_t seed, const TetherState& truth) {
   last_good_ = SensorReading{0.0, truth};
 }
 
-SensorReading TetherSensor::Read(double time_s, double length_m, const TetherState& seen) {
+SensorReading TetherSensor::Read(double time_s, double length_m, const TetherBasis& b) {
   if (fault_ != SensorFault::kNone && time_s >= fault_time_s_) {
     // A frozen sensor still arrives on time; only its values stop changing.
     if (fault_ == SensorFault::kFrozen) return SensorReading{time_s, last_good_.tether};
@@ -28,7 +28,6 @@ SensorReading TetherSensor::Read(double time_s, double length_m, const TetherSta
   }
   // The tether direction with isotropic angular noise: a tangential perturbation of the unit
   // vector, so the azimuth's error grows like 1/cos(theta) and vanishes into noise at the apex.
-  const TetherBasis b = Basis(seen);
   const double n1 = noise_rng_.StandardNormal(), n2 = noise_rng_.StandardNormal();
   const Vec3 direction = (b.radial + direction_sigma_rad_ * (n1 * b.elevation + n2 * b.azimuth)).normalized();
   const double length = length_m + length_sigma_m_ * noise_rng_.StandardNormal();

@@ -262,6 +262,35 @@ TEST(KinematicPlantContacts, WrapsRoundAnEdgeWithoutAJumpReadingTheWholeChainAnd
 }
 
 // Without contact edges the plant is the straight-tether plant, bit for bit.
+// The plant takes its state's sines and cosines once per state (the log's position, the slow
+// processes and the sensor share them): its position stays Eq. 1 of its state bit for bit, every
+// physics step, under random commands, gusts and stops.
+// In a still plant, one angle held while the other moves, or both while the length does.
+TEST(Plant, ItsPositionIsEquationOneOfItsStateBitForBit) {
+  for (const PlantParams& params : {PlantParams{}, Quiet()}) {
+    KinematicPlant plant{params};
+    plant.Reset({3.0, 0.4, -0.7}, 9);
+    Rng rng;
+    rng.Seed(3);
+    for (int k = 0; k < 24000; ++k) {
+      if (k % 20 == 0) {
+        plant.Sense();
+        const double r = rng.Uniform01() - 0.5;
+        // Random rates; the azimuth alone, the elevation held at its ground stop; the elevation
+        // alone; the length alone.
+        const int phase = (k / 2000) % 4;
+        plant.Command(phase == 0   ? TetherState{r, 0.6 * (rng.Uniform01() - 0.5), 0.6 * (rng.Uniform01() - 0.5)}
+                      : phase == 1 ? TetherState{0.0, -0.5, r}
+                      : phase == 2 ? TetherState{0.0, 0.5 * r, 0.0}
+                                   : TetherState{r, 0.0, 0.0});
+      }
+      plant.Step();
+      const Vec3 p = plant.Position(), q = ToCartesian(plant.state());
+      ASSERT_EQ(std::memcmp(p.data(), q.data(), sizeof(double) * 3), 0) << "step " << k;
+    }
+  }
+}
+
 TEST(KinematicPlantContacts, NoEdgesIsTheStraightPlantBitForBit) {
   PlantParams p;
   KinematicPlant a(p), b(p);

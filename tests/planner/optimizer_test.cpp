@@ -14,12 +14,13 @@
 #include <thread>
 
 #include "optimizer/spacing_problem.hpp"
+#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/detour.hpp"
 #include "tetherplan/planner/plan.hpp"
-#include "tetherplan/planner/plant_aware_model.hpp"
 #include "tetherplan/planner/planner.hpp"
+#include "tetherplan/planner/plant_aware_model.hpp"
 #include "tetherplan/planner/spacing.hpp"
 
 namespace tetherplan::planner {
@@ -401,6 +402,16 @@ TEST(MakePlan, OptimizedPlanIsDeterministic) {
   PlanRequest other = OptimizedRequest(kPath1);
   other.seed = 4;
   EXPECT_NE(PlanToJson(MakePlan(other).plan), a);
+}
+
+// The uniform plans' first verification flights fly while Ipopt solves (on the other cores), or
+// after it on one thread (an MPI rank, a campaign's worker): the same plan either way.
+TEST(MakePlan, TheSamePlanWhetherTheUniformFlightsOverlapTheSolveOrNot) {
+  const std::string overlapped = PlanToJson(MakePlan(OptimizedRequest(kPath1)).plan);
+  control::SetDefaultThreads(1);
+  const std::string after = PlanToJson(MakePlan(OptimizedRequest(kPath1)).plan);
+  control::SetDefaultThreads(0);
+  EXPECT_EQ(overlapped, after);
 }
 
 TEST(MakePlan, IpoptFailureFallsBackToTheBestVerifiedUniformPlan) {

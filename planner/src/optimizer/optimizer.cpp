@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
-#include <memory>
 #include <cmath>
+#include <future>
+#include <memory>
 #include <sstream>
 
 #include "spacing_problem.hpp"
 #include "tetherplan/control/metrics.hpp"
+#include "tetherplan/control/parallel.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
@@ -424,19 +426,11 @@ std::vector<LegChoice> Neighbour(const std::vector<LegGeometry>& legs, const std
   return out;
 }
 
-// The optimised plan and its neighbours first (when Ipopt succeeded), then the uniform plans the
-// model ranks highest: uniform_alternatives densities, each also with position legs for the composite.
-std::vector<Candidate> Candidates(const OptimizerRequest& request, const Calibration& cal, const Predictor& predictor,
-                                  const std::vector<LegGeometry>& optimised_legs, const Solved& solved, bool optimised) {
+// The uniform plans the model ranks highest: uniform_alternatives densities, each also with
+// position legs for the composite.  They do not depend on the solve.
+std::vector<Candidate> UniformCandidates(const OptimizerRequest& request, const Calibration& cal,
+                                         const Predictor& predictor) {
   const double w = request.smoothness_weight_m_per_deg;
-  std::vector<Candidate> candidates;
-  if (optimised) {
-    candidates.push_back({"optimized", solved.rounded, solved.rounded_objective, &optimised_legs});
-    for (const NeighbourStep& step : kNeighbours) {
-      std::vector<LegChoice> c = Neighbour(optimised_legs, solved.rounded, step, request.controller);
-      candidates.push_back({step.name, c, predictor.Plan(optimised_legs, c, w).objective, &optimised_legs});
-    }
-  }
   std::vector<Candidate> uniform;
   bool any_velocity_leg = false;
   for (const LegGeometry& leg : cal.legs) any_velocity_leg = any_velocity_leg || leg.velocity_allowed;
@@ -452,9 +446,25 @@ std::vector<Candidate> Candidates(const OptimizerRequest& request, const Calibra
   std::stable_sort(uniform.begin(), uniform.end(),
                    [](const Candidate& a, const Candidate& b) { return a.model_objective < b.model_objective; });
   const int variants = static_cast<int>(uniform.size()) / 5;
-  for (int k = 0; k < std::min<int>(static_cast<int>(uniform.size()), request.options.uniform_alternatives * variants);
-       ++k)
-    candidates.push_back(uniform[k]);
+  uniform.resize(static_cast<std::size_t>(
+      std::min<int>(static_cast<int>(uniform.size()), request.options.uniform_alternatives * variants)));
+  return uniform;
+}
+
+// The optimised plan and its neighbours first (when Ipopt succeeded), then the uniform plans.
+std::vector<Candidate> Candidates(const OptimizerRequest& request, const Predictor& predictor,
+                                  const std::vector<LegGeometry>& optimised_legs, const Solved& solved, bool optimised,
+                                  const std::vector<Candidate>& uniform) {
+  const double w = request.smoothness_weight_m_per_deg;
+  std::vector<Candidate> candidates;
+  if (optimised) {
+    candidates.push_back({"optimized", solved.rounded, solved.rounded_objective, &optimised_legs});
+    for (const NeighbourStep& step : kNeighbours) {
+      std::vector<LegChoice> c = Neighbour(optimised_legs, solved.rounded, step, request.controller);
+      candidates.push_back({step.name, c, predictor.Plan(optimised_legs, c, w).objective, &optimised_legs});
+    }
+  }
+  candidates.insert(candidates.end(), uniform.begin(), uniform.end());
   return candidates;
 }
 
@@ -510,17 +520,40 @@ void PairedDifference(const std::vector<control::TrialMetrics>& a, const std::ve
         std::sqrt(std::max(0.0, (sum2 - n * summary.paired_difference * summary.paired_difference) / (n - 1)) / n);
 }
 
-// Successive halving: every candidate flies `trials` trials, the best few fly `2 trials` more,
-// and the choice is made on all of a finalist's trials (fewer chances to keep a lucky plan).
-// Fills summary.candidates and returns the chosen index; the better of two has more trials
-// completed, then the lower mean J; the earlier wins a tie (the optimised plan comes first).
+// Flights already flown (FlyWhileSolving): waypoint lists and their first round, trials 0 ... trials - 1.
+struct Flown {
+  std::vector<control::WaypointList> lists;
+  std::vector<std::vector<control::TrialMetrics>> metrics;
+};
+
+// Successive halving: every candidate flies `trials` trials (those of `early` already flown), the
+// best few fly `2 trials` more, and the choice is made on all of a finalist's trials (fewer chances
+// to keep a lucky plan).  Fills summary.candidates and returns the chosen index; the better of two
+// has more trials completed, then the lower mean J; the earlier wins a tie (the optimised plan
+// comes first).
 int Verify(const OptimizerRequest& request, const Calibration& cal, const std::vector<Candidate>& candidates,
            const std::vector<control::WaypointList>& lists, const std::vector<std::vector<std::string>>& same_as,
-           int trials, OptimizerSummary& summary) {
+           int trials, const Flown& early, OptimizerSummary& summary) {
   const double w = request.smoothness_weight_m_per_deg;
-  std::vector<const control::WaypointList*> all;
-  for (const control::WaypointList& wl : lists) all.push_back(&wl);
-  std::vector<std::vector<control::TrialMetrics>> flown = FlyOverBand(all, request, cal, trials, w, 0);
+  // The first round: each list's flights, taken from those already flown where it is one of
+  // them (the same trials and seeds: the same flights), the others flown in one batch.
+  std::vector<std::vector<control::TrialMetrics>> flown(lists.size());
+  std::vector<const control::WaypointList*> rest;
+  std::vector<std::size_t> rest_at;
+  for (std::size_t k = 0; k < lists.size(); ++k) {
+    std::size_t e = 0;
+    while (e < early.lists.size() && !SameWaypoints(early.lists[e], lists[k])) ++e;
+    if (e < early.lists.size()) {
+      flown[k] = early.metrics[e];
+    } else {
+      rest.push_back(&lists[k]);
+      rest_at.push_back(k);
+    }
+  }
+  if (!rest.empty()) {
+    std::vector<std::vector<control::TrialMetrics>> more = FlyOverBand(rest, request, cal, trials, w, 0);
+    for (std::size_t r = 0; r < rest.size(); ++r) flown[rest_at[r]] = std::move(more[r]);
+  }
   auto summarise = [&](std::size_t k) {
     VerifiedCandidate v = Summarise(candidates[k].name, lists[k], candidates[k].model_objective, flown[k], cal.band.size());
     v.same_as = same_as[k];
@@ -562,6 +595,44 @@ int Verify(const OptimizerRequest& request, const Calibration& cal, const std::v
     PairedDifference(flown[static_cast<std::size_t>(order[0])], flown[static_cast<std::size_t>(order[1])], summary);
   }
   return order.front();
+}
+
+// The prediction the solve and the ranking use: the plant-aware model over the band, or the
+// per-plan model calibrated on the plan's own flights (summary.model).
+Predictor PredictorOf(const OptimizerRequest& request, const Calibration& cal, const OptimizerSummary& summary) {
+  Predictor predictor;
+  predictor.controller = request.controller;
+  if (cal.plant_aware) {
+    predictor.plant_aware = cal.plant_aware;
+    predictor.band = &cal.band;
+  } else {
+    predictor.per_plan = &summary.model;
+  }
+  return predictor;
+}
+
+// The uniform plans' first round of verification flights (their waypoints into early.lists), begun
+// while Ipopt solves: they do not depend on the solve (MUMPS on the caller's thread, the flights on
+// the others), and whenever they fly they are the same flights bit for bit (each trial's plant and
+// seed are its own).  Inside a worker (a campaign's plans made in parallel) or on one thread (an
+// MPI rank) they fly when the future is asked, on the caller's thread: the cores are taken.
+std::future<std::vector<std::vector<control::TrialMetrics>>> FlyWhileSolving(const OptimizerRequest& request,
+                                                                             const Calibration& cal,
+                                                                             const std::vector<Candidate>& uniform,
+                                                                             int trials, Flown& early) {
+  for (const Candidate& c : uniform) {
+    control::WaypointList wl = BuildWaypoints(*c.legs, c.choices, request.controller, request.acceptance_radius_m,
+                                              nullptr, cal.flight.executor.guard);
+    bool repeated = false;
+    for (const control::WaypointList& l : early.lists) repeated = repeated || SameWaypoints(l, wl);
+    if (!repeated) early.lists.push_back(std::move(wl));
+  }
+  const bool overlap = !control::InParallelWorker() && control::DefaultThreads() > 1;
+  return std::async(overlap ? std::launch::async : std::launch::deferred, [&request, &cal, &early, trials] {
+    std::vector<const control::WaypointList*> lists;
+    for (const control::WaypointList& l : early.lists) lists.push_back(&l);
+    return FlyOverBand(lists, request, cal, trials, request.smoothness_weight_m_per_deg, 0);
+  });
 }
 
 // The kept plan's record: its legs (for the optimised plan), the verified and the model's
@@ -673,14 +744,7 @@ OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
   summary.model_source = cal.model_source;
   summary.model_note = cal.model_note;
   summary.calibration_time_s = Seconds(t0);
-  Predictor predictor;
-  predictor.controller = request.controller;
-  if (cal.plant_aware) {
-    predictor.plant_aware = cal.plant_aware;
-    predictor.band = &cal.band;
-  } else {
-    predictor.per_plan = &summary.model;
-  }
+  Predictor predictor = PredictorOf(request, cal, summary);
   // With the plant-aware model the composite may fly any leg by either primitive: the model says
   // what the apex costs in this plant (the kinematic plant's trap, or none), not a fixed rule.
   std::vector<LegGeometry> optimised_legs = cal.legs;
@@ -688,6 +752,12 @@ OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
     for (LegGeometry& leg : optimised_legs) leg.velocity_allowed = true;
   predictor.Prepare(cal.legs);
   predictor.Prepare(optimised_legs);
+
+  const int trials = std::clamp(static_cast<int>(opt.verification_budget_s / std::max(nominal_duration_s, 1e-3)),
+                                opt.min_verification_trials, opt.verification_trials);
+  const std::vector<Candidate> uniform = UniformCandidates(request, cal, predictor);
+  Flown early;
+  auto early_flights = FlyWhileSolving(request, cal, uniform, trials, early);
 
   // 2. The solve.
   t0 = Clock::now();
@@ -707,14 +777,13 @@ OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
 
   // 3. Verification: the optimised plan and the uniform plans the model ranks highest.
   t0 = Clock::now();
-  const int trials = std::clamp(static_cast<int>(opt.verification_budget_s / std::max(nominal_duration_s, 1e-3)),
-                                opt.min_verification_trials, opt.verification_trials);
   const bool optimised = calibrated && solved.ipopt.succeeded;
-  std::vector<Candidate> candidates = Candidates(request, cal, predictor, optimised_legs, solved, optimised);
+  std::vector<Candidate> candidates = Candidates(request, predictor, optimised_legs, solved, optimised, uniform);
   std::vector<control::WaypointList> waypoint_lists;
   std::vector<std::vector<std::string>> same_as;
   BuildCandidates(request, cal, candidates, waypoint_lists, same_as);
-  const int chosen = Verify(request, cal, candidates, waypoint_lists, same_as, trials, summary);
+  early.metrics = early_flights.get();
+  const int chosen = Verify(request, cal, candidates, waypoint_lists, same_as, trials, early, summary);
   summary.chosen = chosen;
   summary.verification_time_s = Seconds(t0);
   if (!optimised) {

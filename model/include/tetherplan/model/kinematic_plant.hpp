@@ -41,7 +41,10 @@ class KinematicPlant final : public Plant {
   const Vec3& virtual_reel() const { return reel_; }
   double wrapped_length_m() const { return wrapped_length_; }
 
-  Vec3 Position() const override { return contacts_ ? Vec3(reel_ + ToCartesian(state_)) : ToCartesian(state_); }
+  Vec3 Position() const override {
+    const Vec3 p = ToCartesian(state_.length, StateTrig());
+    return contacts_ ? Vec3(reel_ + p) : p;
+  }
   TetherState Tether() const override { return state_; }
   double time_s() const override { return time_s_; }
   double dt_s() const override { return dt_; }
@@ -54,6 +57,10 @@ class KinematicPlant final : public Plant {
 
  private:
   void UpdateSlowProcesses();
+  // The state's trigonometry, taken once per state: the log's position, the slow processes'
+  // projection of the gust and the sensor's basis read the same state at the instants they share
+  // (a quarter of the plant's sines and cosines; the same bits as computing each anew).
+  const TetherTrig& StateTrig() const;
   void StartTrial(std::uint64_t seed);
   void FollowContacts();
 
@@ -73,6 +80,12 @@ class KinematicPlant final : public Plant {
   std::int64_t step_count_ = 0;
   Rng wind_rng_;
   TetherSensor sensor_;
+  struct TrigCache {
+    bool valid = false;
+    std::uint64_t elevation_bits = 0, azimuth_bits = 0;  // the state it is of, bit for bit
+    TetherTrig trig;
+  };
+  mutable TrigCache trig_;
   // Contacts (SetContactEdges): the chain, its virtual reel and the length wrapped up to it.
   bool contacts_ = false;
   WrappedTether tether_;

@@ -59,6 +59,22 @@ struct TetherBasis {
 };
 TetherBasis Basis(const TetherState& q);
 
+// The sines and cosines of a state's two angles, and Eq. 1 and the basis from them: what
+// ToCartesian and Basis compute, bit for bit, for a caller that reads one state several ways
+// (the kinematic plant's log, slow processes and sensor at a shared instant).
+struct TetherTrig {
+  double st = 0.0, ct = 1.0, sp = 0.0, cp = 1.0;  // sin, cos of the elevation; of the azimuth
+};
+inline TetherTrig TrigOf(const TetherState& q) {
+  return {std::sin(q.elevation), std::cos(q.elevation), std::sin(q.azimuth), std::cos(q.azimuth)};
+}
+inline Vec3 ToCartesian(double length, const TetherTrig& t) {
+  return {length * t.ct * t.sp, length * t.st, length * t.ct * t.cp};
+}
+inline TetherBasis Basis(const TetherTrig& t) {
+  return {Vec3(t.ct * t.sp, t.st, t.ct * t.cp), Vec3(-t.st * t.sp, t.ct, -t.st * t.cp), Vec3(t.cp, 0.0, -t.sp)};
+}
+
 enum class JacobianStatus {
   kRegular,   // the inverse is exact
   kSingular,  // L or cos(theta) below the guard: the inverse used the guarded value instead

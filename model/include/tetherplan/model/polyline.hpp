@@ -22,4 +22,21 @@ double DistanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b);
 // Distance from p to the nearest point of the polyline (a single point allowed).
 double DistanceToPolyline(const Vec3& p, const Polyline& polyline);
 
+// DistanceToPolyline for many points against one polyline (the cross-track error's samples, one
+// every 5 cm, against a reference of up to hundreds of segments), the same value bit for bit:
+// the search starts at the segment nearest the point before, and a segment whose bounding sphere
+// is farther than the nearest found so far is not measured (it cannot be nearer, so the least is
+// unchanged).  Holds a reference to `polyline`, which must outlive it.
+class PolylineDistance {
+ public:
+  explicit PolylineDistance(const Polyline& polyline);
+  double operator()(const Vec3& p);
+
+ private:
+  const Polyline& polyline_;
+  std::vector<Vec3> middle_;
+  std::vector<double> radius_;  // half of each segment's length
+  std::size_t hint_ = 0;        // the segment nearest the last point
+};
+
 }  // namespace tetherplan::model

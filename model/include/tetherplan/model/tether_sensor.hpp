@@ -31,7 +31,11 @@ class TetherSensor {
 
   // The reading at `time_s` of a tether whose encoder says `length_m` and whose direction at the
   // airframe, after the localiser's catenary correction, is `seen` (its length is ignored).
-  SensorReading Read(double time_s, double length_m, const TetherState& seen);
+  SensorReading Read(double time_s, double length_m, const TetherState& seen) {
+    return Read(time_s, length_m, Basis(seen));
+  }
+  // The same from the seen direction's basis (Basis(seen)), for a caller that has it at hand.
+  SensorReading Read(double time_s, double length_m, const TetherBasis& seen);
 
   const Vec3& drift_m() const { return drift_.value(); }
 
