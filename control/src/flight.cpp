@@ -141,14 +141,24 @@ FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant_
   return record;
 }
 
-void FlyInto(const WaypointList& waypoints, const model::PlantParams& plant_params, const FlightOptions& options,
-             std::uint64_t seed, FlightRecord& record) {
+Executor PreparedExecutor(const WaypointList& waypoints, const FlightOptions& options) {
   const std::string why = options.Validate();
   if (!why.empty()) throw Error(ErrorKind::kMalformedInput, "flight: " + why);
-  const std::unique_ptr<model::Plant> plant_ptr = model::MakePlant(plant_params);
-  model::Plant& plant = *plant_ptr;
   Executor executor(options.executor);
   executor.Reset(waypoints, options.contact_edges ? options.contact_edges.get() : nullptr);
+  return executor;
+}
+
+void FlyInto(const WaypointList& waypoints, const model::PlantParams& plant_params, const FlightOptions& options,
+             std::uint64_t seed, FlightRecord& record) {
+  FlyInto(PreparedExecutor(waypoints, options), waypoints, plant_params, options, seed, record);
+}
+
+void FlyInto(const Executor& prepared, const WaypointList& waypoints, const model::PlantParams& plant_params,
+             const FlightOptions& options, std::uint64_t seed, FlightRecord& record) {
+  const std::unique_ptr<model::Plant> plant_ptr = model::MakePlant(plant_params);
+  model::Plant& plant = *plant_ptr;
+  Executor executor = prepared;
 
   std::vector<FlightSample> storage = std::move(record.samples);
   storage.clear();

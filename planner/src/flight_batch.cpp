@@ -33,6 +33,10 @@ std::vector<FlownFlight> FlyBatch(const FlightBatch& batch) {
       options[p].contact_edges = std::make_shared<const std::vector<model::ContactEdge>>(ContactEdges(*plan.scene));
     planned_edges[p] = PlannedEdges(*plan.waypoints, *plan.scene, options[p].contact_edges.get());
   }
+  // Each plan's executor, made once for all its flights (each flight flies a copy).
+  std::vector<control::Executor> executors;
+  for (std::size_t p = 0; p < options.size() && !batch.flights.empty(); ++p)
+    executors.push_back(control::PreparedExecutor(*batch.plans[p].waypoints, options[p]));
   std::vector<FlownFlight> out(batch.flights.size());
   control::ParallelFor(
       static_cast<int>(batch.flights.size()),
@@ -43,8 +47,9 @@ std::vector<FlownFlight> FlyBatch(const FlightBatch& batch) {
         // Each thread's sample storage, reused by its flights whose samples are not kept.
         thread_local std::vector<control::FlightSample> storage;
         o.record.samples = std::move(storage);
-        control::FlyInto(*plan.waypoints, batch.plants[static_cast<std::size_t>(f.plant)],
-                         options[static_cast<std::size_t>(f.plan)], f.seed, o.record);
+        control::FlyInto(executors[static_cast<std::size_t>(f.plan)], *plan.waypoints,
+                         batch.plants[static_cast<std::size_t>(f.plant)], options[static_cast<std::size_t>(f.plan)],
+                         f.seed, o.record);
         if (plan.scene) {
           // Judged on the ground truth; a trial that touched an obstacle ends there, `collision`.
           o.safety = AssessFlight(o.record, *plan.scene, planned_edges[static_cast<std::size_t>(f.plan)]);

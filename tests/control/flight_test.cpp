@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "tetherplan/control/metrics.hpp"
+#include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
 
 namespace tetherplan::control {
@@ -194,6 +195,33 @@ TEST(Flight, FlyIntoAUsedRecordIsAFreshFlight) {
   EXPECT_EQ(reused.switches.size(), fresh.switches.size());
   EXPECT_EQ(reused.control_steps, fresh.control_steps);
   EXPECT_EQ(reused.time_s, fresh.time_s);
+}
+
+// A batch makes each plan's executor once and flies a copy of it each time (PreparedExecutor): the
+// same flights as FlyInto making its own, bit for bit, one after another from the one executor
+// (a copy carries nothing of the flights before it), in either controller.
+TEST(Flight, AFlightFromAPreparedExecutorIsTheFlightFlyIntoMakes) {
+  const WaypointList path = Waypoints(kPath1);
+  for (ControllerKind kind : {ControllerKind::kComposite, ControllerKind::kPosition}) {
+    const FlightOptions options = With(kind);
+    const Executor prepared = PreparedExecutor(path, options);
+    for (std::uint64_t seed : {3u, 4u, 5u}) {
+      FlightRecord from_prepared;
+      FlyInto(prepared, path, model::PlantParams{}, options, seed, from_prepared);
+      const FlightRecord own = Fly(path, model::PlantParams{}, options, seed);
+      ASSERT_EQ(from_prepared.samples.size(), own.samples.size());
+      for (std::size_t i = 0; i < own.samples.size(); ++i)
+        ASSERT_EQ(
+            std::memcmp(from_prepared.samples[i].position.data(), own.samples[i].position.data(), 3 * sizeof(double)),
+            0);
+      EXPECT_EQ(from_prepared.status, own.status);
+      EXPECT_EQ(from_prepared.switches.size(), own.switches.size());
+      EXPECT_EQ(from_prepared.control_steps, own.control_steps);
+    }
+  }
+  FlightOptions bad = With(ControllerKind::kComposite);
+  bad.log_rate_hz = 0.0;
+  EXPECT_THROW(PreparedExecutor(path, bad), tetherplan::Error);
 }
 
 TEST(Flight, SensorFaultEndsTheTrialWithANamedStatus) {

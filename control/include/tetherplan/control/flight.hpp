@@ -97,5 +97,13 @@ FlightRecord Fly(const WaypointList& waypoints, const model::PlantParams& plant,
 // logging itself.  Every other field of `record` is overwritten.
 void FlyInto(const WaypointList& waypoints, const model::PlantParams& plant, const FlightOptions& options,
              std::uint64_t seed, FlightRecord& record);
+// The executor FlyInto makes for `waypoints`: made with options.executor and Reset with the
+// waypoints and options.contact_edges.  Its Reset converts every waypoint to tether coordinates;
+// a batch that flies one plan many times makes it once and passes it to FlyInto below.
+Executor PreparedExecutor(const WaypointList& waypoints, const FlightOptions& options);
+// The same flight with `prepared` (PreparedExecutor of these waypoints and options) copied for
+// it: bit for bit the flight above.
+void FlyInto(const Executor& prepared, const WaypointList& waypoints, const model::PlantParams& plant,
+             const FlightOptions& options, std::uint64_t seed, FlightRecord& record);
 
 }  // namespace tetherplan::control
