@@ -620,13 +620,9 @@ std::future<std::vector<std::vector<control::TrialMetrics>>> FlyWhileSolving(con
                                                                              const Calibration& cal,
                                                                              const std::vector<Candidate>& uniform,
                                                                              int trials, Flown& early) {
-  for (const Candidate& c : uniform) {
-    control::WaypointList wl = BuildWaypoints(*c.legs, c.choices, request.controller, request.acceptance_radius_m,
-                                              nullptr, cal.flight.executor.guard);
-    bool repeated = false;
-    for (const control::WaypointList& l : early.lists) repeated = repeated || SameWaypoints(l, wl);
-    if (!repeated) early.lists.push_back(std::move(wl));
-  }
+  std::vector<Candidate> distinct = uniform;
+  std::vector<std::vector<std::string>> same_as;  // recorded again when every candidate is built
+  BuildCandidates(request, cal, distinct, early.lists, same_as);
   const bool overlap = !control::InParallelWorker() && control::DefaultThreads() > 1;
   return std::async(overlap ? std::launch::async : std::launch::deferred, [&request, &cal, &early, trials] {
     std::vector<const control::WaypointList*> lists;
