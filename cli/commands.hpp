@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "tetherplan/planner/detour.hpp"
+
 namespace tetherplan::cli {
 
 struct PlanArgs {
@@ -20,7 +22,10 @@ struct PlanArgs {
   double smoothness_weight = 0.01;
   std::uint64_t seed = 0;
   std::string planner = "rrtconnect";
-  double planning_time_s = 1.0;
+  // Each detour's budget: RRTConnect's iterations, what makes the plan the same on any machine;
+  // the clock is a guard that should not bind (planner::DetourOptions).
+  long long planning_iterations = planner::DetourOptions::kDefaultIterations;
+  double planning_time_s = planner::DetourOptions().time_limit_s;
   std::string plant;   // the plant to optimise for (default: the model's)
   std::string model;   // the plant-aware prediction model (default: the shipped one)
   std::string pareto;  // CSV of the Pareto front over the smoothness weight (an SVG beside it)

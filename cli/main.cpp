@@ -39,7 +39,14 @@ CLI::App* AddPlan(CLI::App& app, tetherplan::cli::PlanArgs& plan, CLI::Option** 
   plan_cmd->add_option("--seed", plan.seed, "random seed")->capture_default_str();
   plan_cmd->add_option("--planner", plan.planner, "rrtconnect|rrtstar|bitstar|prmstar (detours)")
       ->capture_default_str();
-  plan_cmd->add_option("--planning-time", plan.planning_time_s, "time limit per detour (s)")->capture_default_str();
+  plan_cmd
+      ->add_option("--planning-iterations", plan.planning_iterations,
+                   "budget per detour: RRTConnect's iterations (the same plan on any machine)")
+      ->capture_default_str();
+  plan_cmd
+      ->add_option("--planning-time", plan.planning_time_s,
+                   "wall-clock guard per detour (s); a detour it stops may differ between machines")
+      ->capture_default_str();
   plan_cmd->add_option("--plant", plan.plant, "plant parameters JSON to optimise for (as simulate --plant)");
   plan_cmd->add_option("--pareto", plan.pareto, "write the Pareto front over the smoothness weight (CSV, SVG beside)");
   CLI::Option* max_speed =

@@ -82,6 +82,20 @@ std::string SafetyReport(const planner::SafetyRecord& s) {
   return os.str();
 }
 
+// --planner, --planning-iterations and --planning-time (checked again, with the rest, by
+// PlanRequest::Validate).
+planner::DetourOptions DetourOptionsOf(const PlanArgs& args) {
+  planner::DetourOptions detour;
+  if (!planner::ParsePlannerKind(args.planner, &detour.planner))
+    throw Error(ErrorKind::kUsage, "--planner: '" + args.planner + "' is not rrtconnect, rrtstar, bitstar or prmstar");
+  if (args.planning_iterations < 1 || args.planning_iterations > 100000000)
+    throw Error(ErrorKind::kUsage, "--planning-iterations: " + std::to_string(args.planning_iterations) +
+                                       " must be within [1, 100000000]");
+  detour.iterations = static_cast<unsigned>(args.planning_iterations);
+  detour.time_limit_s = args.planning_time_s;
+  return detour;
+}
+
 }  // namespace
 
 int RunPlan(const PlanArgs& args) {
@@ -98,9 +112,7 @@ int RunPlan(const PlanArgs& args) {
   request.flight.edge_friction = args.edge_friction;
   if (const std::string why = request.flight.Validate(); !why.empty()) throw Error(ErrorKind::kUsage, "--" + why);
   request.spacing = planner::ParseSpacingSpec(args.spacing);
-  if (!planner::ParsePlannerKind(args.planner, &request.detour.planner))
-    throw Error(ErrorKind::kUsage, "--planner: '" + args.planner + "' is not rrtconnect, rrtstar, bitstar or prmstar");
-  request.detour.time_limit_s = args.planning_time_s;
+  request.detour = DetourOptionsOf(args);
   request.smoothness_weight_m_per_deg = args.smoothness_weight;
   request.seed = args.seed;
   if (args.max_speed_given) request.optimizer.bounds.max_speed_mps = args.max_speed;

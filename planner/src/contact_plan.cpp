@@ -359,7 +359,7 @@ struct PlannedLeg {
 
 // Leg k of the reference about its virtual reel: straight where valid, else a detour in the reel's
 // scene, with the largest of the margins that leaves one (a detour at a margin that may not be
-// the last tries for at most 0.3 s).  It reads only the reference's points and chains, so the legs
+// the last tries for at most options.margin_iterations).  It reads only the reference's points and chains, so the legs
 // can be planned at once, each on its own seed (7000 + k).
 PlannedLeg PlanLeg(const Scene& scene, const std::vector<int>& owner, const std::string& source,
                    const ContactReferenceOptions& options, std::size_t k, const ContactReference& ref) {
@@ -385,7 +385,8 @@ PlannedLeg PlanLeg(const Scene& scene, const std::vector<int>& owner, const std:
     if (straight) {
       DetourOptions d = options.detour;
       d.seed = model::DeriveSeed(options.detour.seed, 7000 + k);
-      if (m + 1 < options.margins_m.size()) d.time_limit_s = std::min(d.time_limit_s, 0.3);
+      if (m + 1 < options.margins_m.size())
+        d.iterations = std::max(1u, std::min(d.iterations, options.margin_iterations));
       const DetourResult r = PlanDetour(about, a, b, d);
       if (r.status != DetourStatus::kFound) {
         why = std::string(ToString(r.status)) + ": " + r.message;

@@ -1,6 +1,7 @@
 #include "tetherplan/planner/detour.hpp"
 
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/goals/GoalState.h>
 #include <ompl/base/terminationconditions/IterationTerminationCondition.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -62,6 +63,8 @@ std::string DetourOptions::Validate() const {
   std::ostringstream os;
   if (!(std::isfinite(time_limit_s) && time_limit_s > 0.0 && time_limit_s <= 600.0))
     os << "planning time limit " << time_limit_s << " s must be within (0, 600]";
+  else if (iterations < 1 || iterations > 100000000)
+    os << "planning iterations " << iterations << " must be within [1, 100000000]";
   else if (!(std::isfinite(recheck_step_m) && recheck_step_m > 0.0 && recheck_step_m <= 0.1))
     os << "recheck_step_m = " << recheck_step_m << " must be within (0, 0.1]";
   else if (!(std::isfinite(length_region_factor) && length_region_factor >= 1.0))
@@ -102,20 +105,38 @@ bool ConfigureOmpl(std::uint64_t seed) {
 
 namespace {
 
-// One query of the planner with its own seed, within `time_limit_s`.
+// One query of the planner with its own seed, within `iterations` of RRTConnect's loop (or, for
+// the optimizing planners, their own iteration count) and `time_limit_s` of the clock.
 DetourResult Attempt(const Scene& scene, const Vec3& start, const Vec3& goal, const DetourOptions& options,
-                     double time_limit_s) {
+                     unsigned iterations, double time_limit_s) {
   DetourResult result;
   const auto begin = std::chrono::steady_clock::now();
   auto setup = internal::MakeQuerySetup(scene, start, goal, options);
+  // An end outside the planner's state space (its bounds) would have OMPL wait for a valid goal
+  // sample until the budget ran out: say so at once.
+  const auto& si = setup->getSpaceInformation();
+  const auto& pdef = setup->getProblemDefinition();
+  if (!si->isValid(pdef->getStartState(0)) || !si->isValid(pdef->getGoal()->as<ompl::base::GoalState>()->getState())) {
+    const bool at_start = !si->isValid(pdef->getStartState(0));
+    result.status = at_start ? DetourStatus::kInvalidStart : DetourStatus::kInvalidGoal;
+    result.message = std::string("the ") + (at_start ? "start" : "goal") +
+                     " is outside the planner's state space (below the reel's horizon or in its cone)";
+    return result;
+  }
 
   namespace ob = ompl::base;
-  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(time_limit_s);
-  // Optimizing planners refine until told to stop: stop them by iteration count (deterministic)
-  // or the time limit, whichever comes first.  (The counter must outlive the condition.)
-  ob::IterationTerminationCondition iterations(options.optimizing_iterations);
-  if (options.planner != PlannerKind::kRRTConnect)
-    ptc = ob::plannerOrTerminationCondition(ptc, static_cast<ob::PlannerTerminationCondition>(iterations));
+  // OMPL evaluates the condition once per iteration of the planner's loop, so an iteration count
+  // stops it at the same state whatever the machine's speed; the clock is only a guard.  (The
+  // counters must outlive the condition.)
+  const bool connect = options.planner == PlannerKind::kRRTConnect;
+  ob::IterationTerminationCondition counted(connect ? iterations : options.optimizing_iterations);
+  bool clock_stopped = false;
+  const auto deadline = begin + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(time_limit_s));
+  ob::PlannerTerminationCondition ptc([&] {
+    if (counted.eval()) return true;
+    return clock_stopped = std::chrono::steady_clock::now() >= deadline;
+  });
   ob::PlannerStatus status;
   try {
     status = setup->solve(ptc);
@@ -125,12 +146,21 @@ DetourResult Attempt(const Scene& scene, const Vec3& start, const Vec3& goal, co
     result.message = std::string("the planner failed: ") + e.what();
     return result;
   }
+  // The condition is evaluated once more than the iterations the planner ran.
+  result.iterations = connect ? std::min(iterations, counted.getTimesCalled()) : 0;
+  result.clock_stopped = clock_stopped;
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !setup->haveExactSolutionPath()) {
     result.status =
         status == ob::PlannerStatus::APPROXIMATE_SOLUTION ? DetourStatus::kApproximate : DetourStatus::kTimeout;
     std::ostringstream os;
-    os << "no detour found by " << ToString(options.planner) << " within " << time_limit_s << " s ("
-       << status.asString() << ")";
+    os << "no detour found by " << ToString(options.planner);
+    if (clock_stopped)
+      os << " before the clock's " << time_limit_s << " s (the time limit) stopped it";
+    else if (connect)
+      os << " in " << iterations << " iterations";
+    else
+      os << " in " << options.optimizing_iterations << " iterations";
+    os << " (" << status.asString() << ")";
     result.message = os.str();
     result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     return result;
@@ -178,25 +208,35 @@ DetourResult PlanDetour(const Scene& scene, const Vec3& start, const Vec3& goal,
   // (round the box or round the back of the reel); a longer detour is a longer flight, with more
   // localisation drift where it ends.  So it is planned `attempts` times on seeds of its own and
   // the shortest kept.  The optimizing planners refine one tree instead.  All attempts share the
-  // time limit: an attempt that finds nothing in the time left ends the search.
+  // iteration budget (and the clock's guard): an attempt that finds nothing in what is left ends
+  // the search.
   const auto begin = std::chrono::steady_clock::now();
   const int attempts = options.planner == PlannerKind::kRRTConnect ? options.attempts : 1;
-  bool found = false;
+  bool found = false, clock_stopped = false;
+  unsigned used = 0;
   for (int k = 0; k < attempts; ++k) {
-    const double used = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-    const double left = options.time_limit_s - used;
-    if (k > 0 && !(left > 0.0)) break;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    const double left = options.time_limit_s - elapsed;
+    if (k > 0 && (used >= options.iterations || !(left > 0.0))) {
+      clock_stopped = clock_stopped || used < options.iterations;
+      break;
+    }
     DetourOptions attempt = options;
     attempt.seed = k == 0 ? options.seed : model::DeriveSeed(options.seed, 0x617474 + static_cast<std::uint64_t>(k));
-    DetourResult r = Attempt(scene, start, goal, attempt, k == 0 ? options.time_limit_s : left);
+    DetourResult r =
+        Attempt(scene, start, goal, attempt, options.iterations - used, k == 0 ? options.time_limit_s : left);
+    used += r.iterations;
+    clock_stopped = clock_stopped || r.clock_stopped;
     if (r.status == DetourStatus::kFound) {
       if (!found || model::ArcLength(r.path) < model::ArcLength(result.path)) result = std::move(r);
       found = true;
     } else if (!found) {
-      result = std::move(r);  // the first attempt found nothing in the whole time limit
+      result = std::move(r);  // the first attempt found nothing in the whole budget
       break;
     }
   }
+  result.iterations = used;
+  result.clock_stopped = clock_stopped;
   result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return result;
 }

@@ -21,8 +21,11 @@ TetherStateSpace::TetherStateSpace(const Scene& scene) : max_length_(scene.max_l
   ob::RealVectorBounds bounds(2);
   bounds.setLow(0, scene.min_length_m);
   bounds.setHigh(0, scene.max_length_m);
-  // The ground below, the singular cone above: theta in [0, 90 deg - kappa].
-  bounds.setLow(1, 0.0);
+  // The ground below, the singular cone above: theta in [0, 90 deg - kappa].  About a virtual reel
+  // above the floor (a contact point, issue 22: the scene seen from it has its least height below
+  // 0) the UAV may fly below the reel, down to the same cone about the downward vertical, where the
+  // last segment is as singular; the ground is the validity checker's.
+  bounds.setLow(1, scene.min_height_m < 0.0 ? -scene.cone().EdgeElevation() : 0.0);
   bounds.setHigh(1, scene.cone().EdgeElevation());
   length_elevation->setBounds(bounds);
   addSubspace(length_elevation, 1.0);

@@ -156,6 +156,9 @@ for planner in rrtstar bitstar prmstar; do
 done
 expect 64 "unknown planner" -- "$bin" plan p2.csv --spacing uniform:1 --planner astar
 expect 64 "bad planning time" -- "$bin" plan p2.csv --spacing uniform:1 --planning-time -1
+expect 64 "no planning iterations" -- "$bin" plan p2.csv --spacing uniform:1 --planning-iterations 0
+check "planning iterations message" grep -q "^error: --planning-iterations: 0 must be within \[1, 100000000\]" err.txt
+expect 64 "too many planning iterations" -- "$bin" plan p2.csv --spacing uniform:1 --planning-iterations 100000001
 printf 'x,y,z\n1,1,1\n0.05,2,0.05\n' > cone.csv
 expect 3 "waypoint inside the cone" -- "$bin" plan cone.csv --spacing uniform:1
 check "cone message" grep -q "inside the singular cone" err.txt
@@ -163,6 +166,12 @@ expect 0 "the same flown as it is" -- "$bin" plan cone.csv --spacing uniform:1 -
 printf 'x,y,z\n2.5,1,0\n0,1,3\n' > walled.csv
 expect 4 "walled-off goal" -- "$bin" plan walled.csv --spacing uniform:1 --scene "$src/data/scenes/walled_goal.json" --planning-time 0.2 -o walled.json
 check "no plan written for exit 4" test ! -e walled.json
+# The iteration budget, not the clock, ends the search: the same refusal with the clock far off.
+expect 4 "walled-off goal, iteration budget" -- "$bin" plan walled.csv --spacing uniform:1 --scene "$src/data/scenes/walled_goal.json" --planning-iterations 5000 --planning-time 600 -o walled.json
+check "the budget named" grep -q "in 5000 iterations" err.txt
+cp err.txt walled_err_a.txt
+"$bin" plan walled.csv --spacing uniform:1 --scene "$src/data/scenes/walled_goal.json" --planning-iterations 5000 --planning-time 300 -o walled.json 2> walled_err_b.txt
+check "the same refusal whatever the clock's guard" cmp -s walled_err_a.txt walled_err_b.txt
 printf 'x,y,z\n-5,2.2,4\n5,2.2,4\n' > behind.csv
 expect 0 "tether-only collision detoured" -- "$bin" plan behind.csv --spacing uniform:1 --scene "$src/data/scenes/tether_wall.json" -o behind.json
 check "tether reason recorded" grep -q "tether sweeps through" behind.json

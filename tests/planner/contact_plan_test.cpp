@@ -393,8 +393,7 @@ TEST(ContactReference, NamesTheContactADriftWouldSlideOffItsBoxEdge) {
 // Behind the box and on along it (four corners; legs with the tether from the reel and about the
 // box's edge, some of them detours): planned with its legs on the cores (the default) and inside a
 // worker, where they are planned one after another; the same reference either way.  (The box alone
-// leaves every leg a quick detour or a straight motion at the largest margin: nothing here is near a
-// detour's time limit, which a loaded machine could cross.)
+// leaves every leg a quick detour or a straight motion at the largest margin.)
 TEST(ContactReference, PlannedOnTheCoresItIsTheReferencePlannedOneLegAfterAnother) {
   const model::Polyline corners = {Vec3(2.0, 2.0, 3.5), Vec3(0.0, 2.0, 6.0), Vec3(-1.0, 2.0, 7.0), Vec3(1.0, 2.5, 8.0)};
   const ContactReference together = BuildContactReference(BoxScene(), corners, "box");
@@ -414,9 +413,10 @@ TEST(ContactReference, PlannedOnTheCoresItIsTheReferencePlannedOneLegAfterAnothe
   EXPECT_EQ(together.narrowest, alone->narrowest);
 }
 
-// The pillar scenes above keep less than the localiser's 95 % error: 0.3 m on a leg beside the box,
-// 0.3 m at the point the tether wraps from.  A way that will be flown is refused there, naming the
-// least margin flown; the point is flown with a localiser a quarter as drifty.
+// A pillar 1.8 m to the box's side, or the pillar scene above, keeps less than the localiser's 95 %
+// error: 0.3 m on a leg beside the box, 0.3 m at the point the tether wraps from.  (1.9 m to its
+// side it did too, until the detours below a contact and the iteration budget found 0.4 m there.)  A way that will be
+// flown is refused there, naming the least margin flown; the point is flown with a localiser a quarter as drifty.
 TEST(ContactReference, NarrowerThanTheLeastMarginFlownItIsRefusedNamingThatMargin) {
   const model::Polyline corners = BehindTheBox(TetherContactMode::kAllow).path;
   const double least = LeastFlownMarginM(model::PlantParams{});
@@ -424,7 +424,7 @@ TEST(ContactReference, NarrowerThanTheLeastMarginFlownItIsRefusedNamingThatMargi
     Vec3 base;
     const char* refusal;
   };
-  for (const Place& place : {Place{Vec3(-1.9, 0.0, 4.4), "pillar: the motion (2, 2, 3.5) -> "},
+  for (const Place& place : {Place{Vec3(-1.8, 0.0, 4.4), "pillar: the motion (2, 2, 3.5) -> "},
                              Place{Vec3(-1.3, 0.0, 4.6), "pillar: leg 1: no point beyond the contact at "}}) {
     Scene scene = BoxScene();
     scene.obstacles.push_back(Obstacle::Cylinder(place.base, 0.3, 3.0));
@@ -455,6 +455,31 @@ TEST(ContactReference, NarrowerThanTheLeastMarginFlownItIsRefusedNamingThatMargi
   const ContactReference flown = BuildContactReference(scene, corners, "pillar", options);
   EXPECT_GE(flown.margin_m, options.least_margin_m);
   EXPECT_NE(flown.narrowest.find("the point beyond the contact at"), std::string::npos) << flown.narrowest;
+}
+
+// A margin's detour that finds nothing ends at its iteration budget, not at the clock: the
+// refusal names the budget, and it is the same refusal with the clock's guard at 10 minutes.
+// (Before, a 0.3 s clock ended it, and a loaded host refused goals an idle one planned.)
+TEST(ContactReference, AMarginsDetourEndsAtItsIterationBudgetWhateverTheClock) {
+  const model::Polyline corners = BehindTheBox(TetherContactMode::kAllow).path;
+  Scene scene = BoxScene();
+  scene.obstacles.push_back(Obstacle::Cylinder(Vec3(-1.8, 0.0, 4.4), 0.3, 3.0));
+  ContactReferenceOptions options;
+  options.least_margin_m = LeastFlownMarginM(model::PlantParams{});
+  options.margin_iterations = 3000;
+  auto refusal = [&](double clock_s) {
+    ContactReferenceOptions o = options;
+    o.detour.time_limit_s = clock_s;
+    try {
+      BuildContactReference(scene, corners, "pillar", o);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("planned");
+  };
+  const std::string quick = refusal(10.0);
+  EXPECT_NE(quick.find("no detour found by rrtconnect in 3000 iterations"), std::string::npos) << quick;
+  EXPECT_EQ(refusal(600.0), quick);
 }
 
 // LeastFlownMarginM is the 95th percentile of the localiser's 3-D error: of 200 000 seeded draws of

@@ -70,20 +70,94 @@ TEST_P(RandomQueries, AtLeast95PercentExactAndNoViolations) {
 INSTANTIATE_TEST_SUITE_P(Scenes, RandomQueries, ::testing::Values("default", "studio_pillar.json", "tether_wall.json", "cluttered.json"),
                          [](const auto& param_info) { return param_info.param.substr(0, param_info.param.find('.')); });
 
-TEST(Detour, ImpossibleQueryReturnsWithinItsTimeLimit) {
+// The iteration budget, not the clock, ends a search that finds nothing: all of it is used, the
+// clock's guard (far off) does not act, and the failure is the same on any machine.  Before, a
+// 0.3 s clock did, and on a loaded host 3 of 33 contact plans changed (docs/planner.md).
+TEST(Detour, TheIterationBudgetNotTheClockEndsAnImpossibleSearch) {
   ConfigureOmpl(3);
   const Scene scene = LoadScene("walled_goal.json");
   const Vec3 goal{0.0, 1.0, 3.0}, start{2.5, 1.0, 0.0};
   ASSERT_FALSE(CheckPoint(scene, goal)) << "the goal itself must be valid (its tether passes the slit)";
   ASSERT_FALSE(CheckPoint(scene, start));
   DetourOptions options;
-  options.time_limit_s = 0.3;
-  const auto begin = std::chrono::steady_clock::now();
+  options.iterations = 20000;
+  options.time_limit_s = 600.0;
   const DetourResult r = PlanDetour(scene, start, goal, options);
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   EXPECT_TRUE(r.status == DetourStatus::kTimeout || r.status == DetourStatus::kApproximate) << ToString(r.status);
   EXPECT_TRUE(r.path.empty());
-  EXPECT_LT(elapsed, options.time_limit_s + 0.5);
+  EXPECT_EQ(r.iterations, 20000u);
+  EXPECT_FALSE(r.clock_stopped);
+  EXPECT_NE(r.message.find("in 20000 iterations"), std::string::npos) << r.message;
+  const DetourResult again = PlanDetour(scene, start, goal, options);
+  EXPECT_EQ(again.status, r.status);
+  EXPECT_EQ(again.message, r.message);
+}
+
+// The clock is a guard: when it runs out first the search stops there, and the result says so.
+TEST(Detour, AClockThatRunsOutBeforeTheBudgetIsReported) {
+  const Scene scene = LoadScene("walled_goal.json");
+  DetourOptions options;
+  options.iterations = 100000000;
+  options.time_limit_s = 0.05;
+  const auto begin = std::chrono::steady_clock::now();
+  const DetourResult r = PlanDetour(scene, {2.5, 1.0, 0.0}, {0.0, 1.0, 3.0}, options);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  EXPECT_TRUE(r.status == DetourStatus::kTimeout || r.status == DetourStatus::kApproximate) << ToString(r.status);
+  EXPECT_TRUE(r.clock_stopped);
+  EXPECT_LT(r.iterations, options.iterations);
+  EXPECT_NE(r.message.find("clock"), std::string::npos) << r.message;
+  EXPECT_LT(elapsed, 60.0);  // not the budget's hours
+}
+
+// The attempts share one budget, and the detour is the same whether the clock's guard is 1 s or
+// 10 minutes: what the attempts used is what decides.
+TEST(Detour, TheAttemptsShareOneBudgetAndTheClockDoesNotChooseTheDetour) {
+  const Scene scene;
+  const Vec3 a{1.06, 1.5, 1.06}, b{-1.06, 1.5, -1.06};
+  DetourOptions options;
+  options.seed = 5;
+  const DetourResult first = PlanDetour(scene, a, b, options);
+  ASSERT_EQ(first.status, DetourStatus::kFound) << first.message;
+  EXPECT_FALSE(first.clock_stopped);
+  EXPECT_GE(first.iterations, static_cast<unsigned>(options.attempts));  // at least one each
+  DetourOptions patient = options;
+  patient.time_limit_s = 600.0;
+  EXPECT_EQ(PlanDetour(scene, a, b, patient).path, first.path);
+  // Just the iterations the attempts used: the same detour; a budget the first attempt alone
+  // cannot finish in: none.
+  DetourOptions exact = options;
+  exact.iterations = first.iterations;
+  const DetourResult same = PlanDetour(scene, a, b, exact);
+  EXPECT_EQ(same.path, first.path);
+  EXPECT_EQ(same.iterations, first.iterations);
+}
+
+// Regression: an end the tether-coordinate space did not hold (a contact plan's point below its
+// virtual reel, where the elevation bound was 0) left OMPL waiting for a valid goal sample, 5 ms a
+// time, until the clock ran out: 10 s per detour with an iteration budget, 0.3 s with the old
+// clock.  Now it is reported at once; and below a reel above the floor the space reaches down to
+// the singular cone about the downward vertical, so such a detour is planned.
+TEST(Detour, BelowAVirtualReelTheSpaceReachesDownToItsLowerCone) {
+  ConfigureOmpl(2);
+  Scene about;                // the scene seen from a contact 3 m up
+  about.min_height_m = -2.7;  // the floor's 0.3 m, less the reel's height
+  about.obstacles = {Obstacle::Box({-0.5, -2.5, 1.5}, {0.5, -0.2, 2.5})};
+  const Vec3 a{-1.0, -1.2, 2.0}, b{1.0, -1.2, 2.0};  // below the reel, either side of the box
+  ASSERT_FALSE(CheckPoint(about, a));
+  ASSERT_FALSE(CheckPoint(about, b));
+  ASSERT_TRUE(CheckMotion(about, a, b));
+  DetourOptions options;
+  options.seed = 3;
+  const DetourResult r = PlanDetour(about, a, b, options);
+  ASSERT_EQ(r.status, DetourStatus::kFound) << r.message;
+  EXPECT_EQ(ViolationsEveryCentimetre(about, r.path), 0);
+  // Straight below the reel, inside the lower cone: outside the space, said at once.
+  const Vec3 under{0.05, -2.0, 0.0};
+  ASSERT_FALSE(CheckPoint(about, under));
+  const DetourResult inside = PlanDetour(about, a, under, options);
+  EXPECT_EQ(inside.status, DetourStatus::kInvalidGoal) << inside.message;
+  EXPECT_EQ(inside.iterations, 0u);
+  EXPECT_NE(inside.message.find("outside the planner's state space"), std::string::npos) << inside.message;
 }
 
 TEST(Detour, InvalidEndsAreReportedNotPlanned) {

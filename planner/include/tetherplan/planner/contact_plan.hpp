@@ -105,6 +105,10 @@ struct ContactReferenceOptions {
   // (Error(kNoPlan)).  0: every margin.  PlanWithContacts asks LeastFlownMarginM of the ways it will fly.
   double least_margin_m = 0.0;
   DetourOptions detour;
+  // A detour at a margin that may not be the last searches for at most this many of RRTConnect's
+  // iterations (about 0.2-0.4 s here, the 0.3 s the clock allowed before): a narrow margin that
+  // finds nothing gives way to the next sooner.  The last margin has the detour's whole budget.
+  unsigned margin_iterations = 50000;
   // Which way round the obstacles each corner's tether goes: an index into
   // ContactGraph::ChainsTo's chains (0, the shortest; a corner with fewer takes its last).
   std::size_t way = 0;

@@ -17,7 +17,16 @@ bool ParsePlannerKind(const std::string& text, PlannerKind* out);
 
 struct DetourOptions {
   PlannerKind planner = PlannerKind::kRRTConnect;
-  double time_limit_s = 1.0;
+  // RRTConnect's budget: iterations of its loop per detour, shared by its attempts.  This, not the
+  // clock, ends a search that finds nothing, so the same query and seed give the same detour on
+  // any machine and under any load (before, a 1 s clock did, and a loaded host refused plans an
+  // idle one wrote: docs/planner.md, "Determinism and logging").
+  unsigned iterations = kDefaultIterations;
+  static constexpr unsigned kDefaultIterations = 200000;
+  // A guard on the wall clock: a detour still searching when it runs out stops there
+  // (DetourResult::clock_stopped), and what it returns then depends on the machine's speed.  Far
+  // above what the iteration budget takes here (docs/planner.md), so that it does not bind.
+  double time_limit_s = 10.0;
   // The asymptotically optimal planners also stop after this many iterations once they have a
   // solution, so that a fixed seed gives the same path whatever the machine's speed.
   unsigned optimizing_iterations = 3000;
@@ -40,7 +49,7 @@ enum class DetourStatus {
   kFound,
   kInvalidStart,  // the start breaks a limit: no plan can start there
   kInvalidGoal,
-  kTimeout,        // no solution within the time limit
+  kTimeout,        // no solution within the iteration budget (or the clock's guard)
   kApproximate,    // OMPL returned an approximate solution: it does not reach the goal, a failure
   kRecheckFailed,  // the final path failed the dense re-check (never written)
 };
@@ -50,6 +59,8 @@ struct DetourResult {
   DetourStatus status = DetourStatus::kTimeout;
   model::Polyline path;  // start ... goal, for kFound
   double time_s = 0.0;   // planning + simplification wall time
+  unsigned iterations = 0;     // RRTConnect's iterations over every attempt (the budget's use)
+  bool clock_stopped = false;  // the time limit, not the iterations, ended the search
   std::string message;
 };
 
