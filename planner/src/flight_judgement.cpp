@@ -44,6 +44,42 @@ SampleClearance ClearanceAt(const Scene& scene, const Vec3& p, const Vec3& reel,
   return c;
 }
 
+// A flight's samples are 1/120 s apart, and a clearance changes by at most how far what it measures
+// moved: the UAV's by |p1 - p0| (the distance to a solid is 1-Lipschitz), the tether's by the
+// Hausdorff distance between its segments [r0, p0] and [r1, p1], at most max(|r1 - r0|, |p1 - p0|).
+// So an obstacle whose clearance when last measured, less the movement since, is still above the
+// flight's least so far (and above 0) can be neither the least nor a contact at this sample, and
+// it is not measured: the tether's SegmentDistance is a ternary search of some 120 distance
+// evaluations, 85 % of a 20-obstacle contact plan's time before.  The judgement is the same bits:
+// a measured clearance is at least the true one (SegmentDistance's search finds a point of the
+// segment), which is at least that bound (1 um of slack covers the rounding of the sums).
+SampleClearance ClearanceBounds::At(const Scene& scene, const Vec3& p, const Vec3& reel, int holder,
+                                    const SampleClearance& least) {
+  const std::size_t n = scene.obstacles.size();
+  if (uav_.size() != n) {
+    uav_.assign(n, {-FlightSafety::kNone, 0.0});
+    tether_.assign(n, {-FlightSafety::kNone, 0.0});
+  } else {
+    uav_moved_ += (p - p_).norm();
+    tether_moved_ += std::max((reel - reel_).norm(), (p - p_).norm());
+  }
+  reel_ = reel;
+  p_ = p;
+  const double uav_above = std::max(least.uav_m, 0.0), tether_above = std::max(least.tether_m, 0.0);
+  SampleClearance c;
+  c.ground_m = p.y() - scene.uav_radius_m;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Obstacle& o = scene.obstacles[i];
+    double uav = FlightSafety::kNone, tether = FlightSafety::kNone;
+    if (uav_[i].value - (uav_moved_ - uav_[i].at) - kSlack <= uav_above)
+      uav_[i] = {uav = o.Distance(p) - scene.uav_radius_m, uav_moved_};
+    if (static_cast<int>(i) != holder && tether_[i].value - (tether_moved_ - tether_[i].at) - kSlack <= tether_above)
+      tether_[i] = {tether = SegmentDistance(o, reel, p), tether_moved_};
+    c.KeepLeast({uav, static_cast<int>(i), tether, static_cast<int>(i)});
+  }
+  return c;
+}
+
 namespace {
 
 // The edges a contact flight may wrap round: the planned ones, and every edge of a pillar the plan
@@ -83,6 +119,7 @@ FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scen
     wrappable = WrappableEdges(scene, planned_edges, owner);
   }
   std::vector<int> held;
+  ClearanceBounds bounds;
   std::size_t next_event = 0;
   double unplanned_time = FlightSafety::kNone;
   int unplanned_edge = -1;
@@ -120,8 +157,8 @@ FlightSafety AssessFlight(const control::FlightRecord& record, const Scene& scen
       if (cone.Contains(p - sample.reel)) ++s.cone_samples;
     }
     const std::size_t last = held.empty() ? owner.size() : static_cast<std::size_t>(held.back());
-    const SampleClearance c = contacts ? ClearanceAt(scene, p, sample.reel, last < owner.size() ? owner[last] : -1)
-                                       : ClearanceAt(scene, p);
+    const SampleClearance c = contacts ? bounds.At(scene, p, sample.reel, last < owner.size() ? owner[last] : -1, least)
+                                       : bounds.At(scene, p, Vec3::Zero(), -1, least);
     least.KeepLeast(c);
     if (!s.collided && c.contact()) {
       s.collided = true;

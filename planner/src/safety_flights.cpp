@@ -188,6 +188,7 @@ TrialSafety JudgeSafetyFlight(const control::FlightRecord& record, int t, std::s
   r.tether.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
   r.body.assign(static_cast<std::size_t>(legs), FlightSafety::kNone);
   r.corner.assign(static_cast<std::size_t>(legs) + 1, FlightSafety::kNone);
+  ClearanceBounds bounds;
   for (const control::FlightSample& sample : record.samples) {
     const Vec3& p = sample.position;
     // The sample's leg: that of the nearest reference segment near its waypoint.
@@ -208,24 +209,26 @@ TrialSafety JudgeSafetyFlight(const control::FlightRecord& record, int t, std::s
     const int leg = std::clamp(segment < leg_of_segment.size() ? leg_of_segment[segment] : 0, 0, legs - 1);
     r.deviation[leg] = std::max(r.deviation[leg], best);
     r.height_min = std::min(r.height_min, p.y() - scene.min_height_m);
-    // Every sample against the ground (a contact ends the flight), the obstacles where there are any.
-    const SampleClearance c = ClearanceAt(scene, p);
-    r.uav[leg] = std::min(r.uav[leg], c.uav_m);
-    r.tether[leg] = std::min(r.tether[leg], c.tether_m);
-    r.least.KeepLeast(c);
     // Near one of its leg's corners the sample counts for the corner, else for the leg's body:
     // the flight starts at the first corner, so every flight's least clearance there is that
     // corner's own, and pooled with the leg it would hide the tail of the other end (on a
     // tether-only box, arrivals 0.7 m off the end corner after a long detour).
-    const double nearest = std::min(c.uav_m, c.tether_m);
     const double to_start = (p - corners[static_cast<std::size_t>(leg)]).norm();
     const double to_end = (p - corners[static_cast<std::size_t>(leg) + 1]).norm();
-    if (std::min(to_start, to_end) < kCornerRegionM) {
-      double& corner = r.corner[static_cast<std::size_t>(leg) + (to_end < to_start ? 1 : 0)];
-      corner = std::min(corner, nearest);
-    } else {
-      r.body[leg] = std::min(r.body[leg], nearest);
-    }
+    double& region = std::min(to_start, to_end) < kCornerRegionM
+                         ? r.corner[static_cast<std::size_t>(leg) + (to_end < to_start ? 1 : 0)]
+                         : r.body[leg];
+    // Every sample against the ground (a contact ends the flight), the obstacles where there are
+    // any: each measured where it could lower the leg's, the region's or the flight's least
+    // (r.least is at most the leg's) or be a contact (ClearanceBounds), the same bits as every one.
+    SampleClearance below;
+    below.uav_m = std::max(r.uav[leg], region);
+    below.tether_m = std::max(r.tether[leg], region);
+    const SampleClearance c = bounds.At(scene, p, Vec3::Zero(), -1, below);
+    r.uav[leg] = std::min(r.uav[leg], c.uav_m);
+    r.tether[leg] = std::min(r.tether[leg], c.tether_m);
+    r.least.KeepLeast(c);
+    region = std::min(region, std::min(c.uav_m, c.tether_m));
     if (c.contact()) {
       // The flight ends at its first contact (EndAtCollision): nothing after it counts.
       std::ostringstream os;

@@ -140,6 +140,104 @@ TEST(AssessFlight, TheUavSphereTouchingTheGroundIsACollision) {
   EXPECT_TRUE(std::isinf(above.uav_clearance_m));  // the obstacles' clearance: none
 }
 
+// AssessFlight skips the tether's SegmentDistance to an obstacle that its last measured clearance,
+// less how far the tether moved since, keeps above the flight's least so far.  Its judgement must
+// be the exhaustive one bit for bit: every sample's ClearanceAt over every obstacle, on 60 seeded
+// random scenes and flights that wander through and past the obstacles, half of them contact
+// flights whose virtual reel jumps from edge to edge (the holder not judged, as in flight).
+TEST(AssessFlight, ItsBoundedJudgementIsTheExhaustiveOneBitForBit) {
+  model::Rng rng(77);
+  auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); };
+  int collided = 0, contact_flights = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    Scene scene;
+    scene.uav_radius_m = 0.2;
+    for (int k = 0; k < 8; ++k) {
+      const Vec3 lo{u(-7, 7), 0.0, u(1, 11)};
+      scene.obstacles.push_back(k % 2 ? Box(lo, lo + Vec3{u(0.2, 1.5), u(0.5, 3), u(0.2, 1.5)})
+                                      : Obstacle::Cylinder(lo, u(0.1, 0.5), u(0.5, 3)));
+    }
+    std::vector<int> owner;
+    const std::vector<model::ContactEdge> edges = ContactEdges(scene, {}, &owner);
+    const bool contacts = trial % 2 == 1;
+    control::FlightRecord r;
+    Vec3 p{u(-3, 3), u(0.5, 2.5), u(0.5, 6)}, v = Vec3::Zero(), reel = Vec3::Zero();
+    std::vector<int> planned, held;
+    for (int k = 0; k < 3000; ++k) {
+      control::FlightSample sample;
+      sample.t_s = 0.01 * k;
+      v += Vec3{u(-0.3, 0.3), u(-0.2, 0.2), u(-0.3, 0.3)};
+      v *= std::min(1.0, 1.5 / std::max(v.norm(), 1e-9));  // at most 1.5 m/s
+      p += 0.01 * v;
+      p.y() = std::clamp(p.y(), 0.3, 3.5);
+      sample.position = p;
+      if (contacts && k % 500 == 250) {  // a wrap, or an unwrap, the reel jumping with it
+        const bool wrap = held.empty() || rng.Uniform01() < 0.6;
+        int edge = static_cast<int>(rng.Uniform01() * static_cast<double>(edges.size()));
+        if (!wrap) edge = held.back();
+        if (wrap) {
+          held.push_back(edge);
+          planned.push_back(edge);
+        } else {
+          held.pop_back();
+        }
+        reel = held.empty() ? Vec3::Zero() : edges[static_cast<std::size_t>(held.back())].a;
+        r.contact_events.push_back({sample.t_s, edge, wrap, reel});
+      }
+      sample.reel = reel;
+      r.samples.push_back(sample);
+    }
+    r.time_s = r.samples.back().t_s;
+    std::sort(planned.begin(), planned.end());
+    planned.erase(std::unique(planned.begin(), planned.end()), planned.end());
+    contact_flights += contacts ? 1 : 0;
+
+    // The exhaustive judgement: every sample, every obstacle.
+    SampleClearance least;
+    bool hit = false;
+    double hit_time = 0.0;
+    int hit_obstacle = -1;
+    std::string hit_by;
+    std::vector<int> replay;
+    std::size_t next = 0;
+    for (const control::FlightSample& sample : r.samples) {
+      while (next < r.contact_events.size() && r.contact_events[next].t_s <= sample.t_s) {
+        const control::ContactEvent& e = r.contact_events[next++];
+        if (e.wrapped)
+          replay.push_back(e.edge);
+        else
+          replay.pop_back();
+      }
+      const int holder = replay.empty() ? -1 : owner[static_cast<std::size_t>(replay.back())];
+      const SampleClearance c =
+          contacts ? ClearanceAt(scene, sample.position, sample.reel, holder) : ClearanceAt(scene, sample.position);
+      least.KeepLeast(c);
+      if (!hit && c.contact()) {
+        hit = true;
+        hit_time = sample.t_s;
+        hit_obstacle = c.ContactObstacle();
+        hit_by = c.ContactBy();
+      }
+    }
+    const FlightSafety s = AssessFlight(r, scene, planned);
+    EXPECT_EQ(s.uav_clearance_m, least.uav_m) << trial;
+    EXPECT_EQ(s.uav_obstacle, least.uav_obstacle) << trial;
+    EXPECT_EQ(s.tether_clearance_m, least.tether_m) << trial;
+    EXPECT_EQ(s.tether_obstacle, least.tether_obstacle) << trial;
+    EXPECT_EQ(s.ground_clearance_m, least.ground_m) << trial;
+    ASSERT_EQ(s.collided, hit) << trial;
+    if (hit) {
+      ++collided;
+      EXPECT_EQ(s.collision_time_s, hit_time) << trial;
+      EXPECT_EQ(s.collision_obstacle, hit_obstacle) << trial;
+      EXPECT_EQ(s.collision_by, hit_by) << trial;
+    }
+  }
+  EXPECT_EQ(contact_flights, 30);
+  EXPECT_GE(collided, 10);  // the flights do touch things,
+  EXPECT_LE(collided, 50);  // and not all of them
+}
+
 TEST(SegmentDistance, MatchesBruteForceOverRandomSegments) {
   model::Rng rng(31);
   auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); };

@@ -88,6 +88,25 @@ SampleClearance ClearanceAt(const Scene& scene, const Vec3& p);
 // that obstacle (it runs 1 cm from it by construction).
 SampleClearance ClearanceAt(const Scene& scene, const Vec3& p, const Vec3& reel, int holder);
 
+// ClearanceAt over a flight's samples in order, each obstacle measured only where it could be below
+// `least` (the flight's least so far) or a contact: a clearance changes by at most how far what it
+// measures moved since it was measured (flight_judgement.cpp).  Every clearance it leaves out
+// (kNone) is above max(least, 0), so the least clearances, their obstacles and the first contact
+// of a flight are those of ClearanceAt bit for bit.  One per flight (the scene's obstacles fixed).
+class ClearanceBounds {
+ public:
+  SampleClearance At(const Scene& scene, const Vec3& p, const Vec3& reel, int holder, const SampleClearance& least);
+
+ private:
+  struct Measured {
+    double value, at;  // the clearance, and the movement so far when it was measured
+  };
+  static constexpr double kSlack = 1e-6;
+  std::vector<Measured> uav_, tether_;
+  double uav_moved_ = 0.0, tether_moved_ = 0.0;
+  Vec3 reel_ = Vec3::Zero(), p_ = Vec3::Zero();
+};
+
 // "obstacles[3]" or "the ground".
 std::string ObstacleName(int obstacle);
 
