@@ -121,20 +121,65 @@ double SegmentMeetsTriangle(const Vec3& a, const Vec3& b, const Vec3& p, const V
   return t >= 0.0 && t <= 1.0 ? t : -1.0;
 }
 
+// The least distance between the segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision
+// Detection, 5.1.9), degenerate segments included.
+double SegmentSegmentDistance(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
+  const Vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0.0, t = 0.0;
+  if (a <= 1e-300 && e <= 1e-300) return r.norm();
+  if (a <= 1e-300) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= 1e-300) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return (p1 + s * d1 - (p2 + t * d2)).norm();
+}
+
+// The slack by which an edge must be farther than what a move can sweep to be left untested:
+// far above the rounding of the distances, far below any clearance that matters.
+constexpr double kApartSlackM = 1e-6;
+
 }  // namespace
 
-WrappedTether::WrappedTether(std::vector<ContactEdge> edges) : edges_(std::move(edges)) {
+WrappedTether::WrappedTether(std::vector<ContactEdge> edges, double near_m)
+    : edges_(std::move(edges)), near_m_(near_m) {
   for (const ContactEdge& e : edges_) {
     box_lo_.push_back(e.a.cwiseMin(e.b));
     box_hi_.push_back(e.a.cwiseMax(e.b));
   }
+  near_.reserve(edges_.size());
   wrapped_.reserve(kReserved);
   turn_sign_.reserve(kReserved);
   chain_.contacts.reserve(kReserved);
   chain_.at.reserve(kReserved);
 }
 
+void WrappedTether::SetApart(const Vec3& reel, const Vec3& from) {
+  near_.clear();
+  for (std::size_t k = 0; k < edges_.size(); ++k)
+    if (!(SegmentSegmentDistance(edges_[k].a, edges_[k].b, reel, from) > near_m_)) near_.push_back(static_cast<int>(k));
+  near_left_m_ = near_m_ - kApartSlackM;
+  near_reel_ = reel;
+  near_from_ = from;
+}
+
 void WrappedTether::Reset(const Vec3& uav) {
+  near_left_m_ = -1.0;
   wrapped_.clear();
   turn_sign_.clear();
   uav_ = uav;
@@ -142,6 +187,7 @@ void WrappedTether::Reset(const Vec3& uav) {
 }
 
 void WrappedTether::ResetWrapped(const Vec3& uav, const std::vector<int>& wrapped) {
+  near_left_m_ = -1.0;
   wrapped_.assign(wrapped.begin(), wrapped.end());
   uav_ = uav;
   chain_.at.clear();
@@ -170,9 +216,22 @@ int WrappedTether::MoveTo(const Vec3& uav) {
     const Vec3 reel = chain_.VirtualReel();
     const Vec3 f = from - reel, d = uav - from, n = f.cross(d);
     const Vec3 lo = reel.cwiseMin(from).cwiseMin(uav), hi = reel.cwiseMax(from).cwiseMax(uav);
+    // The first sweep of the move tests the near edges only, while the far ones are out of its
+    // reach: the segment [reel, from] has moved at most near_m - near_left_m since they were set
+    // apart (its ends' moves, summed), and the sweep lies within |d| of it.  After a wrap, all.
+    bool all = guard > 0 || !std::isfinite(near_m_);
+    if (!all) {
+      near_left_m_ -= std::max((reel - near_reel_).norm(), (from - near_from_).norm());
+      if (!(near_left_m_ > d.norm())) SetApart(reel, from);
+      near_reel_ = reel;
+      near_from_ = from;
+      all = !(near_left_m_ > d.norm());  // a move longer than near_m itself
+    }
+    const std::size_t count = all ? edges_.size() : near_.size();
     double first = 2.0;
     int hit = -1;
-    for (std::size_t k = 0; k < edges_.size(); ++k) {
+    for (std::size_t j = 0; j < count; ++j) {
+      const std::size_t k = all ? j : static_cast<std::size_t>(near_[j]);
       if ((box_lo_[k].array() > hi.array()).any() || (box_hi_[k].array() < lo.array()).any()) continue;
       if (!wrapped_.empty() && wrapped_.back() == static_cast<int>(k)) continue;
       const double t = SegmentMeetsTriangle(edges_[k].a, edges_[k].b, reel, from, uav);

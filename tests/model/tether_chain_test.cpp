@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "tetherplan/model/random.hpp"
 
@@ -195,6 +197,59 @@ TEST(WrappedTether, EdgesMetInOneMoveWrapInTheOrderTheSweepMeetsThem) {
   EXPECT_EQ(stepped.wrapped(), leaping.wrapped());
   EXPECT_EQ(stepped.wrapped(), (std::vector<int>{1, 0}));  // met first, nearest the reel in the chain
   EXPECT_NEAR(stepped.chain().length_m, leaping.chain().length_m, 1e-9);
+}
+
+// The edges of an axis-aligned box, as the planner's contact edges run (its 12 edges).
+std::vector<ContactEdge> BoxEdges(const Vec3& lo, const Vec3& hi) {
+  std::vector<ContactEdge> e;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int i = 0; i < 4; ++i) {
+      Vec3 a = lo, b = lo;
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      a[u] = b[u] = (i & 1) ? hi[u] : lo[u];
+      a[v] = b[v] = (i & 2) ? hi[v] : lo[v];
+      b[axis] = hi[axis];
+      e.push_back({a, b});
+    }
+  return e;
+}
+
+// The near edges set apart (kNearM) wrap and unwrap exactly as testing every edge at every move:
+// the same contacts, the same chain bits and the same events at every one of 40 000 moves of UAVs
+// wandering round 40 seeded random scenes of boxes, in physics-sized steps and in longer ones.
+TEST(WrappedTether, SettingTheFarEdgesApartChangesNoWrapNorAnyBit) {
+  Rng rng(91);
+  auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); };
+  int wraps = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    std::vector<ContactEdge> edges;
+    for (int k = 0; k < 6; ++k) {
+      const double azimuth = u(0.0, 6.2832), range = u(1.5, 4.0);
+      const Vec3 lo{range * std::sin(azimuth), 0.0, range * std::cos(azimuth)};
+      const std::vector<ContactEdge> box = BoxEdges(lo, lo + Vec3{u(0.3, 1.0), u(0.5, 2.5), u(0.3, 1.0)});
+      edges.insert(edges.end(), box.begin(), box.end());
+    }
+    WrappedTether apart(edges), every(edges, std::numeric_limits<double>::infinity());
+    const double step = trial % 4 == 3 ? 0.05 : 0.001;  // one scene in four in 5 cm moves
+    double azimuth = u(0.0, 6.2832), radius = u(5.0, 6.0), height = u(0.5, 3.0);
+    auto at = [&] { return Vec3(radius * std::sin(azimuth), height, radius * std::cos(azimuth)); };
+    apart.Reset(at());
+    every.Reset(at());
+    double turn = u(-1.0, 1.0);
+    for (int k = 0; k < 1000; ++k) {
+      turn = std::clamp(turn + u(-0.2, 0.2), -1.0, 1.0);
+      azimuth += turn * step / radius;
+      radius = std::clamp(radius + u(-1.0, 1.0) * step, 4.5, 6.5);
+      height = std::clamp(height + u(-1.0, 1.0) * step, 0.3, 3.0);
+      const int a = apart.MoveTo(at()), b = every.MoveTo(at());
+      ASSERT_EQ(a, b) << trial << " " << k;
+      ASSERT_EQ(apart.wrapped(), every.wrapped()) << trial << " " << k;
+      ASSERT_EQ(apart.chain().contacts, every.chain().contacts) << trial << " " << k;
+      ASSERT_EQ(apart.chain().length_m, every.chain().length_m) << trial << " " << k;
+      wraps += a;
+    }
+  }
+  EXPECT_GE(wraps, 20);  // the wandering does wrap and unwrap
 }
 
 TEST(WrappedTether, ASweepThatPassesAboveTheEdgeDoesNotWrap) {

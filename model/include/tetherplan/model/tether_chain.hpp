@@ -59,7 +59,15 @@ double BendAngle(const TetherChain& chain, const Vec3& uav, std::size_t i);
 // turn about the edge flips).  Each step the chain is made taut again on the edges it holds.
 class WrappedTether {
  public:
-  explicit WrappedTether(std::vector<ContactEdge> edges = {});
+  // `near_m`: how far from the last segment an edge counts as near (below); infinity tests every
+  // edge at every move, as the tether did before (the tests compare the two).
+  explicit WrappedTether(std::vector<ContactEdge> edges = {}, double near_m = kNearM);
+  // A move's sweep (the triangle reel, from, to) lies within |to - from| of the segment [reel,
+  // from], and that segment moves by at most its ends' moves.  So the edges farther than near_m
+  // from the last segment are set apart, and a move tests only the others until the UAV and the
+  // reel together have moved near_m: the same wraps as testing every edge (the far ones cannot
+  // meet the sweep), for a fraction of the cost on a scene of 20 obstacles (300 edges).
+  static constexpr double kNearM = 0.1;
 
   // Straight to `uav`, wrapped round nothing.
   void Reset(const Vec3& uav);
@@ -82,6 +90,13 @@ class WrappedTether {
   double Turn(std::size_t i) const;  // the signed turn about contact i's edge
   std::vector<ContactEdge> edges_;
   std::vector<Vec3> box_lo_, box_hi_;  // each edge's bounding box: most edges are far from a move's sweep
+  // The edges within near_m_ of the last segment when they were set apart (increasing), the
+  // movement left before they must be set apart again (< 0: now), and the segment's ends then.
+  void SetApart(const Vec3& reel, const Vec3& from);
+  double near_m_ = kNearM;
+  std::vector<int> near_;
+  double near_left_m_ = -1.0;
+  Vec3 near_reel_ = Vec3::Zero(), near_from_ = Vec3::Zero();
   std::vector<int> wrapped_;
   std::vector<double> turn_sign_;  // each contact's turn when it wrapped
   TetherChain chain_;
