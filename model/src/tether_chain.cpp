@@ -174,8 +174,6 @@ void WrappedTether::SetApart(const Vec3& reel, const Vec3& from) {
   for (std::size_t k = 0; k < edges_.size(); ++k)
     if (!(SegmentSegmentDistance(edges_[k].a, edges_[k].b, reel, from) > near_m_)) near_.push_back(static_cast<int>(k));
   near_left_m_ = near_m_ - kApartSlackM;
-  near_reel_ = reel;
-  near_from_ = from;
 }
 
 void WrappedTether::Reset(const Vec3& uav) {

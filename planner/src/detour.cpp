@@ -116,8 +116,8 @@ DetourResult Attempt(const Scene& scene, const Vec3& start, const Vec3& goal, co
   // sample until the budget ran out: say so at once.
   const auto& si = setup->getSpaceInformation();
   const auto& pdef = setup->getProblemDefinition();
-  if (!si->isValid(pdef->getStartState(0)) || !si->isValid(pdef->getGoal()->as<ompl::base::GoalState>()->getState())) {
-    const bool at_start = !si->isValid(pdef->getStartState(0));
+  const bool at_start = !si->isValid(pdef->getStartState(0));
+  if (at_start || !si->isValid(pdef->getGoal()->as<ompl::base::GoalState>()->getState())) {
     result.status = at_start ? DetourStatus::kInvalidStart : DetourStatus::kInvalidGoal;
     result.message = std::string("the ") + (at_start ? "start" : "goal") +
                      " is outside the planner's state space (below the reel's horizon or in its cone)";

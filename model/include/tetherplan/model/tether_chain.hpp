@@ -91,7 +91,8 @@ class WrappedTether {
   std::vector<ContactEdge> edges_;
   std::vector<Vec3> box_lo_, box_hi_;  // each edge's bounding box: most edges are far from a move's sweep
   // The edges within near_m_ of the last segment when they were set apart (increasing), the
-  // movement left before they must be set apart again (< 0: now), and the segment's ends then.
+  // movement left before they must be set apart again (< 0: now), and the segment's ends at the
+  // last move (MoveTo counts the movement from them).
   void SetApart(const Vec3& reel, const Vec3& from);
   double near_m_ = kNearM;
   std::vector<int> near_;
