@@ -3,11 +3,15 @@
 // (verified by its 200 flights over the band, as `plan` does), each plan flown again on other seeds in the kinematic
 // plant and judged with the wrapped tether:
 //   - in the default plant, and in plants 30 % off it (model::PlantBand, its nominal left out);
-//   - completed, collided (of which by a wrap round an edge the plan did not plan), slipped over a
+//   - completed (and how far from the goal the ground truth ended: the executor's completion is
+//     its belief), collided (of which by a wrap round an edge the plan did not plan), slipped over a
 //     box's corner the plan holds with a contact near it (onto that corner's other edges), ended stuck
 //     or timed out (of which contact_unconfirmed: a planned wrap or unwrap never confirmed);
 //   - the paper's metrics per segment: cross-track error and angular difference of the flown
-//     stretches with 0, 1, 2, ... contacts held, against the plan's reference.
+//     stretches with 0, 1, 2, ... contacts held, against the plan's reference;
+//   - the localiser's error (ground truth against the believed position), 95th percentile, with the
+//     tether straight and with one contact held, by A / l (the tether wrapped up to the contact over
+//     the length beyond it).
 //
 // Usage: tetherplan_contact_flights [--goals N] [--flights F] [--seed S] [--scene FILE.json]...
 //        [--held-out K] [--contact-offset M] [--dynamic 0|1] [--verbose 1|2|3]
@@ -62,12 +66,38 @@ tp::model::PlantParams nominal_plant;
 struct Tally {
   int flights = 0, completed = 0, collided = 0, unplanned = 0, stuck = 0, unconfirmed = 0, timeout = 0;
   int over_corner = 0;  // flights whose tether slipped over a planned corner onto its other edges
+  // Completed flights (the executor believes the UAV at the goal): how far the ground truth ended
+  // from the goal, which the executor's completion does not see.
+  std::vector<double> end_distance;
   // Per number of contacts held: the flown stretches' metrics, summed over stretches.
   std::map<int, double> cte_sum, angle_sum;
   std::map<int, int> stretches;
   std::string first_failure;
   std::vector<double> slip_room;  // per flight of the plan flown last (LeastSlipRoom)
+  // How far the ground truth is from where the executor believes the UAV (Localisation), at 10 Hz:
+  // with the tether straight, and with one contact held, the UAV nearer the contact than the
+  // tether wrapped up to it (A / l >= 1) or not.
+  std::vector<double> localisation[3];
 };
+
+// The localiser's error behind a contact grows with A / l, the tether wrapped up to the contact
+// over the length beyond it: the angle sensor reads the last segment, the drift offsets what it
+// reads by delta (off by delta / l in angle), and the contact the localiser composes the chain
+// with (the plan's) is not where the real one slid to with the UAV's true position (a lever
+// A / (A + l)); steering the believed position onto the plan leaves the UAV off by about
+// (1 + A / l) delta across the edge (docs/planner.md, "How well the UAV knows where it is").
+void Localisation(const tp::control::FlightRecord& record, Tally& t) {
+  const auto& s = record.samples;
+  for (std::size_t i = 0; i < s.size(); i += 12) {
+    const double error = (s[i].position - s[i].sensed_position).norm();
+    if (s[i].contacts == 0) {
+      t.localisation[0].push_back(error);
+    } else if (s[i].contacts == 1) {
+      const double beyond = (s[i].position - s[i].reel).norm();
+      t.localisation[s[i].reel.norm() >= beyond ? 2 : 1].push_back(error);
+    }
+  }
+}
 
 // How near a flight's tether came to slipping off a planned box edge: over its samples, the least
 // distance of a held contact on a planned box edge from that edge's nearer end, the chain made
@@ -122,9 +152,10 @@ void PerSegment(const tp::control::FlightRecord& record, const tp::model::Polyli
   }
 }
 
+int verbose = 0;
+
 // `world`: the scene as it really is (null: the plan's): the plant wraps round its edges and the
 // flights are judged in it, while the executor and the localiser keep the plan's.
-int verbose = 0;
 double contact_offset_m = 0.03;
 
 void Fly(const tp::planner::Plan& plan, const std::vector<tp::model::PlantParams>& plants, int flights,
@@ -158,12 +189,15 @@ void Fly(const tp::planner::Plan& plan, const std::vector<tp::model::PlantParams
     t.slip_room.push_back(LeastSlipRoom(f.record, plan.scene, edges, owner, planned));
     ++t.flights;
     t.completed += f.record.completed();
+    if (f.record.completed() && !f.record.samples.empty())
+      t.end_distance.push_back((f.record.samples.back().position - plan.waypoints.back().position).norm());
     t.collided += f.safety.collided;
     t.unplanned += f.safety.collided && f.safety.unplanned_edge >= 0;
     t.stuck += f.record.status == tp::control::TrialStatus::kStuck;
     t.unconfirmed += f.record.fault.rfind("contact_unconfirmed", 0) == 0;
     t.timeout += f.record.status == tp::control::TrialStatus::kTimeout;
     PerSegment(f.record, plan.reference, t);
+    Localisation(f.record, t);
     // Every unplanned contact named (its flight: the batch's seed and index), to fly it again.
     if (verbose >= 2 && f.safety.collided && f.safety.unplanned_edge >= 0)
       std::fprintf(stderr, "    unplanned contact: flight %d of seed %llu (plant %d): %s\n", f.metrics.trial,
@@ -201,6 +235,16 @@ std::string Percent(int k, int n) {
   return buf;
 }
 
+// The q quantile of `values` in metres, "-" when there are none.
+std::string Quantile(std::vector<double> values, double q) {
+  if (values.empty()) return "-";
+  const std::size_t at = std::min(values.size() - 1, static_cast<std::size_t>(q * static_cast<double>(values.size())));
+  std::nth_element(values.begin(), values.begin() + static_cast<long>(at), values.end());
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f m", values[at]);
+  return buf;
+}
+
 void Print(const std::string& scene, const char* plants, int plans, const Tally& t) {
   std::string segments;
   for (const auto& [c, n] : t.stretches) {
@@ -209,9 +253,14 @@ void Print(const std::string& scene, const char* plants, int plans, const Tally&
                   t.angle_sum.at(c) / n);
     segments += buf;
   }
-  std::printf("| %s | %s | %d | %d | %s | %d (%d unplanned contacts) | %d | %d (%d contact_unconfirmed) | %d | %s |\n",
-              scene.c_str(), plants, plans, t.flights, Percent(t.completed, t.flights).c_str(), t.collided, t.unplanned,
-              t.over_corner, t.stuck, t.unconfirmed, t.timeout, segments.c_str());
+  std::string localisation;
+  for (int k = 0; k < 3; ++k) localisation += (k == 0 ? "" : " / ") + Quantile(t.localisation[k], 0.95);
+  std::printf(
+      "| %s | %s | %d | %d | %s (95 %% ended within %s of the goal) | %d (%d unplanned contacts) | %d | %d (%d "
+      "contact_unconfirmed) | %d | %s | %s |\n",
+      scene.c_str(), plants, plans, t.flights, Percent(t.completed, t.flights).c_str(),
+      Quantile(t.end_distance, 0.95).c_str(), t.collided, t.unplanned, t.over_corner, t.stuck, t.unconfirmed, t.timeout,
+      segments.c_str(), localisation.c_str());
   std::fflush(stdout);
 }
 
@@ -353,7 +402,8 @@ int main(int argc, char** argv) {
   std::printf(
       "| scene | plants | contact plans | flights | completed | collided | over a planned corner | stuck | timed out | "
       "per segment (contacts held: cross-track error, angular difference) "
-      "|\n|---|---|---|---|---|---|---|---|---|---|\n");
+      "| localisation error, 95 %%: straight / 1 contact, A/l < 1 / A/l >= 1 "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& file : scene_files) {
     const tp::planner::Scene scene = tp::planner::ParseSceneJson(tp::planner::ReadTextFile(file, 1u << 20), file);
     Measure(file.substr(file.find_last_of('/') + 1), scene, goals, flights, seed);

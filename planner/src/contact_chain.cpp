@@ -258,16 +258,42 @@ bool ContactGraph::Held(const Chain& chain, const Vec3& goal) const {
     const Solid& solid = solids_[static_cast<std::size_t>(o)];
     for (const auto& [normal, offset] : solid.planes)
       if (normal.dot(probe) > offset + kInsideM - kStrictM) return false;
-    // At a box's corner the pull leads on along the edge past its end (a taut tether never rests
-    // on a convex corner: it slides on round the next edge), unless it is square to the edge.  A
-    // pillar's prism stands in for a round surface and is not judged so.
-    if (scene_.obstacles[static_cast<std::size_t>(o)].type != Obstacle::Type::kBox) continue;
-    const model::ContactEdge& edge = edges_[static_cast<std::size_t>(e)];
-    const Vec3 along = (edge.b - edge.a).normalized();
-    constexpr double kAtEndM = 1e-3, kSquare = 0.05;  // within 3 deg of square to the edge
-    if (((c - edge.a).norm() <= kAtEndM && pull.dot(-along) > kSquare * n) ||
-        ((c - edge.b).norm() <= kAtEndM && pull.dot(along) > kSquare * n))
-      return false;
+    if (!HeldAtItsEnd(e, c, pull, n)) return false;
+  }
+  return true;
+}
+
+bool ContactGraph::HeldAtItsEnd(int e, const Vec3& c, const Vec3& pull, double n) const {
+  // A contact at an end of its edge is at a vertex of the contact solid, and a taut tether rests
+  // there only if no edge leaving that vertex leads the pull on: moving the contact a distance d
+  // along a direction t shortens the tether by d (pull . t), so where that is positive (beyond
+  // 3 deg of square) the tether slides off along it.  A box's own edge past its end is one such
+  // edge (the tether slides on round the next edge of the corner), the corner's other edges the
+  // others.  A pillar's prism stands in for a round surface: from one rim edge to the next is
+  // the same contact sliding round the rim and is not judged; from the rim down a side (or from
+  // a side over the rim) is the tether slipping off the top (a plan over a pillar's rim whose
+  // tether slid down its side to the ground flew 1 of 5 flights complete).
+  constexpr double kAtEndM = 1e-3, kSquare = 0.05;
+  const model::ContactEdge& edge = edges_[static_cast<std::size_t>(e)];
+  const int o = owner_[static_cast<std::size_t>(e)];
+  const bool box = scene_.obstacles[static_cast<std::size_t>(o)].type == Obstacle::Type::kBox;
+  const Vec3 along = (edge.b - edge.a).normalized();
+  auto level = [](const model::ContactEdge& x) { return std::abs(x.b.y() - x.a.y()) <= 1e-9; };
+  for (int i = 0; i < 2; ++i) {
+    const Vec3& end = i == 0 ? edge.a : edge.b;
+    if ((c - end).norm() > kAtEndM) continue;
+    if (box && pull.dot(i == 0 ? Vec3(-along) : along) > kSquare * n) return false;
+    for (std::size_t f = 0; f < edges_.size(); ++f) {
+      if (static_cast<int>(f) == e || owner_[f] != o) continue;
+      const model::ContactEdge& other = edges_[f];
+      if (!box && level(other) == level(edge)) continue;  // round the rim, or along the side
+      for (int j = 0; j < 2; ++j) {
+        const Vec3& shared = j == 0 ? other.a : other.b;
+        if ((shared - end).norm() > kAtEndM) continue;
+        const Vec3 away = ((j == 0 ? other.b : other.a) - shared).normalized();
+        if (pull.dot(away) > kSquare * n) return false;
+      }
+    }
   }
   return true;
 }

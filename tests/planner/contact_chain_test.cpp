@@ -193,6 +193,76 @@ TEST(ContactGraph, EveryWayIsTightenedAndEachOfItsContactsHeldByItsOwnObstacle) 
   EXPECT_GT(contacts, 150);
 }
 
+// A contact at a vertex of its obstacle's contact solid (an end of its edge) rests there only if no
+// edge leaving that vertex shortens the tether: else the tether slides off along it.  Checked from
+// the definition, the tether's length with the contact moved 1 cm along each such edge (a pillar's
+// rim edge to the next rim edge excepted: that is the tether sliding round the round pillar).
+// Regression: a way over the rim of a pillar of the 20-obstacle scene (base (1.56, 0, 0.26), top
+// 2.52 m) to a goal low behind it rested on a rim vertex; in flight the tether slid down the
+// pillar's side to the ground, the localiser (which composes the chain from the plan's contact)
+// drifted 3 m, and 4 of 5 flights flew into the ground.
+TEST(ContactGraph, NoWayRestsOnAVertexFromWhichAnEdgeWouldShortenTheTether) {
+  std::vector<std::pair<Scene, Vec3>> cases;
+  {
+    Scene s;
+    s.obstacles.push_back(Obstacle::Cylinder(Vec3(1.5615, 0.0, 0.262), 0.2295, 2.5235));
+    s.obstacles.push_back(Obstacle::Cylinder(Vec3(1.2044, 0.0, 1.5096), 0.2032, 1.9968));
+    cases.push_back({s, Vec3(3.451, 1.757, 0.475)});
+  }
+  model::Rng rng(23);
+  for (int i = 0; i < 60; ++i) {  // a pillar or a box between the reel and a goal behind it
+    Scene s;
+    const double r = 0.15 + 0.25 * rng.Uniform01(), h = 0.8 + 2.5 * rng.Uniform01();
+    const double az = 6.283185307179586 * rng.Uniform01(), d = 1.0 + 2.0 * rng.Uniform01();
+    const Vec3 c(d * std::cos(az), 0.0, d * std::sin(az));
+    if (i % 2 == 0)
+      s.obstacles.push_back(Obstacle::Cylinder(c, r, h));
+    else
+      s.obstacles.push_back(Obstacle::Box(c - Vec3(r, 0.0, r), c + Vec3(r, h, r)));
+    const double beyond = 0.6 + 1.5 * rng.Uniform01(), lateral = 0.6 * (rng.Uniform01() - 0.5);
+    const Vec3 out = c.normalized(), side(-out.z(), 0.0, out.x());
+    cases.push_back({s, c + beyond * out + lateral * side + Vec3(0.0, 0.4 + 1.2 * h * rng.Uniform01(), 0.0)});
+  }
+  int reached = 0, ways = 0;
+  for (const auto& [scene, goal] : cases) {
+    std::vector<int> owner;
+    const std::vector<model::ContactEdge> edges = ContactEdges(scene, {}, &owner);
+    const std::vector<ContactGraph::Chain> chains = ContactGraph(scene).ChainsTo(goal, 3);
+    reached += !chains.empty();
+    ways += static_cast<int>(chains.size());
+    for (const ContactGraph::Chain& way : chains) {
+      const model::TetherChain& t = way.tether;
+      for (std::size_t k = 0; k < t.contacts.size(); ++k) {
+        const Vec3& c = t.contacts[k];
+        const Vec3 before = k == 0 ? Vec3::Zero() : t.contacts[k - 1];
+        const Vec3 after = k + 1 < t.contacts.size() ? t.contacts[k + 1] : goal;
+        auto length = [&](const Vec3& at) { return (at - before).norm() + (after - at).norm(); };
+        const model::ContactEdge& own = edges[static_cast<std::size_t>(way.edge_ids[k])];
+        const bool pillar =
+            scene.obstacles[static_cast<std::size_t>(owner[static_cast<std::size_t>(way.edge_ids[k])])].type ==
+            Obstacle::Type::kCylinder;
+        auto level = [](const model::ContactEdge& e) { return std::abs(e.b.y() - e.a.y()) < 1e-9; };
+        for (const Vec3& end : {own.a, own.b}) {
+          if ((c - end).norm() > 1e-3) continue;
+          for (std::size_t f = 0; f < edges.size(); ++f) {
+            if (owner[f] != owner[static_cast<std::size_t>(way.edge_ids[k])]) continue;
+            if (pillar && level(edges[f]) == level(own)) continue;
+            for (const Vec3& shared : {edges[f].a, edges[f].b}) {
+              if ((shared - end).norm() > 1e-3) continue;
+              const Vec3 other = (shared - edges[f].a).norm() < 1e-9 ? edges[f].b : edges[f].a;
+              const Vec3 moved = c + 0.01 * (other - shared).normalized();
+              EXPECT_GT(length(moved), length(c) - 0.01 * 0.05 - 1e-9)
+                  << "goal " << goal.transpose() << ": contact " << k << " at " << c.transpose()
+                  << " slides off along edge " << f;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(reached, static_cast<int>(cases.size()));  // every goal still has a way round
+}
+
 TEST(ContactGraph, AGoalBeyondTheLengthRoundTheObstaclesIsNotFoundAndSaysWhy) {
   Scene scene = LoadScene("tether_wall.json");
   scene.max_length_m = 2.3;  // the goal is 2.15 m away in a straight line, 2.55 m over the wall

@@ -77,6 +77,10 @@ class ContactGraph {
   // on.  A contact whose shortcut is blocked by some other obstacle but whose own solid is on the
   // outside of the bend holds nothing: the tether in flight never wraps it (docs/planner.md).
   bool Held(const Chain& chain, const Vec3& goal) const;
+  // Whether contact `c` on edge `e`, pulled by `pull` (of norm n), stays on that edge at its
+  // ends: no edge leaving the vertex it sits on leads the pull on (a box's own edge past its end
+  // included).  True away from the ends.
+  bool HeldAtItsEnd(int e, const Vec3& c, const Vec3& pull, double n) const;
 
   Scene scene_;
   struct Point {
