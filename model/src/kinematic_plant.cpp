@@ -186,11 +186,17 @@ SensorReading KinematicPlant::Sense() {
   std::uint64_t seen_bits = 0, state_bits = 0;
   std::memcpy(&seen_bits, &seen.elevation, sizeof seen_bits);
   std::memcpy(&state_bits, &state_.elevation, sizeof state_bits);
-  SensorReading reading = seen_bits == state_bits ? sensor_.Read(time_s_, state_.length, Basis(StateTrig()))
-                                                  : sensor_.Read(time_s_, state_.length, seen);
-  // The encoder counts the whole chain; the localiser's reading of the last segment is about its reel.
-  if (contacts_) reading.tether.length += wrapped_length_;
-  return reading;
+  // Contact flights: the encoder counts the whole chain, and the angle sensor reads the last
+  // segment's direction at the airframe, its drift an error of that direction as for a tether of
+  // the whole length (the dynamic plant's sensing: DynamicPlant::Sense).  So behind a contact the
+  // localiser is off by the drift, as with the tether straight, once the contacts' sliding is
+  // counted.  (Until 2026-12-24 the drift offset the last segment about its virtual reel: an angle
+  // error of delta / l, 8 deg for a last segment of 1 m, which the contact's slide then amplified
+  // to (1 + A / l) delta: 0.51-0.92 m at the 95th percentile behind one contact against 0.39-0.43 m
+  // straight, tetherplan_contact_flights; docs/planner.md.)
+  const double length = contacts_ ? state_.length + wrapped_length_ : state_.length;
+  return seen_bits == state_bits ? sensor_.Read(time_s_, length, Basis(StateTrig()))
+                                 : sensor_.Read(time_s_, length, seen);
 }
 
 }  // namespace tetherplan::model

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -259,6 +260,40 @@ TEST(KinematicPlantContacts, WrapsRoundAnEdgeWithoutAJumpReadingTheWholeChainAnd
   EXPECT_NEAR(r.tether.elevation, last_segment.elevation, 1e-9);
   EXPECT_NEAR(r.tether.azimuth, last_segment.azimuth, 1e-9);
   EXPECT_NEAR(plant.wrapped_length_m(), reel.norm(), 1e-9);
+}
+
+// Behind a contact the drift is what it is with the tether straight: the reading's believed point
+// (its length along the direction it reads) is the whole chain's length along the last segment,
+// off by the drift's offset, whose stationary spread is localisation_drift_std_m per axis.  The
+// UAV here is 0.81 m beyond the edge and 2.27 m of tether is wrapped before it: with the drift an
+// offset of the last segment about the edge (the sensing before 2026-12-24), the believed point
+// moved up to L / l = 3.8 times as far across the tether (this test read an RMS of 0.44 m per
+// axis), and the lever of the contact's slide carried that into the flights (docs/model.md, "Why
+// the drift is the whole chain's behind a contact").
+TEST(KinematicPlantContacts, BehindAContactTheDriftIsTheWholeChainsAsWithTheTetherStraight) {
+  PlantParams p;
+  p.gust_std_mps = 0.0;
+  p.length_noise_std_m = 0.0;
+  p.direction_noise_std_deg = 0.0;
+  const ContactEdge edge{Vec3(0.3, 0.0, 2.0), Vec3(0.3, 3.0, 2.0)};
+  const Vec3 uav(-0.1, 1.4, 2.6);
+  double sum_sq = 0.0;
+  int n = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    KinematicPlant plant(p);
+    plant.SetContactEdges({edge});
+    plant.ResetWrapped(uav, {0}, seed);
+    ASSERT_EQ(plant.tether_chain().wrapped().size(), 1u);
+    const Vec3 reel = plant.virtual_reel();
+    const double l = (uav - reel).norm(), whole = plant.wrapped_length_m() + l;
+    ASSERT_GT(plant.wrapped_length_m(), 2.0 * l);
+    const Vec3 offset = ToCartesian(plant.Sense().tether) - whole * (uav - reel) / l;
+    sum_sq += offset.squaredNorm();
+    n += 3;
+  }
+  const double rms = std::sqrt(sum_sq / n);
+  EXPECT_GT(rms, 0.8 * p.localisation_drift_std_m);
+  EXPECT_LT(rms, 1.2 * p.localisation_drift_std_m);
 }
 
 // Without contact edges the plant is the straight-tether plant, bit for bit.
