@@ -80,12 +80,11 @@ struct Tally {
   std::vector<double> localisation[3];
 };
 
-// The localiser's error behind a contact grows with A / l, the tether wrapped up to the contact
-// over the length beyond it: the angle sensor reads the last segment, the drift offsets what it
-// reads by delta (off by delta / l in angle), and the contact the localiser composes the chain
-// with (the plan's) is not where the real one slid to with the UAV's true position (a lever
-// A / (A + l)); steering the believed position onto the plan leaves the UAV off by about
-// (1 + A / l) delta across the edge (docs/planner.md, "How well the UAV knows where it is").
+// The localiser's error, split by A / l behind a contact (the tether wrapped up to it over the
+// length beyond it): where a sensor's drift is read about the virtual reel, the lever of the
+// contact's slide amplifies it to about (1 + A / l) delta across the edge, and this split shows
+// it (the kinematic plant's sensing until 2026-12-24: docs/planner.md, "How well the UAV knows
+// where it is behind a contact").  Read as both plants sense now, the columns agree.
 void Localisation(const tp::control::FlightRecord& record, Tally& t) {
   const auto& s = record.samples;
   for (std::size_t i = 0; i < s.size(); i += 12) {
@@ -152,10 +151,9 @@ void PerSegment(const tp::control::FlightRecord& record, const tp::model::Polyli
   }
 }
 
-int verbose = 0;
-
 // `world`: the scene as it really is (null: the plan's): the plant wraps round its edges and the
 // flights are judged in it, while the executor and the localiser keep the plan's.
+int verbose = 0;
 double contact_offset_m = 0.03;
 
 void Fly(const tp::planner::Plan& plan, const std::vector<tp::model::PlantParams>& plants, int flights,
