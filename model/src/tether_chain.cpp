@@ -121,8 +121,12 @@ double SegmentMeetsTriangle(const Vec3& a, const Vec3& b, const Vec3& p, const V
   return t >= 0.0 && t <= 1.0 ? t : -1.0;
 }
 
-// The least distance between the segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision
-// Detection, 5.1.9), degenerate segments included.
+// The slack by which an edge must be farther than what a move can sweep to be left untested:
+// far above the rounding of the distances, far below any clearance that matters.
+constexpr double kApartSlackM = 1e-6;
+
+}  // namespace
+
 double SegmentSegmentDistance(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
   const Vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
@@ -149,12 +153,6 @@ double SegmentSegmentDistance(const Vec3& p1, const Vec3& q1, const Vec3& p2, co
   }
   return (p1 + s * d1 - (p2 + t * d2)).norm();
 }
-
-// The slack by which an edge must be farther than what a move can sweep to be left untested:
-// far above the rounding of the distances, far below any clearance that matters.
-constexpr double kApartSlackM = 1e-6;
-
-}  // namespace
 
 WrappedTether::WrappedTether(std::vector<ContactEdge> edges, double near_m)
     : edges_(std::move(edges)), near_m_(near_m) {

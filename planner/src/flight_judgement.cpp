@@ -73,8 +73,15 @@ SampleClearance ClearanceBounds::At(const Scene& scene, const Vec3& p, const Vec
     double uav = FlightSafety::kNone, tether = FlightSafety::kNone;
     if (uav_[i].value - (uav_moved_ - uav_[i].at) - kSlack <= uav_above)
       uav_[i] = {uav = o.Distance(p) - scene.uav_radius_m, uav_moved_};
-    if (static_cast<int>(i) != holder && tether_[i].value - (tether_moved_ - tether_[i].at) - kSlack <= tether_above)
-      tether_[i] = {tether = SegmentDistance(o, reel, p), tether_moved_};
+    if (static_cast<int>(i) != holder && tether_[i].value - (tether_moved_ - tether_[i].at) - kSlack <= tether_above) {
+      // The closed-form bound first: where it is above the least, so is the search's value, which
+      // is then neither the least nor a contact, and the bound stands in for it.
+      const double below = SegmentDistanceBelow(o, reel, p) - kBelowSlackM;
+      if (below - kSlack > tether_above)
+        tether_[i] = {below, tether_moved_};
+      else
+        tether_[i] = {tether = SegmentDistance(o, reel, p), tether_moved_};
+    }
     c.KeepLeast({uav, static_cast<int>(i), tether, static_cast<int>(i)});
   }
   return c;

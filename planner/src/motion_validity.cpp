@@ -53,7 +53,8 @@ namespace {
 
 // The cone's and the ground's tracking margins along a -> b, by sphere tracing (the margin is
 // Lipschitz with its slope: the steps are scaled by step_scale).
-std::optional<Violation> CheckTrackingMargins(const Scene& scene, const Vec3& a, const Vec3& b, double step_scale) {
+std::optional<Violation> CheckTrackingMargins(const Scene& scene, const Vec3& a, const Vec3& b, double step_scale,
+                                              Report report) {
   const Vec3 d = b - a;
   const double length = d.norm();
   const TrackingMargin& tracking = scene.tracking;
@@ -62,9 +63,10 @@ std::optional<Violation> CheckTrackingMargins(const Scene& scene, const Vec3& a,
     const Vec3 p = a + d * (s / length);
     const double gap = scene.cone().SignedDistance(p) - tracking.At(p);
     if (gap < kContactToleranceM)
-      return Violation{Violation::Kind::kSingularCone,
-                       "the motion comes within " + Num(std::max(0.0, gap + tracking.At(p))) +
-                           " m of the singular cone < tracking margin " + Num(tracking.At(p)) + " m"};
+      return MakeViolation(report, Violation::Kind::kSingularCone, [&] {
+        return std::string("the motion comes within " + Num(std::max(0.0, gap + tracking.At(p))) +
+                           " m of the singular cone < tracking margin " + Num(tracking.At(p)) + " m");
+      });
     if (s >= length) break;
     s = std::min(length, s + step_scale * gap);
   }
@@ -73,9 +75,10 @@ std::optional<Violation> CheckTrackingMargins(const Scene& scene, const Vec3& a,
     const Vec3 p = a + d * (s / length);
     const double gap = p.y() - tracking.ground_y_m - scene.uav_radius_m - tracking.At(p);
     if (gap < kContactToleranceM)
-      return Violation{Violation::Kind::kMinHeight, "the motion comes within " + Num(std::max(0.0, p.y())) +
-                                                        " m of the ground < uav_radius " + Num(scene.uav_radius_m) +
-                                                        " m + tracking margin " + Num(tracking.At(p)) + " m"};
+      return MakeViolation(report, Violation::Kind::kMinHeight, [&] {
+        return std::string("the motion comes within " + Num(std::max(0.0, p.y())) + " m of the ground < uav_radius " +
+                           Num(scene.uav_radius_m) + " m + tracking margin " + Num(tracking.At(p)) + " m");
+      });
     if (s >= length) break;
     s = std::min(length, s + step_scale * gap);
   }
@@ -84,11 +87,11 @@ std::optional<Violation> CheckTrackingMargins(const Scene& scene, const Vec3& a,
 
 // One obstacle against the motion a -> b: the UAV's sphere along the segment, the tether's sweep.
 std::optional<Violation> CheckObstacle(const Scene& scene, const Obstacle& o, int index, const Vec3& a, const Vec3& b,
-                                       double step_scale) {
+                                       double step_scale, Report report) {
   const Vec3 d = b - a;
   const double length = d.norm();
   const TrackingMargin& tracking = scene.tracking;
-  const std::string name = "obstacles[" + std::to_string(index) + "]";
+  auto name = [index] { return "obstacles[" + std::to_string(index) + "]"; };
   // The UAV's sphere: sphere tracing on the exact (1-Lipschitz) distance to the obstacle, less
   // the tracking margin (Lipschitz with its slope: the step is scaled down when it is active).
   if (length > 0.0) {
@@ -98,16 +101,17 @@ std::optional<Violation> CheckObstacle(const Scene& scene, const Obstacle& o, in
       const double margin = tracking.active() ? tracking.At(p) : 0.0;
       const double clearance = o.Distance(p) - scene.uav_radius_m - margin;
       if (clearance < kContactToleranceM)
-        return Violation{Violation::Kind::kObstacle,
-                         "the motion brings the UAV within " +
-                             Num(std::max(0.0, clearance + scene.uav_radius_m + margin)) + " m of " + name +
-                             " < uav_radius " + Num(scene.uav_radius_m) + " m" +
-                             (margin > 0.0 ? " + tracking margin " + Num(margin) + " m" : std::string()) +
-                             // A point this close is valid (CheckPoint), but a motion must keep the
-                             // tolerance its sphere tracing steps by: say so, or the message reads
-                             // as if 0.2505 < 0.25.
-                             (clearance >= 0.0 ? " + the motion check's contact tolerance " + Num(kContactToleranceM) + " m"
-                                               : std::string())};
+        return MakeViolation(report, Violation::Kind::kObstacle, [&] {
+          return std::string(
+              "the motion brings the UAV within " + Num(std::max(0.0, clearance + scene.uav_radius_m + margin)) +
+              " m of " + name() + " < uav_radius " + Num(scene.uav_radius_m) + " m" +
+              (margin > 0.0 ? " + tracking margin " + Num(margin) + " m" : std::string()) +
+              // A point this close is valid (CheckPoint), but a motion must keep the
+              // tolerance its sphere tracing steps by: say so, or the message reads
+              // as if 0.2505 < 0.25.
+              (clearance >= 0.0 ? " + the motion check's contact tolerance " + Num(kContactToleranceM) + " m"
+                                : std::string()));
+        });
       if (s >= length) break;
       s = std::min(length, s + step_scale * clearance);
     }
@@ -122,18 +126,20 @@ std::optional<Violation> CheckObstacle(const Scene& scene, const Obstacle& o, in
     // The obstacle that holds a virtual reel: the tether leaves it 1 cm off, without a margin.
     const bool margin = tracking.active() && !tracking.TetherExempt(index);
     if (TetherTouches(grown, tip, margin ? tracking.At(tip) : 0.0))
-      return Violation{Violation::Kind::kTether, "the tether sweeps through " + name + " during the motion" +
-                                                     (tracking.active() ? " (with the tracking margin)" : "")};
+      return MakeViolation(report, Violation::Kind::kTether, [&] {
+        return std::string("the tether sweeps through " + name() + " during the motion" +
+                           (tracking.active() ? " (with the tracking margin)" : ""));
+      });
   }
   return std::nullopt;
 }
 
 }  // namespace
 
-std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Vec3& b) {
+std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Vec3& b, Report report) {
   // The ends carry every point-wise limit, the tether to each end included.
-  if (auto v = CheckPoint(scene, a)) return v;
-  if (auto v = CheckPoint(scene, b)) return v;
+  if (auto v = CheckPoint(scene, a, true, report)) return v;
+  if (auto v = CheckPoint(scene, b, true, report)) return v;
   // Height is linear and length convex along a segment: the ends settle min_height and
   // max_length.  The minimum length is at the point nearest the reel.
   const Vec3 d = b - a;
@@ -147,13 +153,15 @@ std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Ve
           "the motion passes " + Num(nearest) + " m from the reel < min_length " + Num(scene.min_length_m) + " m"};
   }
   if (SegmentEntersCone(scene, a, b))
-    return Violation{Violation::Kind::kSingularCone, "the motion passes through the singular cone (elevation > " +
-                                                         Num(90.0 - scene.singular_cone_half_angle_deg) + " deg)"};
+    return MakeViolation(report, Violation::Kind::kSingularCone, [&] {
+      return std::string("the motion passes through the singular cone (elevation > " +
+                         Num(90.0 - scene.singular_cone_half_angle_deg) + " deg)");
+    });
   const double length = std::sqrt(len2);
   const TrackingMargin& tracking = scene.tracking;
   const double step_scale = tracking.active() ? 1.0 / (1.0 + std::max(0.0, tracking.slope)) : 1.0;
   if (tracking.active() && length > 0.0)
-    if (auto v = CheckTrackingMargins(scene, a, b, step_scale)) return v;
+    if (auto v = CheckTrackingMargins(scene, a, b, step_scale, report)) return v;
   // A quick reject per obstacle: the triangle (reel, a, b) holds the UAV's segment and every
   // tether of the motion; if its bounding box stays farther from the obstacle's than anything the
   // checks below can ask for, the obstacle cannot fail them.
@@ -171,7 +179,7 @@ std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Ve
       o_hi = o.base + Vec3(o.radius, o.height, o.radius);
     }
     if (((lo.array() - o_hi.array() > reach) || (o_lo.array() - hi.array() > reach)).any()) continue;
-    if (auto v = CheckObstacle(scene, o, static_cast<int>(i), a, b, step_scale)) return v;
+    if (auto v = CheckObstacle(scene, o, static_cast<int>(i), a, b, step_scale, report)) return v;
   }
   return std::nullopt;
 }

@@ -70,7 +70,8 @@ void TetherStateSpace::interpolate(const ob::State* from, const ob::State* to, d
 double TetherStateSpace::getMaximumExtent() const { return 2.0 * max_length_; }
 
 bool TetherValidityChecker::isValid(const ob::State* state) const {
-  return si_->satisfiesBounds(state) && !CheckPoint(scene_, TetherStateSpace::Position(state));
+  return si_->satisfiesBounds(state) &&
+         !CheckPoint(scene_, TetherStateSpace::Position(state), true, Report::kVerdictOnly);
 }
 
 double TetherValidityChecker::clearance(const ob::State* state) const {
@@ -83,7 +84,7 @@ double TetherValidityChecker::clearance(const ob::State* state) const {
 bool TetherMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
   // OMPL's valid_/invalid_ counters are left alone: incrementing them from several threads would
   // be a data race, and this validator promises to be thread-safe.
-  return !CheckMotion(scene_, TetherStateSpace::Position(s1), TetherStateSpace::Position(s2));
+  return !CheckMotion(scene_, TetherStateSpace::Position(s1), TetherStateSpace::Position(s2), Report::kVerdictOnly);
 }
 
 bool TetherMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
@@ -95,7 +96,7 @@ bool TetherMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
   double good = 0.0;
   for (int k = 1; k <= n; ++k) {
     const double t = static_cast<double>(k) / n;
-    if (CheckMotion(scene_, a, a + t * (b - a))) break;
+    if (CheckMotion(scene_, a, a + t * (b - a), Report::kVerdictOnly)) break;
     good = t;
   }
   last_valid.second = good;

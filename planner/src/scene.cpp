@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/tether_chain.hpp"
 #include "text_util.hpp"
 
 namespace tetherplan::planner {
@@ -88,8 +89,11 @@ bool TetherTouches(const Obstacle& o, const Vec3& p, double margin_m) {
   for (int k = 0; k < kTetherPieces; ++k) {
     const double s0 = static_cast<double>(k) / kTetherPieces, s1 = static_cast<double>(k + 1) / kTetherPieces;
     // The grown solid's segment test is cheap and conservative (a box grows at its corners by up to
-    // sqrt(3) times the margin); where it says "touches", the exact distance decides.
-    if (o.Grown(margin_m * s1).IntersectsSegment(p * s0, p * s1) && SegmentDistance(o, p * s0, p * s1) < margin_m * s1)
+    // sqrt(3) times the margin); where it says "touches", the exact distance decides, unless its
+    // closed-form bound already puts the piece clear (the same answer: the search is not below it).
+    const double margin = margin_m * s1;
+    if (o.Grown(margin).IntersectsSegment(p * s0, p * s1) &&
+        SegmentDistanceBelow(o, p * s0, p * s1) - kBelowSlackM < margin && SegmentDistance(o, p * s0, p * s1) < margin)
       return true;
   }
   return false;
@@ -211,6 +215,56 @@ double SegmentDistance(const Obstacle& obstacle, const Vec3& a, const Vec3& b) {
   return std::min({obstacle.Distance(a + (b - a) * (0.5 * (lo + hi))), obstacle.Distance(a), obstacle.Distance(b)});
 }
 
+namespace {
+
+// The exact distance from [a, b] to the box [lo, hi]: between the parameters where the segment
+// crosses one of the box's six planes, each axis is below, inside or above the box throughout, so
+// the squared distance there is a quadratic in the parameter, minimised in closed form.
+double SegmentBoxDistance(const Vec3& a, const Vec3& b, const Vec3& lo, const Vec3& hi) {
+  const Vec3 d = b - a;
+  double cuts[8] = {0.0};
+  int n = 1;
+  for (int c = 0; c < 3; ++c) {
+    if (!(std::abs(d[c]) > 1e-300)) continue;
+    for (const double plane : {lo[c], hi[c]}) {
+      const double t = (plane - a[c]) / d[c];
+      if (t > 0.0 && t < 1.0) {  // kept in order as it goes in (at most six)
+        int j = n++;
+        for (; j > 1 && cuts[j - 1] > t; --j) cuts[j] = cuts[j - 1];
+        cuts[j] = t;
+      }
+    }
+  }
+  cuts[n++] = 1.0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i + 1 < n; ++i) {
+    const double t0 = cuts[i], t1 = cuts[i + 1], mid = 0.5 * (t0 + t1);
+    double qa = 0.0, qb = 0.0;  // the piece's squared distance: qa t^2 + qb t + const
+    for (int c = 0; c < 3; ++c) {
+      const double x = a[c] + d[c] * mid;
+      if (x < lo[c] || x > hi[c]) {
+        const double e0 = x < lo[c] ? a[c] - lo[c] : a[c] - hi[c];
+        qa += d[c] * d[c];
+        qb += 2.0 * e0 * d[c];
+      }
+    }
+    const double t = qa > 0.0 ? std::clamp(-qb / (2.0 * qa), t0, t1) : t0;
+    const Vec3 p = a + d * t;
+    best = std::min(best, (lo - p).cwiseMax(p - hi).cwiseMax(Vec3::Zero()).squaredNorm());
+  }
+  return std::sqrt(best);
+}
+
+}  // namespace
+
+double SegmentDistanceBelow(const Obstacle& obstacle, const Vec3& a, const Vec3& b) {
+  if (obstacle.type == Obstacle::Type::kBox) return SegmentBoxDistance(a, b, obstacle.min, obstacle.max);
+  const Vec3 top = obstacle.base + Vec3(0.0, obstacle.height, 0.0);
+  const double capsule = model::SegmentSegmentDistance(obstacle.base, top, a, b) - obstacle.radius;
+  const double slab = std::max({obstacle.base.y() - std::max(a.y(), b.y()), std::min(a.y(), b.y()) - top.y(), 0.0});
+  return std::max({capsule, slab, 0.0});
+}
+
 Scene ParseSceneJson(const std::string& text, const std::string& source) {
   const Json doc = internal::ParseJsonDocument<Json>(text, source);
   if (!doc.is_object()) Bad(source, "a scene must be a JSON object");
@@ -261,22 +315,28 @@ Scene ParseSceneJson(const std::string& text, const std::string& source) {
   return scene;
 }
 
-std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool check_cone) {
+std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool check_cone, Report report) {
   const double length = p.norm();
   if (length > scene.max_length_m)
-    return Violation{Violation::Kind::kMaxLength, "waypoint needs tether length " + Num(length) + " m > max_length " +
-                                                      Num(scene.max_length_m) + " m"};
+    return MakeViolation(report, Violation::Kind::kMaxLength, [&] {
+      return std::string("waypoint needs tether length " + Num(length) + " m > max_length " + Num(scene.max_length_m) +
+                         " m");
+    });
   if (length < scene.min_length_m)
-    return Violation{Violation::Kind::kMinLength, "waypoint needs tether length " + Num(length) + " m < min_length " +
-                                                      Num(scene.min_length_m) + " m"};
+    return MakeViolation(report, Violation::Kind::kMinLength, [&] {
+      return std::string("waypoint needs tether length " + Num(length) + " m < min_length " + Num(scene.min_length_m) +
+                         " m");
+    });
   if (p.y() < scene.min_height_m)
-    return Violation{Violation::Kind::kMinHeight,
-                     "waypoint height " + Num(p.y()) + " m < min_height " + Num(scene.min_height_m) + " m"};
+    return MakeViolation(report, Violation::Kind::kMinHeight, [&] {
+      return std::string("waypoint height " + Num(p.y()) + " m < min_height " + Num(scene.min_height_m) + " m");
+    });
   if (check_cone && scene.cone().Contains(p)) {
     const double elevation = model::ToTether(p).state.elevation * model::kRadToDeg;
-    return Violation{Violation::Kind::kSingularCone, "waypoint elevation " + Num(elevation) +
-                                                         " deg is inside the singular cone (> " +
-                                                         Num(90.0 - scene.singular_cone_half_angle_deg) + " deg)"};
+    return MakeViolation(report, Violation::Kind::kSingularCone, [&] {
+      return std::string("waypoint elevation " + Num(elevation) + " deg is inside the singular cone (> " +
+                         Num(90.0 - scene.singular_cone_half_angle_deg) + " deg)");
+    });
   }
   const double margin = scene.tracking.active() ? scene.tracking.At(p) : 0.0;
   // Near the cone the position primitive's polar loops swing the UAV round the reel: the tracking
@@ -291,22 +351,24 @@ std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool chec
   // The ground is an obstacle like the others for the UAV's sphere once there is a margin to keep
   // (min_height, checked above, is the scene's own limit).
   if (margin > 0.0 && p.y() - scene.tracking.ground_y_m - scene.uav_radius_m < margin)
-    return Violation{Violation::Kind::kMinHeight, "waypoint is " + Num(p.y() - scene.tracking.ground_y_m) +
-                                                      " m above the ground < uav_radius " +
-                                                      Num(scene.uav_radius_m) + " m + tracking margin " + Num(margin) +
-                                                      " m"};
+    return MakeViolation(report, Violation::Kind::kMinHeight, [&] {
+      return std::string("waypoint is " + Num(p.y() - scene.tracking.ground_y_m) + " m above the ground < uav_radius " +
+                         Num(scene.uav_radius_m) + " m + tracking margin " + Num(margin) + " m");
+    });
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
     const Obstacle& o = scene.obstacles[i];
     const double clearance = o.Distance(p);
     if (clearance < scene.uav_radius_m + margin)
-      return Violation{Violation::Kind::kObstacle,
-                       "waypoint is " + Num(clearance) + " m from obstacles[" + std::to_string(i) + "] < uav_radius " +
-                           Num(scene.uav_radius_m) + " m" +
-                           (margin > 0.0 ? " + tracking margin " + Num(margin) + " m" : std::string())};
+      return MakeViolation(report, Violation::Kind::kObstacle, [&] {
+        return std::string("waypoint is " + Num(clearance) + " m from obstacles[" + std::to_string(i) +
+                           "] < uav_radius " + Num(scene.uav_radius_m) + " m" +
+                           (margin > 0.0 ? " + tracking margin " + Num(margin) + " m" : std::string()));
+      });
     if (TetherTouches(o, p, scene.tracking.TetherExempt(static_cast<int>(i)) ? 0.0 : margin))
-      return Violation{Violation::Kind::kTether,
-                       "the tether to the waypoint passes through obstacles[" + std::to_string(i) + "]" +
-                           (margin > 0.0 ? " grown by its tracking margin " + Num(margin) + " m" : std::string())};
+      return MakeViolation(report, Violation::Kind::kTether, [&] {
+        return std::string("the tether to the waypoint passes through obstacles[" + std::to_string(i) + "]" +
+                           (margin > 0.0 ? " grown by its tracking margin " + Num(margin) + " m" : std::string()));
+      });
   }
   return std::nullopt;
 }

@@ -260,6 +260,46 @@ TEST(SegmentDistance, MatchesBruteForceOverRandomSegments) {
   }
 }
 
+// The closed-form bound that spares the search: never above it (beyond rounding), for a box equal to
+// it, for a pillar equal to it where the segment passes its side between the caps; over random
+// segments, a third of them parallel to an axis (a direction component exactly 0) and some through
+// the solid.
+TEST(SegmentDistanceBelow, BoundsTheSearchFromBelowAndIsExactForBoxes) {
+  model::Rng rng(32);
+  auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.Uniform01(); };
+  int touching = 0, side = 0;
+  for (int k = 0; k < 4000; ++k) {
+    Obstacle o;
+    if (k % 2 == 0) {
+      const Vec3 lo{u(-1, 1), u(0, 1), u(-1, 1)};
+      o = Box(lo, lo + Vec3{u(0.1, 1), u(0.1, 1), u(0.1, 1)});
+    } else {
+      o = Obstacle::Cylinder({u(-1, 1), u(0, 1), u(-1, 1)}, u(0.1, 0.6), u(0.2, 2));
+    }
+    const Vec3 a{u(-3, 3), u(0, 3), u(-3, 3)};
+    Vec3 b{u(-3, 3), u(0, 3), u(-3, 3)};
+    if (k % 3 == 1) b[k % 9 / 3] = a[k % 9 / 3];
+    const double search = SegmentDistance(o, a, b), below = SegmentDistanceBelow(o, a, b);
+    touching += search == 0.0 ? 1 : 0;
+    EXPECT_LE(below, search + kBelowSlackM) << k;
+    EXPECT_GE(below, 0.0) << k;
+    if (o.type == Obstacle::Type::kBox) {
+      EXPECT_NEAR(below, search, 1e-9) << k;
+    }
+  }
+  EXPECT_GE(touching, 100);
+  for (int k = 0; k < 500; ++k) {  // horizontal segments beside a pillar, between its caps
+    const Obstacle o = Obstacle::Cylinder({u(-1, 1), 0.0, u(-1, 1)}, u(0.1, 0.6), 2.0);
+    const double y = u(0.1, 1.9);
+    const Vec3 a{u(-3, 3), y, u(-3, 3)}, b{u(-3, 3), y, u(-3, 3)};
+    const double search = SegmentDistance(o, a, b);
+    if (search == 0.0) continue;
+    ++side;
+    EXPECT_NEAR(SegmentDistanceBelow(o, a, b), search, 1e-7) << k;
+  }
+  EXPECT_GE(side, 200);
+}
+
 TEST(SceneToJson, RoundTripsEveryField) {
   Scene s;
   s.min_length_m = 0.7;

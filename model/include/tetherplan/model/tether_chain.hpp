@@ -34,6 +34,10 @@ struct TetherChain {
   double WrappedLength(const Vec3& uav) const { return length_m - (uav - VirtualReel()).norm(); }
 };
 
+// The least distance between the segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision
+// Detection, 5.1.9), degenerate segments included.
+double SegmentSegmentDistance(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2);
+
 // The taut tether from the origin through one point of each edge, in order, to `uav`: the
 // shortest path of that kind.  Edges of zero length are fixed points.
 TetherChain TautChain(const std::vector<ContactEdge>& edges, const Vec3& uav);

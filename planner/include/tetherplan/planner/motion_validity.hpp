@@ -23,7 +23,8 @@ inline constexpr double kContactToleranceM = 1e-3;
 
 // Exact or conservative (see above) check of the motion a -> b; the first violation found, or
 // nothing if the motion is valid.
-std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Vec3& b);
+std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Vec3& b,
+                                     Report report = Report::kWithMessage);
 
 // Whether the straight segment enters the singular cone (exact: a quadratic in the parameter).
 bool SegmentEntersCone(const Scene& scene, const Vec3& a, const Vec3& b);

@@ -79,6 +79,14 @@ std::string SceneToJson(const Scene& scene);
 // The distance from the closed segment [a, b] to the solid (0 if they touch): exact for these
 // convex solids, whose distance is convex along a line (a ternary search on the parameter).
 double SegmentDistance(const Obstacle& obstacle, const Vec3& a, const Vec3& b);
+// The same bounded from below in closed form, for the callers that only need to know that a
+// segment is clearly farther than some threshold (about a twentieth of the search's cost): for a
+// box its exact distance (the squared distance is a quadratic between the parameters where the
+// segment crosses the box's planes), for a cylinder the larger of the distances to two solids that
+// contain it, its capsule (the axis grown by the radius) and its slab between the caps.  Never
+// above SegmentDistance by more than rounding (kBelowSlackM covers it).
+double SegmentDistanceBelow(const Obstacle& obstacle, const Vec3& a, const Vec3& b);
+inline constexpr double kBelowSlackM = 1e-9;
 
 // Which of a point's limits fail.  `check_cone` false skips the singular cone (the waypoints'
 // own limits, as `--planning off` checks them).
@@ -86,7 +94,15 @@ struct Violation {
   enum class Kind { kMinLength, kMaxLength, kSingularCone, kMinHeight, kObstacle, kTether } kind;
   std::string message;  // e.g. "waypoint needs tether length 52.3 m > max_length 45 m"
 };
-std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool check_cone = true);
+// Whether a check words the violation it finds: the planners' validity checkers ask millions of
+// times and read only the verdict (formatting the numbers was a seventh of a contact plan's time).
+enum class Report { kWithMessage, kVerdictOnly };
+template <class Message>
+Violation MakeViolation(Report report, Violation::Kind kind, Message&& message) {
+  return Violation{kind, report == Report::kWithMessage ? message() : std::string()};
+}
+std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool check_cone = true,
+                                    Report report = Report::kWithMessage);
 
 // Whether the straight tether from the reel to p touches `obstacle` grown by margin_m * s at the
 // fraction s of its length (checked on kTetherPieces pieces, each against its outer end's growth:
