@@ -375,30 +375,50 @@ PlannedLeg PlanLeg(const Scene& scene, const std::vector<int>& owner, const std:
   if (k > 0 && ref.chains[k - 1].size() > ref.chains[k].size())
     unwrapped = owner[static_cast<std::size_t>(ref.chains[k - 1].back().edge)];
   const Scene seen = SceneAbout(scene, f.reel, f.wrapped_m, f.holder, target, unwrapped);
+  // The leg at margin m (an index into options.margins_m): the straight motion where it is valid
+  // in the scene grown by that margin, else a detour there; none when no detour was found (`why`).
   std::string why, straight_why;
-  for (std::size_t m = 0; m < options.margins_m.size(); ++m) {
+  auto at = [&](std::size_t m, bool straight_only) -> std::optional<model::Polyline> {
     const double margin = options.margins_m[m];
-    if (margin < options.least_margin_m) continue;
     const Scene about = InflateScene(seen, margin, a, b);
-    model::Polyline leg = {ref.points[k], ref.points[k + 1]};
     const std::optional<Violation> straight = CheckMotion(about, a, b);
-    if (straight) {
-      DetourOptions d = options.detour;
-      d.seed = model::DeriveSeed(options.detour.seed, 7000 + k);
-      if (m + 1 < options.margins_m.size())
-        d.iterations = std::max(1u, std::min(d.iterations, options.margin_iterations));
-      const DetourResult r = PlanDetour(about, a, b, d);
-      if (r.status != DetourStatus::kFound) {
-        why = std::string(ToString(r.status)) + ": " + r.message;
-        straight_why = straight->message;
-        continue;
-      }
-      leg.clear();
-      for (const Vec3& p : r.path) leg.push_back(p + f.reel);
+    if (!straight) return model::Polyline{ref.points[k], ref.points[k + 1]};
+    if (straight_only) return std::nullopt;
+    DetourOptions d = options.detour;
+    d.seed = model::DeriveSeed(options.detour.seed, 7000 + k);
+    if (m + 1 < options.margins_m.size())
+      d.iterations = std::max(1u, std::min(d.iterations, options.margin_iterations));
+    const DetourResult r = PlanDetour(about, a, b, d);
+    if (r.status != DetourStatus::kFound) {
+      why = std::string(ToString(r.status)) + ": " + r.message;
+      straight_why = straight->message;
+      return std::nullopt;
     }
+    model::Polyline leg;
+    for (const Vec3& p : r.path) leg.push_back(p + f.reel);
+    return leg;
+  };
+  // The largest margin that leaves a leg, found from below: the straight motion is valid at every
+  // margin under the largest at which it is, and a detour found at a margin is found at a smaller
+  // one (more room, the same seed), so going up from there and stopping at the first margin that
+  // leaves none costs one detour that fails (its whole budget) instead of one per margin above.
+  std::size_t usable = 0;  // the margins the options allow: options.margins_m[0, usable)
+  while (usable < options.margins_m.size() && options.margins_m[usable] >= options.least_margin_m) ++usable;
+  std::optional<std::size_t> best;
+  std::optional<model::Polyline> leg;
+  for (std::size_t m = 0; m < usable && !best; ++m)
+    if ((leg = at(m, true))) best = m;
+  for (std::size_t m = best ? *best : usable; m-- > 0;) {
+    std::optional<model::Polyline> wider = at(m, false);
+    if (!wider) break;
+    best = m;
+    leg = std::move(wider);
+  }
+  if (best) {
+    const std::size_t m = *best;
     PlannedLeg out;
-    out.path = std::move(leg);
-    out.margin_m = margin;
+    out.path = std::move(*leg);
+    out.margin_m = options.margins_m[m];
     out.frame = frame;
     out.narrowest = "the motion " + Coordinates(ref.points[k]) + " -> " + Coordinates(ref.points[k + 1]) +
                     (frame.empty() ? std::string(" (the tether straight from the reel)")

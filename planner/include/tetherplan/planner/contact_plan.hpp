@@ -99,15 +99,16 @@ struct ContactReferenceOptions {
   std::vector<double> standoffs_m = {1.0, 0.75, 1.5, 2.0, 0.5, 2.5, 3.0};
   // Tracking margins (scene.hpp, TrackingMargin) the reference is kept from the obstacles with:
   // for each via point and each leg, the first that leaves it (the primitives' tracking error and
-  // the localiser's drift are 0.1-0.4 m).
+  // the localiser's drift are 0.1-0.4 m).  Largest first.
   std::vector<double> margins_m = {0.8, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1, 0.0};
   // The least of them tried: a via point or leg that keeps no margin this large refuses the way
   // (Error(kNoPlan)).  0: every margin.  PlanWithContacts asks LeastFlownMarginM of the ways it will fly.
   double least_margin_m = 0.0;
   DetourOptions detour;
   // A detour at a margin that may not be the last searches for at most this many of RRTConnect's
-  // iterations (about 0.2-0.4 s here, the 0.3 s the clock allowed before): a narrow margin that
-  // finds nothing gives way to the next sooner.  The last margin has the detour's whole budget.
+  // iterations (about 0.2-0.4 s here, the 0.3 s the clock allowed before).  The last margin has the
+  // detour's whole budget.  A leg goes up from the largest margin its straight motion keeps and
+  // stops at the first that leaves no detour (PlanLeg), so one failed detour per leg spends it.
   unsigned margin_iterations = 50000;
   // Which way round the obstacles each corner's tether goes: an index into
   // ContactGraph::ChainsTo's chains (0, the shortest; a corner with fewer takes its last).
