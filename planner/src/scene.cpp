@@ -58,11 +58,14 @@ double Obstacle::Distance(const Vec3& p) const {
     const Vec3 outside = (min - p).cwiseMax(p - max).cwiseMax(Vec3::Zero());
     return outside.norm();
   }
-  // Vertical cylinder: radial excess and axial excess combine like a 2-D box.
-  const double radial = std::hypot(p.x() - base.x(), p.z() - base.z()) - radius;
+  // Vertical cylinder: radial excess and axial excess combine like a 2-D box.  (sqrt, not hypot:
+  // these magnitudes neither overflow nor underflow, and glibc's hypot was a fifth of a contact
+  // plan's time.)
+  const double dx = p.x() - base.x(), dz = p.z() - base.z();
+  const double radial = std::max(std::sqrt(dx * dx + dz * dz) - radius, 0.0);
   const double below = base.y() - p.y(), above = p.y() - (base.y() + height);
   const double axial = std::max({below, above, 0.0});
-  return std::hypot(std::max(radial, 0.0), axial);
+  return axial == 0.0 ? radial : radial == 0.0 ? axial : std::sqrt(radial * radial + axial * axial);
 }
 
 Obstacle Obstacle::Grown(double margin) const {
@@ -201,20 +204,6 @@ std::string SceneToJson(const Scene& scene) {
   return doc.dump();
 }
 
-double SegmentDistance(const Obstacle& obstacle, const Vec3& a, const Vec3& b) {
-  if (obstacle.IntersectsSegment(a, b)) return 0.0;
-  // The distance to a convex set is convex along the segment: ternary search to 1e-9 of its length.
-  double lo = 0.0, hi = 1.0;
-  for (int k = 0; k < 60 && hi - lo > 1e-9; ++k) {
-    const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
-    if (obstacle.Distance(a + (b - a) * m1) <= obstacle.Distance(a + (b - a) * m2))
-      hi = m2;
-    else
-      lo = m1;
-  }
-  return std::min({obstacle.Distance(a + (b - a) * (0.5 * (lo + hi))), obstacle.Distance(a), obstacle.Distance(b)});
-}
-
 namespace {
 
 // The exact distance from [a, b] to the box [lo, hi]: between the parameters where the segment
@@ -256,6 +245,38 @@ double SegmentBoxDistance(const Vec3& a, const Vec3& b, const Vec3& lo, const Ve
 }
 
 }  // namespace
+
+double SegmentDistance(const Obstacle& obstacle, const Vec3& a, const Vec3& b) {
+  if (obstacle.IntersectsSegment(a, b)) return 0.0;
+  if (obstacle.type == Obstacle::Type::kBox) return SegmentBoxDistance(a, b, obstacle.min, obstacle.max);
+  // The distance to a convex set is convex along the segment: a golden-section search to 1e-9 of
+  // its length (one distance per step), the least distance it evaluated returned — the distance
+  // of a point of the segment, so never below the true one.
+  constexpr double kInvPhi = 0.6180339887498949;
+  double lo = 0.0, hi = 1.0;
+  double m1 = hi - kInvPhi * (hi - lo), m2 = lo + kInvPhi * (hi - lo);
+  double f1 = obstacle.Distance(a + (b - a) * m1), f2 = obstacle.Distance(a + (b - a) * m2);
+  double least = std::min({f1, f2, obstacle.Distance(a), obstacle.Distance(b)});
+  while (hi - lo > 1e-9) {
+    if (f1 <= f2) {
+      hi = m2;
+      m2 = m1;
+      f2 = f1;
+      m1 = hi - kInvPhi * (hi - lo);
+      f1 = obstacle.Distance(a + (b - a) * m1);
+      least = std::min(least, f1);
+    } else {
+      lo = m1;
+      m1 = m2;
+      f1 = f2;
+      m2 = lo + kInvPhi * (hi - lo);
+      f2 = obstacle.Distance(a + (b - a) * m2);
+      least = std::min(least, f2);
+    }
+  }
+  return least;
+}
+
 
 double SegmentDistanceBelow(const Obstacle& obstacle, const Vec3& a, const Vec3& b) {
   if (obstacle.type == Obstacle::Type::kBox) return SegmentBoxDistance(a, b, obstacle.min, obstacle.max);

@@ -76,15 +76,17 @@ Scene ParseSceneJson(const std::string& text, const std::string& source);
 // The scene as the contract's JSON, every key written (byte-stable; ParseSceneJson reads it back).
 std::string SceneToJson(const Scene& scene);
 
-// The distance from the closed segment [a, b] to the solid (0 if they touch): exact for these
-// convex solids, whose distance is convex along a line (a ternary search on the parameter).
+// The distance from the closed segment [a, b] to the solid (0 if they touch), the distance of a
+// point of the segment (never below the true one): for a box exact in closed form (the squared
+// distance is a quadratic between the parameters where the segment crosses the box's planes), for
+// a cylinder to 1e-9 of the segment's length (the distance to a convex solid is convex along a
+// line: a golden-section search on the parameter).
 double SegmentDistance(const Obstacle& obstacle, const Vec3& a, const Vec3& b);
 // The same bounded from below in closed form, for the callers that only need to know that a
-// segment is clearly farther than some threshold (about a twentieth of the search's cost): for a
-// box its exact distance (the squared distance is a quadratic between the parameters where the
-// segment crosses the box's planes), for a cylinder the larger of the distances to two solids that
-// contain it, its capsule (the axis grown by the radius) and its slab between the caps.  Never
-// above SegmentDistance by more than rounding (kBelowSlackM covers it).
+// segment is clearly farther than some threshold: for a box SegmentDistance's own, for a cylinder
+// (about a tenth of the search's cost) the larger of the distances to two solids that contain it,
+// its capsule (the axis grown by the radius) and its slab between the caps.  Never above
+// SegmentDistance by more than rounding (kBelowSlackM covers it).
 double SegmentDistanceBelow(const Obstacle& obstacle, const Vec3& a, const Vec3& b);
 inline constexpr double kBelowSlackM = 1e-9;
 
