@@ -828,18 +828,18 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
     if (auto v = CheckPointOnChain(request.scene, corners[i], {}))
       throw Error(ErrorKind::kInfeasible, request.source + ": waypoint " + std::to_string(i + 1) + " " +
                                               Coordinates(corners[i]) + ": " + v->message);
-  // Each way round with the largest margins it leaves, flown in order of that margin: the first
-  // whose verification flights all keep clear is written.  The shortest way is planned first; the
-  // others only when its margin is not already the largest a way can have, or when it is refused
-  // (the order is the same as if all were planned at once: a tie keeps the shorter first).
-  // A way whose flights all keep clear but not all complete (stuck where a wrap is not confirmed,
-  // say) is kept while the others are tried: the first that completes kContactCompletion of them
-  // is written, else the one that completed most.
+  // Each way round with the largest margins it leaves.  The shortest way is planned and flown
+  // first, and written when its verification flights all keep clear and complete: the flights over
+  // the band are the guard, and planning the other ways to look for a wider one cost more than the
+  // rest of the plan (docs/performance.md).  When it is refused, or does not complete, the others
+  // are planned and flown in order of their margin, the wider first (a tie keeps the shorter
+  // first).  A way whose flights all keep clear but not all complete (stuck where a wrap is not
+  // confirmed, say) is kept while the others are tried: the first that completes
+  // kContactCompletion of them is written, else the one that completed most.
   WaysRound ways(request, corners);
   std::vector<Way> queue;
   QueueWays(queue, 0, ways.Build(1));
-  const double top = ContactReferenceOptions{}.margins_m.front();
-  if (queue.empty() || queue.front().ref.margin_m < top) QueueWays(queue, 0, ways.Build(kContactWays));
+  if (queue.empty()) QueueWays(queue, 0, ways.Build(kContactWays));
   if (queue.empty() && ways.shortest_refusal()) throw *ways.shortest_refusal();
   std::vector<std::string>& refused = ways.refused();
   std::optional<PlanResult> most_complete;
