@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/motion_validity.hpp"
@@ -49,7 +50,30 @@ void TetherStateSpace::Set(ob::State* s, const model::TetherState& q) const {
   getSubspace(1)->enforceBounds(phi);  // SO2 spans [-pi, pi); WrapAngle gives (-pi, pi]
 }
 
-Vec3 TetherStateSpace::Position(const ob::State* s) { return model::ToCartesian(Get(s)); }
+ob::State* TetherStateSpace::allocState() const {
+  auto* state = new StateType();
+  allocStateComponents(state);
+  return state;
+}
+
+void TetherStateSpace::freeState(ob::State* state) const {
+  auto* s = static_cast<StateType*>(state);
+  for (unsigned int i = 0; i < componentCount_; ++i) components_[i]->freeState(s->components[i]);
+  delete[] s->components;
+  delete s;
+}
+
+Vec3 TetherStateSpace::Position(const ob::State* s) {
+  const auto* t = static_cast<const StateType*>(s);
+  const model::TetherState q = Get(s);
+  const double key[3] = {q.length, q.elevation, q.azimuth};
+  // Bit for bit (-0 is not 0 to ToCartesian's sines, nor to the atan2 of what is made of them).
+  if (std::memcmp(key, t->key, sizeof key) != 0) {
+    t->position = model::ToCartesian(q);
+    std::memcpy(t->key, key, sizeof key);
+  }
+  return t->position;
+}
 
 double TetherStateSpace::distance(const ob::State* a, const ob::State* b) const {
   return (Position(a) - Position(b)).norm();

@@ -14,6 +14,7 @@
 #include <ompl/base/spaces/SO2StateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 
@@ -27,10 +28,25 @@ namespace og = ompl::geometric;
 
 class TetherStateSpace : public ob::CompoundStateSpace {
  public:
+  // The compound state with its position in the reel frame kept beside it: the planners' nearest
+  // neighbours ask for a state's distance many times, and its sines and cosines were a third of a
+  // detour's time.  The position is kept with the (L, theta, phi) it was computed from, and
+  // computed again whenever they differ (whoever changed them: OMPL writes a state's components
+  // directly), so it is never stale and always ToCartesian's own bits.
+  class StateType : public ob::CompoundState {
+   public:
+    mutable double key[3] = {std::nan(""), std::nan(""), std::nan("")};
+    mutable Vec3 position = Vec3::Zero();
+  };
+
   explicit TetherStateSpace(const Scene& scene);
+
+  ob::State* allocState() const override;
+  void freeState(ob::State* state) const override;
 
   static model::TetherState Get(const ob::State* s);
   void Set(ob::State* s, const model::TetherState& q) const;
+  // Only for states of this space (allocState's).
   static Vec3 Position(const ob::State* s);
 
   double distance(const ob::State* a, const ob::State* b) const override;

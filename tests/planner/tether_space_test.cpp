@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "ompl_tether_space.hpp"
+#include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/detour.hpp"
+
+#include <cstring>
 
 namespace tetherplan::planner::internal {
 namespace {
@@ -32,6 +35,43 @@ TEST(TetherStateSpace, DistanceIsInMetresAndInterpolationIsTheStraightSegment) {
   const auto* rv = space->getSubspace(0)->as<ob::RealVectorStateSpace>();
   EXPECT_EQ(rv->getBounds().high[0], scene.max_length_m);
   EXPECT_NEAR(rv->getBounds().high[1], scene.cone().EdgeElevation(), 1e-15);
+}
+
+// The position kept beside a state is never stale: over seeded random states written every way
+// OMPL writes them (Set, its components directly, copyState, the sampler, enforceBounds), it is
+// ToCartesian's of the state's current coordinates, bit for bit, -0 azimuth included.
+TEST(TetherStateSpace, ThePositionKeptWithAStateFollowsEveryChangeToIt) {
+  Scene scene;
+  auto space = std::make_shared<TetherStateSpace>(scene);
+  space->setup();
+  ob::StateSamplerPtr sampler = space->allocStateSampler();
+  ob::ScopedState<> a(space), b(space);
+  model::Rng rng(5);
+  auto same = [](const Vec3& x, const Vec3& y) { return std::memcmp(x.data(), y.data(), sizeof(double) * 3) == 0; };
+  auto check = [&](const ob::State* s, int k) {
+    EXPECT_TRUE(same(TetherStateSpace::Position(s), model::ToCartesian(TetherStateSpace::Get(s)))) << k;
+  };
+  for (int k = 0; k < 500; ++k) {
+    const model::TetherState q{1.0 + 20.0 * rng.Uniform01(), 1.3 * rng.Uniform01(), 6.0 * rng.Uniform01() - 3.0};
+    space->Set(a.get(), q);
+    check(a.get(), k);
+    auto* c = a->as<ob::CompoundState>();
+    c->as<ob::RealVectorStateSpace::StateType>(0)->values[k % 2] *= 0.9;  // a component written directly
+    check(a.get(), k);
+    c->as<ob::SO2StateSpace::StateType>(1)->value = k % 3 == 0 ? -0.0 : 4.0 * rng.Uniform01();
+    check(a.get(), k);
+    space->enforceBounds(a.get());
+    check(a.get(), k);
+    space->copyState(b.get(), a.get());
+    check(b.get(), k);
+    sampler->sampleUniform(b.get());
+    check(b.get(), k);
+    EXPECT_NEAR(
+        space->distance(a.get(), b.get()),
+        (model::ToCartesian(TetherStateSpace::Get(a.get())) - model::ToCartesian(TetherStateSpace::Get(b.get())))
+            .norm(),
+        0.0);
+  }
 }
 
 TEST(TetherValidityChecker, UavClearButTetherThroughABoxIsInvalid) {
