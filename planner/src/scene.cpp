@@ -89,6 +89,9 @@ double TrackingMargin::At(const Vec3& p) const {
 
 bool TetherTouches(const Obstacle& o, const Vec3& p, double margin_m) {
   if (!(margin_m > 0.0)) return o.IntersectsSegment(Vec3::Zero(), p);
+  // The pieces' grown solids all lie in the solid grown by the whole margin: a tether clear of
+  // that is clear of each (one segment test instead of four, the same answer).
+  if (!o.Grown(margin_m).IntersectsSegment(Vec3::Zero(), p)) return false;
   for (int k = 0; k < kTetherPieces; ++k) {
     const double s0 = static_cast<double>(k) / kTetherPieces, s1 = static_cast<double>(k + 1) / kTetherPieces;
     // The grown solid's segment test is cheap and conservative (a box grows at its corners by up to
