@@ -12,8 +12,8 @@
 //     chain of contacts within max_length whose last segment is outside the cone above its last
 //     contact (the geometry only);
 //   - `plan --tether-contact allow` reaches it (MakePlan: the contact reference with its via
-//     points and detours about each virtual reel, uniform spacing, no safety flights), and how
-//     long that plan took at most.
+//     points and detours about each virtual reel, uniform spacing, no safety flights unless
+//     --safety-trials asks for them), and how long that plan took at most.
 // The free-flying UAV is what issue 22 measures a planner with tether contacts against (>= 95 %).
 // A second table compares them like for like on the goals behind obstacles: a plan's flights need
 // room for the localiser's drift, so the free-flying UAV is also held 0.5 m and 0.8 m clear of the
@@ -21,11 +21,15 @@
 // costs, apart from what the drift costs any UAV that localises as this one does.
 //
 // Usage: tetherplan_reachability [--goals N] [--seed S] [--scene FILE.json]... [--held-out K] [--crowded 0|1]
-//        [--write DIR]
+//        [--write DIR] [--safety-trials N] [--dynamic 0|1]
 // (default: 100 goals per scene, seed 1, data/scenes/cluttered.json, one generated scene and one
 // generated with 20 obstacles).  --write DIR: each scene as DIR/scene_K.json and its goals behind
 // the obstacles as DIR/goals_K.csv (x,y,z), so that any plan timed here can be made again as a
 // command: `tetherplan plan` of the start and the goal, `--scene DIR/scene_K.json --tether-contact allow`.
+// --safety-trials N: each contact plan verified as `plan` verifies it (N flights over the plant
+// band, judged with the wrapped tether; `plan`'s default is 200), so that the reach counted is
+// what `plan` writes and the times are `plan`'s own; --dynamic 1: planned and verified for the
+// dynamic plant (`plan --plant data/plants/dynamic.json`).  The straight plans stay unverified.
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -112,6 +116,10 @@ bool UntetheredReaches(const tp::planner::Scene& scene, const Vec3& goal, double
   return setup.solve(time_limit_s) == ob::PlannerStatus::EXACT_SOLUTION;
 }
 
+// --safety-trials, --dynamic: the contact plans' verification flights and the plant they are for.
+int safety_trials = 0;
+tp::model::PlantParams plant;
+
 // `plan` from the start to the goal, the tether straight: the straight leg or an OMPL detour.
 // A contact plan's margin: the least its way keeps from the obstacles (its safety record's).
 bool PlanReaches(const tp::planner::Scene& scene, const Vec3& goal, std::uint64_t seed, std::string* why,
@@ -124,7 +132,8 @@ bool PlanReaches(const tp::planner::Scene& scene, const Vec3& goal, std::uint64_
   r.spacing.kind = tp::planner::SpacingSpec::Kind::kUniform;
   r.spacing.interval_m = 0.5;
   r.planning = tp::planner::PlanningMode::kAuto;
-  r.safety.trials = 0;
+  r.safety.trials = contacts == tp::planner::TetherContactMode::kAllow ? safety_trials : 0;
+  r.plant = plant;
   r.prediction_trials = 0;
   r.seed = seed;
   try {
@@ -143,7 +152,7 @@ struct BehindObstacles {
   std::string scene;
   int goals = 0, free = 0, planned = 0;
   int free_at[kMargins] = {}, planned_at[kMargins] = {};
-  std::vector<double> plan_s;  // each contact plan's time, `plan --tether-contact allow` without its flights
+  std::vector<double> plan_s;  // each contact plan's time, `plan --tether-contact allow` (its flights: --safety-trials)
 };
 
 // --write DIR: the scenes measured and their goals behind the obstacles, numbered in order.
@@ -243,9 +252,16 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--crowded")) crowded = std::atoi(argv[i + 1]) != 0;
     else if (!std::strcmp(argv[i], "--write"))
       write_dir = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--safety-trials"))
+      safety_trials = std::max(0, std::atoi(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--dynamic") && std::atoi(argv[i + 1]) != 0)
+      plant.model = tp::model::PlantModel::kDynamic;
   }
   if (scene_files.empty()) scene_files.push_back(std::string(TETHERPLAN_SOURCE_DIR) + "/data/scenes/cluttered.json");
   tp::planner::ConfigureOmpl(seed);
+  if (safety_trials > 0)
+    std::printf("Contact plans verified by %d flights each over the %s plant's band, as `plan` verifies them.\n\n",
+                safety_trials, plant.model == tp::model::PlantModel::kDynamic ? "dynamic" : "kinematic");
   std::printf(
       "| scene | obstacles | goals | straight tether clear at the goal | `plan` reaches | a free-flying UAV "
       "reaches | `plan` / free-flying | `plan` only | a chain of contacts reaches (of free-flying) | "

@@ -833,13 +833,17 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
   // the band are the guard, and planning the other ways to look for a wider one cost more than the
   // rest of the plan (docs/performance.md).  When it is refused, or does not complete, the others
   // are planned and flown in order of their margin, the wider first (a tie keeps the shorter
-  // first).  A way whose flights all keep clear but not all complete (stuck where a wrap is not
-  // confirmed, say) is kept while the others are tried: the first that completes
-  // kContactCompletion of them is written, else the one that completed most.
+  // first).  Without flights (--safety-trials 0) there is no guard: all the ways are planned when
+  // the shortest keeps less than the largest margin, and the widest written.  A way whose flights
+  // all keep clear but not all complete (stuck where a wrap is not confirmed, say) is kept while
+  // the others are tried: the first that completes kContactCompletion of them is written, else the
+  // one that completed most.
   WaysRound ways(request, corners);
   std::vector<Way> queue;
   QueueWays(queue, 0, ways.Build(1));
-  if (queue.empty()) QueueWays(queue, 0, ways.Build(kContactWays));
+  const bool unguarded = request.safety.trials <= 0;
+  if (queue.empty() || (unguarded && queue.front().ref.margin_m < ContactReferenceOptions{}.margins_m.front()))
+    QueueWays(queue, 0, ways.Build(kContactWays));
   if (queue.empty() && ways.shortest_refusal()) throw *ways.shortest_refusal();
   std::vector<std::string>& refused = ways.refused();
   std::optional<PlanResult> most_complete;
