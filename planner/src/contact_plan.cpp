@@ -794,6 +794,9 @@ class WaysRound {
     return out;
   }
   bool exhausted() const { return next_ >= kContactWays; }
+  // The end of the next batch of ways to build: the shortest alone, then the next two, then the
+  // rest, so that a goal the first ways serve does not wait for the others.
+  std::size_t NextBatch() const { return next_ < 1 ? 1 : next_ < 3 ? 3 : kContactWays; }
   // How many different ways round (their contacts' edges) left a reference.
   std::size_t planned() const { return seen_.size(); }
   // The shortest way's own refusal, when no way left a reference.
@@ -842,8 +845,9 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
   std::vector<Way> queue;
   QueueWays(queue, 0, ways.Build(1));
   const bool unguarded = request.safety.trials <= 0;
-  if (queue.empty() || (unguarded && queue.front().ref.margin_m < ContactReferenceOptions{}.margins_m.front()))
+  if (unguarded && !queue.empty() && queue.front().ref.margin_m < ContactReferenceOptions{}.margins_m.front())
     QueueWays(queue, 0, ways.Build(kContactWays));
+  while (queue.empty() && !ways.exhausted()) QueueWays(queue, 0, ways.Build(ways.NextBatch()));
   if (queue.empty() && ways.shortest_refusal()) throw *ways.shortest_refusal();
   std::vector<std::string>& refused = ways.refused();
   std::optional<PlanResult> most_complete;
@@ -876,7 +880,7 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
       most_complete = std::move(result);
       break;
     }
-    if (q + 1 == queue.size() && !ways.exhausted()) QueueWays(queue, queue.size(), ways.Build(kContactWays));
+    while (q + 1 == queue.size() && !ways.exhausted()) QueueWays(queue, queue.size(), ways.Build(ways.NextBatch()));
   }
   if (most_complete) {  // the way written, or the most complete of those that kept clear
     PlanResult& result = *most_complete;

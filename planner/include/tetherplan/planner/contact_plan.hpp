@@ -10,8 +10,8 @@
 // longer of its ends' chains): straight where that motion is valid in the scene seen from the
 // reel (translated, the length limit less the length wrapped up to it, the ground below it),
 // else an OMPL detour there (PlanDetour, the same planner as the straight tether's).
-// PlanWithContacts (planner.hpp) plans up to kContactWays ways round and writes the first, in
-// order of their margins, whose verification flights keep clear.
+// PlanWithContacts (planner.hpp) plans up to kContactWays ways round, the shortest first, and
+// writes the first whose verification flights keep clear.
 //
 // docs/planner.md, "Tether contacts", argues the design and gives the measured figures.
 #pragma once
@@ -71,9 +71,11 @@ Scene SceneAbout(const Scene& scene, const Vec3& reel, double wrapped_m, int hol
 // contacts yet): dense, the paper's finding for accurate position control.
 inline constexpr double kContactSpacingM = 0.5;
 
-// The ways round the obstacles a contact plan tries (ContactGraph::ChainsTo): the shortest and up
-// to two more, each planned, then flown in order of the margin its reference keeps.
-inline constexpr std::size_t kContactWays = 3;
+// The ways round the obstacles a contact plan tries (ContactGraph::ChainsTo): the shortest, then
+// (when it is refused) the next two, then the last three, each batch planned together and flown
+// in order of the margin its references keep.  Six rather than three: 26 instead of 22 of the 51
+// goals behind `cluttered.json`'s obstacles verified (docs/planner.md), the refusals slower.
+inline constexpr std::size_t kContactWays = 6;
 // A way whose verification flights all keep clear is written at once if this share of them
 // completes; else the next way is tried, and the most complete of those that kept clear written.
 inline constexpr double kContactCompletion = 0.99;
