@@ -525,6 +525,43 @@ TEST(ContactPlan, TheWaysAreFlownWidestFirstAndNoneTwice) {
   EXPECT_EQ(FlightOrder({}, {&other, &moved}), (std::vector<std::size_t>{0, 1}));
 }
 
+// The shortest way is written when its verification flights all keep clear and complete, though
+// it keeps less than the largest margin: the other ways are not planned (the flights are the guard,
+// and planning them cost more than the rest of the plan).  Without flights there is no guard:
+// every way is planned and the widest written.  tests/data/generated_20_obstacles.json (the
+// 20-obstacle scene `tetherplan_reachability --write` writes, seed 1), goal (1.52, 0.97, 5.02): its
+// shortest way keeps 0.5 m and passes, its second keeps 0.6 m.
+TEST(ContactPlan, TheShortestWayIsWrittenWhenItVerifiesAndTheWidestWhenNothingIsFlown) {
+  const char* root = std::getenv("TETHERPLAN_SOURCE_DIR");
+  ASSERT_NE(root, nullptr);
+  const std::string file = std::string(root) + "/tests/data/generated_20_obstacles.json";
+  PlanRequest r;
+  r.path = {Vec3(0.0, 1.5, 1.0), Vec3(1.5240030750919065, 0.97351845075856036, 5.0240789770780596)};
+  r.scene = ParseSceneJson(ReadTextFile(file), file);
+  r.tether_contact = TetherContactMode::kAllow;
+  r.spacing = ParseSpacingSpec("uniform:0.5");
+  r.prediction_trials = 0;
+  r.seed = 0;
+  std::vector<std::string> ways;
+  r.log = [&](const std::string& m) {
+    if (m.rfind("contacts: way ", 0) == 0) ways.push_back(m);
+  };
+  const Plan verified = MakePlan(r).plan;
+  ASSERT_FALSE(ways.empty());
+  for (const std::string& m : ways) EXPECT_EQ(m.rfind("contacts: way 1 ", 0), 0u) << m;
+  EXPECT_EQ(verified.safety.collisions, 0);
+  ASSERT_FALSE(verified.safety.legs.empty());
+  const double shortest_m = verified.safety.legs.front().margin_m;
+  EXPECT_LT(shortest_m, ContactReferenceOptions{}.margins_m.front());
+  r.safety.trials = 0;
+  ways.clear();
+  const Plan unflown = MakePlan(r).plan;
+  ASSERT_FALSE(unflown.safety.legs.empty());
+  EXPECT_GT(unflown.safety.legs.front().margin_m, shortest_m);
+  ASSERT_FALSE(ways.empty());
+  EXPECT_NE(ways.front().rfind("contacts: way 1 ", 0), 0u) << ways.front();
+}
+
 // A contact on a box's edge nearer its end than a drift of 0.8 m would slide it holds the box's
 // corner there: the edges meeting at that corner are planned with it (a flight whose tether slips
 // over the corner onto one of them touches what the plan said it would), those at the other corner
