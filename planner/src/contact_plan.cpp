@@ -648,7 +648,7 @@ model::Polyline ReferenceLine(const ContactReference& ref) {
   return line;
 }
 
-// The verification flights over SafetyBand, judged with the wrapped tether, 50 at a time: the
+// The verification flights over SafetyBand, judged with the wrapped tether, in batches: the
 // first that touched anything, described (its index and plant), or "" when none did — then the
 // plan's safety record and a warning for flights that did not complete.  The flights are the
 // same whether or not an earlier batch stopped it, so the first collision named is too.
@@ -663,11 +663,13 @@ std::string VerifyContactPlan(const PlanRequest& request, PlanResult& result) {
   batch.options = request.flight;
   const std::vector<BatchFlight> all = TrialsOverBand(0, static_cast<int>(band.size()), request.safety.trials,
                                                       model::DeriveSeed(request.seed, 71), 0);
-  constexpr std::size_t kBatch = 50;
+  // The first batch small (10, then 40, then 50 at a time): a way its flights refuse is often
+  // refused by one of its first (flight 0, for three of the ways of the slowest refusal measured),
+  // and a flight can last a minute.
   std::vector<FlownFlight> flown;
-  for (std::size_t from = 0; from < all.size(); from += kBatch) {
+  for (std::size_t from = 0, size = 10; from < all.size(); from += size, size = from < 50 ? 50 - from : 50) {
     batch.flights.assign(all.begin() + static_cast<long>(from),
-                         all.begin() + static_cast<long>(std::min(all.size(), from + kBatch)));
+                         all.begin() + static_cast<long>(std::min(all.size(), from + size)));
     for (FlownFlight& f : FlyBatch(batch)) {
       const std::size_t t = flown.size();
       if (f.safety.collided)
