@@ -375,41 +375,45 @@ PlannedLeg PlanLeg(const Scene& scene, const std::vector<int>& owner, const std:
   if (k > 0 && ref.chains[k - 1].size() > ref.chains[k].size())
     unwrapped = owner[static_cast<std::size_t>(ref.chains[k - 1].back().edge)];
   const Scene seen = SceneAbout(scene, f.reel, f.wrapped_m, f.holder, target, unwrapped);
-  // The leg at margin m (an index into options.margins_m): the straight motion where it is valid
-  // in the scene grown by that margin, else a detour there; none when no detour was found (`why`).
-  std::string why, straight_why;
-  auto at = [&](std::size_t m, bool straight_only) -> std::optional<model::Polyline> {
-    const double margin = options.margins_m[m];
-    const Scene about = InflateScene(seen, margin, a, b);
-    const std::optional<Violation> straight = CheckMotion(about, a, b);
-    if (!straight) return model::Polyline{ref.points[k], ref.points[k + 1]};
-    if (straight_only) return std::nullopt;
-    DetourOptions d = options.detour;
-    d.seed = model::DeriveSeed(options.detour.seed, 7000 + k);
-    if (m + 1 < options.margins_m.size())
-      d.iterations = std::max(1u, std::min(d.iterations, options.margin_iterations));
-    const DetourResult r = PlanDetour(about, a, b, d);
-    if (r.status != DetourStatus::kFound) {
-      why = std::string(ToString(r.status)) + ": " + r.message;
-      straight_why = straight->message;
-      return std::nullopt;
-    }
-    model::Polyline leg;
-    for (const Vec3& p : r.path) leg.push_back(p + f.reel);
-    return leg;
-  };
   // The largest margin that leaves a leg, found from below: the straight motion is valid at every
   // margin under the largest at which it is, and a detour found at a margin is found at a smaller
   // one (more room, the same seed), so going up from there and stopping at the first margin that
   // leaves none costs one detour that fails (its whole budget) instead of one per margin above.
   std::size_t usable = 0;  // the margins the options allow: options.margins_m[0, usable)
   while (usable < options.margins_m.size() && options.margins_m[usable] >= options.least_margin_m) ++usable;
+  // Each margin's scene, and why the straight motion fails in it, from the largest margin down to
+  // the first at which it is valid (`best`, the leg straight) or to the least usable.
+  std::vector<Scene> scenes;
+  std::vector<Violation> straight_fails;
   std::optional<std::size_t> best;
+  for (std::size_t m = 0; m < usable && !best; ++m) {
+    scenes.push_back(InflateScene(seen, options.margins_m[m], a, b));
+    if (std::optional<Violation> v = CheckMotion(scenes.back(), a, b))
+      straight_fails.push_back(std::move(*v));
+    else
+      best = m;
+  }
   std::optional<model::Polyline> leg;
-  for (std::size_t m = 0; m < usable && !best; ++m)
-    if ((leg = at(m, true))) best = m;
+  if (best) leg = model::Polyline{ref.points[k], ref.points[k + 1]};
+  // A detour at margin m, whose straight motion fails; none when no detour was found (`why`).
+  std::string why, straight_why;
+  auto detour = [&](std::size_t m) -> std::optional<model::Polyline> {
+    DetourOptions d = options.detour;
+    d.seed = model::DeriveSeed(options.detour.seed, 7000 + k);
+    if (m + 1 < options.margins_m.size())
+      d.iterations = std::max(1u, std::min(d.iterations, options.margin_iterations));
+    const DetourResult r = PlanDetour(scenes[m], a, b, d);
+    if (r.status != DetourStatus::kFound) {
+      why = std::string(ToString(r.status)) + ": " + r.message;
+      straight_why = straight_fails[m].message;
+      return std::nullopt;
+    }
+    model::Polyline path;
+    for (const Vec3& p : r.path) path.push_back(p + f.reel);
+    return path;
+  };
   for (std::size_t m = best ? *best : usable; m-- > 0;) {
-    std::optional<model::Polyline> wider = at(m, false);
+    std::optional<model::Polyline> wider = detour(m);
     if (!wider) break;
     best = m;
     leg = std::move(wider);
