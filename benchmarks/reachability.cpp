@@ -93,7 +93,9 @@ bool UntetheredReaches(const tp::planner::Scene& scene, const Vec3& goal, double
     for (const auto& o : scene.obstacles) room = std::min(room, o.Distance(end) - scene.uav_radius_m - 0.05);
     return std::max(0.0, room);
   };
-  tp::planner::TrackingMargin margin{margin_m, {{kStart, relief(kStart)}, {goal, relief(goal)}}};
+  tp::planner::TrackingMargin margin;
+  margin.margin_m = margin_m;
+  margin.reliefs = {{kStart, relief(kStart)}, {goal, relief(goal)}};
   og::SimpleSetup setup(space);
   setup.setStateValidityChecker([&](const ob::State* s) {
     const auto* v = s->as<ob::RealVectorStateSpace::StateType>();

@@ -374,7 +374,8 @@ PlannedLeg PlanLeg(const Scene& scene, const std::vector<int>& owner, const std:
   int unwrapped = -1;
   if (k > 0 && ref.chains[k - 1].size() > ref.chains[k].size())
     unwrapped = owner[static_cast<std::size_t>(ref.chains[k - 1].back().edge)];
-  const Scene seen = SceneAbout(scene, f.reel, f.wrapped_m, f.holder, target, unwrapped);
+  Scene seen = SceneAbout(scene, f.reel, f.wrapped_m, f.holder, target, unwrapped);
+  seen.tracking.more_m = options.keep_more_m;
   // The largest margin that leaves a leg, found from below: the straight motion is valid at every
   // margin under the largest at which it is, and a detour found at a margin is found at a smaller
   // one (more room, the same seed), so going up from there and stopping at the first margin that
@@ -472,7 +473,9 @@ StationedReference PlaceStations(const Scene& scene, const model::Polyline& corn
   // Each via point and each leg with the largest margin that leaves it (the tight places alone
   // get the small ones); the reference's margin is the least of them.
   out.ref.margin_m = options.margins_m.empty() ? 0.0 : options.margins_m.front();
-  AddStations(scene, corners, corner_chains, edges, out.owner, source, options, out.ref);
+  Scene kept = scene;  // the via points keep the more asked of some obstacles too
+  kept.tracking.more_m = options.keep_more_m;
+  AddStations(kept, corners, corner_chains, edges, out.owner, source, options, out.ref);
   return out;
 }
 
@@ -523,6 +526,10 @@ std::vector<std::vector<int>> ContactEdgesOf(const ContactReference& ref) {
 
 double LeastFlownMarginM(const model::PlantParams& plant) { return 2.7955 * plant.localisation_drift_std_m; }
 
+bool SameReference(const ContactReference& a, const ContactReference& b) {
+  return a.points == b.points && a.legs == b.legs && ContactEdgesOf(a) == ContactEdgesOf(b);
+}
+
 std::vector<std::size_t> FlightOrder(const std::vector<const ContactReference*>& flown,
                                      const std::vector<const ContactReference*>& pending) {
   std::vector<std::size_t> order(pending.size());
@@ -532,9 +539,7 @@ std::vector<std::size_t> FlightOrder(const std::vector<const ContactReference*>&
   // The ways queued so far, the ways flown first: a pending way that is one of them point for point
   // and contact for contact is the same reference and is not flown twice.
   std::vector<const ContactReference*> queued(flown.begin(), flown.end());
-  auto same = [](const ContactReference& a, const ContactReference& b) {
-    return a.points == b.points && a.legs == b.legs && ContactEdgesOf(a) == ContactEdgesOf(b);
-  };
+  auto same = [](const ContactReference& a, const ContactReference& b) { return SameReference(a, b); };
   std::vector<std::size_t> out;
   for (std::size_t i : order) {
     if (std::any_of(queued.begin(), queued.end(), [&](const ContactReference* q) { return same(*q, *pending[i]); }))
@@ -656,7 +661,8 @@ model::Polyline ReferenceLine(const ContactReference& ref) {
 // first that touched anything, described (its index and plant), or "" when none did — then the
 // plan's safety record and a warning for flights that did not complete.  The flights are the
 // same whether or not an earlier batch stopped it, so the first collision named is too.
-std::string VerifyContactPlan(const PlanRequest& request, PlanResult& result) {
+std::string VerifyContactPlan(const PlanRequest& request, PlanResult& result, int* touched) {
+  *touched = -1;
   Plan& plan = result.plan;
   SafetyRecord& safety = plan.safety;
   const std::vector<model::PlantParams> band = SafetyBand(request);
@@ -676,9 +682,11 @@ std::string VerifyContactPlan(const PlanRequest& request, PlanResult& result) {
                          all.begin() + static_cast<long>(std::min(all.size(), from + size)));
     for (FlownFlight& f : FlyBatch(batch)) {
       const std::size_t t = flown.size();
-      if (f.safety.collided)
+      if (f.safety.collided) {
+        *touched = f.safety.collision_obstacle;
         return "the contact plan's safety flight " + std::to_string(t) + " (plant " + std::to_string(t % band.size()) +
                "): " + f.safety.Describe();
+      }
       flown.push_back(std::move(f));
     }
   }
@@ -739,11 +747,24 @@ PlanResult ContactPlanOf(const PlanRequest& request, const model::Polyline& corn
   return result;
 }
 
-// One way round the obstacles (ContactGraph::ChainsTo's `way`), its reference.
+// One way round the obstacles (ContactGraph::ChainsTo's `way`), its reference, and the more it
+// keeps from the obstacles earlier flights touched (ContactReferenceOptions::keep_more_m).
 struct Way {
   std::size_t way = 0;
   ContactReference ref;
+  std::vector<double> more_m;
 };
+
+// "way 2 round the obstacles, 0.2 m more from obstacles[9] (margin 0.4 m)".
+std::string WayName(const Way& way) {
+  std::string more;
+  for (std::size_t o = 0; o < way.more_m.size(); ++o)
+    if (way.more_m[o] > 0.0)
+      more += (more.empty() ? ", " : " and ") + internal::FormatNumber(way.more_m[o]) + " m more from obstacles[" +
+              std::to_string(o) + "]";
+  return "way " + std::to_string(way.way + 1) + " round the obstacles" + more + " (margin " +
+         internal::FormatNumber(way.ref.margin_m) + " m)";
+}
 
 // The ways round the obstacles that leave a reference, distinct, built as they are asked for.
 class WaysRound {
@@ -754,6 +775,39 @@ class WaysRound {
   // FlightOrder); why each other one left none in refused().  Throws a corner's Error(kInfeasible)
   // (no chain reaches it: no way will).
   std::vector<Way> Build(std::size_t to) {
+    std::vector<std::size_t> ways;
+    for (; next_ < to && next_ < kContactWays; ++next_) ways.push_back(next_);
+    return BuildWays(ways, {});
+  }
+  // Way `way` built again keeping more from the obstacle its flight touched than `way_more_m` (the
+  // more it was built with; empty: none), or nothing when that obstacle is the ground, when it
+  // already keeps kContactMostMoreM more from it, when kContactReplans ways have been built again,
+  // or when the way leaves no reference that way.
+  std::optional<Way> Rebuild(std::size_t way, std::vector<double> way_more_m, int touched) {
+    way_more_m.resize(request_.scene.obstacles.size(), 0.0);
+    if (touched < 0 || static_cast<std::size_t>(touched) >= way_more_m.size() || replans_ >= kContactReplans)
+      return std::nullopt;
+    double& more = way_more_m[static_cast<std::size_t>(touched)];
+    if (more + kContactMoreStepM > kContactMostMoreM + 1e-12) return std::nullopt;
+    more += kContactMoreStepM;
+    ++replans_;
+    std::vector<Way> built = BuildWays({way}, way_more_m);
+    if (built.empty()) return std::nullopt;
+    return std::move(built.front());
+  }
+  bool exhausted() const { return next_ >= kContactWays; }
+  // The end of the next batch of ways to build: the shortest alone, then the next two, then the
+  // rest, so that a goal the first ways serve does not wait for the others.
+  std::size_t NextBatch() const { return next_ < 1 ? 1 : next_ < 3 ? 3 : kContactWays; }
+  // How many different ways round (their contacts' edges) left a reference.
+  std::size_t planned() const { return seen_.size(); }
+  // The shortest way's own refusal, when no way left a reference.
+  const std::optional<Error>& shortest_refusal() const { return shortest_; }
+  std::vector<std::string>& refused() { return refused_; }
+
+ private:
+  // The ways `ways`, each keeping `more_m` more from the obstacles (empty: none).
+  std::vector<Way> BuildWays(const std::vector<std::size_t>& ways, const std::vector<double>& more_m) {
     // Every way's via points first, then all their legs on the cores together, then each way taken
     // in order as building them one after another would.
     struct Pending {
@@ -762,13 +816,15 @@ class WaysRound {
       std::optional<StationedReference> stationed;
       std::optional<Error> refusal;  // Error(kNoPlan) placing its via points
     };
+    const bool more = !more_m.empty();
     std::vector<Pending> pending;
-    for (; next_ < to && next_ < kContactWays; ++next_) {
+    for (std::size_t way : ways) {
       Pending p;
-      p.way = next_;
+      p.way = way;
       p.options.detour = request_.detour;
-      p.options.detour.seed = model::DeriveSeed(request_.seed, next_ == 0 ? 70 : 7000 + next_);
-      p.options.way = next_;
+      p.options.detour.seed = model::DeriveSeed(request_.seed, way == 0 ? 70 : 7000 + way);
+      p.options.way = way;
+      p.options.keep_more_m = more_m;
       if (request_.safety.trials > 0) p.options.least_margin_m = LeastFlownMarginM(request_.plant);
       try {
         p.stationed = PlaceStations(request_.scene, corners_, request_.source, p.options);
@@ -785,34 +841,27 @@ class WaysRound {
     std::vector<Way> out;
     std::size_t r = 0;
     for (Pending& p : pending) {
+      const Way named{p.way, {}, p.options.keep_more_m};
       try {
         if (p.refusal) throw *p.refusal;
         ContactReference ref = TakeLegs(std::move(*p.stationed), std::move(legs[r++]));
         const auto edges = ContactEdgesOf(ref);
         if (std::find(seen_.begin(), seen_.end(), edges) == seen_.end()) seen_.push_back(edges);
-        out.push_back({p.way, std::move(ref)});
+        out.push_back({p.way, std::move(ref), p.options.keep_more_m});
       } catch (const Error& e) {
         if (e.kind() != ErrorKind::kNoPlan) throw;
-        if (p.way == 0) shortest_ = e;
-        refused_.push_back("way " + std::to_string(p.way + 1) + ": " + e.what());
+        if (p.way == 0 && !more) shortest_ = e;
+        const std::string name = WayName(named);
+        refused_.push_back(name.substr(0, name.rfind(" (margin")) + ": " + e.what());
       }
     }
     return out;
   }
-  bool exhausted() const { return next_ >= kContactWays; }
-  // The end of the next batch of ways to build: the shortest alone, then the next two, then the
-  // rest, so that a goal the first ways serve does not wait for the others.
-  std::size_t NextBatch() const { return next_ < 1 ? 1 : next_ < 3 ? 3 : kContactWays; }
-  // How many different ways round (their contacts' edges) left a reference.
-  std::size_t planned() const { return seen_.size(); }
-  // The shortest way's own refusal, when no way left a reference.
-  const std::optional<Error>& shortest_refusal() const { return shortest_; }
-  std::vector<std::string>& refused() { return refused_; }
 
- private:
   const PlanRequest& request_;
   const model::Polyline& corners_;
   std::size_t next_ = 0;
+  int replans_ = 0;
   std::vector<std::vector<std::vector<int>>> seen_;
   std::optional<Error> shortest_;
   std::vector<std::string> refused_;
@@ -846,7 +895,8 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
   // the shortest keeps less than the largest margin, and the widest written.  A way whose flights
   // all keep clear but not all complete (stuck where a wrap is not confirmed, say) is kept while
   // the others are tried: the first that completes kContactCompletion of them is written, else the
-  // one that completed most.
+  // one that completed most.  A way whose flight touched an obstacle is planned again keeping
+  // kContactMoreStepM more from that obstacle and flown next (WaysRound::Rebuild).
   WaysRound ways(request, corners);
   std::vector<Way> queue;
   QueueWays(queue, 0, ways.Build(1));
@@ -860,20 +910,25 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
   for (std::size_t q = 0; q < queue.size(); ++q) {
     const Way& way = queue[q];
     PlanResult result = ContactPlanOf(request, corners, way.ref);
-    const std::string which = "way " + std::to_string(way.way + 1) + " round the obstacles (margin " +
-                              internal::FormatNumber(way.ref.margin_m) + " m)";
+    const std::string which = WayName(way);
     if (request.log && !way.ref.narrowest.empty())
       request.log("contacts: " + which + " is narrowest at " + way.ref.narrowest);
     if (request.log && way.ref.slide_spare_m < 0.0)
       request.log("contacts: " + which + " may slip off an edge: " + way.ref.slide_note +
                   ", past the corner onto the next edge (the corner's edges are planned with it)");
     bool written = true;
+    int touched = -1;
     if (request.safety.trials <= 0) {
       result.warnings.push_back(request.source + ": --safety-trials 0: the contact plan is written without flying it");
-    } else if (const std::string why = VerifyContactPlan(request, result); !why.empty()) {
+    } else if (const std::string why = VerifyContactPlan(request, result, &touched); !why.empty()) {
       if (request.log) request.log("contacts: " + which + " refused: " + why);
       refused.push_back(which + ": " + why);
       written = false;
+      // The same way again, keeping more from the obstacle its flight touched, flown next (unless
+      // the more changes nothing of it: the same flights would touch it again).
+      if (std::optional<Way> again = ways.Rebuild(way.way, way.more_m, touched))
+        if (!SameReference(again->ref, way.ref))
+          queue.insert(queue.begin() + static_cast<long>(q) + 1, std::move(*again));
     } else if (result.plan.safety.completion_rate < kContactCompletion) {
       if (request.log)
         request.log("contacts: " + which + " kept clear in every flight but completed " +

@@ -98,7 +98,7 @@ std::optional<Violation> CheckObstacle(const Scene& scene, const Obstacle& o, in
     double s = 0.0;
     while (true) {
       const Vec3 p = a + d * (s / length);
-      const double margin = tracking.active() ? tracking.At(p) : 0.0;
+      const double margin = tracking.active() ? tracking.From(p, index) : 0.0;
       const double clearance = o.Distance(p) - scene.uav_radius_m - margin;
       if (clearance < kContactToleranceM)
         return MakeViolation(report, Violation::Kind::kObstacle, [&] {
@@ -125,7 +125,7 @@ std::optional<Violation> CheckObstacle(const Scene& scene, const Obstacle& o, in
     const Vec3 tip = a + d * (static_cast<double>(k) / fans);
     // The obstacle that holds a virtual reel: the tether leaves it 1 cm off, without a margin.
     const bool margin = tracking.active() && !tracking.TetherExempt(index);
-    if (TetherTouches(grown, tip, margin ? tracking.At(tip) : 0.0))
+    if (TetherTouches(grown, tip, margin ? tracking.From(tip, index) : 0.0))
       return MakeViolation(report, Violation::Kind::kTether, [&] {
         return std::string("the tether sweeps through " + name() + " during the motion" +
                            (tracking.active() ? " (with the tracking margin)" : ""));
@@ -166,8 +166,8 @@ std::optional<Violation> CheckMotion(const Scene& scene, const Vec3& a, const Ve
   // tether of the motion; if its bounding box stays farther from the obstacle's than anything the
   // checks below can ask for, the obstacle cannot fail them.
   const Vec3 lo = Vec3::Zero().cwiseMin(a).cwiseMin(b), hi = Vec3::Zero().cwiseMax(a).cwiseMax(b);
-  const double reach =
-      scene.uav_radius_m + (tracking.active() ? tracking.margin_m : 0.0) + kTetherSweepResolutionM + kContactToleranceM;
+  const double reach = scene.uav_radius_m + (tracking.active() ? tracking.margin_m + tracking.MostMore() : 0.0) +
+                       kTetherSweepResolutionM + kContactToleranceM;
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
     const Obstacle& o = scene.obstacles[i];
     Vec3 o_lo, o_hi;

@@ -126,7 +126,8 @@ double Quantile(std::vector<double> values, double q) {
 double CornerMargin(const Scene& scene, const Vec3& end, double margin_m) {
   auto valid = [&](double m) {
     Scene s = scene;
-    s.tracking = TrackingMargin{m + kEndSlackM, {}};
+    s.tracking = TrackingMargin{};
+    s.tracking.margin_m = m + kEndSlackM;
     s.tracking.reel_holder = scene.tracking.reel_holder;
     s.tracking.ground_y_m = scene.tracking.ground_y_m;
     return !CheckPoint(s, end, true);
@@ -145,6 +146,7 @@ Scene InflateScene(const Scene& scene, double margin_m, const Vec3& a, const Vec
   out.tracking = TrackingMargin{};
   out.tracking.reel_holder = scene.tracking.reel_holder;
   out.tracking.ground_y_m = scene.tracking.ground_y_m;
+  out.tracking.more_m = scene.tracking.more_m;
   if (!(margin_m > 0.0)) return out;
   out.tracking.margin_m = margin_m;
   out.tracking.reliefs = {{a, CornerMargin(scene, a, margin_m)}, {b, CornerMargin(scene, b, margin_m)}};

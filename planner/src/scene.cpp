@@ -87,6 +87,22 @@ double TrackingMargin::At(const Vec3& p) const {
   return std::max(0.0, m);
 }
 
+double TrackingMargin::From(const Vec3& p, int obstacle) const {
+  const double more = obstacle >= 0 && static_cast<std::size_t>(obstacle) < more_m.size()
+                          ? more_m[static_cast<std::size_t>(obstacle)]
+                          : 0.0;
+  if (!(more > 0.0)) return At(p);
+  double m = margin_m + more;
+  for (const Relief& r : reliefs) m = std::min(m, r.margin_m + slope * (p - r.at).norm());
+  return std::max(0.0, m);
+}
+
+double TrackingMargin::MostMore() const {
+  double most = 0.0;
+  for (double m : more_m) most = std::max(most, m);
+  return most;
+}
+
 bool TetherTouches(const Obstacle& o, const Vec3& p, double margin_m) {
   if (!(margin_m > 0.0)) return o.IntersectsSegment(Vec3::Zero(), p);
   // The pieces' grown solids all lie in the solid grown by the whole margin: a tether clear of
@@ -382,16 +398,17 @@ std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool chec
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
     const Obstacle& o = scene.obstacles[i];
     const double clearance = o.Distance(p);
-    if (clearance < scene.uav_radius_m + margin)
+    const double from = margin > 0.0 ? scene.tracking.From(p, static_cast<int>(i)) : 0.0;
+    if (clearance < scene.uav_radius_m + from)
       return MakeViolation(report, Violation::Kind::kObstacle, [&] {
         return std::string("waypoint is " + Num(clearance) + " m from obstacles[" + std::to_string(i) +
                            "] < uav_radius " + Num(scene.uav_radius_m) + " m" +
-                           (margin > 0.0 ? " + tracking margin " + Num(margin) + " m" : std::string()));
+                           (from > 0.0 ? " + tracking margin " + Num(from) + " m" : std::string()));
       });
-    if (TetherTouches(o, p, scene.tracking.TetherExempt(static_cast<int>(i)) ? 0.0 : margin))
+    if (TetherTouches(o, p, scene.tracking.TetherExempt(static_cast<int>(i)) ? 0.0 : from))
       return MakeViolation(report, Violation::Kind::kTether, [&] {
         return std::string("the tether to the waypoint passes through obstacles[" + std::to_string(i) + "]" +
-                           (margin > 0.0 ? " grown by its tracking margin " + Num(margin) + " m" : std::string()));
+                           (from > 0.0 ? " grown by its tracking margin " + Num(from) + " m" : std::string()));
       });
   }
   return std::nullopt;

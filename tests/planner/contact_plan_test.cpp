@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 
 #include "tetherplan/control/parallel.hpp"
@@ -525,6 +526,21 @@ TEST(ContactPlan, TheWaysAreFlownWidestFirstAndNoneTwice) {
   EXPECT_EQ(FlightOrder({}, {&other, &moved}), (std::vector<std::size_t>{0, 1}));
 }
 
+// A verified contact plan (seed 0, spaced uniform:0.5, no prediction) from the benchmarks' start
+// (0, 1.5, 1) to `goal` in the scene file `scene` (relative to the source tree).
+PlanRequest FromTheStartTo(const std::string& scene, const Vec3& goal) {
+  const char* root = std::getenv("TETHERPLAN_SOURCE_DIR");
+  const std::string file = std::string(root ? root : ".") + "/" + scene;
+  PlanRequest r;
+  r.path = {Vec3(0.0, 1.5, 1.0), goal};
+  r.scene = ParseSceneJson(ReadTextFile(file), file);
+  r.tether_contact = TetherContactMode::kAllow;
+  r.spacing = ParseSpacingSpec("uniform:0.5");
+  r.prediction_trials = 0;
+  r.seed = 0;
+  return r;
+}
+
 // The shortest way is written when its verification flights all keep clear and complete, though
 // it keeps less than the largest margin: the other ways are not planned (the flights are the guard,
 // and planning them cost more than the rest of the plan).  Without flights there is no guard:
@@ -532,16 +548,8 @@ TEST(ContactPlan, TheWaysAreFlownWidestFirstAndNoneTwice) {
 // 20-obstacle scene `tetherplan_reachability --write` writes, seed 1), goal (1.52, 0.97, 5.02): its
 // shortest way keeps 0.5 m and passes, its second keeps 0.6 m.
 TEST(ContactPlan, TheShortestWayIsWrittenWhenItVerifiesAndTheWidestWhenNothingIsFlown) {
-  const char* root = std::getenv("TETHERPLAN_SOURCE_DIR");
-  ASSERT_NE(root, nullptr);
-  const std::string file = std::string(root) + "/tests/data/generated_20_obstacles.json";
-  PlanRequest r;
-  r.path = {Vec3(0.0, 1.5, 1.0), Vec3(1.5240030750919065, 0.97351845075856036, 5.0240789770780596)};
-  r.scene = ParseSceneJson(ReadTextFile(file), file);
-  r.tether_contact = TetherContactMode::kAllow;
-  r.spacing = ParseSpacingSpec("uniform:0.5");
-  r.prediction_trials = 0;
-  r.seed = 0;
+  PlanRequest r = FromTheStartTo("tests/data/generated_20_obstacles.json",
+                                 Vec3(1.5240030750919065, 0.97351845075856036, 5.0240789770780596));
   std::vector<std::string> ways;
   r.log = [&](const std::string& m) {
     if (m.rfind("contacts: way ", 0) == 0) ways.push_back(m);
@@ -560,6 +568,33 @@ TEST(ContactPlan, TheShortestWayIsWrittenWhenItVerifiesAndTheWidestWhenNothingIs
   EXPECT_GT(unflown.safety.legs.front().margin_m, shortest_m);
   ASSERT_FALSE(ways.empty());
   EXPECT_NE(ways.front().rfind("contacts: way 1 ", 0), 0u) << ways.front();
+}
+
+// Regression (2026-12-24): behind `cluttered.json`'s pillar obstacles[9], every way's approach keeps
+// 0.4 m and one verification flight of the shortest touches that pillar with the UAV.  The shortest
+// way planned again keeping 0.2 m more from it passes its flights and is written (before, the
+// goal was refused after all six ways).
+TEST(ContactPlan, AWayWhoseFlightTouchedAnObstacleIsPlannedAgainKeepingMoreFromIt) {
+  PlanRequest r =
+      FromTheStartTo("data/scenes/cluttered.json", Vec3(1.8257073167805729, 1.9577071661046619, -5.2740338455724807));
+  std::vector<std::string> ways;
+  r.log = [&](const std::string& m) {
+    if (m.rfind("contacts: way ", 0) == 0 && m.find(" refused: ") != std::string::npos) ways.push_back(m);
+  };
+  const Plan plan = MakePlan(r).plan;
+  ASSERT_EQ(ways.size(), 1u);
+  EXPECT_EQ(ways[0].rfind("contacts: way 1 round the obstacles (margin 0.4 m) refused: ", 0), 0u) << ways[0];
+  EXPECT_NE(ways[0].find("uav touched obstacles[9]"), std::string::npos) << ways[0];
+  EXPECT_EQ(plan.safety.collisions, 0);
+  EXPECT_EQ(plan.safety.trials, 200);
+  // Its approach keeps more than the 0.4 m the first keeps from the pillar.
+  double pillar_m = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < plan.reference.size(); ++i)
+    for (int k = 0; k <= 100; ++k) {
+      const Vec3 p = plan.reference[i] + (plan.reference[i + 1] - plan.reference[i]) * (k / 100.0);
+      pillar_m = std::min(pillar_m, r.scene.obstacles[9].Distance(p) - r.scene.uav_radius_m);
+    }
+  EXPECT_GT(pillar_m, 0.6 - 0.05);
 }
 
 // A contact on a box's edge nearer its end than a drift of 0.8 m would slide it holds the box's

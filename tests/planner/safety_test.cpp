@@ -97,6 +97,58 @@ TEST(CheckMotion, WithATrackingMarginKeepsTheMarginEverywhere) {
   EXPECT_GT(valid, 200);
 }
 
+// Contact plans keep more from the obstacles a way's flights touched (TrackingMargin::more_m):
+// From(p, i) is the margin with obstacle i's more added, relieved at the ends as At(p) is, and a
+// motion valid with it keeps the UAV and its tether that far from obstacle i and the plain margin
+// from the others; the first two obstacles of each draw, one asked for more, the other not.
+TEST(TrackingMargin, MoreFromOneObstacleIsKeptFromItAloneAndRelievedAtTheEnds) {
+  TrackingMargin m;
+  m.margin_m = 0.4;
+  m.reliefs = {{Vec3(1, 1, 1), 0.1}};
+  m.more_m = {0.0, 0.2};
+  EXPECT_DOUBLE_EQ(m.From({0, 5, 5}, 0), 0.4);
+  EXPECT_DOUBLE_EQ(m.From({0, 5, 5}, 1), 0.6);
+  EXPECT_DOUBLE_EQ(m.From({0, 5, 5}, 2), 0.4);   // beyond more_m: none
+  EXPECT_DOUBLE_EQ(m.From({0, 5, 5}, -2), 0.4);  // the ground
+  EXPECT_DOUBLE_EQ(m.From({1, 1, 1}, 1), 0.1);   // the relieved end
+  EXPECT_DOUBLE_EQ(m.From({1, 1, 1.8}, 1), 0.1 + 0.5 * 0.8);
+  EXPECT_DOUBLE_EQ(m.MostMore(), 0.2);
+  EXPECT_DOUBLE_EQ(TrackingMargin{}.MostMore(), 0.0);
+
+  model::Rng rng(29);
+  int valid = 0, refused_by_more = 0;
+  for (int k = 0; k < 1500; ++k) {
+    Scene scene;
+    scene.uav_radius_m = 0.2;
+    scene.obstacles = {RandomObstacle(rng), RandomObstacle(rng)};
+    scene.tracking.margin_m = 0.1 + 0.4 * rng.Uniform01();
+    scene.tracking.more_m = {0.4 * rng.Uniform01(), 0.0};
+    const Vec3 a = RandomPoint(rng), b = RandomPoint(rng);
+    scene.tracking.reliefs = {{a, 0.5 * scene.tracking.margin_m}};
+    if (CheckMotion(scene, a, b)) {
+      Scene plain = scene;
+      plain.tracking.more_m.clear();
+      refused_by_more += !CheckMotion(plain, a, b);
+      continue;
+    }
+    ++valid;
+    for (int i = 0; i <= 300; ++i) {
+      const Vec3 p = a + (b - a) * (i / 300.0);
+      ASSERT_GE(scene.obstacles[0].Distance(p), scene.uav_radius_m + scene.tracking.From(p, 0) - 2e-3) << k;
+      ASSERT_GE(scene.obstacles[1].Distance(p), scene.uav_radius_m + scene.tracking.At(p) - 2e-3) << k;
+    }
+    // The tether to each end: clear of obstacle 0 by its more margin at the tip, scaled down to
+    // the reel (TetherTouches is conservative against that).
+    for (const Vec3& tip : {a, b})
+      for (int i = 0; i <= 200; ++i) {
+        const double s = i / 200.0;
+        ASSERT_GE(scene.obstacles[0].Distance(tip * s), scene.tracking.From(tip, 0) * s - 1e-9) << k;
+      }
+  }
+  EXPECT_GT(valid, 200);
+  EXPECT_GT(refused_by_more, 20);  // the more decides some motions the plain margin passes
+}
+
 TEST(InflateScene, KeepsTheLegsOwnEndsValid) {
   // Issue 9's box: the tether to each end passes 0.28 m from the box's edge, so the ends allow a
   // smaller margin than the leg's, and the relief gives them exactly that (with 5 cm to spare).

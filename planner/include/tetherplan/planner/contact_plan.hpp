@@ -1,9 +1,9 @@
 // Plans whose tether wraps round obstacle edges (issue 22; `plan --tether-contact allow`).
 //
 // Each corner of the input gets its chain: a taut tether to it round the scene's edges
-// (ContactGraph: the shortest, or another way round, ContactReferenceOptions::way).  A leg whose ends hold different chains goes through one via point for each
-// contact it loses and then each it gains: on the line from the contact before through that
-// contact, a standoff beyond it, where the tether runs straight through the edge (the moment it
+// (ContactGraph: the shortest, or another way round, ContactReferenceOptions::way).  A leg whose ends hold different
+// chains goes through one via point for each contact it loses and then each it gains: on the line from the contact
+// before through that contact, a standoff beyond it, where the tether runs straight through the edge (the moment it
 // wraps or unwraps).  So every leg of the reference changes the chain by at most one contact, at
 // its start (a wrap) or its end (an unwrap), as the executor expects (control::ContactSwitching).
 // Each leg is planned in the tether coordinates of its own virtual reel (the last contact of the
@@ -11,7 +11,8 @@
 // reel (translated, the length limit less the length wrapped up to it, the ground below it),
 // else an OMPL detour there (PlanDetour, the same planner as the straight tether's).
 // PlanWithContacts (planner.hpp) plans up to kContactWays ways round, the shortest first, and
-// writes the first whose verification flights keep clear.
+// writes the first whose verification flights keep clear; a way whose flight touched an obstacle
+// is planned again keeping more from it (kContactMoreStepM).
 //
 // docs/planner.md, "Tether contacts", argues the design and gives the measured figures.
 #pragma once
@@ -79,6 +80,15 @@ inline constexpr std::size_t kContactWays = 6;
 // A way whose verification flights all keep clear is written at once if this share of them
 // completes; else the next way is tried, and the most complete of those that kept clear written.
 inline constexpr double kContactCompletion = 0.99;
+// A way whose verification flight touched an obstacle (the UAV or the tether) is planned again
+// keeping kContactMoreStepM more from that obstacle (ContactReferenceOptions::keep_more_m) and
+// flown next, up to kContactMostMoreM more from any one obstacle and kContactReplans such plans per
+// `plan`: the flights have shown where the localiser's error and the tracking take the UAV, and
+// the margins it was planned with are the same for every obstacle.  The other ways are planned
+// without (asking it of them lost goals: docs/planner.md, "Flights that touch").
+inline constexpr double kContactMoreStepM = 0.2;
+inline constexpr double kContactMostMoreM = 0.4;
+inline constexpr int kContactReplans = 3;
 
 // A point's own limits when its tether is `chain` (empty: straight, its chain not found yet): the
 // length limits about the chain's virtual reel with the whole chain counted, min_height, and the
@@ -115,6 +125,10 @@ struct ContactReferenceOptions {
   // Which way round the obstacles each corner's tether goes: an index into
   // ContactGraph::ChainsTo's chains (0, the shortest; a corner with fewer takes its last).
   std::size_t way = 0;
+  // More kept from some obstacles (indexed as the scene's; empty: none) by the UAV and by the
+  // tether, at every margin, relieved at the legs' ends as the margins are (TrackingMargin::more_m):
+  // the obstacles a way's verification flights touched (PlanWithContacts).
+  std::vector<double> keep_more_m;
 };
 
 struct ContactReference {
@@ -150,6 +164,8 @@ double LeastFlownMarginM(const model::PlantParams& plant);
 // Each point's chain as its contacts' edges: two ways round the obstacles with the same edges hold
 // the same contacts.
 std::vector<std::vector<int>> ContactEdgesOf(const ContactReference& reference);
+// The same reference: point for point, leg for leg and contact for contact.
+bool SameReference(const ContactReference& a, const ContactReference& b);
 
 // The order PlanWithContacts flies the ways in: of `pending` (indices into it), the widest first
 // (their margins; the earlier first where equal), each left out only when it is a way already

@@ -52,9 +52,18 @@ struct TrackingMargin {
   // The ground's height in this scene's frame, for the margin kept from it (SceneAbout: below the
   // virtual reel; 0, the reel's own plane, otherwise).
   double ground_y_m = 0.0;
+  // Contact plans: more kept from some obstacles (indexed as the scene's; empty or 0: none), by the
+  // UAV's sphere and by the tether, relieved near the relief points as margin_m is: the obstacles
+  // a way's verification flights touched (ContactReferenceOptions::keep_more_m).
+  std::vector<double> more_m;
 
   bool active() const { return margin_m > 0.0; }
   double At(const Vec3& p) const;
+  // The margin kept from obstacle `obstacle` at p: At(p), with that obstacle's more_m added to
+  // margin_m before the reliefs cap it.
+  double From(const Vec3& p, int obstacle) const;
+  // The largest of more_m (0 when empty).
+  double MostMore() const;
 };
 
 struct Scene {
