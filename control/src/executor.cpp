@@ -237,6 +237,7 @@ void Executor::Reset(const WaypointList& waypoints, const std::vector<model::Con
   unchanged_since_s_ = 0.0;
   leg_start_ = waypoints_.empty() ? Vec3::Zero() : waypoints_.front().position;
   switched_chain_ = false;
+  flying_on_ = false;
   unconfirmed_ = false;
   reel_ = waypoints_.empty() ? Vec3::Zero() : reel_at_.front();
   wrapped_ = waypoints_.empty() ? 0.0 : wrapped_at_.front();
@@ -333,6 +334,7 @@ bool Executor::NearApex(const TetherState& sensed) const {
 
 void Executor::StartWaypoint(const Vec3& p, double now) {
   switched_chain_ = false;
+  flying_on_ = false;
   best_distance_ = DistanceToWaypoint(p, current_);
   last_progress_time_s_ = now;
   recovering_ = false;
@@ -343,6 +345,7 @@ TetherState Executor::PositionSetpoint(const Vec3& p) const {
   // The composite's position control follows a point moving along the leg; the paper's position
   // control (ControllerKind::kPosition) aims at the waypoint itself, as Eq. 3 states.
   // About the reel the executor believes the last segment is on (the waypoint's own, mostly).
+  if (flying_on_ && !switched_chain_) return model::ToTether(waypoints_[current_ + 1].position - reel_).state;
   const bool own_reel = reel_ == reel_at_[current_];
   const TetherState at_waypoint =
       own_reel ? waypoint_tether_[current_] : model::ToTether(waypoints_[current_].position - reel_).state;
@@ -448,6 +451,18 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
       last_progress_time_s_ = now;
     }
   }
+  // A wrap or unwrap the plan makes at this waypoint and the sensing has not shown after half the
+  // stuck time, the UAV at the waypoint as it believes: the localiser's error may hold it short of
+  // the plane in which the tether wraps (its 95 % is 0.39 m, a waypoint may be 0.4 m past it), so
+  // it flies on towards the next waypoint, which the plan puts farther past, until the switch is
+  // sensed (docs/control.md).  The stuck time starts again for it.
+  if (contacts_ && !flying_on_ && transition_[current_] != 0 && !switched_chain_ && current_ < last &&
+      now - last_progress_time_s_ >= 0.5 * options_.stuck_time_s &&
+      distance <= waypoints_[current_].acceptance_radius_m) {
+    flying_on_ = true;
+    last_progress_time_s_ = now;
+    position_.Reset();
+  }
   // Each recovery attempt has stuck_time_s to make progress; the first starts after after_s.
   const double stalled_s = now - last_progress_time_s_;
   // An unguarded composite leg flies as the paper's velocity control, and a stall near the apex
@@ -490,8 +505,9 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
     const TetherState setpoint = recovering_ ? EscapeSetpoint(current_) : PositionSetpoint(p_s);
     out.rates = options_.limits.ClampEachAxis(position_.Step(setpoint, sensed, dt_s_));
   } else {
-    const VelocityCommand v = ComputeVelocityCommand(sensed, basis, waypoints_[current_].position - reel_,
-                                                     waypoints_[current_].speed_mps, options_.velocity);
+    const Vec3& aim = waypoints_[flying_on_ && !switched_chain_ ? current_ + 1 : current_].position;
+    const VelocityCommand v =
+        ComputeVelocityCommand(sensed, basis, aim - reel_, waypoints_[current_].speed_mps, options_.velocity);
     out.rates = options_.limits.ScaleUniformly(v.rates);
     // Degraded: singular or damped, or so close to the apex that the exact rates are beyond the
     // actuators and had to be scaled down.

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "tetherplan/control/parallel.hpp"
+#include "tetherplan/control/rate_limits.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/kinematic_plant.hpp"
 #include "tetherplan/model/random.hpp"
@@ -128,6 +129,32 @@ TEST(ContactPlan, EveryFlightInTheKinematicPlantCompletesWrappingRoundThePlanned
   EXPECT_EQ(unplanned.collision_by, "tether");
   EXPECT_GE(unplanned.unplanned_edge, 0);
   EXPECT_NE(unplanned.Describe().find("which the plan does not"), std::string::npos) << unplanned.Describe();
+}
+
+// Regression (2026-12-24): tests/data/wrap_near_its_plane.json (a `cluttered.json` plan, written by a
+// via-point rule tried that day) wraps pillar obstacles[6] on its leg to waypoint 11, which is only
+// 0.41 m past the plane the tether wraps in: a UAV the localiser believes at waypoint 11 may be
+// short of it, the tether unwrapped.  The executor held there for the wrap's confirmation and the
+// flight ended stuck (contact_unconfirmed: trials 43 and 98 of `simulate --trials 100 --seed 5`).
+// Now it flies on towards waypoint 12 until the wrap is sensed, and every one of those flights
+// completes (or touches pillar obstacles[5], as trial 54 always did, before it gets there).
+TEST(ContactPlan, AtAWaypointWhoseWrapIsNotSensedTheExecutorFliesOnUntilItIs) {
+  const char* root = std::getenv("TETHERPLAN_SOURCE_DIR");
+  ASSERT_NE(root, nullptr);
+  const std::string file = std::string(root) + "/tests/data/wrap_near_its_plane.json";
+  const Plan plan = ParsePlanJson(ReadTextFile(file), file);
+  control::FlightOptions options;
+  options.executor.controller = plan.controller;
+  options.executor.limits = control::RateLimits::FromPlant(model::PlantParams{});
+  const JudgedFlights flights = FlyJudged(plan, plan.scene, model::PlantParams{}, options, 100, 5, false);
+  int completed = 0, unconfirmed = 0;
+  for (const control::FlightRecord& r : flights.records) {
+    completed += r.completed() ? 1 : 0;
+    unconfirmed += r.fault.rfind("contact_unconfirmed", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(unconfirmed, 0);
+  EXPECT_EQ(completed + flights.collisions, 100);
+  EXPECT_GE(completed, 98);
 }
 
 // Behind the box and out again on its other side: the tether wraps the box's edge and unwraps it.

@@ -201,6 +201,9 @@ class Executor {
   std::vector<Vec3> switch_axis_, switch_normal_;
   std::vector<double> switch_threshold_;  // sin of the turn past the line that confirms the switch
   bool switched_chain_ = false;  // the current leg's wrap or unwrap confirmed
+  // At a waypoint whose wrap or unwrap is not sensed after half the stuck time: the UAV flies on
+  // towards the next waypoint, in the frame it still believes, until it is (FlyOnTarget).
+  bool flying_on_ = false;
   bool unconfirmed_ = false;
   Vec3 reel_ = Vec3::Zero();
   double wrapped_ = 0.0;
