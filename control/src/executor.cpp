@@ -383,6 +383,21 @@ Primitive Executor::ChooseMode(const TetherState& sensed, const Vec3& p_sensed, 
   return guard_active_ && waypoints_[k].guarded ? Primitive::kPosition : waypoints_[k].mode;
 }
 
+// A wrap or unwrap the plan makes at this waypoint and the sensing has not shown after half the
+// stuck time, the UAV at the waypoint as it believes: the localiser's error may hold it short of
+// the plane in which the tether wraps (its 95 % is 0.39 m, a waypoint may be 0.4 m past it), so
+// it flies on towards the next waypoint, which the plan puts farther past, until the switch is
+// sensed (docs/control.md).  The stuck time starts again for it.
+void Executor::FlyOnIfUnsensed(double distance, double now) {
+  if (contacts_ && !flying_on_ && transition_[current_] != 0 && !switched_chain_ &&
+      current_ + 1 < static_cast<int>(waypoints_.size()) && now - last_progress_time_s_ >= 0.5 * options_.stuck_time_s &&
+      distance <= waypoints_[current_].acceptance_radius_m) {
+    flying_on_ = true;
+    last_progress_time_s_ = now;
+    position_.Reset();
+  }
+}
+
 ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput& out) {
   out.switched = false;
   out.advanced = false;
@@ -451,18 +466,7 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
       last_progress_time_s_ = now;
     }
   }
-  // A wrap or unwrap the plan makes at this waypoint and the sensing has not shown after half the
-  // stuck time, the UAV at the waypoint as it believes: the localiser's error may hold it short of
-  // the plane in which the tether wraps (its 95 % is 0.39 m, a waypoint may be 0.4 m past it), so
-  // it flies on towards the next waypoint, which the plan puts farther past, until the switch is
-  // sensed (docs/control.md).  The stuck time starts again for it.
-  if (contacts_ && !flying_on_ && transition_[current_] != 0 && !switched_chain_ && current_ < last &&
-      now - last_progress_time_s_ >= 0.5 * options_.stuck_time_s &&
-      distance <= waypoints_[current_].acceptance_radius_m) {
-    flying_on_ = true;
-    last_progress_time_s_ = now;
-    position_.Reset();
-  }
+  FlyOnIfUnsensed(distance, now);
   // Each recovery attempt has stuck_time_s to make progress; the first starts after after_s.
   const double stalled_s = now - last_progress_time_s_;
   // An unguarded composite leg flies as the paper's velocity control, and a stall near the apex

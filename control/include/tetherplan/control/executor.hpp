@@ -160,6 +160,8 @@ class Executor {
   Vec3 EscapePoint(int k) const;
   TetherState EscapeSetpoint(int k) const;
   void StartWaypoint(const Vec3& p_sensed, double now);
+  // The fly-on at a waypoint whose wrap or unwrap is not sensed (flying_on_).
+  void FlyOnIfUnsensed(double distance, double now);
   ExecutorState Hold(ExecutorOutput& out, ExecutorState state);
 
   ExecutorOptions options_;
