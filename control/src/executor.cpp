@@ -345,7 +345,7 @@ TetherState Executor::PositionSetpoint(const Vec3& p) const {
   // The composite's position control follows a point moving along the leg; the paper's position
   // control (ControllerKind::kPosition) aims at the waypoint itself, as Eq. 3 states.
   // About the reel the executor believes the last segment is on (the waypoint's own, mostly).
-  if (flying_on_ && !switched_chain_) return model::ToTether(waypoints_[current_ + 1].position - reel_).state;
+  if (Aimed() != current_) return model::ToTether(waypoints_[Aimed()].position - reel_).state;
   const bool own_reel = reel_ == reel_at_[current_];
   const TetherState at_waypoint =
       own_reel ? waypoint_tether_[current_] : model::ToTether(waypoints_[current_].position - reel_).state;
@@ -509,7 +509,7 @@ ExecutorState Executor::Step(const model::SensorReading& reading, ExecutorOutput
     const TetherState setpoint = recovering_ ? EscapeSetpoint(current_) : PositionSetpoint(p_s);
     out.rates = options_.limits.ClampEachAxis(position_.Step(setpoint, sensed, dt_s_));
   } else {
-    const Vec3& aim = waypoints_[flying_on_ && !switched_chain_ ? current_ + 1 : current_].position;
+    const Vec3& aim = waypoints_[Aimed()].position;
     const VelocityCommand v =
         ComputeVelocityCommand(sensed, basis, aim - reel_, waypoints_[current_].speed_mps, options_.velocity);
     out.rates = options_.limits.ScaleUniformly(v.rates);

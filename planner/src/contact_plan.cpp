@@ -539,10 +539,10 @@ std::vector<std::size_t> FlightOrder(const std::vector<const ContactReference*>&
   // The ways queued so far, the ways flown first: a pending way that is one of them point for point
   // and contact for contact is the same reference and is not flown twice.
   std::vector<const ContactReference*> queued(flown.begin(), flown.end());
-  auto same = [](const ContactReference& a, const ContactReference& b) { return SameReference(a, b); };
   std::vector<std::size_t> out;
   for (std::size_t i : order) {
-    if (std::any_of(queued.begin(), queued.end(), [&](const ContactReference* q) { return same(*q, *pending[i]); }))
+    if (std::any_of(queued.begin(), queued.end(),
+                    [&](const ContactReference* q) { return SameReference(*q, *pending[i]); }))
       continue;
     queued.push_back(pending[i]);
     out.push_back(i);
@@ -755,15 +755,19 @@ struct Way {
   std::vector<double> more_m;
 };
 
-// "way 2 round the obstacles, 0.2 m more from obstacles[9] (margin 0.4 m)".
-std::string WayName(const Way& way) {
+// "way 2 round the obstacles, 0.2 m more from obstacles[9]".
+std::string WayLabel(std::size_t way, const std::vector<double>& more_m) {
   std::string more;
-  for (std::size_t o = 0; o < way.more_m.size(); ++o)
-    if (way.more_m[o] > 0.0)
-      more += (more.empty() ? ", " : " and ") + internal::FormatNumber(way.more_m[o]) + " m more from obstacles[" +
+  for (std::size_t o = 0; o < more_m.size(); ++o)
+    if (more_m[o] > 0.0)
+      more += (more.empty() ? ", " : " and ") + internal::FormatNumber(more_m[o]) + " m more from obstacles[" +
               std::to_string(o) + "]";
-  return "way " + std::to_string(way.way + 1) + " round the obstacles" + more + " (margin " +
-         internal::FormatNumber(way.ref.margin_m) + " m)";
+  return "way " + std::to_string(way + 1) + " round the obstacles" + more;
+}
+
+// The label and the margin its reference keeps: "... (margin 0.4 m)".
+std::string WayName(const Way& way) {
+  return WayLabel(way.way, way.more_m) + " (margin " + internal::FormatNumber(way.ref.margin_m) + " m)";
 }
 
 // The ways round the obstacles that leave a reference, distinct, built as they are asked for.
@@ -841,7 +845,6 @@ class WaysRound {
     std::vector<Way> out;
     std::size_t r = 0;
     for (Pending& p : pending) {
-      const Way named{p.way, {}, p.options.keep_more_m};
       try {
         if (p.refusal) throw *p.refusal;
         ContactReference ref = TakeLegs(std::move(*p.stationed), std::move(legs[r++]));
@@ -851,8 +854,7 @@ class WaysRound {
       } catch (const Error& e) {
         if (e.kind() != ErrorKind::kNoPlan) throw;
         if (p.way == 0 && !more) shortest_ = e;
-        const std::string name = WayName(named);
-        refused_.push_back(name.substr(0, name.rfind(" (margin")) + ": " + e.what());
+        refused_.push_back(WayLabel(p.way, p.options.keep_more_m) + ": " + e.what());
       }
     }
     return out;

@@ -81,20 +81,25 @@ Obstacle Obstacle::Grown(double margin) const {
   return g;
 }
 
-double TrackingMargin::At(const Vec3& p) const {
-  double m = margin_m;
+double TrackingMargin::Relieved(double full, const Vec3& p) const {
+  double m = full;
   for (const Relief& r : reliefs) m = std::min(m, r.margin_m + slope * (p - r.at).norm());
   return std::max(0.0, m);
 }
 
-double TrackingMargin::From(const Vec3& p, int obstacle) const {
+double TrackingMargin::At(const Vec3& p) const { return Relieved(margin_m, p); }
+
+double TrackingMargin::From(const Vec3& p, int obstacle, double at) const {
   const double more = obstacle >= 0 && static_cast<std::size_t>(obstacle) < more_m.size()
                           ? more_m[static_cast<std::size_t>(obstacle)]
                           : 0.0;
-  if (!(more > 0.0)) return At(p);
-  double m = margin_m + more;
-  for (const Relief& r : reliefs) m = std::min(m, r.margin_m + slope * (p - r.at).norm());
-  return std::max(0.0, m);
+  return more > 0.0 ? Relieved(margin_m + more, p) : at;
+}
+
+double TrackingMargin::From(const Vec3& p, int obstacle) const {
+  const bool more = obstacle >= 0 && static_cast<std::size_t>(obstacle) < more_m.size() &&
+                    more_m[static_cast<std::size_t>(obstacle)] > 0.0;
+  return more ? From(p, obstacle, 0.0) : At(p);
 }
 
 double TrackingMargin::MostMore() const {
@@ -398,7 +403,7 @@ std::optional<Violation> CheckPoint(const Scene& scene, const Vec3& p, bool chec
   for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
     const Obstacle& o = scene.obstacles[i];
     const double clearance = o.Distance(p);
-    const double from = margin > 0.0 ? scene.tracking.From(p, static_cast<int>(i)) : 0.0;
+    const double from = margin > 0.0 ? scene.tracking.From(p, static_cast<int>(i), margin) : 0.0;
     if (clearance < scene.uav_radius_m + from)
       return MakeViolation(report, Violation::Kind::kObstacle, [&] {
         return std::string("waypoint is " + Num(clearance) + " m from obstacles[" + std::to_string(i) +

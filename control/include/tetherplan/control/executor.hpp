@@ -162,6 +162,8 @@ class Executor {
   void StartWaypoint(const Vec3& p_sensed, double now);
   // The fly-on at a waypoint whose wrap or unwrap is not sensed (flying_on_).
   void FlyOnIfUnsensed(double distance, double now);
+  // The waypoint the primitives aim at: the current one, or the next while flying on.
+  int Aimed() const { return flying_on_ && !switched_chain_ ? current_ + 1 : current_; }
   ExecutorState Hold(ExecutorOutput& out, ExecutorState state);
 
   ExecutorOptions options_;

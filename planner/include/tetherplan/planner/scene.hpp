@@ -62,8 +62,14 @@ struct TrackingMargin {
   // The margin kept from obstacle `obstacle` at p: At(p), with that obstacle's more_m added to
   // margin_m before the reliefs cap it.
   double From(const Vec3& p, int obstacle) const;
+  // The same, given at = At(p) (returned as it is where the obstacle is asked for no more).
+  double From(const Vec3& p, int obstacle, double at) const;
   // The largest of more_m (0 when empty).
   double MostMore() const;
+
+ private:
+  // `full`, capped near each relief point as margin_m is, and never below 0.
+  double Relieved(double full, const Vec3& p) const;
 };
 
 struct Scene {
