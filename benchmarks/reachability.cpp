@@ -21,7 +21,7 @@
 // costs, apart from what the drift costs any UAV that localises as this one does.
 //
 // Usage: tetherplan_reachability [--goals N] [--seed S] [--scene FILE.json]... [--held-out K] [--crowded 0|1]
-//        [--write DIR] [--safety-trials N] [--dynamic 0|1]
+//        [--write DIR] [--safety-trials N] [--dynamic 0|1] [--plant FILE.json]
 // (default: 100 goals per scene, seed 1, data/scenes/cluttered.json, one generated scene and one
 // generated with 20 obstacles).  --write DIR: each scene as DIR/scene_K.json and its goals behind
 // the obstacles as DIR/goals_K.csv (x,y,z), so that any plan timed here can be made again as a
@@ -29,7 +29,9 @@
 // --safety-trials N: each contact plan verified as `plan` verifies it (N flights over the plant
 // band, judged with the wrapped tether; `plan`'s default is 200), so that the reach counted is
 // what `plan` writes and the times are `plan`'s own; --dynamic 1: planned and verified for the
-// dynamic plant (`plan --plant data/plants/dynamic.json`).  The straight plans stay unverified.
+// dynamic plant (`plan --plant data/plants/dynamic.json`); --plant FILE: for that plant (`plan
+// --plant FILE`; it replaces --dynamic; benchmarks/plants/ has the plants with less localiser drift that
+// docs/planner.md measures the reach with).  The straight plans stay unverified.
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -46,6 +48,7 @@
 
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/file_output.hpp"
+#include "tetherplan/model/plant_params.hpp"
 #include "tetherplan/model/random.hpp"
 #include "tetherplan/planner/contact_chain.hpp"
 #include "tetherplan/planner/detour.hpp"
@@ -246,6 +249,7 @@ int main(int argc, char** argv) {
   bool crowded = true;
   std::uint64_t seed = 1;
   std::vector<std::string> scene_files;
+  std::string plant_file;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--goals")) goals = std::max(1, std::atoi(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
@@ -258,12 +262,23 @@ int main(int argc, char** argv) {
       safety_trials = std::max(0, std::atoi(argv[i + 1]));
     else if (!std::strcmp(argv[i], "--dynamic") && std::atoi(argv[i + 1]) != 0)
       plant.model = tp::model::PlantModel::kDynamic;
+    else if (!std::strcmp(argv[i], "--plant"))
+      plant_file = argv[i + 1];
+  }
+  if (!plant_file.empty()) {
+    try {
+      plant = tp::model::ParsePlantParamsJson(tp::planner::ReadTextFile(plant_file, 1u << 20), plant_file);
+    } catch (const tp::Error& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      return 2;
+    }
   }
   if (scene_files.empty()) scene_files.push_back(std::string(TETHERPLAN_SOURCE_DIR) + "/data/scenes/cluttered.json");
   tp::planner::ConfigureOmpl(seed);
   if (safety_trials > 0)
-    std::printf("Contact plans verified by %d flights each over the %s plant's band, as `plan` verifies them.\n\n",
-                safety_trials, plant.model == tp::model::PlantModel::kDynamic ? "dynamic" : "kinematic");
+    std::printf("Contact plans verified by %d flights each over the %s plant's band%s%s, as `plan` verifies them.\n\n",
+                safety_trials, plant.model == tp::model::PlantModel::kDynamic ? "dynamic" : "kinematic",
+                plant_file.empty() ? "" : ", the plant ", plant_file.c_str());
   std::printf(
       "| scene | obstacles | goals | straight tether clear at the goal | `plan` reaches | a free-flying UAV "
       "reaches | `plan` / free-flying | `plan` only | a chain of contacts reaches (of free-flying) | "
