@@ -264,14 +264,24 @@ std::string ViaPointWhy(const Scene& scene, const Chain& chain, std::size_t j, c
   return broken ? broken->message : "no standoff on the tether's line valid";
 }
 
-// What a refusal says when the margins stopped short of 0 (ContactReferenceOptions::least_margin_m).
-std::string LeastNote(const ContactReferenceOptions& options) {
-  if (!(options.least_margin_m > 0.0)) return "";
+// The words a refusal at the least margin flown uses (LeastNote), which the summary of a refused
+// plan counts (RefusalSummary).
+constexpr char kLeastFlown[] = "the least margin flown";
+
+// The least of the options' margins a way keeps (the least at or above least_margin_m).
+double LeastKeptM(const ContactReferenceOptions& options) {
   double least = std::numeric_limits<double>::infinity();
   for (double m : options.margins_m)
     if (m >= options.least_margin_m) least = std::min(least, m);
-  return " keeping " + internal::FormatNumber(least) + " m, the least margin flown (the localiser's 95 % error in " +
-         "the plant planned for is " + internal::FormatNumber(options.least_margin_m) + " m)";
+  return least;
+}
+
+// What a refusal says when the margins stopped short of 0 (ContactReferenceOptions::least_margin_m).
+std::string LeastNote(const ContactReferenceOptions& options) {
+  if (!(options.least_margin_m > 0.0)) return "";
+  return " keeping " + internal::FormatNumber(LeastKeptM(options)) + " m, " + kLeastFlown +
+         " (the localiser's 95 % error in the plant planned for is " + internal::FormatNumber(options.least_margin_m) +
+         " m)";
 }
 
 // The next larger margin than `margin_m` in the options' list (the one that did not leave the
@@ -658,11 +668,13 @@ model::Polyline ReferenceLine(const ContactReference& ref) {
 }
 
 // The verification flights over SafetyBand, judged with the wrapped tether, in batches: the
-// first that touched anything, described (its index and plant), or "" when none did — then the
-// plan's safety record and a warning for flights that did not complete.  The flights are the
-// same whether or not an earlier batch stopped it, so the first collision named is too.
-std::string VerifyContactPlan(const PlanRequest& request, PlanResult& result, int* touched) {
+// first that touched anything, described (its index and plant; `touched` and `by`: the obstacle
+// and "uav" or "tether"), or "" when none did — then the plan's safety record and a warning for
+// flights that did not complete.  The flights are the same whether or not an earlier batch
+// stopped it, so the first collision named is too.
+std::string VerifyContactPlan(const PlanRequest& request, PlanResult& result, int* touched, std::string* by) {
   *touched = -1;
+  by->clear();
   Plan& plan = result.plan;
   SafetyRecord& safety = plan.safety;
   const std::vector<model::PlantParams> band = SafetyBand(request);
@@ -684,6 +696,7 @@ std::string VerifyContactPlan(const PlanRequest& request, PlanResult& result, in
       const std::size_t t = flown.size();
       if (f.safety.collided) {
         *touched = f.safety.collision_obstacle;
+        *by = f.safety.collision_by;
         return "the contact plan's safety flight " + std::to_string(t) + " (plant " + std::to_string(t % band.size()) +
                "): " + f.safety.Describe();
       }
@@ -808,6 +821,9 @@ class WaysRound {
   // The shortest way's own refusal, when no way left a reference.
   const std::optional<Error>& shortest_refusal() const { return shortest_; }
   std::vector<std::string>& refused() { return refused_; }
+  // How many of the ways round (not counting those built again with more) left no place with the
+  // least margin flown (their refusals name it).
+  int narrow() const { return narrow_; }
 
  private:
   // The ways `ways`, each keeping `more_m` more from the obstacles (empty: none).
@@ -855,6 +871,8 @@ class WaysRound {
         if (e.kind() != ErrorKind::kNoPlan) throw;
         if (p.way == 0 && !more) shortest_ = e;
         refused_.push_back(WayLabel(p.way, p.options.keep_more_m) + ": " + e.what());
+        if (!more && p.options.least_margin_m > 0.0 && std::string(e.what()).find(kLeastFlown) != std::string::npos)
+          ++narrow_;
       }
     }
     return out;
@@ -867,7 +885,43 @@ class WaysRound {
   std::vector<std::vector<std::vector<int>>> seen_;
   std::optional<Error> shortest_;
   std::vector<std::string> refused_;
+  int narrow_ = 0;
 };
+
+// What refused the ways that were flown: who touched what, and how often, in the order first seen.
+struct FlightRefusals {
+  std::vector<std::pair<std::string, int>> touches;  // "the UAV touched obstacles[5]", count
+  void Add(const std::string& by, int obstacle) {
+    const std::string what = (by == "tether" ? "the tether touched " : "the UAV touched ") + ObstacleName(obstacle);
+    for (auto& [t, n] : touches)
+      if (t == what) {
+        ++n;
+        return;
+      }
+    touches.emplace_back(what, 1);
+  }
+};
+
+// The refusal's summary for a crew, before each way's own reason: how many ways keep no margin as
+// large as the localiser's error somewhere, and what the flights of the others touched.
+std::string RefusalSummary(const WaysRound& ways, const FlightRefusals& flights, const PlanRequest& request) {
+  std::string out;
+  if (ways.narrow() > 0) {
+    ContactReferenceOptions options;
+    options.least_margin_m = LeastFlownMarginM(request.plant);
+    out += "; " + std::to_string(ways.narrow()) + " of them " + (ways.narrow() == 1 ? "keeps" : "keep") +
+           " no margin of " + internal::FormatNumber(LeastKeptM(options)) + " m somewhere (" + kLeastFlown +
+           ", for the localiser's 95 % error of " + internal::FormatNumber(options.least_margin_m) + " m)";
+  }
+  int flown = 0;
+  for (const auto& t : flights.touches) flown += t.second;
+  if (flown > 0) {
+    out += "; " + std::to_string(flown) + (flown == 1 ? " plan" : " plans") + " flown and refused:";
+    for (std::size_t i = 0; i < flights.touches.size(); ++i)
+      out += (i ? ", " : " ") + flights.touches[i].first + " (" + std::to_string(flights.touches[i].second) + ")";
+  }
+  return out;
+}
 
 // The ways not yet flown (queue[flown...]) and `more` queued after the ways flown, in FlightOrder.
 void QueueWays(std::vector<Way>& queue, std::size_t flown, std::vector<Way>&& more) {
@@ -909,6 +963,7 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
   if (queue.empty() && ways.shortest_refusal()) throw *ways.shortest_refusal();
   std::vector<std::string>& refused = ways.refused();
   std::optional<PlanResult> most_complete;
+  FlightRefusals flight_refusals;
   for (std::size_t q = 0; q < queue.size(); ++q) {
     const Way& way = queue[q];
     PlanResult result = ContactPlanOf(request, corners, way.ref);
@@ -920,9 +975,11 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
                   ", past the corner onto the next edge (the corner's edges are planned with it)");
     bool written = true;
     int touched = -1;
+    std::string by;
     if (request.safety.trials <= 0) {
       result.warnings.push_back(request.source + ": --safety-trials 0: the contact plan is written without flying it");
-    } else if (const std::string why = VerifyContactPlan(request, result, &touched); !why.empty()) {
+    } else if (const std::string why = VerifyContactPlan(request, result, &touched, &by); !why.empty()) {
+      flight_refusals.Add(by, touched);
       if (request.log) request.log("contacts: " + which + " refused: " + why);
       refused.push_back(which + ": " + why);
       written = false;
@@ -954,7 +1011,7 @@ PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& c
   for (const std::string& r : refused) all += (all.empty() ? "" : "; ") + r;
   throw Error(ErrorKind::kNoPlan, request.source + ": no way round the obstacles passed its safety flights (" +
                                       std::to_string(ways.planned()) + " planned of " + std::to_string(kContactWays) +
-                                      " tried): " + all);
+                                      " tried" + RefusalSummary(ways, flight_refusals, request) + "): " + all);
 }
 
 }  // namespace tetherplan::planner

@@ -624,6 +624,73 @@ TEST(ContactPlan, AWayWhoseFlightTouchedAnObstacleIsPlannedAgainKeepingMoreFromI
   EXPECT_GT(pillar_m, 0.6 - 0.05);
 }
 
+// How many times `part` occurs in `text`.
+int Occurrences(const std::string& text, const std::string& part) {
+  int n = 0;
+  for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + part.size())) ++n;
+  return n;
+}
+
+// A refusal after every way round says first, for the crew, what refused the ways: how many no
+// margin as large as the localiser's error left (their own reasons name the least margin flown),
+// and what the flights of the others touched, with how often — counts that agree with the ways'
+// own reasons listed after it.  `cluttered.json` goal (0.63, 2.89, -4.23): one way flown and
+// refused, the others narrower than 0.4 m somewhere.
+TEST(ContactPlan, ARefusalAfterEveryWaySaysWhatRefusedThemAndHowOften) {
+  PlanRequest r =
+      FromTheStartTo("data/scenes/cluttered.json", Vec3(0.63250032876059104, 2.8869715919706476, -4.2256115722169447));
+  std::string message;
+  try {
+    MakePlan(r);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kNoPlan);
+    message = e.what();
+  }
+  const std::string head = "no way round the obstacles passed its safety flights (";
+  const std::size_t open = message.find(head);
+  ASSERT_NE(open, std::string::npos) << message;
+  const std::size_t close = message.find("): ", open);
+  ASSERT_NE(close, std::string::npos) << message;
+  const std::string summary = message.substr(open + head.size(), close - open - head.size());
+  const std::string reasons = message.substr(close + 3);
+  // The flights: "N plans flown and refused: the UAV touched X (a), the tether touched Y (b)".
+  const std::size_t flown_at = summary.find(" flown and refused:");
+  ASSERT_NE(flown_at, std::string::npos) << summary;
+  const int flown = std::atoi(summary.substr(summary.rfind("; ", flown_at) + 2).c_str());
+  EXPECT_GE(flown, 1);
+  EXPECT_EQ(flown, Occurrences(reasons, "the contact plan's safety flight ")) << message;
+  int listed = 0;
+  for (std::size_t at = summary.find(" touched ", flown_at); at != std::string::npos;
+       at = summary.find(" touched ", at + 1)) {
+    const std::size_t by = summary.rfind(' ', at - 1) + 1;  // "UAV" or "tether"
+    const std::size_t count = summary.find(" (", at);
+    ASSERT_NE(count, std::string::npos) << summary;
+    const int n = std::atoi(summary.substr(count + 2).c_str());
+    const std::string who = summary.substr(by, at - by) == "UAV" ? "uav" : "tether";
+    const std::string what = who + summary.substr(at, count - at) + " at ";  // as the flight says it
+    EXPECT_EQ(n, Occurrences(reasons, what)) << what << " in " << message;
+    listed += n;
+  }
+  EXPECT_EQ(listed, flown) << summary;
+  // The narrow ways: "K of them keep no margin of 0.4 m somewhere", each a way (not one planned
+  // again with more) whose reason names the least margin flown.
+  const std::size_t narrow_at = summary.find(" of them keep");
+  ASSERT_NE(narrow_at, std::string::npos) << summary;
+  const int narrow = std::atoi(summary.substr(summary.rfind("; ", narrow_at) + 2).c_str());
+  int named = 0;
+  for (std::size_t at = 0; at < reasons.size();) {
+    std::size_t end = reasons.find("; way ", at);
+    if (end == std::string::npos) end = reasons.size();
+    const std::string one = reasons.substr(at, end - at);
+    const std::string label = one.substr(0, one.find(':'));
+    if (label.find(" more from ") == std::string::npos && one.find("the least margin flown") != std::string::npos)
+      ++named;
+    at = end + 2;
+  }
+  EXPECT_GE(narrow, 1);
+  EXPECT_EQ(narrow, named) << message;
+}
+
 // A contact on a box's edge nearer its end than a drift of 0.8 m would slide it holds the box's
 // corner there: the edges meeting at that corner are planned with it (a flight whose tether slips
 // over the corner onto one of them touches what the plan said it would), those at the other corner
