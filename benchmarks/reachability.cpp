@@ -13,7 +13,8 @@
 //     contact (the geometry only);
 //   - `plan --tether-contact allow` reaches it (MakePlan: the contact reference with its via
 //     points and detours about each virtual reel, uniform spacing, no safety flights unless
-//     --safety-trials asks for them), and how long that plan took at most.
+//     --safety-trials asks for them; where the straight tether is clear at the goal, the straight
+//     plan, else the tether wrapped round an edge on the way), and how long that plan took at most.
 // The free-flying UAV is what issue 22 measures a planner with tether contacts against (>= 95 %).
 // A second table compares them like for like on the goals behind obstacles: a plan's flights need
 // room for the localiser's drift, so the free-flying UAV is also held 0.5 m and 0.8 m clear of the
@@ -190,13 +191,15 @@ BehindObstacles Measure(const std::string& name, const tp::planner::Scene& scene
     // The few goals whose straight tether is clear and `plan` still refuses, on stderr: why.
     if (clear && !plan && straight_clear - planned < 3)
       std::fprintf(stderr, "%s: goal (%.2f, %.2f, %.2f) refused: %s\n", name.c_str(), g.x(), g.y(), g.z(), why.c_str());
-    // With contacts allowed: the same as `plan` where the straight tether is clear.
+    // With contacts allowed: the same as `plan` where `plan` reaches the goal with the tether
+    // straight; elsewhere `plan --tether-contact allow` (behind an obstacle a chain of contacts;
+    // with the straight tether clear at the goal but no straight way there, the tether may wrap
+    // round an edge on the way and stay wrapped at the goal).
     const auto allow_begin = std::chrono::steady_clock::now();
     std::string allow_why;
     double way_margin_m = 0.0;
-    const bool allow =
-        plan || (!clear && PlanReaches(scene, g, tp::model::DeriveSeed(seed, static_cast<std::uint64_t>(k)), &allow_why,
-                                       tp::planner::TetherContactMode::kAllow, &way_margin_m));
+    const bool allow = plan || PlanReaches(scene, g, tp::model::DeriveSeed(seed, static_cast<std::uint64_t>(k)),
+                                           &allow_why, tp::planner::TetherContactMode::kAllow, &way_margin_m);
     if (!clear) {
       const double allow_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - allow_begin).count();
       slowest_allow_s = std::max(slowest_allow_s, allow_s);
@@ -204,7 +207,7 @@ BehindObstacles Measure(const std::string& name, const tp::planner::Scene& scene
     }
     if (free && !allow && allowed_refused_shown++ < 3)
       std::fprintf(stderr, "%s: goal (%.2f, %.2f, %.2f) refused with contacts allowed: %s\n", name.c_str(), g.x(),
-                   g.y(), g.z(), (clear ? why : allow_why).c_str());
+                   g.y(), g.z(), allow_why.c_str());
     if (!clear) {
       char line[96];
       std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g\n", g.x(), g.y(), g.z());

@@ -10,6 +10,7 @@
 #include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/contact_chain.hpp"
 #include "tetherplan/planner/contact_plan.hpp"
 #include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/flight_judgement.hpp"
@@ -160,6 +161,18 @@ PlanResult SpaceReference(const PlanRequest& request, const Reference& ref) {
   return result;
 }
 
+namespace {
+
+// Whether the contact graph reaches any corner after the first with the tether wrapped round an
+// edge (its shortest chain there has contacts).
+bool AnyCornerWrapped(const Scene& scene, const model::Polyline& corners) {
+  const ContactGraph graph(scene);
+  for (std::size_t i = 1; i < corners.size(); ++i)
+    if (!graph.ShortestTo(corners[i]).edge_ids.empty()) return true;
+  return false;
+}
+
+}  // namespace
 
 PlanResult MakePlan(const PlanRequest& request) {
   const std::string why = request.Validate();
@@ -212,8 +225,29 @@ PlanResult MakePlan(const PlanRequest& request) {
   reference.seed = request.seed;
   // The three stages: the reference without margins, the waypoints on it, then the safety
   // verification, which re-plans through the first two with larger margins where flights came close.
-  const Reference ref = BuildReference(reference, std::vector<double>(legs, 0.0));
-  PlanResult result = VerifySafety(request, reference, ref, SpaceReference(request, ref));
+  PlanResult result;
+  try {
+    const Reference ref = BuildReference(reference, std::vector<double>(legs, 0.0));
+    result = VerifySafety(request, reference, ref, SpaceReference(request, ref));
+  } catch (const Error& straight) {
+    // With contacts allowed, a path whose corners the straight tether reaches but no straight plan
+    // flies (a motion that sweeps the tether through an obstacle, and no detour round it) may
+    // still be flown with the tether wrapped round an edge, where the contact graph reaches a
+    // corner that way (its contact solids, the pillars' prisms, are what the tether wraps round
+    // in flight and a little wider than the obstacles the straight tether clears).  When that
+    // finds no way either, the straight plan's refusal stands, with the contacts' after it.
+    if (!contacts || straight.kind() != ErrorKind::kNoPlan || !AnyCornerWrapped(request.scene, reference.corners))
+      throw;
+    try {
+      result = PlanWithContacts(request, reference.corners);
+    } catch (const Error& wrapped) {
+      if (wrapped.kind() != ErrorKind::kNoPlan && wrapped.kind() != ErrorKind::kInfeasible) throw;
+      std::string wrapped_why = wrapped.what();
+      if (wrapped_why.rfind(request.source + ": ", 0) == 0) wrapped_why = wrapped_why.substr(request.source.size() + 2);
+      throw Error(ErrorKind::kNoPlan,
+                  std::string(straight.what()) + "; with the tether wrapped round the obstacles: " + wrapped_why);
+    }
+  }
   // The warnings in order: merging, then the stages'.
   warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
   result.warnings = std::move(warnings);

@@ -624,6 +624,34 @@ TEST(ContactPlan, AWayWhoseFlightTouchedAnObstacleIsPlannedAgainKeepingMoreFromI
   EXPECT_GT(pillar_m, 0.6 - 0.05);
 }
 
+// Regression (2026-12-24): a goal whose straight tether is clear (CheckPoint), but whose straight
+// motion from the start sweeps the tether through pillar obstacles[10] with no detour round it
+// (none in 3 000 000 iterations), was refused with contacts allowed: contacts were asked for only
+// where a corner's own straight tether is blocked.  The contact graph reaches it wrapped round the
+// pillar's prism (a little wider than the pillar, and what the tether wraps round in flight), so
+// the straight plan's refusal now hands the path to the contact route: the plan is written,
+// verified by its flights, ending wrapped.  With contacts forbidden it is refused as before.
+// tests/data/generated_13_obstacles.json: the held-out scene `tetherplan_reachability --write`
+// writes (seed 1).
+TEST(ContactPlan, AGoalTheStraightTetherReachesOnlyThroughAnObstacleIsReachedWrappedRoundAnEdge) {
+  PlanRequest r = FromTheStartTo("tests/data/generated_13_obstacles.json", Vec3(3.70, 2.24, 2.79));
+  const Plan plan = MakePlan(r).plan;
+  EXPECT_EQ(plan.safety.collisions, 0);
+  EXPECT_EQ(plan.safety.trials, 200);
+  ASSERT_GE(plan.waypoints.size(), 3u);
+  EXPECT_TRUE(plan.waypoints.front().contacts.empty());
+  EXPECT_FALSE(plan.waypoints.back().contacts.empty());
+  EXPECT_FALSE(CheckPoint(r.scene, plan.waypoints.back().position).has_value());  // its straight tether clear
+  r.tether_contact = TetherContactMode::kForbid;
+  try {
+    MakePlan(r);
+    ADD_FAILURE() << "a straight plan was written";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kNoPlan);
+    EXPECT_NE(std::string(e.what()).find("sweeps through obstacles[10]"), std::string::npos) << e.what();
+  }
+}
+
 // How many times `part` occurs in `text`.
 int Occurrences(const std::string& text, const std::string& part) {
   int n = 0;

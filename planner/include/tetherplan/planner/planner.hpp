@@ -30,7 +30,8 @@ struct PlanRequest {
   control::ControllerKind controller = control::ControllerKind::kComposite;
   SpacingSpec spacing;
   PlanningMode planning = PlanningMode::kAuto;
-  // allow: corners the straight tether cannot reach get a chain of contacts (PlanWithContacts).
+  // allow: corners the straight tether cannot reach get a chain of contacts (PlanWithContacts), and
+  // so does a path no straight plan flies when the contact graph reaches a corner of it wrapped.
   TetherContactMode tether_contact = TetherContactMode::kForbid;
   DetourOptions detour;
   double smoothness_weight_m_per_deg = 0.01;
@@ -93,12 +94,12 @@ PlanResult VerifySafety(const PlanRequest& request, const ReferenceRequest& refe
 // which the band's Latin hypercube almost never draws.
 std::vector<model::PlantParams> SafetyBand(const PlanRequest& request);
 
-// MakePlan's route when `--tether-contact allow` and a corner's straight tether is blocked
-// (contact_plan.hpp): the contact reference, uniform waypoints on it (the optimiser does not model
-// contacts yet: optimized spacing is flown uniform:0.5, with a warning), the prediction, and the
-// verification flights over SafetyBand, every one judged with the wrapped tether; a plan any of
-// them collided in is refused (Error(kNoPlan)).  In either plant model (request.plant's: the
-// verification flies its band).  `corners` merged and checked as MakePlan checks them, but for their tethers.
+// MakePlan's route when `--tether-contact allow` and a corner's straight tether is blocked, or
+// the straight plan was refused and the contact graph reaches a corner wrapped (contact_plan.hpp): the contact
+// reference, uniform waypoints on it (the optimiser does not model contacts yet: optimized spacing is flown
+// uniform:0.5, with a warning), the prediction, and the verification flights over SafetyBand, every one judged with the
+// wrapped tether; a plan any of them collided in is refused (Error(kNoPlan)).  In either plant model (request.plant's:
+// the verification flies its band).  `corners` merged and checked as MakePlan checks them, but for their tethers.
 PlanResult PlanWithContacts(const PlanRequest& request, const model::Polyline& corners);
 
 // The optimiser's request for a reference, as MakePlan makes it from a plan request.
