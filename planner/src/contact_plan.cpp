@@ -464,11 +464,11 @@ struct StationedReference {
   ContactReferenceOptions options;  // what its legs are planned with
 };
 
-// The corners' chains (the options' way round) and the via points.  Throws Error(kInfeasible) for
-// a corner no chain reaches, Error(kNoPlan) for a via point that is nowhere clear.
-StationedReference PlaceStations(const Scene& scene, const model::Polyline& corners, const std::string& source,
-                                 const ContactReferenceOptions& options) {
-  const ContactGraph graph(scene);
+// The corners' chains (the options' way round, from `graph`, the scene's) and the via points.
+// Throws Error(kInfeasible) for a corner no chain reaches, Error(kNoPlan) for a via point that is
+// nowhere clear.
+StationedReference PlaceStations(const Scene& scene, const ContactGraph& graph, const model::Polyline& corners,
+                                 const std::string& source, const ContactReferenceOptions& options) {
   StationedReference out;
   out.options = options;
   const std::vector<model::ContactEdge> edges = ContactEdges(scene, {}, &out.owner);
@@ -597,7 +597,7 @@ std::vector<int> PlannedEdges(const control::WaypointList& waypoints, const Scen
 
 ContactReference BuildContactReference(const Scene& scene, const model::Polyline& corners, const std::string& source,
                                        const ContactReferenceOptions& options) {
-  StationedReference stationed = PlaceStations(scene, corners, source, options);
+  StationedReference stationed = PlaceStations(scene, ContactGraph(scene), corners, source, options);
   std::vector<std::vector<PlannedLeg>> legs = PlanLegs(scene, source, {&stationed});
   return TakeLegs(std::move(stationed), std::move(legs.front()));
 }
@@ -786,7 +786,8 @@ std::string WayName(const Way& way) {
 // The ways round the obstacles that leave a reference, distinct, built as they are asked for.
 class WaysRound {
  public:
-  WaysRound(const PlanRequest& request, const model::Polyline& corners) : request_(request), corners_(corners) {}
+  WaysRound(const PlanRequest& request, const model::Polyline& corners)
+      : request_(request), corners_(corners), graph_(request.scene) {}
 
   // Ways [next, to) built, those that leave a reference returned in order (QueueWays puts them in
   // FlightOrder); why each other one left none in refused().  Throws a corner's Error(kInfeasible)
@@ -847,7 +848,7 @@ class WaysRound {
       p.options.keep_more_m = more_m;
       if (request_.safety.trials > 0) p.options.least_margin_m = LeastFlownMarginM(request_.plant);
       try {
-        p.stationed = PlaceStations(request_.scene, corners_, request_.source, p.options);
+        p.stationed = PlaceStations(request_.scene, graph_, corners_, request_.source, p.options);
       } catch (const Error& e) {
         if (e.kind() != ErrorKind::kNoPlan) throw;
         p.refusal = e;
@@ -880,6 +881,7 @@ class WaysRound {
 
   const PlanRequest& request_;
   const model::Polyline& corners_;
+  const ContactGraph graph_;  // the scene's, for every way round (its chains differ, not the graph)
   std::size_t next_ = 0;
   int replans_ = 0;
   std::vector<std::vector<std::vector<int>>> seen_;

@@ -46,16 +46,23 @@ PlanRequest BehindTheBox(TetherContactMode contacts) {
   return r;
 }
 
+// MakePlan's refusal of `r`, or nothing when it writes a plan.
+std::optional<Error> RefusalOf(const PlanRequest& r) {
+  try {
+    MakePlan(r);
+  } catch (const Error& e) {
+    return e;
+  }
+  return std::nullopt;
+}
+
 TEST(ContactPlan, ForbidIsTheDefaultAndRefusesTheGoalBehindTheBox) {
   PlanRequest r = BehindTheBox(TetherContactMode::kForbid);
   EXPECT_EQ(PlanRequest{}.tether_contact, TetherContactMode::kForbid);
-  try {
-    MakePlan(r);
-    FAIL() << "planned behind the box with a straight tether";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kInfeasible);
-    EXPECT_NE(std::string(e.what()).find("tether"), std::string::npos) << e.what();
-  }
+  const std::optional<Error> refusal = RefusalOf(r);
+  ASSERT_TRUE(refusal.has_value()) << "planned behind the box with a straight tether";
+  EXPECT_EQ(refusal->kind(), ErrorKind::kInfeasible);
+  EXPECT_NE(std::string(refusal->what()).find("tether"), std::string::npos) << refusal->what();
 }
 
 TEST(ContactPlan, BehindTheBoxEachLegWrapsOrUnwrapsAtMostOnceAndEndsOnTheGoalsChain) {
@@ -643,13 +650,10 @@ TEST(ContactPlan, AGoalTheStraightTetherReachesOnlyThroughAnObstacleIsReachedWra
   EXPECT_FALSE(plan.waypoints.back().contacts.empty());
   EXPECT_FALSE(CheckPoint(r.scene, plan.waypoints.back().position).has_value());  // its straight tether clear
   r.tether_contact = TetherContactMode::kForbid;
-  try {
-    MakePlan(r);
-    ADD_FAILURE() << "a straight plan was written";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kNoPlan);
-    EXPECT_NE(std::string(e.what()).find("sweeps through obstacles[10]"), std::string::npos) << e.what();
-  }
+  const std::optional<Error> straight = RefusalOf(r);
+  ASSERT_TRUE(straight.has_value()) << "a straight plan was written";
+  EXPECT_EQ(straight->kind(), ErrorKind::kNoPlan);
+  EXPECT_NE(std::string(straight->what()).find("sweeps through obstacles[10]"), std::string::npos) << straight->what();
 }
 
 // How many times `part` occurs in `text`.
@@ -667,13 +671,10 @@ int Occurrences(const std::string& text, const std::string& part) {
 TEST(ContactPlan, ARefusalAfterEveryWaySaysWhatRefusedThemAndHowOften) {
   PlanRequest r =
       FromTheStartTo("data/scenes/cluttered.json", Vec3(0.63250032876059104, 2.8869715919706476, -4.2256115722169447));
-  std::string message;
-  try {
-    MakePlan(r);
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::kNoPlan);
-    message = e.what();
-  }
+  const std::optional<Error> refusal = RefusalOf(r);
+  ASSERT_TRUE(refusal.has_value()) << "a plan was written";
+  EXPECT_EQ(refusal->kind(), ErrorKind::kNoPlan);
+  const std::string message = refusal->what();
   const std::string head = "no way round the obstacles passed its safety flights (";
   const std::size_t open = message.find(head);
   ASSERT_NE(open, std::string::npos) << message;
