@@ -451,11 +451,14 @@ void SetWeights(const CalibrationCampaign& c, CalibrationRows& data) {
   for (const auto& r : data.rows) data.sets[r.set].weight[r.index] = r.length / data.group_length[r.group];
   planner::TrainingOptions first_pass = c.network;
   first_pass.epochs = std::max(2, c.network.epochs / 3);
+  // The two primitives' networks are independent fits (each its own seed and rows): trained side
+  // by side, each in one thread, they are the bits of one after the other.
   planner::LegNetwork first_nets[2];
-  for (int k = 0; k < 2; ++k) {
-    first_pass.seed = c.seed + static_cast<std::uint64_t>(k);
-    first_nets[k] = planner::TrainLegNetwork(data.sets[k], first_pass);
-  }
+  control::ParallelFor(2, [&](int k) {
+    planner::TrainingOptions pass = first_pass;
+    pass.seed = c.seed + static_cast<std::uint64_t>(k);
+    first_nets[k] = planner::TrainLegNetwork(data.sets[k], pass);
+  });
   std::vector<double> group_j(data.group_length.size(), 0.0);
   const std::size_t n = static_cast<std::size_t>(data.sets[0].inputs);
   for (const auto& r : data.rows) {
@@ -486,11 +489,12 @@ CalibrationFit FitCalibration(const CalibrationCampaign& c, std::vector<LegOutco
   CalibrationRows data = BuildRows(c, outcomes, m);
   m.observations = static_cast<long>(outcomes.size());
   SetWeights(c, data);
-  planner::TrainingOptions options = c.network;
-  options.seed = c.seed;
-  m.velocity = planner::TrainLegNetwork(data.sets[0], options, &fit.velocity);
-  options.seed = c.seed + 1;
-  m.position = planner::TrainLegNetwork(data.sets[1], options, &fit.position);
+  control::ParallelFor(2, [&](int k) {
+    planner::TrainingOptions options = c.network;
+    options.seed = c.seed + static_cast<std::uint64_t>(k);
+    (k == 0 ? m.velocity : m.position) =
+        planner::TrainLegNetwork(data.sets[k], options, k == 0 ? &fit.velocity : &fit.position);
+  });
   m.velocity_held_out_rms = fit.velocity.held_out_rms;
   m.position_held_out_rms = fit.position.held_out_rms;
   m.campaign_json = c.ToJson();

@@ -74,7 +74,7 @@ ExecutorState RunLoop(P& plant, Executor& executor, const FlightOptions& options
     s.t_s = static_cast<double>(log_tick) * log_dt;
     s.position = plant.Position();
     s.sensed_position = out.sensed_position;
-    s.tether = plant.Tether();
+    if (options.log_tether_state) s.tether = plant.Tether();
     s.command = out.rates;
     s.mode = out.mode;
     s.waypoint = out.waypoint;

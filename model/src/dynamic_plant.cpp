@@ -41,14 +41,6 @@ constexpr double kSlackGuardStop = 0.25;
 // the drum at rest is neither.
 constexpr double kFrictionSpeed = 0.01;
 
-// The tangent's elevation at the upper end of a shallow catenary whose chord has elevation
-// `chord`: its slope exceeds the chord's by w s / (2 T) (w the weight per metre, s the length,
-// T the tension along the chord).  Written with atan2 so it stays finite at the vertical and as
-// the tension vanishes (the tangent then hangs straight down from the airframe: 90 deg).
-inline double TangentElevation(double chord, double slope_excess) {
-  return std::atan2(std::sin(chord) + slope_excess * std::cos(chord), std::cos(chord));
-}
-
 // A heavy tether between two points a chord `d` apart, `excess` longer than the chord, hangs in a
 // catenary whose tension along the chord is, for a shallow cable, T = w d^(3/2) cos(theta) /
 // sqrt(24 excess): returns the factor A = w d^(3/2) cos(theta) / sqrt(24), so that T = A / sqrt(excess).
@@ -78,6 +70,7 @@ DynamicPlant::DynamicPlant(const PlantParams& params) : params_(params) {
   slow_dt_ = dt_ * kSlowDivider;
   const DynamicParams& d = params_.dynamic;
   drag_coefficient_ = 0.5 * kAirDensity * d.drag_area_m2;
+  tan_tilt_ = std::tan(d.max_tilt_deg * kDegToRad);
   // The stiffest catenary an explicit step resolves: k dt^2 / m_eff = 0.05 (m_eff of the airframe
   // and the drum in series).
   const double m_eff = 1.0 / (1.0 / d.mass_kg + 1.0 / d.reel_drum_mass_kg);
@@ -205,19 +198,21 @@ double DynamicPlant::ChordLength() const {
   return reel_length_ - (sag >= StiffLimitBound(a) ? sag : std::max(StiffLimit(a), sag));
 }
 
-TetherState DynamicPlant::Seen() const {
+TetherBasis DynamicPlant::Seen() const {
   // Contact flights: the last segment's tangent, hanging from the virtual reel; the localiser
   // takes the length hanging there to be the paid-out length less what it believes wrapped.
-  TetherState q = ToTether(position_ - reel_).state;
+  // The tangent of a shallow catenary's elevation at its upper end exceeds its chord's (y / h) by
+  // w s / (2 T) (w the weight per metre, s the length, T the tension along the chord); the
+  // localiser takes off the excess it expects at the reel's setpoint.  As the tension vanishes the
+  // tangent hangs straight down from the airframe (90 deg), and the basis stays finite.
+  double rise = 0.0;
   const double w = params_.dynamic.tether_mass_kg_per_m * kGravity;
   if (w > 0.0) {
-    const double actual =
-        TangentElevation(q.elevation, w * (reel_length_ - wrapped_m_) / (2.0 * std::max(tension_, 1e-9)));
-    // The localiser inverts the same catenary with the tension it expects.
+    const double actual = w * (reel_length_ - wrapped_m_) / (2.0 * std::max(tension_, 1e-9));
     const double expected = w * (reel_length_ - frame_wrapped_m_) / (2.0 * params_.dynamic.reel_tension_n);
-    q.elevation = std::atan2(std::sin(actual) - expected * std::cos(actual), std::cos(actual));
+    rise = actual - expected;
   }
-  return q;
+  return BasisRaised(position_ - reel_, rise);
 }
 
 const DynamicPlant::Sighting& DynamicPlant::Sighted() {
@@ -257,21 +252,23 @@ void DynamicPlant::FlightController() {
       std::isfinite(reading.tether.azimuth)) {
     const double w = d.observer_bandwidth_radps;
     // About the frame it is told (contact flights): the reading's length less the length wrapped.
-    TetherState about = reading.tether;
-    about.length -= frame_wrapped_m_;
-    const Vec3 innovation = frame_reel_ + ToCartesian(about) - est_position_;
+    const double length = reading.tether.length;
+    const Vec3 about = frame_wrapped_m_ == 0.0 || !(length > 0.0)
+                           ? reading.believed
+                           : Vec3(reading.believed * ((length - frame_wrapped_m_) / length));
+    const Vec3 innovation = frame_reel_ + about - est_position_;
     est_position_ += (2.0 * kObserverDamping * w * h) * innovation;
     est_velocity_ += (w * w * h) * innovation;
   }
 
   // The commanded velocity: Eq. 6 at the estimated tether state, the command within the FC's limits.
+  // (Eq. 6 from the estimated position itself: JacobianAt, no angle.)
   const Vec3 from_reel = est_position_ - frame_reel_;
-  const TetherState q = ToTether(from_reel).state;
-  const TetherBasis b = Basis(q);
+  const Mat3 j = JacobianAt(from_reel);
   const double l_rate = std::clamp(command_.length, -p.max_length_rate_mps, p.max_length_rate_mps);
   const double e_rate = std::clamp(command_.elevation, -p.max_elevation_rate_radps, p.max_elevation_rate_radps);
   const double a_rate = std::clamp(command_.azimuth, -p.max_azimuth_rate_radps, p.max_azimuth_rate_radps);
-  Vec3 v_ref = l_rate * b.radial + q.length * e_rate * b.elevation + q.length * std::cos(q.elevation) * a_rate * b.azimuth;
+  Vec3 v_ref = l_rate * j.col(0) + e_rate * j.col(1) + a_rate * j.col(2);
   const double speed = v_ref.norm();
   if (speed > d.max_speed_mps) v_ref *= d.max_speed_mps / speed;
   const double l_est = from_reel.norm();
@@ -303,8 +300,7 @@ void DynamicPlant::FlightController() {
   // Limits, the vertical first: the thrust's magnitude within [min, max], its tilt within the limit.
   const double f_max = d.thrust_to_weight * d.mass_kg * kGravity;
   const double vertical = std::clamp(force.y(), kMinThrustFraction * d.mass_kg * kGravity, f_max);
-  const double tilt = d.max_tilt_deg * kDegToRad;
-  const double horizontal_max = std::min(vertical * std::tan(tilt), std::sqrt(f_max * f_max - vertical * vertical));
+  const double horizontal_max = std::min(vertical * tan_tilt_, std::sqrt(f_max * f_max - vertical * vertical));
   Vec3 horizontal(force.x(), 0.0, force.z());
   const double hn = horizontal.norm();
   if (hn > horizontal_max) horizontal *= horizontal_max / hn;

@@ -46,6 +46,32 @@ Mat3 Jacobian(const TetherState& q) {
   return j;
 }
 
+Mat3 JacobianAt(const Vec3& p) {
+  const double length = p.norm();
+  const double h = std::sqrt(p.x() * p.x() + p.z() * p.z());
+  const double sp = h > 0.0 ? p.x() / h : 0.0, cp = h > 0.0 ? p.z() / h : 1.0;
+  Mat3 j;
+  j.col(0) = length > 0.0 ? Vec3(p / length) : Vec3::UnitZ();
+  j.col(1) = Vec3(-p.y() * sp, h, -p.y() * cp);
+  j.col(2) = Vec3(h * cp, 0.0, -h * sp);
+  return j;
+}
+
+TetherBasis BasisRaised(const Vec3& p, double tangent_rise) {
+  const double h = std::sqrt(p.x() * p.x() + p.z() * p.z());
+  const double up = p.y() + tangent_rise * h, r = std::sqrt(up * up + h * h);
+  TetherTrig t;
+  if (r > 0.0) {
+    t.st = up / r;
+    t.ct = h / r;
+  }
+  if (h > 0.0) {
+    t.sp = p.x() / h;
+    t.cp = p.z() / h;
+  }
+  return Basis(t);
+}
+
 const char* ToString(JacobianStatus status) { return status == JacobianStatus::kRegular ? "regular" : "singular"; }
 
 namespace {

@@ -16,15 +16,15 @@ void TetherSensor::Reset(std::uint64_t seed, const TetherState& truth) {
   drift_rng_.Seed(DeriveSeed(seed, 2));
   noise_rng_.Seed(DeriveSeed(seed, 3));
   drift_.Start(drift_rng_);
-  last_good_ = SensorReading{0.0, truth};
+  last_good_ = SensorReading{0.0, truth, ToCartesian(truth)};
 }
 
 SensorReading TetherSensor::Read(double time_s, double length_m, const TetherBasis& b) {
   if (fault_ != SensorFault::kNone && time_s >= fault_time_s_) {
     // A frozen sensor still arrives on time; only its values stop changing.
-    if (fault_ == SensorFault::kFrozen) return SensorReading{time_s, last_good_.tether};
+    if (fault_ == SensorFault::kFrozen) return SensorReading{time_s, last_good_.tether, last_good_.believed};
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    return SensorReading{time_s, TetherState{nan, nan, nan}};
+    return SensorReading{time_s, TetherState{nan, nan, nan}, Vec3(nan, nan, nan)};
   }
   // The tether direction with isotropic angular noise: a tangential perturbation of the unit
   // vector, so the azimuth's error grows like 1/cos(theta) and vanishes into noise at the apex.
@@ -33,7 +33,7 @@ SensorReading TetherSensor::Read(double time_s, double length_m, const TetherBas
   const double length = length_m + length_sigma_m_ * noise_rng_.StandardNormal();
   // The localiser's residual error is a slowly drifting offset of the believed position.
   const Vec3 believed = length * direction + drift_.value();
-  SensorReading reading{time_s, ToTether(believed).state};
+  SensorReading reading{time_s, ToTether(believed).state, believed};
   last_good_ = reading;
   return reading;
 }

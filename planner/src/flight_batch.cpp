@@ -34,6 +34,9 @@ std::vector<FlownFlight> FlyBatch(const FlightBatch& batch) {
     planned_edges[p] = PlannedEdges(*plan.waypoints, *plan.scene, options[p].contact_edges.get());
   }
   // Each plan's executor, made once for all its flights (each flight flies a copy).
+  // A flight whose samples are dropped logs no tether state: nothing but a kept trajectory reads it.
+  std::vector<control::FlightOptions> dropping(options);
+  for (control::FlightOptions& o : dropping) o.log_tether_state = false;
   std::vector<control::Executor> executors;
   for (std::size_t p = 0; p < options.size() && !batch.flights.empty(); ++p)
     executors.push_back(control::PreparedExecutor(*batch.plans[p].waypoints, options[p]));
@@ -48,8 +51,8 @@ std::vector<FlownFlight> FlyBatch(const FlightBatch& batch) {
         thread_local std::vector<control::FlightSample> storage;
         o.record.samples = std::move(storage);
         control::FlyInto(executors[static_cast<std::size_t>(f.plan)], *plan.waypoints,
-                         batch.plants[static_cast<std::size_t>(f.plant)], options[static_cast<std::size_t>(f.plan)],
-                         f.seed, o.record);
+                         batch.plants[static_cast<std::size_t>(f.plant)],
+                         (f.keep_samples ? options : dropping)[static_cast<std::size_t>(f.plan)], f.seed, o.record);
         if (plan.scene) {
           // Judged on the ground truth; a trial that touched an obstacle ends there, `collision`.
           o.safety = AssessFlight(o.record, *plan.scene, planned_edges[static_cast<std::size_t>(f.plan)]);

@@ -105,6 +105,45 @@ TEST(Jacobian, Eq6TermByTerm) {
   EXPECT_LE((Jacobian(q) - expected).norm(), 1e-14);
 }
 
+// The angle-free forms the dynamic plant's flight controller and localiser use at 100 Hz.
+TEST(Jacobian, AtACartesianPointItIsEq6AtThatPointsTetherState) {
+  Rng rng(kSeed + 4);
+  for (int i = 0; i < 100000; ++i) {
+    const TetherState q = RandomState(rng, 0.5 * kPi - 1e-9);
+    const Mat3 j = JacobianAt(ToCartesian(q));
+    ASSERT_LE((j - Jacobian(q)).norm(), 1e-12 * std::max(1.0, q.length)) << "seed " << kSeed + 4 << " i " << i;
+  }
+  // Above the reel the azimuth is ToTether's 0; at the origin the radial direction is q = 0's.
+  const Mat3 up = JacobianAt(Vec3(0.0, 2.0, 0.0));
+  EXPECT_LE((up - Jacobian(ToTether(Vec3(0.0, 2.0, 0.0)).state)).norm(), 1e-15);
+  EXPECT_TRUE(up.allFinite());
+  const Mat3 origin = JacobianAt(Vec3::Zero());
+  EXPECT_EQ(Vec3(origin.col(0)), Vec3::UnitZ());
+  EXPECT_EQ(Vec3(origin.col(1)), Vec3::Zero());
+  EXPECT_EQ(Vec3(origin.col(2)), Vec3::Zero());
+}
+
+TEST(Basis, RaisedIsTheBasisOfTheElevationWhoseTangentIsRaised) {
+  Rng rng(kSeed + 5);
+  auto near = [](const TetherBasis& a, const TetherBasis& b, double tol) {
+    return (a.radial - b.radial).norm() <= tol && (a.elevation - b.elevation).norm() <= tol &&
+           (a.azimuth - b.azimuth).norm() <= tol;
+  };
+  for (int i = 0; i < 100000; ++i) {
+    const TetherState q = RandomState(rng);
+    const double rise = -3.0 + 6.0 * rng.Uniform01();
+    const TetherState raised{q.length, std::atan(std::tan(q.elevation) + rise), q.azimuth};
+    ASSERT_TRUE(near(BasisRaised(ToCartesian(q), rise), Basis(raised), 1e-12)) << "seed " << kSeed + 5 << " i " << i;
+    ASSERT_TRUE(near(BasisRaised(ToCartesian(q), 0.0), Basis(q), 1e-12)) << i;
+  }
+  // A vanishing tension's slope: the tangent hangs straight down from the airframe (90 deg), finite.
+  const TetherBasis hanging = BasisRaised(Vec3(3.0, 1.0, 4.0), 1e11);
+  EXPECT_TRUE(near(hanging, Basis(TetherState{1.0, 0.5 * kPi, std::atan2(3.0, 4.0)}), 1e-10));
+  // Above the reel and at the origin: ToTether's states there.
+  EXPECT_TRUE(near(BasisRaised(Vec3(0.0, 2.0, 0.0), 0.7), Basis(TetherState{2.0, 0.5 * kPi, 0.0}), 1e-15));
+  EXPECT_TRUE(near(BasisRaised(Vec3::Zero(), 0.7), Basis(TetherState{}), 0.0));
+}
+
 TEST(Jacobian, InverseTimesJacobianIsIdentityAwayFromSingularities) {
   Rng rng(kSeed + 2);
   for (int i = 0; i < 10000; ++i) {

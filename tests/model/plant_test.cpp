@@ -10,7 +10,9 @@
 #include "alloc_counter.hpp"
 #include "same_flight.hpp"
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/random.hpp"
 #include "tetherplan/model/tether_chain.hpp"
+#include "tetherplan/model/tether_sensor.hpp"
 
 namespace tetherplan::model {
 namespace {
@@ -186,6 +188,36 @@ TEST(Plant, InjectedSensorFaults) {
   const SensorReading after = frozen.Sense();
   EXPECT_EQ(after.tether.length, before.tether.length);
   EXPECT_EQ(after.tether.azimuth, before.tether.azimuth);
+}
+
+// The reading's Cartesian form (what the dynamic plant's flight controller fuses) is the position
+// its angles say, with every fault as the angles have it.
+TEST(TetherSensorReading, ItsBelievedPositionIsEquationOneOfItsAnglesUnderNoiseDriftAndFaults) {
+  PlantParams params;
+  params.direction_noise_std_deg = 2.0;
+  params.localisation_drift_std_m = 0.3;
+  Rng rng(20261224);
+  TetherSensor sensor;
+  sensor.Configure(params, 0.01);
+  sensor.Reset(7, TetherState{2.0, 0.3, 0.1});
+  for (int i = 0; i < 20000; ++i) {
+    const TetherState seen{1.0, -0.2 + 1.7 * rng.Uniform01(), -kPi + 2.0 * kPi * rng.Uniform01()};
+    const double length = 0.5 + 44.0 * rng.Uniform01();
+    const SensorReading r = sensor.Read(0.01 * i, length, seen);
+    ASSERT_LE((ToCartesian(r.tether) - r.believed).norm(), 1e-12 * std::max(1.0, r.tether.length)) << i;
+    sensor.AdvanceDrift();
+  }
+  params.sensor_fault = SensorFault::kFrozen;
+  params.sensor_fault_time_s = 1.0;
+  sensor.Configure(params, 0.01);
+  const SensorReading last = sensor.Read(0.5, 3.0, TetherState{1.0, 0.4, 0.2});
+  const SensorReading frozen = sensor.Read(1.5, 9.0, TetherState{1.0, 0.1, -1.0});
+  EXPECT_EQ(frozen.believed, last.believed);
+  EXPECT_EQ(frozen.tether.length, last.tether.length);
+  params.sensor_fault = SensorFault::kNonFinite;
+  sensor.Configure(params, 0.01);
+  const SensorReading lost = sensor.Read(1.5, 3.0, TetherState{1.0, 0.4, 0.2});
+  EXPECT_TRUE(std::isnan(lost.believed.x()) && std::isnan(lost.believed.y()) && std::isnan(lost.believed.z()));
 }
 
 TEST(Plant, StepAndSenseAllocateNothing) {

@@ -126,6 +126,32 @@ TEST(FlyBatch, ObserveSeesTheSamplesThatAreNotKept) {
   EXPECT_TRUE(flown[1].record.samples.empty());
 }
 
+// A flight whose samples are dropped does not log their tether states (nothing reads them), and
+// flies the bits of the same flight kept whole; a kept one has them, in both plants.
+TEST(FlyBatch, KeptSamplesCarryTheTetherStateAndDroppedOnesFlyTheSameFlight) {
+  for (const model::PlantModel kind : {model::PlantModel::kKinematic, model::PlantModel::kDynamic}) {
+    Fixture fx;
+    for (model::PlantParams& p : fx.batch.plants) p.model = kind;
+    fx.batch.flights = TrialsOverBand(0, 1, 1, 11, 0x100);
+    fx.batch.flights.push_back(fx.batch.flights.front());
+    fx.batch.flights.front().keep_samples = true;
+    std::vector<double> dropped_lengths;
+    fx.batch.observe = [&](int i, const FlownFlight& f) {
+      if (i == 1)
+        for (const control::FlightSample& s : f.record.samples) dropped_lengths.push_back(s.tether.length);
+    };
+    const std::vector<FlownFlight> flown = FlyBatch(fx.batch);
+    EXPECT_TRUE(SameBytes(flown[0].metrics, flown[1].metrics)) << static_cast<int>(kind);
+    const std::vector<control::FlightSample>& kept = flown[0].record.samples;
+    ASSERT_EQ(kept.size(), dropped_lengths.size());
+    for (const control::FlightSample& s : kept) {
+      ASSERT_GT(s.tether.length, 0.5) << s.t_s;
+      ASSERT_NEAR(s.tether.length, (s.position - s.reel).norm(), 1e-9) << s.t_s;
+    }
+    for (double l : dropped_lengths) ASSERT_EQ(l, 0.0);
+  }
+}
+
 TEST(FlyBatch, TheExecutorIsToldThePlantNotTheOneFlown) {
   // A plant slower than the one the executor is told: its commands saturate the plant, not the
   // executor's own limits, so the told plant changes the flight.

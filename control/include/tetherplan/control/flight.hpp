@@ -21,6 +21,10 @@ const char* ToString(TrialStatus s);
 struct FlightOptions {
   ExecutorOptions executor;
   double log_rate_hz = 120.0;
+  // Whether each sample logs the ground-truth tether state (FlightSample::tether): a conversion
+  // to angles at every sample, which nothing but the kept trajectories reads (a batch's flights
+  // whose samples are dropped leave it out; docs/performance.md).
+  bool log_tether_state = true;
   // The time limit: timeout_factor * (path length / mean speed) + timeout_margin_s.
   double timeout_factor = 3.0;
   double timeout_margin_s = 15.0;

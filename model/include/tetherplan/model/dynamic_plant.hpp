@@ -124,13 +124,13 @@ class DynamicPlant final : public Plant {
   double ChordLength() const;
   void FlightController();
   // The tether's direction at the airframe as the localiser has corrected it.
-  TetherState Seen() const;
+  TetherBasis Seen() const;
   // ChordLength() and Seen() of this physics step, computed once: the executor's reading and the
   // flight controller's at the slow tick that follows it see the same state.
   struct Sighting {
     std::int64_t step = -1;  // the step_count_ they are for (-1: none)
     double chord_length = 0.0;
-    TetherState seen;
+    TetherBasis seen = Basis(TetherTrig{});  // of the state 0 until the first sighting
   };
   const Sighting& Sighted();
   Sighting sighting_;
@@ -141,6 +141,7 @@ class DynamicPlant final : public Plant {
   static constexpr int kSlowDivider = 10;
   double slow_dt_ = 1e-2;
   double drag_coefficient_ = 0.0;  // 0.5 rho C_d A
+  double tan_tilt_ = 0.0;          // of the tilt limit
   double max_catenary_stiffness_ = 0.0;
   struct StepConstants {  // the physics step's divisors, inverted once (the constructor)
     double inverse_dt = 1e3, attitude_gain = 0.0, motor_gain = 0.0, dt_over_mass = 0.0, dt_over_drum = 0.0;

@@ -75,6 +75,20 @@ inline TetherBasis Basis(const TetherTrig& t) {
   return {Vec3(t.ct * t.sp, t.st, t.ct * t.cp), Vec3(-t.st * t.sp, t.ct, -t.st * t.cp), Vec3(t.cp, 0.0, -t.sp)};
 }
 
+// Eq. 6 at a Cartesian point p = ToCartesian(q), without an angle: with h = hypot(x, z) the
+// columns are e_L = p / L, L e_theta = (-y x / h, h, -y z / h) and L cos(theta) e_phi = (z, 0, -x)
+// (written h (x / h) and h (z / h)); above the reel the azimuth is ToTether's 0 (L e_theta =
+// (0, 0, -y), the last column 0), at the origin e_L = (0, 0, 1) and the others 0.  For a caller at
+// a high rate that starts from a position (the dynamic plant's flight controller): two square
+// roots and a few divisions instead of ToTether's arctangents and Basis's sines and cosines.
+Mat3 JacobianAt(const Vec3& p_reel);
+
+// The basis of the direction of p with the tangent of its elevation raised by `tangent_rise` and
+// its azimuth kept: Basis(q) for tan(q.elevation) = y / hypot(x, z) + tangent_rise, without an
+// angle (the corrected tether direction of a catenary, whose tangent is steeper than its chord by
+// a slope).  Above the reel the azimuth is 0; at the origin the basis of q = 0.
+TetherBasis BasisRaised(const Vec3& p_reel, double tangent_rise);
+
 enum class JacobianStatus {
   kRegular,   // the inverse is exact
   kSingular,  // L or cos(theta) below the guard: the inverse used the guarded value instead

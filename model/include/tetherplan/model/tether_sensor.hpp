@@ -18,6 +18,9 @@ namespace tetherplan::model {
 struct SensorReading {
   double time_s = 0.0;
   TetherState tether;  // may be non-finite under an injected fault
+  // The same reading as the localiser's position about the reel (Eq. 1 of `tether`, before its
+  // conversion to angles): for a consumer in Cartesian space (the dynamic plant's flight controller).
+  Vec3 believed = Vec3::Zero();
 };
 
 class TetherSensor {

@@ -66,7 +66,8 @@ struct FlightBatch {
   std::function<void(int, int)> progress;
   // observe(i, flown) in the worker that flew flight i, after its metrics and judgement and before
   // its samples are dropped: for callers that read more from the samples than the metrics, or
-  // that stream results out.  Calls come from several threads at once.
+  // that stream results out.  Calls come from several threads at once.  A flight whose samples
+  // are not kept logs no ground-truth tether state (FlightSample::tether) in them.
   std::function<void(int, const FlownFlight&)> observe;
 };
 
