@@ -117,9 +117,20 @@ std::string CalibrationCampaign::ToJson() const {
   n["batch"] = network.batch;
   n["learning_rate"] = network.learning_rate;
   n["weight_decay"] = network.weight_decay;
+  if (averaged != Averaged::kNone) n["average"] = averaged == Averaged::kPosition ? "position" : "both";
   j["network"] = n;
   return j.dump(1);
 }
+
+namespace {
+CalibrationCampaign::Averaged ParseAveraged(const Json& v, const std::string& source) {
+  const std::string a = v.is_string() ? v.get<std::string>() : std::string();
+  if (a == "none") return CalibrationCampaign::Averaged::kNone;
+  if (a == "position") return CalibrationCampaign::Averaged::kPosition;
+  if (a != "both") Bad(source, "key \"network.average\" must be \"none\", \"position\" or \"both\"");
+  return CalibrationCampaign::Averaged::kBoth;
+}
+}  // namespace
 
 CalibrationCampaign ParseCalibrationCampaign(const std::string& text, const std::string& source) {
   const Json j = model::ParseJsonDocument<Json>(text, source);
@@ -179,7 +190,7 @@ CalibrationCampaign ParseCalibrationCampaign(const std::string& text, const std:
   if (j.contains("network")) {
     const Json& n = j["network"];
     if (!n.is_object()) Bad(source, "key \"network\" must be an object");
-    model::OnlyKeys(n, {"hidden", "epochs", "batch", "learning_rate", "weight_decay"}, source, "network.");
+    model::OnlyKeys(n, {"hidden", "epochs", "batch", "learning_rate", "weight_decay", "average"}, source, "network.");
     for (const char* key : {"hidden", "epochs", "batch"})
       if (n.contains(key) && !n[key].is_number_integer())
         Bad(source, std::string("key \"network.") + key + "\" must be an integer");
@@ -188,6 +199,7 @@ CalibrationCampaign ParseCalibrationCampaign(const std::string& text, const std:
     c.network.batch = n.value("batch", c.network.batch);
     c.network.learning_rate = number(n, "learning_rate", c.network.learning_rate);
     c.network.weight_decay = number(n, "weight_decay", c.network.weight_decay);
+    if (n.contains("average")) c.averaged = ParseAveraged(n["average"], source);
   }
   c.network.seed = c.seed;
   const std::string why = c.Validate();
@@ -441,6 +453,12 @@ CalibrationRows BuildRows(const CalibrationCampaign& c, const std::vector<LegOut
   return out;
 }
 
+// Whether network k (0 the velocity legs', 1 the position legs') is fitted with averaging.
+bool Averages(const CalibrationCampaign& c, int k) {
+  return c.averaged == CalibrationCampaign::Averaged::kBoth ||
+         (c.averaged == CalibrationCampaign::Averaged::kPosition && k == 1);
+}
+
 // The weights make the fit least squares in the relative error of a flight's J (the benchmark's
 // measure), a studio path counting as much as a 30 m one: a row's weight is its share of its
 // flight's length over the square of its flight's J.  That J must not be the measured one: a
@@ -457,6 +475,7 @@ void SetWeights(const CalibrationCampaign& c, CalibrationRows& data) {
   control::ParallelFor(2, [&](int k) {
     planner::TrainingOptions pass = first_pass;
     pass.seed = c.seed + static_cast<std::uint64_t>(k);
+    pass.average = Averages(c, k);
     first_nets[k] = planner::TrainLegNetwork(data.sets[k], pass);
   });
   std::vector<double> group_j(data.group_length.size(), 0.0);
@@ -492,6 +511,7 @@ CalibrationFit FitCalibration(const CalibrationCampaign& c, std::vector<LegOutco
   control::ParallelFor(2, [&](int k) {
     planner::TrainingOptions options = c.network;
     options.seed = c.seed + static_cast<std::uint64_t>(k);
+    options.average = Averages(c, k);
     (k == 0 ? m.velocity : m.position) =
         planner::TrainLegNetwork(data.sets[k], options, k == 0 ? &fit.velocity : &fit.position);
   });

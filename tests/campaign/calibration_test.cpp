@@ -96,6 +96,8 @@ TEST(Calibration, TheCampaignFileSaysWhatIsWrong) {
             "cal.json: band [1.2, 1.6] must satisfy 0.1 <= min <= 1 <= max <= 10");
   EXPECT_EQ(why("{\"calibration\": \"kinematic\", \"network\": {\"hidden\": 0}}"),
             "cal.json: hidden units 0 must be within [1, 1024]");
+  EXPECT_EQ(why("{\"calibration\": \"kinematic\", \"network\": {\"average\": true}}"),
+            "cal.json: key \"network.average\" must be \"none\", \"position\" or \"both\"");
   EXPECT_EQ(why("{\"calibration\": \"dynamic\", \"plant\": {\"model\": \"kinematic\"}}"),
             "cal.json: key \"plant\": its model is not the campaign's \"dynamic\"");
   EXPECT_EQ(why("{\"calibration\": \"kinematic\"").rfind("cal.json:1: invalid JSON", 0), 0u);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "tetherplan/model/error.hpp"
 #include "tetherplan/model/random.hpp"
@@ -86,20 +87,30 @@ TEST(LegNetwork, GradientAndHessianMatchFiniteDifferences) {
   }
 }
 
-TEST(LegNetwork, LearnsASmoothFunctionAndIsDeterministic) {
-  // y0 = sin(x0) + x1^2, y1 = x0 x1; y1 missing on a third of the rows.
+// Rows over (a, b) in [-2, 2] x [-1, 1], every tenth held out; `targets` appends row r's outputs
+// and their masks (drawing any noise from the same stream).
+TrainingSet TwoInputRows(int outputs, int rows, std::uint64_t seed,
+                         const std::function<void(TrainingSet&, int, double, double, model::Rng&)>& targets) {
   TrainingSet set;
   set.inputs = 2;
-  set.outputs = 2;
-  model::Rng rng(3);
-  for (int r = 0; r < 4000; ++r) {
+  set.outputs = outputs;
+  model::Rng rng(seed);
+  for (int r = 0; r < rows; ++r) {
     const double a = -2 + 4 * rng.Uniform01(), b = -1 + 2 * rng.Uniform01();
     set.x.insert(set.x.end(), {a, b});
-    set.y.insert(set.y.end(), {std::sin(a) + b * b, a * b});
-    set.mask.insert(set.mask.end(), {1, static_cast<unsigned char>(r % 3 != 0)});
+    targets(set, r, a, b, rng);
     set.weight.push_back(1.0);
     set.held_out.push_back(r % 10 == 9);
   }
+  return set;
+}
+
+TEST(LegNetwork, LearnsASmoothFunctionAndIsDeterministic) {
+  // y0 = sin(x0) + x1^2, y1 = x0 x1; y1 missing on a third of the rows.
+  TrainingSet set = TwoInputRows(2, 4000, 3, [](TrainingSet& t, int r, double a, double b, model::Rng&) {
+    t.y.insert(t.y.end(), {std::sin(a) + b * b, a * b});
+    t.mask.insert(t.mask.end(), {1, static_cast<unsigned char>(r % 3 != 0)});
+  });
   TrainingOptions options;
   options.hidden = 16;
   options.epochs = 40;
@@ -116,6 +127,43 @@ TEST(LegNetwork, LearnsASmoothFunctionAndIsDeterministic) {
   set.x[5] = std::nan("");
   options.hidden = 4;
   EXPECT_THROW(TrainLegNetwork(set, options), Error);
+}
+
+// Polyak averaging over the last third's steps: on noisy rows, with a step large enough for Adam
+// to wander, the averaged network lies nearer the noise-free function than the last step's does;
+// and it is deterministic.
+TEST(LegNetwork, AveragingTheLastThirdsStepsSmoothsTheWanderOfTheLastSteps) {
+  auto truth = [](double a, double b) { return std::sin(a) + b * b; };
+  const TrainingSet set = TwoInputRows(1, 6000, 11, [&](TrainingSet& t, int, double a, double b, model::Rng& rng) {
+    t.y.push_back(truth(a, b) + 0.3 * rng.StandardNormal());
+    t.mask.push_back(1);
+  });
+  TrainingOptions options;
+  options.hidden = 16;
+  options.epochs = 12;
+  options.batch = 16;
+  options.learning_rate = 0.01;
+  auto error = [&](const LegNetwork& net) {
+    double sum = 0.0;
+    int n = 0;
+    for (double a = -1.9; a <= 1.9; a += 0.1)
+      for (double b = -0.95; b <= 0.95; b += 0.1) {
+        const double x[2] = {a, b};
+        double y[1];
+        net.Evaluate(x, y);
+        sum += (y[0] - truth(a, b)) * (y[0] - truth(a, b));
+        ++n;
+      }
+    return std::sqrt(sum / n);
+  };
+  const LegNetwork plain = TrainLegNetwork(set, options);
+  options.average = true;
+  const LegNetwork averaged = TrainLegNetwork(set, options);
+  const LegNetwork again = TrainLegNetwork(set, options);
+  EXPECT_EQ(averaged.w1, again.w1);
+  EXPECT_EQ(averaged.w2, again.w2);
+  EXPECT_NE(averaged.w1, plain.w1);
+  EXPECT_LT(error(averaged), error(plain)) << "plain " << error(plain) << " averaged " << error(averaged);
 }
 
 PlantAwareModel RandomModel(model::Rng& rng) {

@@ -411,6 +411,8 @@ LegNetwork TrainLegNetwork(const TrainingSet& set, const TrainingOptions& option
   Trainer trainer(set, net, train);
   std::vector<std::size_t> order = train;
   LegNetwork best = net;
+  LegNetwork mean;    // the running mean of the last third's steps (options.average)
+  long averaged = 0;  // steps in it
   double best_loss = 1e300;
   int best_epoch = 0;
   std::vector<double> rms;
@@ -420,10 +422,24 @@ LegNetwork TrainLegNetwork(const TrainingSet& set, const TrainingOptions& option
       std::swap(order[i - 1], order[j]);
     }
     // Adam's step, cut to 0.3 of itself over the last third of the epochs.
-    const double lr = options.learning_rate * (3 * epoch > 2 * options.epochs ? 0.3 : 1.0);
-    for (std::size_t start = 0; start < order.size(); start += static_cast<std::size_t>(options.batch))
+    const bool last_third = 3 * epoch > 2 * options.epochs;
+    const double lr = options.learning_rate * (last_third ? 0.3 : 1.0);
+    const bool averaging = options.average && last_third;
+    for (std::size_t start = 0; start < order.size(); start += static_cast<std::size_t>(options.batch)) {
       trainer.Step(order, start, std::min(order.size(), start + static_cast<std::size_t>(options.batch)), lr,
                    options.weight_decay);
+      if (averaging) {
+        if (averaged == 0) mean = net;
+        const double f = 1.0 / static_cast<double>(++averaged);
+        mean.w1 += f * (net.w1 - mean.w1);
+        mean.b1 += f * (net.b1 - mean.b1);
+        mean.w2 += f * (net.w2 - mean.w2);
+        mean.b2 += f * (net.b2 - mean.b2);
+      }
+    }
+    // The epoch's network for the held-out choice: the running mean while averaging (the
+    // trainer reads `net`, so the mean takes its place for the measurement and gives it back).
+    if (averaging) std::swap(net, mean);
     const double loss = trainer.Errors(held.empty() ? train : held, rms);
     if (!std::isfinite(loss)) throw Error(ErrorKind::kInternal, "training: the loss became non-finite");
     if (loss < best_loss) {
@@ -431,6 +447,7 @@ LegNetwork TrainLegNetwork(const TrainingSet& set, const TrainingOptions& option
       best = net;
       best_epoch = epoch;
     }
+    if (averaging) std::swap(net, mean);
   }
   if (summary) {
     summary->epochs_run = options.epochs;

@@ -35,6 +35,9 @@ struct CalibrationCampaign {
   std::uint64_t seed = 1;
   int held_out_every = 20;         // flights f with f % this == this - 1 are the held-out rows
   planner::TrainingOptions network;
+  // Which networks are fitted with Polyak averaging (`"network": {"average": "position"}`; the
+  // velocity network's averaged fits flew worse, docs/optimizer.md): none, the position legs', both.
+  enum class Averaged { kNone, kPosition, kBoth } averaged = Averaged::kNone;
 
   std::string Validate() const;
   // The campaign's canonical JSON (what the model file records).

@@ -100,6 +100,10 @@ struct TrainingOptions {
   int batch = 256;
   double learning_rate = 3e-3;  // Adam's step, halved over the last third of the epochs
   double weight_decay = 1e-5;   // L2 on the weights (not the biases)
+  // Polyak averaging: over the last third's steps (the cut step) the running mean of the weights,
+  // not the weights of the last step, is the network each of those epochs offers for the
+  // held-out choice.  It smooths the wander of Adam's last steps (docs/optimizer.md).
+  bool average = false;
   std::uint64_t seed = 1;
 
   std::string Validate() const;
