@@ -271,8 +271,9 @@ void DynamicPlant::FlightController() {
   Vec3 v_ref = l_rate * j.col(0) + e_rate * j.col(1) + a_rate * j.col(2);
   const double speed = v_ref.norm();
   if (speed > d.max_speed_mps) v_ref *= d.max_speed_mps / speed;
+  // The estimated chord is Eq. 6's first column (from_reel / |from_reel|), where it is defined.
   const double l_est = from_reel.norm();
-  const Vec3 chord = l_est > 1e-9 ? Vec3(from_reel / l_est) : Vec3::UnitY();
+  const Vec3 chord = l_est > 1e-9 ? Vec3(j.col(0)) : Vec3::UnitY();
   // The tension the FC measures (the true one and the sensor's noise): the thrust compensates it,
   // and a tether that has lost most of it is going slack.
   const double measured = std::max(0.0, tension_ + d.tension_noise_std_n * imu_rng_.StandardNormal());
