@@ -247,15 +247,15 @@ void DynamicPlant::FlightController() {
   est_position_ += est_velocity_ * h + 0.5 * accel * h * h;
   est_velocity_ += accel * h;
   const Sighting& sighted = Sighted();
-  const SensorReading reading = sensor_.Read(time_s_, sighted.chord_length, sighted.seen);
-  if (std::isfinite(reading.tether.length) && std::isfinite(reading.tether.elevation) &&
-      std::isfinite(reading.tether.azimuth)) {
+  // The FC reads positions, never angles (ReadBelieved: the reading's believed position alone).
+  const Vec3 believed = sensor_.ReadBelieved(time_s_, sighted.chord_length, sighted.seen);
+  // The reading's length (Eq. 2's |p|): finite exactly when the whole reading is.
+  const double length = believed.norm();
+  if (std::isfinite(length)) {
     const double w = d.observer_bandwidth_radps;
     // About the frame it is told (contact flights): the reading's length less the length wrapped.
-    const double length = reading.tether.length;
-    const Vec3 about = frame_wrapped_m_ == 0.0 || !(length > 0.0)
-                           ? reading.believed
-                           : Vec3(reading.believed * ((length - frame_wrapped_m_) / length));
+    const Vec3 about =
+        frame_wrapped_m_ == 0.0 || !(length > 0.0) ? believed : Vec3(believed * ((length - frame_wrapped_m_) / length));
     const Vec3 innovation = frame_reel_ + about - est_position_;
     est_position_ += (2.0 * kObserverDamping * w * h) * innovation;
     est_velocity_ += (w * w * h) * innovation;

@@ -17,14 +17,15 @@ void TetherSensor::Reset(std::uint64_t seed, const TetherState& truth) {
   noise_rng_.Seed(DeriveSeed(seed, 3));
   drift_.Start(drift_rng_);
   last_good_ = SensorReading{0.0, truth, ToCartesian(truth)};
+  last_good_angles_ = true;
 }
 
-SensorReading TetherSensor::Read(double time_s, double length_m, const TetherBasis& b) {
+Vec3 TetherSensor::ReadBelieved(double time_s, double length_m, const TetherBasis& b) {
   if (fault_ != SensorFault::kNone && time_s >= fault_time_s_) {
     // A frozen sensor still arrives on time; only its values stop changing.
-    if (fault_ == SensorFault::kFrozen) return SensorReading{time_s, last_good_.tether, last_good_.believed};
+    if (fault_ == SensorFault::kFrozen) return last_good_.believed;
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    return SensorReading{time_s, TetherState{nan, nan, nan}, Vec3(nan, nan, nan)};
+    return Vec3(nan, nan, nan);
   }
   // The tether direction with isotropic angular noise: a tangential perturbation of the unit
   // vector, so the azimuth's error grows like 1/cos(theta) and vanishes into noise at the apex.
@@ -33,9 +34,25 @@ SensorReading TetherSensor::Read(double time_s, double length_m, const TetherBas
   const double length = length_m + length_sigma_m_ * noise_rng_.StandardNormal();
   // The localiser's residual error is a slowly drifting offset of the believed position.
   const Vec3 believed = length * direction + drift_.value();
-  SensorReading reading{time_s, ToTether(believed).state, believed};
-  last_good_ = reading;
-  return reading;
+  last_good_.time_s = time_s;
+  last_good_.believed = believed;
+  last_good_angles_ = false;
+  return believed;
+}
+
+SensorReading TetherSensor::Read(double time_s, double length_m, const TetherBasis& b) {
+  const Vec3 believed = ReadBelieved(time_s, length_m, b);
+  if (fault_ == SensorFault::kNonFinite && time_s >= fault_time_s_) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return SensorReading{time_s, TetherState{nan, nan, nan}, believed};
+  }
+  // The angles of the last good reading, when a reading without them (ReadBelieved) left them
+  // out: the same function of the same position, so the same bits as if taken then.
+  if (!last_good_angles_) {
+    last_good_.tether = ToTether(last_good_.believed).state;
+    last_good_angles_ = true;
+  }
+  return SensorReading{time_s, last_good_.tether, last_good_.believed};
 }
 
 }  // namespace tetherplan::model

@@ -220,6 +220,50 @@ TEST(TetherSensorReading, ItsBelievedPositionIsEquationOneOfItsAnglesUnderNoiseD
   EXPECT_TRUE(std::isnan(lost.believed.x()) && std::isnan(lost.believed.y()) && std::isnan(lost.believed.z()));
 }
 
+// The dynamic flight controller reads the believed position alone (ReadBelieved): the same noise
+// draws and the same bits as a full reading's, and a frozen sensor repeats the angles of the last
+// good reading whichever way it was read (taken from its position when asked, not before).
+TEST(TetherSensorReading, TheBelievedPositionAloneIsTheFullReadingsWithoutItsAngles) {
+  PlantParams params;
+  params.direction_noise_std_deg = 2.0;
+  params.length_noise_std_m = 0.05;
+  params.localisation_drift_std_m = 0.3;
+  params.sensor_fault = SensorFault::kFrozen;
+  params.sensor_fault_time_s = 20.0;  // the last good reading, at 19.99 s, one without its angles
+  Rng rng(20261225);
+  TetherSensor full, alone;
+  for (TetherSensor* s : {&full, &alone}) {
+    s->Configure(params, 0.01);
+    s->Reset(11, TetherState{2.0, 0.3, 0.1});
+  }
+  auto same = [](const TetherState& a, const TetherState& b) {
+    return a.length == b.length && a.elevation == b.elevation && a.azimuth == b.azimuth;
+  };
+  Vec3 last_good = Vec3::Zero();
+  for (int i = 0; i < 3000; ++i) {
+    const TetherState seen{1.0, -0.2 + 1.7 * rng.Uniform01(), -kPi + 2.0 * kPi * rng.Uniform01()};
+    const double length = 0.5 + 44.0 * rng.Uniform01();
+    const double t = 0.01 * i;
+    const SensorReading r = full.Read(t, length, seen);
+    // Every third reading of the other sensor is a full one too: the two may be mixed.
+    const Vec3 b = i % 3 == 0 ? alone.Read(t, length, seen).believed : alone.ReadBelieved(t, length, Basis(seen));
+    ASSERT_EQ(r.believed, b) << i;
+    if (t < params.sensor_fault_time_s) {
+      ASSERT_TRUE(same(r.tether, ToTether(r.believed).state)) << i;
+      last_good = b;
+    } else {
+      // Frozen: the angles of the last good reading (taken without them), Eq. 2 of its position.
+      ASSERT_TRUE(same(alone.Read(t, length, seen).tether, ToTether(last_good).state)) << i;
+      ASSERT_TRUE(same(r.tether, ToTether(last_good).state)) << i;
+    }
+    full.AdvanceDrift();
+    alone.AdvanceDrift();
+  }
+  params.sensor_fault = SensorFault::kNonFinite;
+  alone.Configure(params, 0.01);
+  EXPECT_FALSE(std::isfinite(alone.ReadBelieved(31.0, 3.0, Basis(TetherState{1.0, 0.4, 0.2})).norm()));
+}
+
 TEST(Plant, StepAndSenseAllocateNothing) {
   KinematicPlant plant{PlantParams{}};
   plant.Reset({2.0, 0.3, 0.0}, 0);

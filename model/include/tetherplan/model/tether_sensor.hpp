@@ -39,6 +39,10 @@ class TetherSensor {
   }
   // The same from the seen direction's basis (Basis(seen)), for a caller that has it at hand.
   SensorReading Read(double time_s, double length_m, const TetherBasis& seen);
+  // The same reading's believed position alone (SensorReading::believed, the same noise draws):
+  // for a consumer in Cartesian space, which would otherwise pay for angles it never reads.  A
+  // reading is finite exactly when its believed position's norm is (Eq. 2 of a finite point is).
+  Vec3 ReadBelieved(double time_s, double length_m, const TetherBasis& seen);
 
   const Vec3& drift_m() const { return drift_.value(); }
 
@@ -49,6 +53,7 @@ class TetherSensor {
   OuProcess3 drift_;
   Rng drift_rng_, noise_rng_;
   SensorReading last_good_;
+  bool last_good_angles_ = true;  // false: last_good_.tether not yet taken from last_good_.believed
 };
 
 }  // namespace tetherplan::model
