@@ -462,12 +462,56 @@ TEST(MakePlan, VerificationFliesTheNeighboursAndNoPlanTwice) {
       EXPECT_GT(c.waypoints, n);
     } else if (c.name == "optimized:sparser") {
       EXPECT_LT(c.waypoints, n);
-    } else if (c.name.rfind("optimized:", 0) == 0) {
+    } else if (c.name.rfind("optimized:", 0) == 0 && c.name.find('+') == std::string::npos) {
       EXPECT_EQ(c.waypoints, n) << c.name;
     }
   }
   EXPECT_EQ(s.candidates[s.chosen].name, result.plan.selected);
   EXPECT_NE(s.BriefReport().find("uniform:1.5 = uniform:3"), std::string::npos) << s.BriefReport();
+}
+
+// Issue 21, item 4: the verification searches in flight round the first round's leader (its
+// neighbours, named after it), and steps only where the pairing says a neighbour beats it by more
+// than its noise.  Path 2 as `plan` makes it (its detour round the cone): the first round's leader
+// is a uniform plan, and two steps from it are kept.  A search that never steps writes the plan
+// without the search, byte for byte: the neighbours it flew are listed, never chosen.
+TEST(MakePlan, TheFlightsSearchRoundTheLeaderAndStepOnlyOnAPairedWin) {
+  PlanRequest r;
+  r.path = {{1.06, 1.5, 1.06}, {-1.06, 1.5, -1.06}};
+  r.safety.trials = 0;
+  const PlanResult searched = MakePlan(r);
+  const OptimizerSummary& s = searched.optimizer;
+  std::vector<std::string> names;
+  int first_round = s.candidates.front().trials;
+  for (const VerifiedCandidate& c : s.candidates) first_round = std::min(first_round, c.trials);
+  for (const VerifiedCandidate& c : s.candidates) {
+    const std::size_t plus = c.name.rfind('+');
+    // A search candidate's parent is listed before it; it flew the first round's trials, and a
+    // finalist's twice as many again.
+    if (plus != std::string::npos) {
+      EXPECT_NE(std::find(names.begin(), names.end(), c.name.substr(0, plus)), names.end()) << c.name;
+      EXPECT_TRUE(c.trials == first_round || c.trials == 3 * first_round) << c.name << " " << c.trials;
+    }
+    EXPECT_EQ(std::find(names.begin(), names.end(), c.name), names.end()) << c.name << " listed twice";
+    names.push_back(c.name);
+  }
+  EXPECT_EQ(searched.plan.selected, "uniform:0.2+faster+faster") << s.BriefReport();
+  EXPECT_EQ(s.candidates[s.chosen].name, searched.plan.selected);
+
+  r.optimizer.search_rounds = 0;
+  const PlanResult plain = MakePlan(r);
+  for (const VerifiedCandidate& c : plain.optimizer.candidates) EXPECT_EQ(c.name.find('+'), std::string::npos);
+  EXPECT_EQ(plain.plan.selected.find('+'), std::string::npos);
+  r.optimizer.search_rounds = 2;
+  r.optimizer.search_step_standard_errors = 100.0;
+  const PlanResult never = MakePlan(r);
+  EXPECT_GT(never.optimizer.candidates.size(), plain.optimizer.candidates.size());
+  EXPECT_EQ(PlanToJson(never.plan), PlanToJson(plain.plan));
+  r.optimizer.search_step_standard_errors = -1.0;
+  EXPECT_NE(r.optimizer.Validate().find("search_step_standard_errors -1 must be within [0, 100]"), std::string::npos);
+  r.optimizer.search_step_standard_errors = 1.0;
+  r.optimizer.search_rounds = 11;
+  EXPECT_NE(r.optimizer.Validate().find("search_rounds 11 must be within [0, 10]"), std::string::npos);
 }
 
 // Issue 21: with the shipped plant-aware model the composite may fly path 2 over the reel as one

@@ -33,6 +33,10 @@ std::string OptimizerOptions::Validate() const {
        << ") must satisfy 1 <= min <= trials <= 10000";
   else if (!(std::isfinite(verification_budget_s) && verification_budget_s > 0.0))
     os << "verification_budget_s " << verification_budget_s << " must be finite and > 0";
+  else if (search_rounds < 0 || search_rounds > 10)
+    os << "search_rounds " << search_rounds << " must be within [0, 10]";
+  else if (!(search_step_standard_errors >= 0.0 && search_step_standard_errors <= 100.0))
+    os << "search_step_standard_errors " << search_step_standard_errors << " must be within [0, 100]";
   else if (finalists < 0 || finalists > 20)
     os << "finalists " << finalists << " must be within [0, 20]";
   else if (uniform_alternatives < 1 || uniform_alternatives > 5)
@@ -426,6 +430,20 @@ std::vector<LegChoice> Neighbour(const std::vector<LegGeometry>& legs, const std
   return out;
 }
 
+// The local search's candidates round a plan the flights rank first: its neighbours, named after
+// it ("uniform:1+faster", "optimized:sparser+wider").
+std::vector<Candidate> LeaderNeighbours(const OptimizerRequest& request, const Predictor& predictor,
+                                        const Candidate& leader) {
+  std::vector<Candidate> out;
+  for (const NeighbourStep& step : kNeighbours) {
+    const std::string suffix = std::string(step.name).substr(std::string("optimized:").size());
+    std::vector<LegChoice> c = Neighbour(*leader.legs, leader.choices, step, request.controller);
+    const double model_j = predictor.Plan(*leader.legs, c, request.smoothness_weight_m_per_deg).objective;
+    out.push_back({leader.name + "+" + suffix, std::move(c), model_j, leader.legs});
+  }
+  return out;
+}
+
 // The uniform plans the model ranks highest: uniform_alternatives densities, each also with
 // position legs for the composite.  They do not depend on the solve.
 std::vector<Candidate> UniformCandidates(const OptimizerRequest& request, const Calibration& cal,
@@ -501,23 +519,25 @@ void BuildCandidates(const OptimizerRequest& request, const Calibration& cal, st
 }
 
 // The paired difference of plans a and b, trial by trial on the flights both flew and completed
-// (common random numbers: the same plant and seed for each trial).
-void PairedDifference(const std::vector<control::TrialMetrics>& a, const std::vector<control::TrialMetrics>& b,
-                      OptimizerSummary& summary) {
+// (common random numbers: the same plant and seed for each trial): mean a - b, its standard error.
+struct Paired {
+  double difference = 0.0, standard_error = 0.0;
+  int trials = 0;
+};
+Paired Pair(const std::vector<control::TrialMetrics>& a, const std::vector<control::TrialMetrics>& b) {
   double sum = 0.0, sum2 = 0.0;
-  int n = 0;
+  Paired p;
   for (std::size_t t = 0; t < std::min(a.size(), b.size()); ++t) {
     if (!a[t].completed || !b[t].completed) continue;
     const double d = a[t].objective - b[t].objective;
     sum += d;
     sum2 += d * d;
-    ++n;
+    ++p.trials;
   }
-  summary.paired_trials = n;
-  if (n > 0) summary.paired_difference = sum / n;
-  if (n > 1)
-    summary.paired_standard_error =
-        std::sqrt(std::max(0.0, (sum2 - n * summary.paired_difference * summary.paired_difference) / (n - 1)) / n);
+  const double n = p.trials;
+  if (p.trials > 0) p.difference = sum / n;
+  if (p.trials > 1) p.standard_error = std::sqrt(std::max(0.0, (sum2 - n * p.difference * p.difference) / (n - 1)) / n);
+  return p;
 }
 
 // Flights already flown (FlyWhileSolving): waypoint lists and their first round, trials 0 ... trials - 1.
@@ -526,75 +546,159 @@ struct Flown {
   std::vector<std::vector<control::TrialMetrics>> metrics;
 };
 
-// Successive halving: every candidate flies `trials` trials (those of `early` already flown), the
-// best few fly `2 trials` more, and the choice is made on all of a finalist's trials (fewer chances
-// to keep a lucky plan).  Fills summary.candidates and returns the chosen index; the better of two
-// has more trials completed, then the lower mean J; the earlier wins a tie (the optimised plan
-// comes first).
-int Verify(const OptimizerRequest& request, const Calibration& cal, const std::vector<Candidate>& candidates,
-           const std::vector<control::WaypointList>& lists, const std::vector<std::vector<std::string>>& same_as,
-           int trials, const Flown& early, OptimizerSummary& summary) {
-  const double w = request.smoothness_weight_m_per_deg;
-  // The first round: each list's flights, taken from those already flown where it is one of
-  // them (the same trials and seeds: the same flights), the others flown in one batch.
-  std::vector<std::vector<control::TrialMetrics>> flown(lists.size());
-  std::vector<const control::WaypointList*> rest;
-  std::vector<std::size_t> rest_at;
-  for (std::size_t k = 0; k < lists.size(); ++k) {
-    std::size_t e = 0;
-    while (e < early.lists.size() && !SameWaypoints(early.lists[e], lists[k])) ++e;
-    if (e < early.lists.size()) {
-      flown[k] = early.metrics[e];
-    } else {
-      rest.push_back(&lists[k]);
-      rest_at.push_back(k);
-    }
-  }
-  if (!rest.empty()) {
-    std::vector<std::vector<control::TrialMetrics>> more = FlyOverBand(rest, request, cal, trials, w, 0);
-    for (std::size_t r = 0; r < rest.size(); ++r) flown[rest_at[r]] = std::move(more[r]);
-  }
-  auto summarise = [&](std::size_t k) {
-    VerifiedCandidate v = Summarise(candidates[k].name, lists[k], candidates[k].model_objective, flown[k], cal.band.size());
+// The verification's state: the candidates (with their waypoint lists and the names of those that
+// fly the same), their flights so far, and their ranking.
+struct Verification {
+  const OptimizerRequest& request;
+  const Calibration& cal;
+  const Predictor& predictor;
+  int trials;  // the first round's
+  std::vector<Candidate>& candidates;
+  std::vector<control::WaypointList>& lists;
+  std::vector<std::vector<std::string>>& same_as;
+  OptimizerSummary& summary;
+  std::vector<std::vector<control::TrialMetrics>> flown;
+  std::vector<int> order;  // the candidates that may be chosen, best first
+
+  VerifiedCandidate Summarise(std::size_t k) const {
+    VerifiedCandidate v =
+        internal::Summarise(candidates[k].name, lists[k], candidates[k].model_objective, flown[k], cal.band.size());
     v.same_as = same_as[k];
     return v;
-  };
-  for (std::size_t k = 0; k < candidates.size(); ++k) summary.candidates.push_back(summarise(k));
-  auto better = [&](int a, int b) {
+  }
+  // The better of two has more trials completed, then the lower mean J; the earlier wins a tie
+  // (the optimised plan comes first).
+  bool Better(int a, int b) const {
     const VerifiedCandidate &x = summary.candidates[a], &y = summary.candidates[b];
     if (x.completion_rate != y.completion_rate) return x.completion_rate > y.completion_rate;
     if (x.objective != y.objective) return x.objective < y.objective;
     return a < b;
-  };
-  std::vector<int> order(candidates.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
-  std::sort(order.begin(), order.end(), better);
-  const int finalists = std::min<int>(request.options.finalists, static_cast<int>(order.size()));
-  // The optimised plan is always a finalist when it completed as many trials as the leader: the
-  // first round's 12 trials cannot separate plans within a few per cent, and it is the plan the
-  // model argues for.  It is still kept only if it measures best on all of a finalist's trials.
-  if (finalists > 1 && candidates.front().name == "optimized") {
-    const auto at = std::find(order.begin(), order.end(), 0);
-    if (at - order.begin() >= finalists &&
-        summary.candidates[0].completion_rate == summary.candidates[static_cast<std::size_t>(order.front())].completion_rate)
-      std::rotate(order.begin() + (finalists - 1), at, at + 1);
   }
-  if (finalists > 1) {
+  void Rank(std::size_t count) {
+    std::sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(count),
+              [this](int a, int b) { return Better(a, b); });
+  }
+  std::vector<std::vector<control::TrialMetrics>> Fly(const std::vector<const control::WaypointList*>& l, int count,
+                                                      int first_trial) const {
+    return FlyOverBand(l, request, cal, count, request.smoothness_weight_m_per_deg, first_trial);
+  }
+
+  // The first round: each list's flights, taken from those already flown where it is one of
+  // them (the same trials and seeds: the same flights), the others flown in one batch.
+  void FirstRound(const Flown& early) {
+    flown.assign(lists.size(), {});
+    std::vector<const control::WaypointList*> rest;
+    std::vector<std::size_t> rest_at;
+    for (std::size_t k = 0; k < lists.size(); ++k) {
+      std::size_t e = 0;
+      while (e < early.lists.size() && !SameWaypoints(early.lists[e], lists[k])) ++e;
+      if (e < early.lists.size()) {
+        flown[k] = early.metrics[e];
+      } else {
+        rest.push_back(&lists[k]);
+        rest_at.push_back(k);
+      }
+    }
+    if (!rest.empty()) {
+      std::vector<std::vector<control::TrialMetrics>> more = Fly(rest, trials, 0);
+      for (std::size_t r = 0; r < rest.size(); ++r) flown[rest_at[r]] = std::move(more[r]);
+    }
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      summary.candidates.push_back(Summarise(k));
+      order.push_back(static_cast<int>(k));
+    }
+    Rank(order.size());
+  }
+
+  // The local search: the leader's neighbours fly the first round's trials, and the search steps
+  // to the best of them only where it beats the leader by more than the pairing's noise
+  // (search_step_standard_errors of the paired difference); the others are listed, never chosen
+  // (each candidate more is one more chance that a lucky first round displaces a finalist).
+  void Search() {
+    const double z = request.options.search_step_standard_errors;
+    std::size_t leader = static_cast<std::size_t>(order.front());
+    for (int round = 0; round < request.options.search_rounds; ++round) {
+      const std::size_t first_new = candidates.size();
+      std::vector<Candidate> around = LeaderNeighbours(request, predictor, candidates[leader]);
+      // A neighbour that flies a plan already flown is dropped, its name not kept: the search
+      // only revisits it (the optimised plan's neighbours are each other's).
+      const std::vector<std::vector<std::string>> listed = same_as;
+      BuildCandidates(request, cal, around, lists, same_as);
+      std::copy(listed.begin(), listed.end(), same_as.begin());
+      std::vector<const control::WaypointList*> fresh;
+      for (std::size_t k = first_new; k < lists.size(); ++k) fresh.push_back(&lists[k]);
+      std::vector<std::vector<control::TrialMetrics>> more;
+      if (!fresh.empty()) more = Fly(fresh, trials, 0);
+      for (std::size_t r = 0; r < around.size(); ++r) {
+        candidates.push_back(std::move(around[r]));
+        flown.push_back(std::move(more[r]));
+        summary.candidates.push_back(Summarise(candidates.size() - 1));
+      }
+      std::size_t step = leader;
+      double step_difference = 0.0;
+      for (std::size_t k = first_new; k < candidates.size(); ++k) {
+        const VerifiedCandidate &c = summary.candidates[k], &l = summary.candidates[leader];
+        if (c.completion_rate < l.completion_rate) continue;
+        const Paired p = Pair(flown[k], flown[leader]);
+        const bool beats = c.completion_rate > l.completion_rate || p.difference + z * p.standard_error < 0.0;
+        if (beats && (step == leader || p.difference < step_difference)) {
+          step = k;
+          step_difference = p.difference;
+        }
+      }
+      if (step == leader) return;
+      leader = step;
+      order.push_back(static_cast<int>(step));
+      Rank(order.size());
+    }
+  }
+
+  // The best few fly twice the first round's trials more, and the choice is made on all of a
+  // finalist's trials.  The optimised plan is always a finalist when it completed as many trials
+  // as the leader: the first round's 12 trials cannot separate plans within a few per cent, and it
+  // is the plan the model argues for.  It is still kept only if it measures best on all of them.
+  void Finalists() {
+    const int finalists = std::min<int>(request.options.finalists, static_cast<int>(order.size()));
+    if (finalists <= 1) return;
+    if (candidates.front().name == "optimized") {
+      const auto at = std::find(order.begin(), order.end(), 0);
+      if (at - order.begin() >= finalists &&
+          summary.candidates[0].completion_rate ==
+              summary.candidates[static_cast<std::size_t>(order.front())].completion_rate)
+        std::rotate(order.begin() + (finalists - 1), at, at + 1);
+    }
     std::vector<const control::WaypointList*> final_lists;
     for (int f = 0; f < finalists; ++f) final_lists.push_back(&lists[static_cast<std::size_t>(order[f])]);
-    const auto more = FlyOverBand(final_lists, request, cal, 2 * trials, w, trials);
+    const auto more = Fly(final_lists, 2 * trials, trials);
     for (int f = 0; f < finalists; ++f) {
       const std::size_t k = static_cast<std::size_t>(order[f]);
       flown[k].insert(flown[k].end(), more[f].begin(), more[f].end());
-      summary.candidates[k] = summarise(k);
+      summary.candidates[k] = Summarise(k);
     }
-    std::sort(order.begin(), order.begin() + finalists, better);
+    Rank(static_cast<std::size_t>(finalists));
   }
-  if (order.size() > 1) {
-    summary.runner_up = order[1];
-    PairedDifference(flown[static_cast<std::size_t>(order[0])], flown[static_cast<std::size_t>(order[1])], summary);
+};
+
+// Successive halving with a local search: every candidate flies `trials` trials (those of `early`
+// already flown), the search flies round the leader, the best few fly `2 trials` more, and the
+// choice is made on all of a finalist's trials (fewer chances to keep a lucky plan).  Fills
+// summary.candidates (the search's candidates appended to `candidates` and `lists`) and returns
+// the chosen index.
+int Verify(const OptimizerRequest& request, const Calibration& cal, const Predictor& predictor,
+           std::vector<Candidate>& candidates, std::vector<control::WaypointList>& lists,
+           std::vector<std::vector<std::string>>& same_as, int trials, const Flown& early, OptimizerSummary& summary) {
+  Verification v{request, cal, predictor, trials, candidates, lists, same_as, summary, {}, {}};
+  v.FirstRound(early);
+  v.Search();
+  v.Finalists();
+  if (v.order.size() > 1) {
+    summary.runner_up = v.order[1];
+    const Paired p = Pair(v.flown[static_cast<std::size_t>(v.order[0])], v.flown[static_cast<std::size_t>(v.order[1])]);
+    summary.paired_difference = p.difference;
+    summary.paired_standard_error = p.standard_error;
+    summary.paired_trials = p.trials;
   }
-  return order.front();
+  return v.order.front();
 }
 
 // The prediction the solve and the ranking use: the plant-aware model over the band, or the
@@ -779,7 +883,7 @@ OptimizedPlan OptimizeReference(const OptimizerRequest& request) {
   std::vector<std::vector<std::string>> same_as;
   BuildCandidates(request, cal, candidates, waypoint_lists, same_as);
   early.metrics = early_flights.get();
-  const int chosen = Verify(request, cal, candidates, waypoint_lists, same_as, trials, early, summary);
+  const int chosen = Verify(request, cal, predictor, candidates, waypoint_lists, same_as, trials, early, summary);
   summary.chosen = chosen;
   summary.verification_time_s = Seconds(t0);
   if (!optimised) {

@@ -41,6 +41,13 @@ struct OptimizerOptions {
   // The uniform densities (of the paper's five), ranked by the model, verified beside it; for the
   // composite each both as `uniform:H` (velocity legs) and `uniform:H/position`.
   int uniform_alternatives = 5;
+  // Local search in flight: after the first round, the leader's neighbours in speed, radius and
+  // density (as the optimised plan's) fly the first round's trials, and the search steps to the
+  // best of them where its paired difference beats the leader by more than
+  // search_step_standard_errors standard errors; then round that one, at most search_rounds
+  // rounds (0: no search).  Where the flights beat the model's plan, they search round what beat it.
+  int search_rounds = 2;
+  double search_step_standard_errors = 1.0;
   // The best few after the first round fly twice as many trials again before the choice.
   int finalists = 3;
   // The prediction: the plant-aware model calibrated offline (plant_aware_model.hpp) when the
