@@ -496,6 +496,11 @@ TEST(MakePlan, TheFlightsSearchRoundTheLeaderAndStepOnlyOnAPairedWin) {
     names.push_back(c.name);
   }
   EXPECT_EQ(searched.plan.selected, "uniform:0.2+faster+faster") << s.BriefReport();
+  // Five finalists on a short path (its first round all 12 trials).
+  EXPECT_EQ(first_round, 12);
+  EXPECT_EQ(std::count_if(s.candidates.begin(), s.candidates.end(),
+                          [&](const VerifiedCandidate& c) { return c.trials == 3 * first_round; }),
+            5);
   EXPECT_EQ(s.candidates[s.chosen].name, searched.plan.selected);
 
   r.optimizer.search_rounds = 0;
@@ -512,6 +517,22 @@ TEST(MakePlan, TheFlightsSearchRoundTheLeaderAndStepOnlyOnAPairedWin) {
   r.optimizer.search_step_standard_errors = 1.0;
   r.optimizer.search_rounds = 11;
   EXPECT_NE(r.optimizer.Validate().find("search_rounds 11 must be within [0, 10]"), std::string::npos);
+}
+
+// A long path, whose first round the verification budget cuts below 12 trials, keeps three
+// finalists: its flights are what its plan costs.
+TEST(MakePlan, ALongPathsVerificationKeepsItsThreeFinalists) {
+  PlanRequest r = OptimizedRequest({{-10, 8, 25}, {10, 8, 25}, {4, 14, 18}});
+  r.safety.trials = 0;
+  const OptimizerSummary s = MakePlan(r).optimizer;
+  int first_round = s.candidates.front().trials;
+  for (const VerifiedCandidate& c : s.candidates) first_round = std::min(first_round, c.trials);
+  ASSERT_LT(first_round, OptimizerOptions{}.verification_trials);
+  EXPECT_EQ(std::count_if(s.candidates.begin(), s.candidates.end(),
+                          [&](const VerifiedCandidate& c) { return c.trials == 3 * first_round; }),
+            OptimizerOptions{}.long_path_finalists);
+  r.optimizer.long_path_finalists = 21;
+  EXPECT_NE(r.optimizer.Validate().find("long_path_finalists 21 must be within [0, 20]"), std::string::npos);
 }
 
 // Issue 21: with the shipped plant-aware model the composite may fly path 2 over the reel as one

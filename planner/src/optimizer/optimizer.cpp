@@ -39,6 +39,8 @@ std::string OptimizerOptions::Validate() const {
     os << "search_step_standard_errors " << search_step_standard_errors << " must be within [0, 100]";
   else if (finalists < 0 || finalists > 20)
     os << "finalists " << finalists << " must be within [0, 20]";
+  else if (long_path_finalists < 0 || long_path_finalists > 20)
+    os << "long_path_finalists " << long_path_finalists << " must be within [0, 20]";
   else if (uniform_alternatives < 1 || uniform_alternatives > 5)
     os << "uniform_alternatives " << uniform_alternatives << " must be within [1, 5]";
   else if (!(std::isfinite(max_cpu_time_s) && max_cpu_time_s > 0.0 && max_cpu_time_s <= 3600.0))
@@ -634,14 +636,18 @@ struct Verification {
         flown.push_back(std::move(more[r]));
         summary.candidates.push_back(Summarise(candidates.size() - 1));
       }
+      // Of those that beat the leader, the one that completed the most trials, then the lowest
+      // paired difference (the verification's own order).
       std::size_t step = leader;
       double step_difference = 0.0;
       for (std::size_t k = first_new; k < candidates.size(); ++k) {
         const VerifiedCandidate &c = summary.candidates[k], &l = summary.candidates[leader];
         if (c.completion_rate < l.completion_rate) continue;
         const Paired p = Pair(flown[k], flown[leader]);
-        const bool beats = c.completion_rate > l.completion_rate || p.difference + z * p.standard_error < 0.0;
-        if (beats && (step == leader || p.difference < step_difference)) {
+        if (c.completion_rate == l.completion_rate && !(p.difference + z * p.standard_error < 0.0)) continue;
+        const double best_completion = step == leader ? -1.0 : summary.candidates[step].completion_rate;
+        if (c.completion_rate > best_completion ||
+            (c.completion_rate == best_completion && p.difference < step_difference)) {
           step = k;
           step_difference = p.difference;
         }
@@ -658,7 +664,10 @@ struct Verification {
   // as the leader: the first round's 12 trials cannot separate plans within a few per cent, and it
   // is the plan the model argues for.  It is still kept only if it measures best on all of them.
   void Finalists() {
-    const int finalists = std::min<int>(request.options.finalists, static_cast<int>(order.size()));
+    const OptimizerOptions& opt = request.options;
+    const int wanted =
+        trials < opt.verification_trials ? std::min(opt.long_path_finalists, opt.finalists) : opt.finalists;
+    const int finalists = std::min<int>(wanted, static_cast<int>(order.size()));
     if (finalists <= 1) return;
     if (candidates.front().name == "optimized") {
       const auto at = std::find(order.begin(), order.end(), 0);

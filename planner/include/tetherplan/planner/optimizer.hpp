@@ -48,8 +48,13 @@ struct OptimizerOptions {
   // rounds (0: no search).  Where the flights beat the model's plan, they search round what beat it.
   int search_rounds = 2;
   double search_step_standard_errors = 1.0;
-  // The best few after the first round fly twice as many trials again before the choice.
-  int finalists = 3;
+  // The best few after the first round fly twice as many trials again before the choice: five
+  // since the search (three before), so that a lucky first round among the more candidates
+  // displaces no better plan from them.  A long path, whose first round the budget cut below
+  // verification_trials, keeps long_path_finalists: its flights are what its plan costs (a
+  // 100-corner path: 4 trials of about 800 simulated seconds each).
+  int finalists = 5;
+  int long_path_finalists = 3;
   // The prediction: the plant-aware model calibrated offline (plant_aware_model.hpp) when the
   // plan's band of plants lies inside its trained band; else (or with use_shipped_model false)
   // calibrated on this plan's own flights.  `model` overrides the shipped one (the caller's,
