@@ -172,7 +172,9 @@ void Evaluate(const char* physics, const tp::planner::PlantAwareModel& model, co
       // The leg's primitive as flown: the controller's, or for the composite the waypoints' own.
       double sum = 0, length = 0;
       for (std::size_t i = 0; i < c.legs.size(); ++i) {
-        tp::planner::LegChoice choice = c.choices[i];
+        // As the optimiser asks the model (planner::AsFlown: a composite leg near the apex that
+        // the plan gives no primitive flies as a guarded velocity leg).
+        tp::planner::LegChoice choice = tp::planner::AsFlown(c.legs[i], c.choices[i], c.controller, guard);
         tp::planner::LegGeometry leg = c.legs[i];
         leg.velocity_allowed = true;
         if (c.controller == tp::control::ControllerKind::kPosition) choice.velocity_share = 0.0;

@@ -5,8 +5,12 @@
 #include <cmath>
 #include <functional>
 
+#include "tetherplan/control/metrics.hpp"
 #include "tetherplan/model/error.hpp"
+#include "tetherplan/model/kinematics.hpp"
+#include "tetherplan/model/plant_band.hpp"
 #include "tetherplan/model/random.hpp"
+#include "tetherplan/planner/flight_batch.hpp"
 #include "tetherplan/planner/leg_network.hpp"
 #include "tetherplan/planner/plant_aware_model.hpp"
 
@@ -316,6 +320,101 @@ TEST(PlantAwareModel, SaysWhenAPlantIsOutsideItsTrainedBand) {
   EXPECT_EQ(m.OutsideBand(p), "gust_std_mps 0.0801 is outside the model's trained band [0.02, 0.08]");
   p.model = model::PlantModel::kDynamic;
   EXPECT_EQ(m.OutsideBand(p), "the plant is dynamic, the model kinematic");
+}
+
+// A composite leg near the apex by its elevation but metres from the reel's axis: held-out path
+// gen1's one leg (tetherplan_prediction_fit), 22.6 m to 19.1 m of tether at 76-78 deg, 2.9 m from
+// the axis at its nearest.  And path 2's leg, over the reel.
+const model::Polyline kHighLeg = {{3.193, 21.971, -4.487}, {-1.09, 18.671, -3.816}};
+LegGeometry CompositeLeg(const model::Polyline& path) {
+  const std::vector<LegGeometry> legs = DescribeLegs(path, control::ControllerKind::kComposite,
+                                                     control::SingularityGuard{}, model::PlantParams{}, LegBounds{});
+  EXPECT_EQ(legs.size(), 1u);
+  return legs.front();
+}
+
+TEST(AsFlown, AsksACompositeLegNearTheApexAsAGuardedVelocityLegOutsideTheExitRadius) {
+  const control::SingularityGuard guard;
+  const LegGeometry high = CompositeLeg(kHighLeg);
+  const LegGeometry over = CompositeLeg({model::ToCartesian({3.0, 45.0 * model::kDegToRad, 0.0}),
+                                         model::ToCartesian({3.0, 45.0 * model::kDegToRad, model::kPi})});
+  ASSERT_FALSE(high.velocity_allowed);
+  ASSERT_GT(high.min_axis_radius_m, 2.0);
+  ASSERT_FALSE(over.velocity_allowed);
+  ASSERT_LT(over.min_axis_radius_m, guard.exit_radius_m);
+  const auto share = [&](const LegGeometry& leg, const LegChoice& c, control::ControllerKind k) {
+    return AsFlown(leg, c, k, guard).velocity_share;
+  };
+  const LegChoice choice{2.0, 0.3, 0.4, 0.0};
+  EXPECT_EQ(share(high, choice, control::ControllerKind::kComposite), 1.0);
+  EXPECT_EQ(share(over, choice, control::ControllerKind::kComposite), 0.0);
+  // Only the composite's legs without a primitive of their own, and only guarded ones.
+  EXPECT_EQ(share(high, choice, control::ControllerKind::kPosition), 0.0);
+  LegGeometry allowed = high;
+  allowed.velocity_allowed = true;
+  EXPECT_EQ(share(allowed, choice, control::ControllerKind::kComposite), 0.0);
+  LegChoice unguarded = choice;
+  unguarded.guarded = false;
+  EXPECT_EQ(share(high, unguarded, control::ControllerKind::kComposite), 0.0);
+  // The guard's exit radius is the border.
+  LegGeometry edge = high;
+  edge.min_axis_radius_m = guard.exit_radius_m;
+  EXPECT_EQ(share(edge, choice, control::ControllerKind::kComposite), 0.0);
+  edge.min_axis_radius_m = std::nextafter(guard.exit_radius_m, 1.0);
+  EXPECT_EQ(share(edge, choice, control::ControllerKind::kComposite), 1.0);
+}
+
+// In flight, the uniform plan on that leg flies velocity control on the sub-legs away from the
+// apex and the guard's look-ahead position control near it, so its J hardly depends on the
+// density; the shipped model asked as it flies predicts that.  Asked as the position leg it was
+// (share 0), it saw the bows of the position primitive aiming at sparse waypoints.
+TEST(AsFlown, TheShippedModelPredictsTheCompositesUniformPlansNearTheApexAsTheyFly) {
+  const control::SingularityGuard guard;
+  const model::PlantParams plant;
+  const LegGeometry leg = CompositeLeg(kHighLeg);
+  const PlantAwareModel& shipped = ShippedModel(model::PlantModel::kKinematic);
+  ASSERT_FALSE(shipped.empty());
+  model::PlantBandOptions band_options;
+  band_options.seed = 3;
+  const std::vector<model::PlantParams> band = model::PlantBand(plant, band_options);
+  const auto predict = [&](const LegChoice& c) {
+    return shipped.Leg(leg, c, band, control::ControllerKind::kComposite, 0.01).value;
+  };
+  // The paper's five densities, 16 trials each over the band.
+  const std::vector<double> intervals = {0.2, 0.5, 1.0, 1.5, 3.0};
+  std::vector<LegChoice> choices;
+  std::vector<control::WaypointList> lists;
+  for (double h : intervals) {
+    choices.push_back(LegChoice{static_cast<double>(UniformParts(kHighLeg[0], kHighLeg[1], h)), 0.3, 0.4, 0.0});
+    lists.push_back(BuildWaypoints({leg}, {choices.back()}, control::ControllerKind::kComposite, 0.4, nullptr, guard));
+  }
+  FlightBatch batch;
+  batch.plants = band;
+  batch.told = plant;
+  constexpr int kTrials = 16;
+  for (std::size_t k = 0; k < lists.size(); ++k) {
+    batch.plans.push_back({&lists[k], control::ControllerKind::kComposite, &kHighLeg, 0.01, nullptr});
+    const auto f = TrialsOverBand(static_cast<int>(k), static_cast<int>(band.size()), kTrials, 21, 0);
+    batch.flights.insert(batch.flights.end(), f.begin(), f.end());
+  }
+  const std::vector<FlownFlight> flown = FlyBatch(batch);
+  double least = 1e9, most = 0.0;
+  for (std::size_t k = 0; k < lists.size(); ++k) {
+    SCOPED_TRACE("uniform:" + std::to_string(intervals[k]));
+    const control::AggregateMetrics a = control::Aggregate(MetricsOf(flown, k * kTrials, kTrials));
+    ASSERT_EQ(a.completion_rate, 1.0);
+    least = std::min(least, a.objective);
+    most = std::max(most, a.objective);
+    const double as_flown = predict(AsFlown(leg, choices[k], control::ControllerKind::kComposite, guard));
+    EXPECT_LT(std::abs(as_flown - a.objective), 0.08 * a.objective) << "flown " << a.objective;
+    // Asked as a position leg, the sparsest plan was predicted half as much again as it flew
+    // (tetherplan_prediction_fit's gen1: +61 %).
+    if (intervals[k] == 3.0) {
+      EXPECT_GT(predict(choices[k]), 1.3 * a.objective);
+    }
+  }
+  // The look-ahead flies the leg, not the waypoints: 15 waypoints or 2 give the same J within 3 %.
+  EXPECT_LT(most, 1.03 * least);
 }
 
 }  // namespace

@@ -715,6 +715,7 @@ int Verify(const OptimizerRequest& request, const Calibration& cal, const Predic
 Predictor PredictorOf(const OptimizerRequest& request, const Calibration& cal, const OptimizerSummary& summary) {
   Predictor predictor;
   predictor.controller = request.controller;
+  predictor.guard = cal.flight.executor.guard;
   if (cal.plant_aware) {
     predictor.plant_aware = cal.plant_aware;
     predictor.band = &cal.band;

@@ -28,6 +28,7 @@ struct Predictor {
   const PlantAwareModel* plant_aware = nullptr;
   const std::vector<model::PlantParams>* band = nullptr;  // with plant_aware
   control::ControllerKind controller = control::ControllerKind::kComposite;
+  control::SingularityGuard guard;  // the executor's: which legs AsFlown predicts as guarded velocity legs
 
   // Legs prepared for the plant-aware model, by address (Prepare): the legs the optimiser asks
   // about many times over.  Others are evaluated from scratch.
@@ -43,15 +44,18 @@ struct Predictor {
     if (!plant_aware) return per_plan->Leg(leg, choice, weight_m_per_deg);
     // An unguarded leg flies as the paper's velocity control does: the model's pure primitive.
     if (!choice.guarded) return plant_aware->Leg(leg, choice, *band, control::ControllerKind::kVelocity, weight_m_per_deg);
+    const LegChoice flown = AsFlown(leg, choice, controller, guard);
     const auto it = prepared.find(&leg);
-    return it != prepared.end() ? plant_aware->Leg(leg, it->second, choice, *band, weight_m_per_deg, derivatives)
-                                : plant_aware->Leg(leg, choice, *band, controller, weight_m_per_deg);
+    return it != prepared.end() ? plant_aware->Leg(leg, it->second, flown, *band, weight_m_per_deg, derivatives)
+                                : plant_aware->Leg(leg, flown, *band, controller, weight_m_per_deg);
   }
   // Leg()'s values (no derivatives) at `count` velocity shares of one choice: a prepared leg's
   // primitives are evaluated once for all of them.
   void LegAtShares(const LegGeometry& leg, const LegChoice& choice, double weight_m_per_deg, const double* shares,
                    int count, LegObjective* out) const {
-    const auto it = plant_aware && choice.guarded ? prepared.find(&leg) : prepared.end();
+    // A leg AsFlown predicts at one share whatever is offered is evaluated by Leg().
+    const bool one_share = controller == control::ControllerKind::kComposite && !leg.velocity_allowed;
+    const auto it = plant_aware && choice.guarded && !one_share ? prepared.find(&leg) : prepared.end();
     if (it != prepared.end()) {
       plant_aware->LegAtShares(leg, it->second, choice, *band, weight_m_per_deg, shares, count, out);
       return;

@@ -106,6 +106,21 @@ struct PlantAwareModel {
                                                double weight_m_per_deg, bool derivatives) const;
 };
 
+// The choice the plant-aware model is asked about for a leg as the plan flies it.  A composite
+// leg near the apex that the plan gives no primitive of its own (`velocity_allowed` false: a
+// uniform plan's, BuildWaypoints) flies velocity control on its sub-legs away from the apex and
+// the guard's look-ahead position control near it, whatever its share.  Where it keeps out of the
+// guard's exit radius round the reel's axis, that is what the campaign's guarded velocity legs
+// fly (velocity control until the guard takes over, with the look-ahead), not its position legs,
+// which aim at every waypoint away from the apex, bowing the more the sparser they are: such a
+// leg is predicted as a guarded velocity leg (share 1).  A leg that comes within the exit radius
+// (path 2's, over the reel) is predicted as a position leg, as before: there the plan's sub-legs
+// switch to position control before the guard would, where velocity control's rates grow as
+// 1 / (L cos theta), and the campaign's position legs fly what the plan does.  Every other leg as
+// chosen.
+LegChoice AsFlown(const LegGeometry& leg, const LegChoice& choice, control::ControllerKind controller,
+                  const control::SingularityGuard& guard);
+
 std::string PlantAwareModelToJson(const PlantAwareModel& model);
 // Throws Error(kMalformedInput) naming `source` on a malformed file, or inputs that are not this
 // build's (LegModelInputNames).
