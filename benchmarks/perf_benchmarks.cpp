@@ -3,6 +3,8 @@
 // Run: build/release/benchmarks/tetherplan_benchmarks
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+
 #include <cmath>
 #include <filesystem>
 #include <thread>
@@ -143,35 +145,51 @@ static tp::model::Polyline HundredCorners() {
 // The Ipopt solve alone on a 100-leg path: range(0) 1 with the shipped plant-aware model over the
 // band (legs prepared outside the timing, as the optimiser prepares them), 0 with a model
 // calibrated on the path's own flights (the fallback), calibrated outside the timing.
+// range(0): 1 the shipped plant-aware model, 0 the per-plan model, both from a fixed start on the
+// legs as described; 2 the shipped model as MakePlan solves: every leg free to fly either primitive
+// (the plant-aware composite's optimised legs) and from the grid's start, the grid timed too (it is
+// part of the plan's solve; only the rounding is not).
 static void BM_IpoptSolve100Legs(benchmark::State& state) {
   tp::planner::PlanRequest request;
   request.path = HundredCorners();
   request.planning = tp::planner::PlanningMode::kOff;
   tp::planner::OptimizerRequest o = tp::planner::OptimizerRequestOf(request, request.path);
-  o.options.use_shipped_model = state.range(0) == 1;
+  const bool as_planned = state.range(0) == 2;
+  o.options.use_shipped_model = state.range(0) >= 1;
   const tp::planner::Calibration cal = tp::planner::CalibratePrediction(o);
+  std::vector<tp::planner::LegGeometry> legs = cal.legs;
+  if (as_planned)
+    for (tp::planner::LegGeometry& leg : legs) leg.velocity_allowed = true;
   tp::planner::internal::SpacingProblem problem;
   problem.model.controller = cal.model.controller;
+  problem.model.guard = cal.flight.executor.guard;
   if (cal.plant_aware) {
     problem.model.plant_aware = cal.plant_aware;
     problem.model.band = &cal.band;
-    problem.model.Prepare(cal.legs);
+    problem.model.Prepare(legs);
   } else {
     problem.model.per_plan = &cal.model;
   }
-  state.SetLabel(cal.plant_aware ? "plant-aware model, 8 plants" : "calibrated per plan");
-  problem.legs = &cal.legs;
-  const std::vector<tp::planner::LegChoice> start(cal.legs.size(), tp::planner::LegChoice{3, 0.3, 0.4, 0.5});
+  state.SetLabel(as_planned        ? "plant-aware model, 8 plants, as plan solves (grid start, every leg free)"
+                 : cal.plant_aware ? "plant-aware model, 8 plants"
+                                   : "calibrated per plan");
+  problem.legs = &legs;
+  const std::vector<tp::planner::LegChoice> fixed(legs.size(), tp::planner::LegChoice{3, 0.3, 0.4, 0.5});
   int iterations = 0;
+  double grid_s = 0.0;
   for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<tp::planner::LegChoice> start = as_planned ? tp::planner::internal::GridStart(problem) : fixed;
+    grid_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto out = tp::planner::internal::SolveWithIpopt(problem, start, tp::planner::internal::IpoptSettings{});
     if (!out.succeeded) state.SkipWithError(out.status.c_str());
     iterations = out.iterations;
   }
-  state.counters["legs"] = static_cast<double>(cal.legs.size());
+  if (as_planned) state.counters["grid_ms"] = 1e3 * grid_s / static_cast<double>(state.iterations());
+  state.counters["legs"] = static_cast<double>(legs.size());
   state.counters["ipopt_iterations"] = iterations;
 }
-BENCHMARK(BM_IpoptSolve100Legs)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IpoptSolve100Legs)->Arg(1)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // `plan` with the optimiser (calibration, Ipopt, verification in flight) and its safety
 // verification (200 flights over the band), as MakePlan runs it; range(1) = 0 skips the safety

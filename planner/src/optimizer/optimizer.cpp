@@ -195,6 +195,8 @@ struct BestChoice {
   }
 };
 
+}  // namespace
+
 // The best point of a coarse grid, leg by leg (J is a sum over the legs): Ipopt's start.  With the
 // plant-aware model the grid is judged in the band's first plant (the one the plan is for) alone:
 // a start, not the answer, at an eighth of the cost (500 points a leg).
@@ -231,6 +233,8 @@ std::vector<LegChoice> GridStart(const SpacingProblem& problem) {
   }, team.get());
   return out;
 }
+
+namespace {
 
 // Integer counts and a definite primitive per leg: the better (on the model) of floor and ceil,
 // and of the two primitives; speed and radius kept to the millimetre.

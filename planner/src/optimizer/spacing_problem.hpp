@@ -120,6 +120,9 @@ struct IpoptOutcome {
   std::string message;
 };
 
+// Ipopt's start as MakePlan solves: the best point of a coarse grid, leg by leg (optimizer.cpp).
+std::vector<LegChoice> GridStart(const SpacingProblem& problem);
+
 // Solves from `start`.  Serialised process-wide: Ipopt 3.11's MUMPS is not thread-safe, and a
 // mutex around OptimizeTNLP alone was not enough (../shared/docs/dependencies.md), so one lock is
 // held over the application's whole life.  Never throws for a solver failure.
