@@ -412,17 +412,38 @@ CalibrationRows BuildRows(const CalibrationCampaign& c, const std::vector<LegOut
     s.outputs = planner::kLegModelOutputs;
   }
   out.rows.reserve(outcomes.size());
-  std::int64_t drawn_flight = -1;
-  CalibrationFlight d;
-  for (const LegOutcome& o : outcomes) {
+  for (const LegOutcome& o : outcomes)
     if (o.flight >= c.flights)
       throw Error(ErrorKind::kMalformedInput, "calibration: flight " + std::to_string(o.flight) + " is not in the campaign");
+  // The flights are drawn again (their legs' geometry, DescribeLegs, is most of the rows' cost), a
+  // block at a time on all cores; the rows are then built in flight order, so the bits do not
+  // depend on the cores.  Small blocks: the test campaign's 120 flights cross two boundaries, so
+  // its byte-for-byte model (Calibration.ShardsMerged...) checks them.
+  constexpr std::size_t kBlock = 48;
+  std::vector<CalibrationFlight> block;
+  std::vector<std::int64_t> block_flights;
+  std::int64_t drawn_flight = -1;
+  std::size_t in_block = 0;
+  // The block of the distinct flights from outcomes[from] on.
+  auto draw_block = [&](std::size_t from) {
+    block_flights.clear();
+    for (std::size_t i = from; i < outcomes.size() && block_flights.size() < kBlock; ++i)
+      if (block_flights.empty() || block_flights.back() != outcomes[i].flight)
+        block_flights.push_back(outcomes[i].flight);
+    block.assign(block_flights.size(), CalibrationFlight{});
+    control::ParallelFor(static_cast<int>(block_flights.size()), [&](int k) {
+      block[static_cast<std::size_t>(k)] = DrawCalibrationFlight(c, block_flights[static_cast<std::size_t>(k)]);
+    });
+    in_block = 0;
+  };
+  for (std::size_t oi = 0; oi < outcomes.size(); ++oi) {
+    const LegOutcome& o = outcomes[oi];
     if (o.flight != drawn_flight) {
-      d = DrawCalibrationFlight(c, o.flight);
+      if (drawn_flight < 0 || ++in_block >= block.size()) draw_block(oi);
       drawn_flight = o.flight;
       out.group_length.push_back(0.0);
       ++m.flights;
-      for (const auto& [name, value] : planner::PlantFeatureValues(d.plant)) {
+      for (const auto& [name, value] : planner::PlantFeatureValues(block[in_block].plant)) {
         auto it = m.trained_band.find(name);
         if (it == m.trained_band.end())
           m.trained_band[name] = {value, value};
@@ -430,6 +451,7 @@ CalibrationRows BuildRows(const CalibrationCampaign& c, const std::vector<LegOut
           it->second = {std::min(it->second.first, value), std::max(it->second.second, value)};
       }
     }
+    const CalibrationFlight& d = block[in_block];
     if (o.leg >= static_cast<int>(d.legs.size()))
       throw Error(ErrorKind::kMalformedInput, "calibration: flight " + std::to_string(o.flight) + " has no leg " +
                                                   std::to_string(o.leg));
