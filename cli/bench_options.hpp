@@ -11,8 +11,9 @@ namespace tetherplan::cli {
 // Adds the options to `bench_cmd`; call FinishBenchArgs after parsing.
 inline CLI::Option* AddBenchOptions(CLI::App* bench_cmd, BenchArgs& bench) {
   bench_cmd->add_option("--suite", bench.suite, "paper | optimizer | safety | robustness")->capture_default_str();
-  bench_cmd->add_option("--campaign", bench.campaign,
-                        "campaign JSON (docs/campaigns.md), or a built-in one: paper, optimizer, robustness");
+  bench_cmd->add_option(
+      "--campaign", bench.campaign,
+      "campaign JSON (docs/campaigns.md), or a built-in one: paper, optimizer, robustness, robustness-dynamic");
   bench_cmd->add_option("--trials", bench.trials, "trials per configuration (default: paper 3, optimizer 40)");
   bench_cmd->add_option("--flights", bench.flights, "the campaign's (or suite's) size in flights");
   bench_cmd->add_option("--shard", bench.shard, "K/N: fly the K-th of N balanced slices of the campaign (K from 0)");

@@ -71,7 +71,8 @@ struct BenchArgs {
   std::uint64_t seed = 1;
   bool quiet = false;  // no summary on stdout
   bool view = false;   // the paper suite: one 3-D page per run (DIR/views/, docs/viewer.md)
-  // Campaigns (docs/campaigns.md): a campaign file, or a built-in one's name (paper, optimizer, robustness).
+  // Campaigns (docs/campaigns.md): a campaign file, or a built-in one's name (paper, optimizer, robustness,
+  // robustness-dynamic).
   std::string campaign;
   std::int64_t flights = 0;  // the campaign's size (0: its own trials); for the suites, their trials
   std::string shard;         // "K/N": the K-th of N balanced slices (0-based)

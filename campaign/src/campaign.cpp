@@ -521,12 +521,13 @@ void Override(Campaign& c, int trials, std::uint64_t seed) {
 }
 
 bool IsBuiltinCampaign(const std::string& name) {
-  return name == "robustness" || name == "paper" || name == "optimizer";
+  return name == "robustness" || name == "robustness-dynamic" || name == "paper" || name == "optimizer";
 }
 
-std::string BuiltinCampaignJson(const std::string& name) {
-  if (name == "paper")
-    return R"({
+namespace {
+
+// The built-in campaigns' files (bench --campaign NAME).
+constexpr const char* kPaperCampaign = R"({
   "name": "paper",
   "seed": 1,
   "trials": 3,
@@ -540,8 +541,8 @@ std::string BuiltinCampaignJson(const std::string& name) {
   "plants": [{"name": "default"}]
 }
 )";
-  if (name == "robustness")
-    return R"({
+
+constexpr const char* kRobustnessCampaign = R"({
   "name": "robustness",
   "seed": 1,
   "trials": 1,
@@ -560,12 +561,36 @@ std::string BuiltinCampaignJson(const std::string& name) {
   ]
 }
 )";
-  // The optimizer suite's missions (OptimizerMissions in suites.hpp; the test
-  // BuiltinCampaigns.FlyTheSuitesMissions checks that they agree) as a campaign: every plan the
-  // suite compares, flown in the default plant and three within +-30 %.  The suite itself also picks the
-  // best uniform plan in hindsight on held-apart seeds; a campaign reports every plan per factor.
-  if (name == "optimizer")
-    return R"({
+
+// The robustness suite's kind of paths with plans made for the dynamic plant (`plan --plant`),
+// flown in it and in 8 dynamic plants 30 % off: what a change to the dynamic model or to the
+// optimiser does to the plans made for that plant, paired flight by flight (the robustness suite's
+// plans are all made for the kinematic plant).  300 of its paths and the default controller:
+// 2 700 flights, 60 s on 2 cores (docs/optimizer.md, eleventh round).
+constexpr const char* kRobustnessDynamicCampaign = R"({
+  "name": "robustness-dynamic",
+  "seed": 1,
+  "trials": 1,
+  "paths": [
+    {"generate": {"count": 300, "seed": 11, "corners": [2, 4], "length_m": [1.5, 12],
+                  "elevation_deg": [10, 75], "leg_m": [1, 6], "min_height_m": 1.0}}
+  ],
+  "controllers": ["composite"],
+  "spacings": ["optimized"],
+  "planning": "off",
+  "plan_plant": {"name": "dynamic", "model": "dynamic"},
+  "plants": [
+    {"name": "dynamic", "model": "dynamic"},
+    {"sample": {"model": "dynamic", "count": 8, "seed": 22, "fraction": 0.3}}
+  ]
+}
+)";
+
+// The optimizer suite's missions (OptimizerMissions in suites.hpp; the test
+// BuiltinCampaigns.FlyTheSuitesMissions checks that they agree) as a campaign: every plan the
+// suite compares, flown in the default plant and three within +-30 %.  The suite itself also picks the
+// best uniform plan in hindsight on held-apart seeds; a campaign reports every plan per factor.
+constexpr const char* kOptimizerCampaign = R"({
   "name": "optimizer",
   "seed": 1,
   "trials": 10,
@@ -591,7 +616,16 @@ std::string BuiltinCampaignJson(const std::string& name) {
   ]
 }
 )";
-  throw Error(ErrorKind::kUsage, "'" + name + "' is not a built-in campaign (paper, optimizer, robustness)");
+
+}  // namespace
+
+std::string BuiltinCampaignJson(const std::string& name) {
+  if (name == "paper") return kPaperCampaign;
+  if (name == "robustness") return kRobustnessCampaign;
+  if (name == "robustness-dynamic") return kRobustnessDynamicCampaign;
+  if (name == "optimizer") return kOptimizerCampaign;
+  throw Error(ErrorKind::kUsage,
+              "'" + name + "' is not a built-in campaign (paper, optimizer, robustness, robustness-dynamic)");
 }
 
 }  // namespace tetherplan::campaign

@@ -220,6 +220,19 @@ namespace {
 
 // The built-in campaigns `paper` and `optimizer` write their paths as campaign JSON (campaign.json
 // stays byte-stable); the suites define the same missions in C++ (suites.hpp).  They must agree.
+TEST(BuiltinCampaigns, TheDynamicRobustnessCampaignPlansForTheDynamicPlantAndFliesItsBand) {
+  ASSERT_TRUE(IsBuiltinCampaign("robustness-dynamic"));
+  const Campaign c = ParseCampaignJson(BuiltinCampaignJson("robustness-dynamic"), "robustness-dynamic", "");
+  EXPECT_EQ(c.plan_plant.model, model::PlantModel::kDynamic);
+  ASSERT_EQ(c.plants.size(), 9u);
+  for (const auto& p : c.plants) EXPECT_EQ(p.params.model, model::PlantModel::kDynamic) << p.name;
+  // Its paths are the first 300 of the robustness suite's.
+  const Campaign robustness = ParseCampaignJson(BuiltinCampaignJson("robustness"), "robustness", "");
+  ASSERT_EQ(c.paths.size(), 300u);
+  for (std::size_t i = 0; i < c.paths.size(); ++i) EXPECT_EQ(c.paths[i].corners, robustness.paths[i].corners) << i;
+  EXPECT_EQ(c.Slots(), 2700);
+}
+
 TEST(BuiltinCampaigns, FlyTheSuitesMissions) {
   const Campaign paper = ParseCampaignJson(BuiltinCampaignJson("paper"), "paper", "");
   ASSERT_EQ(paper.paths.size(), PaperPaths().size());
