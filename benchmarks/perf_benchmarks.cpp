@@ -4,7 +4,6 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
-
 #include <cmath>
 #include <filesystem>
 #include <thread>
@@ -142,13 +141,12 @@ static tp::model::Polyline HundredCorners() {
   return path;
 }
 
-// The Ipopt solve alone on a 100-leg path: range(0) 1 with the shipped plant-aware model over the
-// band (legs prepared outside the timing, as the optimiser prepares them), 0 with a model
-// calibrated on the path's own flights (the fallback), calibrated outside the timing.
-// range(0): 1 the shipped plant-aware model, 0 the per-plan model, both from a fixed start on the
-// legs as described; 2 the shipped model as MakePlan solves: every leg free to fly either primitive
-// (the plant-aware composite's optimised legs) and from the grid's start, the grid timed too (it is
-// part of the plan's solve; only the rounding is not).
+// The Ipopt solve alone on a 100-leg path, the model's preparation outside the timing.
+// range(0): 1 the shipped plant-aware model over the band, 0 a model calibrated on the path's own
+// flights (the fallback), both from a fixed start on the legs as described; 2 the shipped model as
+// MakePlan solves: every leg free to fly either primitive (the plant-aware composite's optimised
+// legs) and from the grid's start, the grid timed too (it is part of the plan's solve; only the
+// rounding is not).
 static void BM_IpoptSolve100Legs(benchmark::State& state) {
   tp::planner::PlanRequest request;
   request.path = HundredCorners();

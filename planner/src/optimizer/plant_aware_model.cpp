@@ -139,7 +139,7 @@ std::vector<std::pair<std::string, double>> PlantFeatureValues(const model::Plan
 LegChoice AsFlown(const LegGeometry& leg, const LegChoice& choice, control::ControllerKind controller,
                   const control::SingularityGuard& guard) {
   LegChoice c = choice;
-  if (controller == control::ControllerKind::kComposite && !leg.velocity_allowed && c.guarded)
+  if (AsFlownFixesShare(leg, controller) && c.guarded)
     c.velocity_share = leg.min_axis_radius_m > guard.exit_radius_m ? 1.0 : 0.0;
   return c;
 }

@@ -54,7 +54,7 @@ struct Predictor {
   void LegAtShares(const LegGeometry& leg, const LegChoice& choice, double weight_m_per_deg, const double* shares,
                    int count, LegObjective* out) const {
     // A leg AsFlown predicts at one share whatever is offered is evaluated by Leg().
-    const bool one_share = controller == control::ControllerKind::kComposite && !leg.velocity_allowed;
+    const bool one_share = AsFlownFixesShare(leg, controller);
     const auto it = plant_aware && choice.guarded && !one_share ? prepared.find(&leg) : prepared.end();
     if (it != prepared.end()) {
       plant_aware->LegAtShares(leg, it->second, choice, *band, weight_m_per_deg, shares, count, out);

@@ -120,6 +120,10 @@ struct PlantAwareModel {
 // chosen.
 LegChoice AsFlown(const LegGeometry& leg, const LegChoice& choice, control::ControllerKind controller,
                   const control::SingularityGuard& guard);
+// Whether AsFlown sets a guarded choice's share for this leg whatever the choice offers.
+inline bool AsFlownFixesShare(const LegGeometry& leg, control::ControllerKind controller) {
+  return controller == control::ControllerKind::kComposite && !leg.velocity_allowed;
+}
 
 std::string PlantAwareModelToJson(const PlantAwareModel& model);
 // Throws Error(kMalformedInput) naming `source` on a malformed file, or inputs that are not this
